@@ -1,0 +1,19 @@
+#pragma once
+// Continuous-time LQR: minimise int x'Qx + u'Ru, from the stabilizing
+// solution P of A'P + PA - P B R^-1 B' P + Q = 0 (SLICOT SB02MD).
+#include <Eigen/Dense>
+
+namespace qlcc::lti {
+
+struct LqrResult {
+  Eigen::MatrixXd K;  // R^-1 B' P, u = -K x
+  Eigen::MatrixXd P;
+  double riccati_residual = 0.0;  // ||A'P + PA - PBR^-1B'P + Q||_F / ||Q||_F
+};
+// Throws NumericalError when (A, B) is not stabilizable.
+LqrResult SolveLqr(const Eigen::Ref<const Eigen::MatrixXd>& A,
+                   const Eigen::Ref<const Eigen::MatrixXd>& B,
+                   const Eigen::Ref<const Eigen::MatrixXd>& Q,
+                   const Eigen::Ref<const Eigen::MatrixXd>& R);
+
+}  // namespace qlcc::lti

@@ -1,0 +1,105 @@
+#pragma once
+// The spec language v1 (dsl-spec/README.md), as parsed and validated. Field
+// names follow the JSON; see dsl-spec/qlcc-spec.schema.json.
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "compiler/lti/state_space.h"
+#include "compiler/lti/transfer_function.h"
+
+namespace qlcc {
+
+// A nonlinear plant written as equations (issue 7). Strings are kept as
+// written; compiler/spec/nonlinear_plant.* parses them.
+struct NonlinearPlantSpec {
+  std::vector<std::string> states;
+  std::string input;
+  std::string output;  // expression of the states
+  double output_scale = 1.0;
+  std::vector<std::pair<std::string, double>> parameters;  // in spec order
+  std::vector<std::string> equations;                      // one per state
+  std::vector<std::pair<std::string, double>> operating_point;  // given values
+};
+
+struct PlantSpec {
+  enum class Kind { kTf, kZpk, kSs, kNonlinear };
+  Kind kind = Kind::kTf;
+  // For kTf and kZpk: the transfer function (zpk expanded); for kSs: the
+  // given matrices and their transfer function; for kNonlinear: filled by
+  // lowering (linearization).
+  lti::TransferFunction tf;
+  std::optional<lti::StateSpace> ss;
+  std::optional<NonlinearPlantSpec> nonlinear;
+};
+
+struct Saturation {
+  double min = 0.0;  // lo < 0
+  double max = 0.0;  // hi > 0
+  bool symmetric() const { return min == -max; }
+};
+
+// Gaussian, coloured by the unit-H2 third-order Butterworth filter of
+// `bandwidth` rad/s (qlc-theory.md section 2).
+struct RandomSignal {
+  double sigma = 0.0;
+  double mean = 0.0;
+  double bandwidth = 0.0;
+};
+
+struct Reference {
+  enum class Kind { kStep, kRandom };
+  Kind kind = Kind::kStep;
+  double step_max = 0.0;                // largest step to track (kStep), > 0
+  std::optional<double> step_min;       // most negative step (default -step_max)
+  RandomSignal random;                  // kRandom
+};
+
+struct PerformanceSpecs {
+  std::optional<double> overshoot_pct;
+  std::optional<double> settling_time_s;  // 2 %
+  std::optional<double> rise_time_s;      // 10-90 %
+  std::optional<double> steady_state_error;  // relative to the step
+  bool any_transient() const { return overshoot_pct || settling_time_s || rise_time_s; }
+};
+
+enum class Architecture { kFixed, kTf, kServo, kAdrc };
+
+struct ControllerSpec {
+  Architecture architecture = Architecture::kServo;
+  std::optional<lti::TransferFunction> tf;  // kFixed, kTf
+  // kAdrc
+  std::optional<double> b0;                 // default: plant high-frequency gain
+  double observer_bandwidth_ratio = 5.0;    // wo = ratio * wc
+  // kServo: "inactive" keeps saturation inactive (N >= n_min); "boost" accepts it.
+  std::string intent = "inactive";
+  double n_min = 0.99;
+  double effort_margin = 0.1;  // simulated peak |u| stays within (1 - margin) of the limits
+};
+
+enum class Numeric { kFloat32, kFloat64, kQ15, kQ31 };
+
+struct ImplementationSpec {
+  double sample_time_s = 0.0;
+  Numeric numeric = Numeric::kFloat64;
+  std::string prefix;
+  // Declared ranges of the measurement and the reference, for fixed-point
+  // scaling; default from the reference and the trackable domain.
+  std::optional<std::pair<double, double>> y_range;
+  std::optional<std::pair<double, double>> r_range;
+  bool force = false;  // emit C even when verification fails (header says so)
+};
+
+struct Spec {
+  int version = 1;
+  std::string name;
+  PlantSpec plant;
+  Saturation saturation;
+  Reference reference;
+  std::optional<RandomSignal> disturbance;
+  PerformanceSpecs specs;
+  ControllerSpec controller;
+  std::optional<ImplementationSpec> implementation;
+};
+
+}  // namespace qlcc

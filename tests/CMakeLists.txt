@@ -1,0 +1,27 @@
+include(GoogleTest)
+
+# Unit tests: one executable per stage, from tests/unit/<stage>/*_test.cc,
+# linked against that stage's library.
+file(GLOB unit_dirs LIST_DIRECTORIES true ${CMAKE_CURRENT_SOURCE_DIR}/unit/*)
+foreach(dir IN LISTS unit_dirs)
+  if(IS_DIRECTORY ${dir})
+    get_filename_component(stage ${dir} NAME)
+    file(GLOB test_sources CONFIGURE_DEPENDS ${dir}/*_test.cc)
+    if(test_sources)
+      add_executable(${stage}_unit_tests ${test_sources})
+      target_link_libraries(${stage}_unit_tests PRIVATE qlcc_${stage} GTest::gtest_main)
+      target_compile_definitions(${stage}_unit_tests PRIVATE
+        QLCC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+      gtest_discover_tests(${stage}_unit_tests DISCOVERY_TIMEOUT 60
+        PROPERTIES ENVIRONMENT "QLCC_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+    endif()
+  endif()
+endforeach()
+
+# Other test areas (golden, end-to-end, back-to-back, embedded, adversarial)
+# bring their own CMakeLists.txt.
+file(GLOB area_lists ${CMAKE_CURRENT_SOURCE_DIR}/*/CMakeLists.txt)
+foreach(list IN LISTS area_lists)
+  get_filename_component(area ${list} DIRECTORY)
+  add_subdirectory(${area})
+endforeach()
