@@ -1,0 +1,95 @@
+#include "compiler/lti/discretize.h"
+
+#include <cmath>
+#include <stdexcept>
+
+#include <fmt/format.h>
+#include <unsupported/Eigen/MatrixFunctions>
+
+#include "compiler/lti/numerical_error.h"
+
+namespace qlcc::lti {
+namespace {
+
+void RequirePositiveSampleTime(double sample_time) {
+  if (!(sample_time > 0.0) || !std::isfinite(sample_time))
+    throw std::logic_error(fmt::format("discretization: sample time {} is not positive", sample_time));
+}
+
+}  // namespace
+
+DiscreteStateSpace DiscretizeZoh(const StateSpace& sys, double sample_time) {
+  RequirePositiveSampleTime(sample_time);
+  const Eigen::Index n = sys.order(), m = sys.B.cols();
+  // exp([[A, B], [0, 0]] T) = [[Ad, Bd], [0, I]] (Van Loan 1978): one matrix
+  // exponential, exact also for singular A (integrators), unlike A^-1 (Ad - I) B.
+  Eigen::MatrixXd augmented = Eigen::MatrixXd::Zero(n + m, n + m);
+  augmented.topLeftCorner(n, n) = sys.A * sample_time;
+  augmented.topRightCorner(n, m) = sys.B * sample_time;
+  const Eigen::MatrixXd e = augmented.exp();
+  if (!e.allFinite()) {
+    throw NumericalError(
+        fmt::format("zero-order-hold discretization overflowed (||A|| T = {:.3g})",
+                    (sys.A * sample_time).norm()),
+        "use a shorter sample time");
+  }
+  DiscreteStateSpace d;
+  d.A = e.topLeftCorner(n, n);
+  d.B = e.topRightCorner(n, m);
+  d.C = sys.C;
+  d.D = sys.D;
+  d.sample_time = sample_time;
+  return d;
+}
+
+DiscreteStateSpace DiscretizeTustin(const StateSpace& sys, double sample_time) {
+  RequirePositiveSampleTime(sample_time);
+  const Eigen::Index n = sys.order();
+  // With s = (2/T)(z-1)/(z+1) and M = (I - A T/2)^-1:
+  // Ad = M (I + A T/2), Bd = M B T, Cd = C M, Dd = D + C M B T/2.
+  const Eigen::MatrixXd identity = Eigen::MatrixXd::Identity(n, n);
+  const Eigen::MatrixXd left = identity - 0.5 * sample_time * sys.A;
+  Eigen::PartialPivLU<Eigen::MatrixXd> lu;
+  if (n > 0) {
+    lu.compute(left);
+    const Eigen::VectorXd sigma = Eigen::JacobiSVD<Eigen::MatrixXd>(left).singularValues();
+    if (sigma(n - 1) <= 1e-13 * sigma(0)) {
+      throw NumericalError(
+          fmt::format("Tustin discretization is singular: A has an eigenvalue at 2/T = {:.6g}",
+                      2.0 / sample_time),
+          "change the sample time");
+    }
+  }
+  const Eigen::MatrixXd m = n > 0 ? Eigen::MatrixXd(lu.inverse()) : Eigen::MatrixXd(0, 0);
+  DiscreteStateSpace d;
+  d.A = m * (identity + 0.5 * sample_time * sys.A);
+  d.B = m * sys.B * sample_time;
+  d.C = sys.C * m;
+  d.D = sys.D + sys.C * m * sys.B * (0.5 * sample_time);
+  d.sample_time = sample_time;
+  return d;
+}
+
+StochasticDiscretization DiscretizeWhiteNoise(const Eigen::Ref<const Eigen::MatrixXd>& A,
+                                              const Eigen::Ref<const Eigen::MatrixXd>& B,
+                                              double sample_time) {
+  RequirePositiveSampleTime(sample_time);
+  const Eigen::Index n = A.rows();
+  // Van Loan (1978): exp([[-A, B B'], [0, A']] T) = [[*, F12], [0, F22]] with
+  // F22 = Ad' and Qd = F22' F12.
+  Eigen::MatrixXd m = Eigen::MatrixXd::Zero(2 * n, 2 * n);
+  m.topLeftCorner(n, n) = -A * sample_time;
+  m.topRightCorner(n, n) = B * B.transpose() * sample_time;
+  m.bottomRightCorner(n, n) = A.transpose() * sample_time;
+  const Eigen::MatrixXd e = m.exp();
+  if (!e.allFinite()) {
+    throw NumericalError("white-noise discretization overflowed", "use a shorter sample time");
+  }
+  StochasticDiscretization d;
+  d.Ad = e.bottomRightCorner(n, n).transpose();
+  const Eigen::MatrixXd qd = d.Ad * e.topRightCorner(n, n);
+  d.Qd = 0.5 * (qd + qd.transpose());
+  return d;
+}
+
+}  // namespace qlcc::lti
