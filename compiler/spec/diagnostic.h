@@ -14,6 +14,10 @@ struct Diagnostic {
   std::string pointer;  // RFC 6901 JSON pointer into the spec ("" = the document)
   std::string message;  // one line, no trailing period
   std::string hint;     // what to do next; may be empty
+  // 1-based position in the text, for JSON syntax errors only (0 = unknown);
+  // rendered as FILE:LINE:COLUMN when the pointer is empty.
+  int line = 0;
+  int column = 0;
 };
 
 class Diagnostics {
@@ -31,7 +35,13 @@ class Diagnostics {
 
 // One line per diagnostic: "FILE: /pointer: error: message", then, when the
 // diagnostic has a hint, "FILE: /pointer: note: hint" on the next line.
+// A diagnostic with no pointer renders as "FILE:LINE:COLUMN: error: message"
+// when it has a line (JSON syntax errors), else as "FILE: error: message".
+// Each rendered line ends with '\n'.
 std::string Render(const std::string& file, const Diagnostic& d);
 std::string Render(const std::string& file, const Diagnostics& ds);
+
+// "error", "warning", "note".
+const char* SeverityName(Severity s);
 
 }  // namespace qlcc

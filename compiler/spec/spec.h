@@ -1,6 +1,7 @@
 #pragma once
 // The spec language v1 (dsl-spec/README.md), as parsed and validated. Field
 // names follow the JSON; see dsl-spec/qlcc-spec.schema.json.
+#include <complex>
 #include <optional>
 #include <string>
 #include <vector>
@@ -18,8 +19,19 @@ struct NonlinearPlantSpec {
   std::string output;  // expression of the states
   double output_scale = 1.0;
   std::vector<std::pair<std::string, double>> parameters;  // in spec order
-  std::vector<std::string> equations;                      // one per state
+  std::vector<std::string> equations;                      // one per state, in state order
+  // The spec wrote the equations as an object keyed by state name (pointers
+  // /equations/<state>) rather than an array (pointers /equations/<i>).
+  bool equations_keyed_by_state = false;
   std::vector<std::pair<std::string, double>> operating_point;  // given values
+};
+
+// A plant given by its zeros, poles and gain: G(s) = gain * prod(s - z) / prod(s - p).
+// Complex values come in conjugate pairs (checked by ParseSpec).
+struct ZpkSpec {
+  std::vector<std::complex<double>> zeros;
+  std::vector<std::complex<double>> poles;
+  double gain = 1.0;
 };
 
 struct PlantSpec {
@@ -28,9 +40,13 @@ struct PlantSpec {
   // For kTf and kZpk: the transfer function (zpk expanded); for kSs: the
   // given matrices and their transfer function; for kNonlinear: filled by
   // lowering (linearization).
+  // ParseSpec validates without numerics (no lti:: calls): it fills `tf` for
+  // kTf, `zpk` for kZpk and `ss` for kSs; Lower() expands zpk and converts ss
+  // and stores the result in Problem::plant_tf and Problem::spec.plant.tf.
   lti::TransferFunction tf;
   std::optional<lti::StateSpace> ss;
   std::optional<NonlinearPlantSpec> nonlinear;
+  std::optional<ZpkSpec> zpk;  // kZpk: as written
 };
 
 struct Saturation {
@@ -47,8 +63,10 @@ struct RandomSignal {
   double bandwidth = 0.0;
 };
 
+// kNone: the spec has no "reference" (r = 0, regulation against the
+// disturbance; ParseSpec then requires a disturbance).
 struct Reference {
-  enum class Kind { kStep, kRandom };
+  enum class Kind { kStep, kRandom, kNone };
   Kind kind = Kind::kStep;
   double step_max = 0.0;                // largest step to track (kStep), > 0
   std::optional<double> step_min;       // most negative step (default -step_max)

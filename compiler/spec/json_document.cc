@@ -1,0 +1,185 @@
+#include "compiler/spec/json_document.h"
+
+#include <vector>
+
+#include <fmt/format.h>
+
+namespace qlcc {
+
+std::string JsonPointerAppend(const std::string& pointer, const std::string& token) {
+  std::string out = pointer + "/";
+  for (char c : token) {
+    if (c == '~') {
+      out += "~0";
+    } else if (c == '/') {
+      out += "~1";
+    } else {
+      out += c;
+    }
+  }
+  return out;
+}
+
+std::string JsonPointerAppend(const std::string& pointer, std::size_t index) {
+  return fmt::format("{}/{}", pointer, index);
+}
+
+TextPosition PositionOfOffset(const std::string& text, std::size_t offset) {
+  TextPosition pos;
+  const std::size_t end = std::min(offset, text.size());
+  for (std::size_t i = 0; i < end; ++i) {
+    if (text[i] == '\n') {
+      ++pos.line;
+      pos.column = 1;
+    } else if ((static_cast<unsigned char>(text[i]) & 0xC0) != 0x80) {
+      // Columns count characters, not UTF-8 continuation bytes.
+      ++pos.column;
+    }
+  }
+  return pos;
+}
+
+namespace {
+
+// Builds the document like nlohmann's own DOM parser, and also notes keys
+// that repeat within one object.
+class StrictDomBuilder : public nlohmann::json_sax<SpecJson> {
+ public:
+  explicit StrictDomBuilder(const std::string& text, Diagnostics& diagnostics)
+      : text_(text), diagnostics_(diagnostics) {}
+
+  SpecJson& root() { return root_; }
+  bool failed() const { return failed_; }
+
+  bool null() override { return Put(nullptr); }
+  bool boolean(bool v) override { return Put(v); }
+  bool number_integer(number_integer_t v) override { return Put(v); }
+  bool number_unsigned(number_unsigned_t v) override { return Put(v); }
+  bool number_float(number_float_t v, const string_t&) override { return Put(v); }
+  bool string(string_t& v) override { return Put(v); }
+  bool binary(binary_t& v) override { return Put(SpecJson::binary(v)); }
+
+  bool start_object(std::size_t) override { return Open(SpecJson::object()); }
+  bool start_array(std::size_t) override { return Open(SpecJson::array()); }
+  bool end_object() override { return Close(); }
+  bool end_array() override { return Close(); }
+
+  bool key(string_t& k) override {
+    const SpecJson& object = *stack_.back();
+    if (object.contains(k)) {
+      diagnostics_.Error(JsonPointerAppend(PointerOfTop(), k), "duplicate-key",
+                         fmt::format("duplicate key \"{}\": a key may appear once per object", k),
+                         "remove one of the two; JSON parsers disagree on which one wins");
+    }
+    key_ = k;
+    return true;
+  }
+
+  bool parse_error(std::size_t position, const std::string&,
+                   const nlohmann::detail::exception& ex) override {
+    failed_ = true;
+    // nlohmann counts the offending character as read: it is at position - 1.
+    const TextPosition pos = PositionOfOffset(text_, position == 0 ? 0 : position - 1);
+    Diagnostic d;
+    d.line = pos.line;
+    d.column = pos.column;
+    if (ex.id == 406) {
+      // A number literal beyond the range of a double (1e999): strtod makes
+      // it infinite, which nlohmann refuses. Its place is still known.
+      d.code = "non-finite";
+      d.pointer = stack_.empty() ? "" : JsonPointerAppend(PointerOfTop(), Token());
+      d.message = fmt::format("number out of range at line {}, column {}: it is not a finite double",
+                              pos.line, pos.column);
+      d.hint = "JSON has no infinity; use a finite number";
+    } else {
+      // "[json.exception.parse_error.101] parse error at line 1, column 5:
+      // syntax error while parsing ..." -> keep what was expected; the
+      // position is ours (same as nlohmann's, but computed from the offset).
+      std::string what = ex.what();
+      const std::size_t bracket = what.find("] ");
+      if (bracket != std::string::npos) what = what.substr(bracket + 2);
+      const std::size_t column = what.find("column ");
+      const std::size_t colon = what.find(": ", column == std::string::npos ? 0 : column);
+      if (colon != std::string::npos) what = what.substr(colon + 2);
+      d.code = "json-syntax";
+      d.message = "JSON " + what;
+      d.hint = "a spec is one JSON object (RFC 8259): no comments, no trailing commas, keys in double quotes";
+    }
+    diagnostics_.Add(std::move(d));
+    return false;
+  }
+
+ private:
+  template <typename Value>
+  bool Put(Value&& v) {
+    Slot() = SpecJson(std::forward<Value>(v));
+    return true;
+  }
+
+  bool Open(SpecJson container) {
+    std::string token = stack_.empty() ? "" : Token();
+    SpecJson& slot = Slot();
+    slot = std::move(container);
+    stack_.push_back(&slot);
+    tokens_.push_back(std::move(token));
+    return true;
+  }
+
+  bool Close() {
+    stack_.pop_back();
+    tokens_.pop_back();
+    return true;
+  }
+
+  // The reference token of the value about to be placed in the top container.
+  std::string Token() const {
+    const SpecJson& top = *stack_.back();
+    if (top.is_array()) return std::to_string(top.size());
+    return key_;
+  }
+
+  std::string PointerOfTop() const {
+    std::string p;
+    for (std::size_t i = 1; i < tokens_.size(); ++i) p = JsonPointerAppend(p, tokens_[i]);
+    return p;
+  }
+
+  // Pointers into the tree stay valid: only the top container grows, and the
+  // stack holds the top and its ancestors, never its elements.
+  SpecJson& Slot() {
+    if (stack_.empty()) return root_;
+    SpecJson& top = *stack_.back();
+    if (top.is_array()) {
+      top.push_back(nullptr);
+      return top.back();
+    }
+    return top[key_];
+  }
+
+  const std::string& text_;
+  Diagnostics& diagnostics_;
+  SpecJson root_;
+  std::vector<SpecJson*> stack_;
+  std::vector<std::string> tokens_;
+  std::string key_;
+  bool failed_ = false;
+};
+
+}  // namespace
+
+JsonDocument ReadJsonDocument(const std::string& text) {
+  JsonDocument doc;
+  StrictDomBuilder builder(text, doc.diagnostics);
+  bool ok = false;
+  try {
+    ok = SpecJson::sax_parse(text, &builder);
+  } catch (const nlohmann::json::exception& e) {
+    // sax_parse reports through parse_error; this is a safety net.
+    doc.diagnostics.Error("", "json-syntax", std::string("JSON ") + e.what());
+    return doc;
+  }
+  if (ok && !builder.failed()) doc.json = std::move(builder.root());
+  return doc;
+}
+
+}  // namespace qlcc

@@ -1,0 +1,441 @@
+#include "compiler/spec/parse_spec.h"
+
+#include <fmt/format.h>
+
+#include "compiler/spec/c_identifier.h"
+#include "compiler/spec/json_document.h"
+#include "compiler/spec/parse_plant.h"
+#include "compiler/spec/spec_field_reader.h"
+
+namespace qlcc {
+
+namespace {
+
+// The current (and only) version of the spec language.
+constexpr int kSpecVersion = 1;
+
+// Each Parse* reads one section, adds every error it finds, and returns the
+// value only when the section is valid.
+
+std::optional<Saturation> ParseActuator(SpecFieldReader& r, const SpecJson& j) {
+  const std::string p = "/actuator";
+  if (!r.Object(j, p, {"saturation"}, "actuator")) return std::nullopt;
+  const SpecJson* sat = r.Required(j, p, "saturation", "the actuator limits {min, max}");
+  if (sat == nullptr) return std::nullopt;
+  const std::string ps = p + "/saturation";
+  if (!r.Object(*sat, ps, {"min", "max"}, "actuator.saturation")) return std::nullopt;
+  auto lo = r.RequiredNumber(*sat, ps, "min");
+  auto hi = r.RequiredNumber(*sat, ps, "max");
+  if (!lo || !hi) return std::nullopt;
+  if (!(*lo < *hi)) {
+    r.Error(ps + "/min", "range",
+            fmt::format("saturation min ({}) must be less than max ({})", FormatNumber(*lo),
+                        FormatNumber(*hi)));
+    return std::nullopt;
+  }
+  bool ok = true;
+  const char* around = "the limits are deviations from the operating point, so min < 0 < max";
+  if (!(*lo < 0)) {
+    r.Error(ps + "/min", "range",
+            fmt::format("saturation min must be negative, got {}", FormatNumber(*lo)), around);
+    ok = false;
+  }
+  if (!(*hi > 0)) {
+    r.Error(ps + "/max", "range",
+            fmt::format("saturation max must be positive, got {}", FormatNumber(*hi)), around);
+    ok = false;
+  }
+  if (!ok) return std::nullopt;
+  return Saturation{*lo, *hi};
+}
+
+// {sigma > 0, mean = 0, bandwidth > 0}.
+std::optional<RandomSignal> ParseRandom(SpecFieldReader& r, const SpecJson& j,
+                                        const std::string& p, const std::string& what) {
+  if (!r.Object(j, p, {"sigma", "mean", "bandwidth"}, what)) return std::nullopt;
+  RandomSignal s;
+  bool ok = true;
+  auto sigma = r.RequiredNumber(j, p, "sigma");
+  ok = ok && sigma && r.CheckPositive(*sigma, p + "/sigma", "sigma");
+  auto bandwidth = r.RequiredNumber(j, p, "bandwidth");
+  ok = bandwidth && r.CheckPositive(*bandwidth, p + "/bandwidth", "bandwidth") && ok;
+  auto mean = r.OptionalNumber(j, p, "mean");
+  if (j.is_object() && j.contains("mean") && !mean) ok = false;
+  if (!ok) return std::nullopt;
+  s.sigma = *sigma;
+  s.bandwidth = *bandwidth;
+  s.mean = mean.value_or(0.0);
+  return s;
+}
+
+// Exactly one member of `j` among `forms`; "" after reporting an error.
+std::string OneOf(SpecFieldReader& r, const SpecJson& j, const std::string& p,
+                  const std::vector<std::string>& forms, const std::string& what) {
+  std::vector<std::string> given;
+  for (const std::string& f : forms) {
+    if (j.contains(f)) given.push_back(f);
+  }
+  if (given.empty()) {
+    r.Error(p, "missing-field", fmt::format("the {} needs one of {}", what, QuotedList(forms)));
+    return "";
+  }
+  if (given.size() > 1) {
+    r.Error(JsonPointerAppend(p, given[1]), "exclusive",
+            fmt::format("the {} is given twice, as {}: give exactly one", what, QuotedList(given)));
+    return "";
+  }
+  return given[0];
+}
+
+std::optional<Reference> ParseReference(SpecFieldReader& r, const SpecJson& j) {
+  const std::string p = "/reference";
+  if (!r.Object(j, p, {"step", "random"}, "reference")) return std::nullopt;
+  const std::string form = OneOf(r, j, p, {"step", "random"}, "reference");
+  if (form.empty()) return std::nullopt;
+  Reference ref;
+  if (form == "random") {
+    auto s = ParseRandom(r, j.at("random"), p + "/random", "reference.random");
+    if (!s) return std::nullopt;
+    ref.kind = Reference::Kind::kRandom;
+    ref.random = *s;
+    return ref;
+  }
+  const std::string ps = p + "/step";
+  const SpecJson& step = j.at("step");
+  if (!r.Object(step, ps, {"max", "min"}, "reference.step")) return std::nullopt;
+  bool ok = true;
+  auto max = r.RequiredNumber(step, ps, "max");
+  ok = max && r.CheckPositive(*max, ps + "/max", "the largest step max");
+  auto min = r.OptionalNumber(step, ps, "min");
+  if (min) {
+    ok = r.CheckNegative(*min, ps + "/min", "the most negative step min") && ok;
+  } else if (step.contains("min")) {
+    ok = false;
+  }
+  if (!ok) return std::nullopt;
+  ref.kind = Reference::Kind::kStep;
+  ref.step_max = *max;
+  ref.step_min = min;
+  return ref;
+}
+
+std::optional<RandomSignal> ParseDisturbance(SpecFieldReader& r, const SpecJson& j) {
+  const std::string p = "/disturbance";
+  if (!r.Object(j, p, {"random"}, "disturbance")) return std::nullopt;
+  if (OneOf(r, j, p, {"random"}, "disturbance").empty()) return std::nullopt;
+  return ParseRandom(r, j.at("random"), p + "/random", "disturbance.random");
+}
+
+std::optional<PerformanceSpecs> ParsePerformance(SpecFieldReader& r, const SpecJson& j) {
+  const std::string p = "/specs";
+  if (!r.Object(j, p, {"overshoot_pct", "settling_time_s", "rise_time_s", "steady_state_error"},
+                "specs")) {
+    return std::nullopt;
+  }
+  PerformanceSpecs specs;
+  bool ok = true;
+  auto read = [&](const char* key, std::optional<double>& out) {
+    auto v = r.OptionalNumber(j, p, key);
+    if (!v) {
+      ok = ok && !j.contains(key);
+      return;
+    }
+    if (!r.CheckPositive(*v, JsonPointerAppend(p, key), key)) {
+      ok = false;
+      return;
+    }
+    out = v;
+  };
+  read("overshoot_pct", specs.overshoot_pct);
+  read("settling_time_s", specs.settling_time_s);
+  read("rise_time_s", specs.rise_time_s);
+  read("steady_state_error", specs.steady_state_error);
+  if (specs.steady_state_error && !(*specs.steady_state_error < 1)) {
+    r.Error(p + "/steady_state_error", "range",
+            fmt::format("steady_state_error is a fraction of the step and must be below 1, got {}",
+                        FormatNumber(*specs.steady_state_error)),
+            "write 1 % as 0.01");
+    ok = false;
+  }
+  if (!ok) return std::nullopt;
+  return specs;
+}
+
+std::optional<ControllerSpec> ParseController(SpecFieldReader& r, const SpecJson& j) {
+  const std::string p = "/controller";
+  if (!r.Object(j, p,
+                {"architecture", "tf", "b0", "observer_bandwidth_ratio", "intent", "n_min",
+                 "effort_margin"},
+                "controller")) {
+    return std::nullopt;
+  }
+  ControllerSpec c;
+  bool ok = true;
+  const SpecJson* arch = r.Required(j, p, "architecture", "\"fixed\", \"tf\", \"servo\" or \"adrc\"");
+  std::optional<std::string> name;
+  if (arch != nullptr) name = r.String(*arch, p + "/architecture");
+  if (!name) return std::nullopt;
+  const std::vector<std::string> architectures = {"fixed", "tf", "servo", "adrc"};
+  if (*name == "fixed") {
+    c.architecture = Architecture::kFixed;
+  } else if (*name == "tf") {
+    c.architecture = Architecture::kTf;
+  } else if (*name == "servo") {
+    c.architecture = Architecture::kServo;
+  } else if (*name == "adrc") {
+    c.architecture = Architecture::kAdrc;
+  } else {
+    const std::string close = ClosestMatch(*name, architectures);
+    r.Error(p + "/architecture", "enum", fmt::format("unknown architecture \"{}\"", *name),
+            close.empty() ? fmt::format("use one of {}", QuotedList(architectures))
+                          : fmt::format("did you mean \"{}\"?", close));
+    return std::nullopt;
+  }
+  const bool needs_tf = c.architecture == Architecture::kFixed || c.architecture == Architecture::kTf;
+  if (const SpecJson* tf = r.Optional(j, "tf")) {
+    if (!needs_tf) {
+      r.Error(p + "/tf", "not-applicable",
+              fmt::format("a controller tf is used by the \"fixed\" and \"tf\" architectures, not \"{}\"",
+                          *name),
+              "remove it, or change the architecture");
+      ok = false;
+    } else {
+      auto g = ParseTransferFunctionSpec(r, *tf, p + "/tf", "controller");
+      ok = ok && g.has_value();
+      c.tf = g;
+    }
+  } else if (needs_tf) {
+    r.Error(p, "missing-field",
+            fmt::format("missing required field \"tf\": the \"{}\" architecture needs {}", *name,
+                        c.architecture == Architecture::kFixed
+                            ? "the controller transfer function"
+                            : "the controller structure whose gain K is designed"));
+    ok = false;
+  }
+  const bool adrc = c.architecture == Architecture::kAdrc;
+  for (const char* key : {"b0", "observer_bandwidth_ratio"}) {
+    if (j.contains(key) && !adrc) {
+      r.Error(JsonPointerAppend(p, key), "not-applicable",
+              fmt::format("{} is an \"adrc\" setting, the architecture is \"{}\"", key, *name));
+      ok = false;
+    }
+  }
+  if (adrc) {
+    if (auto b0 = r.OptionalNumber(j, p, "b0")) {
+      if (r.CheckNonZero(*b0, p + "/b0", "b0")) {
+        c.b0 = b0;
+      } else {
+        ok = false;
+      }
+    } else if (j.contains("b0")) {
+      ok = false;
+    }
+    if (auto ratio = r.OptionalNumber(j, p, "observer_bandwidth_ratio")) {
+      if (r.CheckPositive(*ratio, p + "/observer_bandwidth_ratio", "observer_bandwidth_ratio")) {
+        c.observer_bandwidth_ratio = *ratio;
+      } else {
+        ok = false;
+      }
+    } else if (j.contains("observer_bandwidth_ratio")) {
+      ok = false;
+    }
+  }
+  if (const SpecJson* intent = r.Optional(j, "intent")) {
+    auto s = r.String(*intent, p + "/intent");
+    if (s && *s != "inactive" && *s != "boost") {
+      const std::string close = ClosestMatch(*s, {"inactive", "boost"});
+      r.Error(p + "/intent", "enum", fmt::format("unknown intent \"{}\"", *s),
+              close.empty() ? "use \"inactive\" (keep the saturation inactive) or \"boost\" "
+                              "(accept it and boost the gain by 1/N)"
+                            : fmt::format("did you mean \"{}\"?", close));
+      s.reset();
+    }
+    ok = ok && s.has_value();
+    if (s) c.intent = *s;
+  }
+  if (auto n_min = r.OptionalNumber(j, p, "n_min")) {
+    if (*n_min > 0 && *n_min <= 1) {
+      c.n_min = *n_min;
+    } else {
+      r.Error(p + "/n_min", "range",
+              fmt::format("n_min is a quasilinear gain N and must be in (0, 1], got {}",
+                          FormatNumber(*n_min)));
+      ok = false;
+    }
+  } else if (j.contains("n_min")) {
+    ok = false;
+  }
+  if (auto margin = r.OptionalNumber(j, p, "effort_margin")) {
+    if (*margin >= 0 && *margin < 1) {
+      c.effort_margin = *margin;
+    } else {
+      r.Error(p + "/effort_margin", "range",
+              fmt::format("effort_margin is a fraction of the limits and must be in [0, 1), got {}",
+                          FormatNumber(*margin)));
+      ok = false;
+    }
+  } else if (j.contains("effort_margin")) {
+    ok = false;
+  }
+  if (!ok) return std::nullopt;
+  return c;
+}
+
+std::optional<ImplementationSpec> ParseImplementation(SpecFieldReader& r, const SpecJson& j) {
+  const std::string p = "/implementation";
+  if (!r.Object(j, p, {"sample_time_s", "numeric", "prefix", "y_range", "r_range", "force"},
+                "implementation")) {
+    return std::nullopt;
+  }
+  ImplementationSpec impl;
+  bool ok = true;
+  auto ts = r.RequiredNumber(j, p, "sample_time_s");
+  ok = ts && r.CheckPositive(*ts, p + "/sample_time_s", "sample_time_s");
+  if (ok) impl.sample_time_s = *ts;
+  if (const SpecJson* numeric = r.Optional(j, "numeric")) {
+    auto s = r.String(*numeric, p + "/numeric");
+    const std::vector<std::string> names = {"float32", "float64", "q15", "q31"};
+    if (s) {
+      if (*s == "float32") {
+        impl.numeric = Numeric::kFloat32;
+      } else if (*s == "float64") {
+        impl.numeric = Numeric::kFloat64;
+      } else if (*s == "q15") {
+        impl.numeric = Numeric::kQ15;
+      } else if (*s == "q31") {
+        impl.numeric = Numeric::kQ31;
+      } else {
+        const std::string close = ClosestMatch(*s, names);
+        r.Error(p + "/numeric", "enum", fmt::format("unknown numeric type \"{}\"", *s),
+                close.empty() ? fmt::format("use one of {}", QuotedList(names))
+                              : fmt::format("did you mean \"{}\"?", close));
+        ok = false;
+      }
+    } else {
+      ok = false;
+    }
+  }
+  if (const SpecJson* prefix = r.Required(j, p, "prefix", "the C identifier prefix of the emitted code")) {
+    auto s = r.String(*prefix, p + "/prefix");
+    if (s) {
+      const std::string why = CheckCPrefix(*s);
+      if (why.empty()) {
+        impl.prefix = *s;
+      } else {
+        r.Error(p + "/prefix", "identifier",
+                fmt::format("prefix \"{}\" cannot start C identifiers: {}", *s, why),
+                "use a short lowercase name such as \"maglev\" or \"pitch_ctl\"");
+        ok = false;
+      }
+    } else {
+      ok = false;
+    }
+  } else {
+    ok = false;
+  }
+  for (const char* key : {"y_range", "r_range"}) {
+    if (const SpecJson* range = r.Optional(j, key)) {
+      auto v = r.Range(*range, JsonPointerAppend(p, key));
+      ok = ok && v.has_value();
+      (std::string(key) == "y_range" ? impl.y_range : impl.r_range) = v;
+    }
+  }
+  if (const SpecJson* force = r.Optional(j, "force")) {
+    auto b = r.Bool(*force, p + "/force");
+    ok = ok && b.has_value();
+    impl.force = b.value_or(false);
+  }
+  if (!ok) return std::nullopt;
+  return impl;
+}
+
+}  // namespace
+
+ParseResult ParseSpec(const std::string& json_text) {
+  ParseResult result;
+  JsonDocument doc = ReadJsonDocument(json_text);
+  result.diagnostics.Append(doc.diagnostics);
+  if (!doc.json) return result;
+  const SpecJson& j = *doc.json;
+  SpecFieldReader r(result.diagnostics);
+  if (!r.Object(j, "",
+                {"qlcc", "name", "plant", "actuator", "reference", "disturbance", "specs",
+                 "controller", "implementation"},
+                "the spec")) {
+    return result;
+  }
+  Spec spec;
+  bool ok = true;
+  if (const SpecJson* version = r.Required(j, "", "qlcc", "the spec language version: \"qlcc\": 1")) {
+    if (!version->is_number_integer() || version->get<long long>() != kSpecVersion) {
+      r.Error("/qlcc", "version",
+              fmt::format("unsupported spec language version {}", version->dump()),
+              fmt::format("this qlcc reads version {}", kSpecVersion));
+      ok = false;
+    }
+  } else {
+    ok = false;
+  }
+  if (const SpecJson* name = r.Required(j, "", "name")) {
+    auto s = r.String(*name, "/name");
+    if (s) {
+      const std::string why = CheckSpecName(*s);
+      if (why.empty()) {
+        spec.name = *s;
+      } else {
+        r.Error("/name", "name", fmt::format("name \"{}\" is not allowed: {}", *s, why),
+                "the name becomes file names: use letters, digits, '_' and '-'");
+        ok = false;
+      }
+    } else {
+      ok = false;
+    }
+  } else {
+    ok = false;
+  }
+  // Each section is read even after an earlier one failed, so that every
+  // error is reported in one run.
+  auto section = [&](const char* key, bool required, auto parse, auto& out) {
+    const SpecJson* member = required ? r.Required(j, "", key) : r.Optional(j, key);
+    if (member == nullptr) {
+      ok = ok && !required;
+      return false;
+    }
+    auto v = parse(r, *member);
+    if (!v) {
+      ok = false;
+      return false;
+    }
+    out = std::move(*v);
+    return true;
+  };
+  section("plant", true, [](SpecFieldReader& rr, const SpecJson& m) {
+    return ParsePlantSpec(rr, m, "/plant");
+  }, spec.plant);
+  section("actuator", true, ParseActuator, spec.saturation);
+  const bool has_reference = j.contains("reference");
+  if (has_reference) {
+    section("reference", false, ParseReference, spec.reference);
+  } else {
+    spec.reference.kind = Reference::Kind::kNone;
+  }
+  if (j.contains("disturbance")) {
+    RandomSignal d;
+    if (section("disturbance", false, ParseDisturbance, d)) spec.disturbance = d;
+  }
+  if (!has_reference && !j.contains("disturbance")) {
+    r.Error("", "missing-field", "missing required field \"reference\"",
+            "a spec without a reference regulates against a \"disturbance\": give one of the two");
+    ok = false;
+  }
+  section("specs", false, ParsePerformance, spec.specs);
+  section("controller", true, ParseController, spec.controller);
+  if (j.contains("implementation")) {
+    ImplementationSpec impl;
+    if (section("implementation", false, ParseImplementation, impl)) spec.implementation = impl;
+  }
+  if (ok && !result.diagnostics.HasErrors()) result.spec = std::move(spec);
+  return result;
+}
+
+}  // namespace qlcc

@@ -1,0 +1,310 @@
+#include "compiler/spec/parse_spec.h"
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+namespace qlcc {
+namespace {
+
+using nlohmann::ordered_json;
+
+// The spec of the brief (dsl-spec/README.md), as a document to mutate.
+ordered_json Maglev() {
+  return ordered_json::parse(R"({
+    "qlcc": 1,
+    "name": "maglev",
+    "plant": { "tf": { "num": [-3473.12], "den": [1, 212.615, -980, -208362.7] } },
+    "actuator": { "saturation": { "min": -18, "max": 18 } },
+    "reference": { "step": { "max": 0.001 } },
+    "specs": { "overshoot_pct": 5, "settling_time_s": 0.3, "rise_time_s": 0.2, "steady_state_error": 0.01 },
+    "controller": { "architecture": "servo" },
+    "implementation": { "sample_time_s": 0.0002, "numeric": "q31", "prefix": "maglev" }
+  })");
+}
+
+ParseResult Parse(const ordered_json& j) { return ParseSpec(j.dump()); }
+
+// The (pointer, code) pairs of the errors, in order.
+std::vector<std::pair<std::string, std::string>> Errors(const ParseResult& r) {
+  std::vector<std::pair<std::string, std::string>> out;
+  for (const Diagnostic& d : r.diagnostics.items()) {
+    if (d.severity == Severity::kError) out.emplace_back(d.pointer, d.code);
+  }
+  return out;
+}
+
+using Errs = std::vector<std::pair<std::string, std::string>>;
+
+TEST(ParseSpec, ReadsTheMaglevSpec) {
+  ParseResult r = Parse(Maglev());
+  ASSERT_TRUE(r.spec.has_value()) << Render("maglev.json", r.diagnostics);
+  EXPECT_TRUE(r.diagnostics.items().empty());
+  const Spec& s = *r.spec;
+  EXPECT_EQ(s.version, 1);
+  EXPECT_EQ(s.name, "maglev");
+  EXPECT_EQ(s.plant.kind, PlantSpec::Kind::kTf);
+  ASSERT_EQ(s.plant.tf.den.size(), 4);
+  EXPECT_EQ(s.plant.tf.num(0), -3473.12);
+  EXPECT_EQ(s.plant.tf.den(3), -208362.7);
+  EXPECT_EQ(s.saturation.min, -18);
+  EXPECT_EQ(s.saturation.max, 18);
+  EXPECT_TRUE(s.saturation.symmetric());
+  EXPECT_EQ(s.reference.kind, Reference::Kind::kStep);
+  EXPECT_EQ(s.reference.step_max, 0.001);
+  EXPECT_FALSE(s.reference.step_min.has_value());
+  EXPECT_EQ(*s.specs.overshoot_pct, 5);
+  EXPECT_EQ(*s.specs.steady_state_error, 0.01);
+  EXPECT_EQ(s.controller.architecture, Architecture::kServo);
+  EXPECT_EQ(s.controller.intent, "inactive");
+  ASSERT_TRUE(s.implementation.has_value());
+  EXPECT_EQ(s.implementation->numeric, Numeric::kQ31);
+  EXPECT_EQ(s.implementation->prefix, "maglev");
+  EXPECT_EQ(s.implementation->sample_time_s, 0.0002);
+  EXPECT_FALSE(s.disturbance.has_value());
+}
+
+TEST(ParseSpec, CollectsEveryErrorOfTheSpec) {
+  ordered_json j = Maglev();
+  j["actuator"]["saturation"]["min"] = 20;         // min >= max
+  j["specs"]["settling_time_s"] = -1;               // not positive
+  j["implementation"]["prefix"] = "int";            // a C keyword
+  ParseResult r = Parse(j);
+  EXPECT_FALSE(r.spec.has_value());
+  EXPECT_EQ(Errors(r), (Errs{{"/actuator/saturation/min", "range"},
+                             {"/specs/settling_time_s", "range"},
+                             {"/implementation/prefix", "identifier"}}));
+}
+
+TEST(ParseSpec, UnknownKeysGetADidYouMeanHint) {
+  ordered_json j = Maglev();
+  j["specs"].erase("overshoot_pct");
+  j["specs"]["overshot_pct"] = 5;
+  j["colour"] = "red";
+  ParseResult r = Parse(j);
+  ASSERT_EQ(Errors(r), (Errs{{"/colour", "unknown-key"}, {"/specs/overshot_pct", "unknown-key"}}));
+  EXPECT_EQ(r.diagnostics.items()[1].hint, "did you mean \"overshoot_pct\"?");
+  EXPECT_NE(r.diagnostics.items()[0].hint.find("known keys here"), std::string::npos);
+}
+
+TEST(ParseSpec, RejectsWrongTypesMissingFieldsAndNonFiniteNumbers) {
+  ordered_json j = Maglev();
+  j["reference"]["step"]["max"] = "0.001";
+  j["implementation"].erase("sample_time_s");
+  ParseResult r = Parse(j);
+  EXPECT_EQ(Errors(r), (Errs{{"/reference/step/max", "type"},
+                             {"/implementation", "missing-field"}}));
+  // strtod reads 1e999 as infinity; the spec must not accept it, and says where.
+  std::string text = Maglev().dump();
+  text.replace(text.find("-980"), 4, "1e999");
+  ParseResult inf = ParseSpec(text);
+  EXPECT_EQ(Errors(inf), (Errs{{"/plant/tf/den/2", "non-finite"}}));
+  EXPECT_NE(inf.diagnostics.items()[0].message.find("line 1"), std::string::npos);
+}
+
+TEST(ParseSpec, RejectsBadTransferFunctions) {
+  ordered_json improper = Maglev();
+  improper["plant"]["tf"] = {{"num", {1, 2, 3}}, {"den", {1, 2}}};
+  EXPECT_EQ(Errors(Parse(improper)), (Errs{{"/plant/tf/num", "improper"}}));
+  ordered_json leading = Maglev();
+  leading["plant"]["tf"]["den"] = {0, 1, 2};
+  EXPECT_EQ(Errors(Parse(leading)), (Errs{{"/plant/tf/den/0", "leading-zero"}}));
+  ordered_json zero = Maglev();
+  zero["plant"]["tf"]["den"] = {0};
+  EXPECT_EQ(Errors(Parse(zero)), (Errs{{"/plant/tf/den", "zero-polynomial"}}));
+  ordered_json empty = Maglev();
+  empty["plant"]["tf"]["num"] = ordered_json::array();
+  EXPECT_EQ(Errors(Parse(empty)), (Errs{{"/plant/tf/num", "empty"}}));
+}
+
+TEST(ParseSpec, ReadsZpkAndChecksConjugatePairs) {
+  ordered_json j = Maglev();
+  j["plant"] = {{"zpk", {{"zeros", {-1}}, {"poles", {-2, {-1, 3}, {-1, -3}}}, {"gain", 4}}}};
+  ParseResult r = Parse(j);
+  ASSERT_TRUE(r.spec.has_value()) << Render("s", r.diagnostics);
+  ASSERT_TRUE(r.spec->plant.zpk.has_value());
+  EXPECT_EQ(r.spec->plant.kind, PlantSpec::Kind::kZpk);
+  EXPECT_EQ(r.spec->plant.zpk->poles.size(), 3u);
+  EXPECT_EQ(r.spec->plant.zpk->poles[1], std::complex<double>(-1, 3));
+  EXPECT_EQ(r.spec->plant.zpk->gain, 4);
+
+  j["plant"]["zpk"]["poles"] = {-2, {-1, 3}, {-1, 2}};
+  EXPECT_EQ(Errors(Parse(j)), (Errs{{"/plant/zpk/poles/1", "conjugate"},
+                                    {"/plant/zpk/poles/2", "conjugate"}}));
+  j["plant"]["zpk"] = {{"zeros", {-1, -2}}, {"poles", {-3}}, {"gain", 0}};
+  EXPECT_EQ(Errors(Parse(j)), (Errs{{"/plant/zpk/gain", "range"}}));
+  j["plant"]["zpk"]["gain"] = 1;
+  EXPECT_EQ(Errors(Parse(j)), (Errs{{"/plant/zpk/zeros", "improper"}}));
+}
+
+TEST(ParseSpec, ReadsStateSpaceAndChecksShapes) {
+  ordered_json j = Maglev();
+  j["plant"] = {{"ss", {{"A", {{0, 1}, {-2, -3}}}, {"B", {{0}, {1}}}, {"C", {{1, 0}}}}}};
+  ParseResult r = Parse(j);
+  ASSERT_TRUE(r.spec.has_value()) << Render("s", r.diagnostics);
+  ASSERT_TRUE(r.spec->plant.ss.has_value());
+  EXPECT_EQ(r.spec->plant.ss->A(1, 0), -2);
+  EXPECT_EQ(r.spec->plant.ss->D(0, 0), 0);  // D defaults to 0
+  j["plant"]["ss"]["B"] = {{0, 1}};
+  j["plant"]["ss"]["A"] = {{0, 1}, {-2}};
+  EXPECT_EQ(Errors(Parse(j)), (Errs{{"/plant/ss/A/1", "shape"}}));
+  j["plant"]["ss"]["A"] = {{0, 1}, {-2, -3}};
+  EXPECT_EQ(Errors(Parse(j)), (Errs{{"/plant/ss/B", "shape"}}));
+}
+
+TEST(ParseSpec, ReadsTheStructureOfANonlinearPlant) {
+  ordered_json j = Maglev();
+  j["plant"] = ordered_json::parse(R"({"nonlinear": {
+      "states": ["h", "v", "i"], "input": "u", "output": "h",
+      "parameters": {"m": 0.00564, "g": 9.8, "R": 60},
+      "equations": ["v", "g - kL*(i/h)^2/m", "(u - R*i)/L"],
+      "operating_point": {"h": 0.02}, "output_scale": 1000}})");
+  ParseResult r = Parse(j);
+  ASSERT_TRUE(r.spec.has_value()) << Render("s", r.diagnostics);
+  const NonlinearPlantSpec& nl = *r.spec->plant.nonlinear;
+  EXPECT_EQ(nl.states, (std::vector<std::string>{"h", "v", "i"}));
+  // Spec order, not alphabetical.
+  EXPECT_EQ(nl.parameters[0].first, "m");
+  EXPECT_EQ(nl.parameters[2].first, "R");
+  EXPECT_EQ(nl.output_scale, 1000);
+  EXPECT_EQ(nl.operating_point[0], (std::pair<std::string, double>{"h", 0.02}));
+  EXPECT_FALSE(nl.equations_keyed_by_state);
+  // Keyed by state, in any order: returned in state order.
+  j["plant"]["nonlinear"]["equations"] = {{"i", "(u - R*i)/L"}, {"h", "v"}, {"v", "g"}};
+  ParseResult keyed = Parse(j);
+  ASSERT_TRUE(keyed.spec.has_value()) << Render("s", keyed.diagnostics);
+  EXPECT_EQ(keyed.spec->plant.nonlinear->equations,
+            (std::vector<std::string>{"v", "g", "(u - R*i)/L"}));
+  EXPECT_TRUE(keyed.spec->plant.nonlinear->equations_keyed_by_state);
+  j["plant"]["nonlinear"]["equations"] = {{"h", "v"}, {"vv", "g"}};
+  EXPECT_EQ(Errors(Parse(j)), (Errs{{"/plant/nonlinear/equations/vv", "unknown-name"},
+                                    {"/plant/nonlinear/equations", "missing-field"},
+                                    {"/plant/nonlinear/equations", "missing-field"}}));
+  j["plant"]["nonlinear"]["equations"] = {"v"};
+  j["plant"]["nonlinear"]["operating_point"] = {{"hh", 0.02}};
+  EXPECT_EQ(Errors(Parse(j)), (Errs{{"/plant/nonlinear/equations", "shape"},
+                                    {"/plant/nonlinear/operating_point/hh", "unknown-name"}}));
+}
+
+TEST(ParseSpec, PlantNeedsExactlyOneForm) {
+  ordered_json j = Maglev();
+  j["plant"]["zpk"] = {{"poles", {-1}}, {"gain", 1}};
+  EXPECT_EQ(Errors(Parse(j)), (Errs{{"/plant/zpk", "exclusive"}}));
+  j["plant"] = ordered_json::object();
+  EXPECT_EQ(Errors(Parse(j)), (Errs{{"/plant", "missing-field"}}));
+}
+
+TEST(ParseSpec, SaturationMustStraddleZero) {
+  ordered_json j = Maglev();
+  j["actuator"]["saturation"] = {{"min", 0}, {"max", 12}};
+  EXPECT_EQ(Errors(Parse(j)), (Errs{{"/actuator/saturation/min", "range"}}));
+  j["actuator"]["saturation"] = {{"min", -3}, {"max", -1}};
+  EXPECT_EQ(Errors(Parse(j)), (Errs{{"/actuator/saturation/max", "range"}}));
+}
+
+TEST(ParseSpec, ReferenceForms) {
+  ordered_json j = Maglev();
+  j["reference"] = {{"step", {{"max", 2}, {"min", -1}}}};
+  ParseResult step = Parse(j);
+  ASSERT_TRUE(step.spec.has_value());
+  EXPECT_EQ(*step.spec->reference.step_min, -1);
+  j["reference"] = {{"random", {{"sigma", 1}, {"bandwidth", 2}}}};
+  ParseResult random = Parse(j);
+  ASSERT_TRUE(random.spec.has_value());
+  EXPECT_EQ(random.spec->reference.kind, Reference::Kind::kRandom);
+  EXPECT_EQ(random.spec->reference.random.mean, 0);
+  j["reference"]["random"]["sigma"] = 0;
+  EXPECT_EQ(Errors(Parse(j)), (Errs{{"/reference/random/sigma", "range"}}));
+  j["reference"] = {{"step", {{"max", 2}, {"min", 1}}}};
+  EXPECT_EQ(Errors(Parse(j)), (Errs{{"/reference/step/min", "range"}}));
+}
+
+TEST(ParseSpec, NoReferenceNeedsADisturbance) {
+  ordered_json j = Maglev();
+  j.erase("reference");
+  EXPECT_EQ(Errors(Parse(j)), (Errs{{"", "missing-field"}}));
+  j["disturbance"] = {{"random", {{"sigma", 1}, {"bandwidth", 2}, {"mean", 0.5}}}};
+  ParseResult r = Parse(j);
+  ASSERT_TRUE(r.spec.has_value()) << Render("s", r.diagnostics);
+  EXPECT_EQ(r.spec->reference.kind, Reference::Kind::kNone);
+  EXPECT_EQ(r.spec->disturbance->mean, 0.5);
+}
+
+TEST(ParseSpec, ControllerArchitectures) {
+  ordered_json j = Maglev();
+  j["controller"] = {{"architecture", "tf"}, {"tf", {{"num", {22, 200}}, {"den", {0.1, 1}}}}};
+  ParseResult tf = Parse(j);
+  ASSERT_TRUE(tf.spec.has_value()) << Render("s", tf.diagnostics);
+  EXPECT_EQ(tf.spec->controller.tf->num(1), 200);
+  j["controller"] = {{"architecture", "fixed"}};
+  EXPECT_EQ(Errors(Parse(j)), (Errs{{"/controller", "missing-field"}}));
+  j["controller"] = {{"architecture", "servo"}, {"b0", 2}};
+  EXPECT_EQ(Errors(Parse(j)), (Errs{{"/controller/b0", "not-applicable"}}));
+  j["controller"] = {{"architecture", "adrc"}, {"b0", -3473}, {"observer_bandwidth_ratio", 4}};
+  ParseResult adrc = Parse(j);
+  ASSERT_TRUE(adrc.spec.has_value());
+  EXPECT_EQ(*adrc.spec->controller.b0, -3473);
+  EXPECT_EQ(adrc.spec->controller.observer_bandwidth_ratio, 4);
+  j["controller"] = {{"architecture", "sevro"}};
+  ParseResult typo = Parse(j);
+  EXPECT_EQ(Errors(typo), (Errs{{"/controller/architecture", "enum"}}));
+  EXPECT_EQ(typo.diagnostics.items()[0].hint, "did you mean \"servo\"?");
+  j["controller"] = {{"architecture", "servo"}, {"intent", "boost"}, {"n_min", 1.5}};
+  EXPECT_EQ(Errors(Parse(j)), (Errs{{"/controller/n_min", "range"}}));
+}
+
+TEST(ParseSpec, ImplementationChecks) {
+  ordered_json j = Maglev();
+  j["implementation"] = {{"sample_time_s", 0}, {"numeric", "q32"}, {"prefix", "_x"},
+                         {"y_range", {1, -1}}, {"force", "yes"}};
+  EXPECT_EQ(Errors(Parse(j)), (Errs{{"/implementation/sample_time_s", "range"},
+                                    {"/implementation/numeric", "enum"},
+                                    {"/implementation/prefix", "identifier"},
+                                    {"/implementation/y_range", "range"},
+                                    {"/implementation/force", "type"}}));
+  j.erase("implementation");
+  ParseResult none = Parse(j);
+  ASSERT_TRUE(none.spec.has_value());
+  EXPECT_FALSE(none.spec->implementation.has_value());
+}
+
+TEST(ParseSpec, NameAndVersion) {
+  ordered_json j = Maglev();
+  j["name"] = "../maglev";
+  j["qlcc"] = 2;
+  EXPECT_EQ(Errors(Parse(j)), (Errs{{"/qlcc", "version"}, {"/name", "name"}}));
+}
+
+TEST(ParseSpec, DuplicateKeysAreErrorsAlongsideOthers) {
+  const std::string text = R"({"qlcc": 1, "name": "a", "name": "b",
+    "plant": {"tf": {"num": [1], "den": [1, 1]}},
+    "actuator": {"saturation": {"min": -1, "max": 1}},
+    "reference": {"step": {"max": -1}}, "controller": {"architecture": "servo"}})";
+  EXPECT_EQ(Errors(ParseSpec(text)), (Errs{{"/name", "duplicate-key"},
+                                           {"/reference/step/max", "range"}}));
+}
+
+TEST(ParseSpec, NonObjectDocument) {
+  EXPECT_EQ(Errors(ParseSpec("[1, 2]")), (Errs{{"", "type"}}));
+  EXPECT_EQ(Errors(ParseSpec("{")), (Errs{{"", "json-syntax"}}));
+}
+
+TEST(Render, FormatsPointerSeverityAndHint) {
+  Diagnostics ds;
+  ds.Error("/specs/overshot_pct", "unknown-key", "unknown key \"overshot_pct\" in specs",
+           "did you mean \"overshoot_pct\"?");
+  ds.Warning("", "w", "whole document");
+  Diagnostic syntax;
+  syntax.message = "JSON syntax error";
+  syntax.line = 3;
+  syntax.column = 7;
+  ds.Add(syntax);
+  EXPECT_EQ(Render("m.json", ds),
+            "m.json: /specs/overshot_pct: error: unknown key \"overshot_pct\" in specs\n"
+            "m.json: /specs/overshot_pct: note: did you mean \"overshoot_pct\"?\n"
+            "m.json: warning: whole document\n"
+            "m.json:3:7: error: JSON syntax error\n");
+  EXPECT_TRUE(ds.HasErrors());
+}
+
+}  // namespace
+}  // namespace qlcc
