@@ -10,7 +10,10 @@ struct LqrResult {
   Eigen::MatrixXd P;
   double riccati_residual = 0.0;  // ||A'P + PA - PBR^-1B'P + Q||_F / ||Q||_F
 };
-// Throws NumericalError when (A, B) is not stabilizable.
+// Throws NumericalError when (A, B) is not stabilizable (the message names the
+// uncontrollable unstable pole), when R is not positive definite or Q not
+// positive semidefinite, or when the solution does not stabilize A - B K
+// ((Q, A) not detectable). Throws std::logic_error on mismatched sizes.
 LqrResult SolveLqr(const Eigen::Ref<const Eigen::MatrixXd>& A,
                    const Eigen::Ref<const Eigen::MatrixXd>& B,
                    const Eigen::Ref<const Eigen::MatrixXd>& Q,

@@ -18,8 +18,14 @@ struct StateSpace {
 
 // Realization of order deg(den) (observable canonical form scaled by
 // balancing). Throws NumericalError for an improper transfer function.
+// The balancing is SLICOT TB01ID (powers of two, so exact); for the maglev it
+// brings the companion column entry 208362.7 down to about 20.
 StateSpace ToStateSpace(const TransferFunction& g);
-// SISO only: det(sI - A) and C adj(sI - A) B + D det(sI - A).
+// SISO only: det(sI - A) and C adj(sI - A) B + D det(sI - A). The
+// denominator is built from the eigenvalues of A, the numerator by the
+// adjugate (Faddeev) recursion on the balanced realization; leading numerator
+// coefficients below their rounding-error bound are set to 0 so the relative
+// degree comes out right. No cancellation of common roots.
 TransferFunction ToTransferFunction(const StateSpace& sys);
 
 Eigen::VectorXcd Poles(const StateSpace& sys);

@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include "compiler/lti/discretize.h"
 #include "compiler/lti/numerical_error.h"
 #include "compiler/lti/state_space.h"
 #include "tests/unit/lti/maglev_fixture.h"
@@ -41,6 +42,34 @@ TEST(PolePlacementTest, MaglevServoWithIntegratorCanonicalStates) {
   poles << -5.0, std::complex<double>(-100.0, 100.0), std::complex<double>(-100.0, -100.0), -500.0;
   const Eigen::MatrixXd K = PlacePoles(A_aug, B_aug, poles);
   EXPECT_LT(SpectrumMismatch(Eig(A_aug - B_aug * K), poles), 1e-8);
+}
+
+TEST(PolePlacementTest, DiscreteTimeTargetsAndObserverByDuality) {
+  // Sampled maglev (ZOH, T = 1 ms) with a discrete integrator; z-plane
+  // targets z_i = exp(s_i T). The placement is algebraic, so the same call
+  // must hit them (property: eigenvalues of the closed loop).
+  const double T = 1e-3;
+  const DiscreteStateSpace d = DiscretizeZoh(testing::MaglevPhysical(), T);
+  Eigen::MatrixXd A_aug = Eigen::MatrixXd::Zero(4, 4);
+  A_aug.topLeftCorner(3, 3) = d.A;
+  A_aug.block(3, 0, 1, 3) = -T * d.C;
+  A_aug(3, 3) = 1.0;
+  Eigen::MatrixXd B_aug = Eigen::MatrixXd::Zero(4, 1);
+  B_aug.topRows(3) = d.B;
+  Eigen::VectorXcd s_poles(4);
+  s_poles << std::complex<double>(-40.0, 30.0), std::complex<double>(-40.0, -30.0), -60.0, -250.0;
+  const Eigen::VectorXcd z_poles = (s_poles * T).array().exp();
+  const Eigen::MatrixXd K = PlacePoles(A_aug, B_aug, z_poles);
+  EXPECT_LT(SpectrumMismatch(Eig(A_aug - B_aug * K), z_poles), 1e-8);
+  // Observer: eig(Ad - L C) = exp(-300 T) three times (repeated, ADRC style).
+  const Eigen::VectorXcd observer = Eigen::VectorXcd::Constant(3, std::exp(-300.0 * T));
+  const Eigen::MatrixXd L = PlacePoles(d.A.transpose(), d.C.transpose(), observer).transpose();
+  // A triple eigenvalue is computed to about eps^(1/3) relative; check the
+  // characteristic polynomial instead: det(zI - (Ad - L C)) = (z - z_o)^3.
+  const Eigen::MatrixXd closed = d.A - L * d.C;
+  const double zo = observer(0).real();
+  const Eigen::Matrix3d shifted = closed - zo * Eigen::Matrix3d::Identity();
+  EXPECT_LT((shifted * shifted * shifted).norm(), 1e-9);  // Cayley-Hamilton
 }
 
 TEST(PolePlacementTest, RepeatedPolesOfAdrcKind) {
