@@ -37,9 +37,12 @@ target_link_libraries(qlcc_slicot INTERFACE ${SLICOT_LIBRARY} ${LAPACK_LIBRARIES
 pkg_check_modules(GINAC QUIET IMPORTED_TARGET ginac)
 qlcc_require(GINAC_FOUND libginac-dev "GiNaC")
 
-pkg_check_modules(PLPLOT QUIET IMPORTED_TARGET plplot-c++)
+# The report calls PLplot's C API (plsabort, plmkstrm), which plplot-c++.pc
+# lists only as a private dependency: ask for both modules. The svg output
+# driver ships in libplplot17 (a dependency of libplplot-dev), loaded at run time.
+pkg_check_modules(PLPLOT QUIET IMPORTED_TARGET plplot-c++ plplot)
 if(NOT PLPLOT_FOUND)
-  pkg_check_modules(PLPLOT QUIET IMPORTED_TARGET plplotcxx)
+  pkg_check_modules(PLPLOT QUIET IMPORTED_TARGET plplotcxx plplot)
 endif()
 qlcc_require(PLPLOT_FOUND libplplot-dev "PLplot")
 

@@ -1,0 +1,530 @@
+#include "compiler/report/markdown_report.h"
+
+#include <cctype>
+#include <cmath>
+#include <map>
+#include <sstream>
+
+#include <fmt/format.h>
+
+#include "compiler/report/format_number.h"
+#include "compiler/report/report_json.h"
+
+namespace qlcc::report {
+namespace {
+
+using nlohmann::json;
+
+// Headings of dsl-spec/qlc-theory.md, for the links' anchors.
+const std::map<int, std::string>& TheoryHeadings() {
+  static const std::map<int, std::string> headings = {
+      {1, "1. Stochastic linearization of a saturation"},
+      {2, "2. The quasilinear gain equations (reference tracking, d = 0, linear sensor)"},
+      {3, "3. Trackable domain and controller existence (step tracking)"},
+      {4, "4. Adjoint bandwidth (steps -> random references)"},
+      {5, "5. Performance indicators and loci"},
+      {6, "6. Quasilinear state feedback (servo loop)"},
+      {7, "7. Linear ADRC (extended state observer)"},
+      {8, "8. The maglev plant (seed chapter 2)"},
+      {9, "9. Known accuracy limits (measured)"},
+      {10, "10. Reproduced seed examples (numbers to test against)"}};
+  return headings;
+}
+
+// The anchor a code host (GitHub's rule) gives a heading.
+std::string Slug(const std::string& heading) {
+  std::string slug;
+  for (char c : heading) {
+    unsigned char u = static_cast<unsigned char>(c);
+    if (std::isalnum(u)) slug += static_cast<char>(std::tolower(u));
+    else if (c == ' ' || c == '-') slug += '-';
+    else if (c == '_') slug += '_';
+  }
+  return slug;
+}
+
+enum Sec { kVerdict, kSpec, kPlant, kExistence, kAdjoint, kQuasilinear, kLocus, kDesign, kPredicted, kBaselines, kCode };
+
+class Writer {
+ public:
+  Writer(const json& report, const MarkdownOptions& options) : r_(report), o_(options) {}
+
+  std::string Render() {
+    Title();
+    Failure();
+    Verdict();
+    Spec();
+    Plant();
+    Existence();
+    Adjoint();
+    Quasilinear();
+    Locus();
+    Design();
+    Predicted();
+    Baselines();
+    Code();
+    return out_.str();
+  }
+
+ private:
+  // --- helpers -------------------------------------------------------------
+  std::string Theory(int section) const {
+    auto it = TheoryHeadings().find(section);
+    std::string anchor = it == TheoryHeadings().end() ? "" : "#" + Slug(it->second);
+    return fmt::format("[qlc-theory.md section {}]({}{})", section, o_.theory_href, anchor);
+  }
+  std::string Num(std::optional<double> x) const {
+    return x ? FormatNumber(*x, {.significant_digits = o_.significant_digits}) : "n/a";
+  }
+  // Integers (counts, bytes, seeds) exactly; other numbers rounded.
+  std::string Num(const json& v) const {
+    if (v.is_number_integer()) return v.dump();
+    return Num(ReadNumber(v));
+  }
+  std::string Num(const json& obj, const char* key) const { return Num(Get(obj, key)); }
+  std::string Complex(const json& v) const {
+    auto z = ReadComplex(v);
+    return z ? FormatComplex(*z, {.significant_digits = o_.significant_digits}) : "n/a";
+  }
+  std::string ComplexList(const json& arr) const {
+    if (!arr.is_array() || arr.empty()) return "none";
+    std::string s;
+    for (const json& z : arr) s += (s.empty() ? "" : ", ") + Complex(z);
+    return s;
+  }
+  static std::string YesNo(const json& b, const char* unknown = "not checked") {
+    if (!b.is_boolean()) return unknown;
+    return b.get<bool>() ? "**yes**" : "**no**";
+  }
+  // Text from the spec or a stage, made safe for a Markdown table cell.
+  static std::string Text(const json& v) {
+    std::string s = v.is_string() ? v.get<std::string>() : v.is_null() ? "" : v.dump();
+    std::string out;
+    for (char c : s) {
+      switch (c) {
+        case '|': out += "\\|"; break;
+        case '<': out += "&lt;"; break;
+        case '>': out += "&gt;"; break;
+        case '\n': case '\r': out += ' '; break;
+        default: out += c;
+      }
+    }
+    return out;
+  }
+  static const json& Get(const json& obj, const char* key) {
+    static const json null_value;
+    if (!obj.is_object()) return null_value;
+    auto it = obj.find(key);
+    return it == obj.end() ? null_value : *it;
+  }
+  void Heading(Sec s) { out_ << "\n## " << MarkdownSectionTitles()[s] << "\n\n"; }
+  void NotApplicable(const std::string& why) { out_ << "Not applicable: " << why << ".\n"; }
+  void Row(std::initializer_list<std::string> cells) {
+    out_ << "|";
+    for (const std::string& c : cells) out_ << " " << c << " |";
+    out_ << "\n";
+  }
+  void Header(std::initializer_list<std::string> cells) {
+    Row(cells);
+    out_ << "|";
+    for (std::size_t i = 0; i < cells.size(); ++i) out_ << " --- |";
+    out_ << "\n";
+  }
+  void Plot(const std::string& file) {
+    const json& plots = Get(r_, "plots");
+    if (!plots.is_array()) return;
+    for (const json& p : plots) {
+      if (Get(p, "file") == file)
+        out_ << "\n![" << Text(Get(p, "caption")) << "](" << file << ")\n";
+    }
+  }
+
+  // --- sections ------------------------------------------------------------
+  void Title() {
+    const json& name = Get(r_, "name");
+    out_ << "# qlcc report" << (name.is_string() ? ": " + Text(name) : "") << "\n";
+  }
+
+  // The reason a design failed, before anything else.
+  void Failure() {
+    const json& v = Get(r_, "verdict");
+    const json& failure = Get(v, "failure");
+    if (failure.is_object()) {
+      out_ << "\n> **Failed** (" << Text(Get(failure, "stage")) << "): " << Text(Get(failure, "message"));
+      if (Get(failure, "hint").is_string()) out_ << "  \n> Hint: " << Text(Get(failure, "hint"));
+      out_ << "\n";
+      return;
+    }
+    const json& existence = Get(r_, "existence");
+    if (Get(v, "exists") == false) {
+      out_ << "\n> **No controller exists**: the largest step r0* = " << Num(existence, "r0_max")
+           << " exceeds hi P0 / (1 - e_ss*) = " << Num(existence, "bound") << " (" << Theory(3) << ").\n";
+      return;
+    }
+    if (Get(v, "meets_specs") == false) {
+      out_ << "\n> **The design does not meet the specs** in simulation of the saturated loop:";
+      const json& checks = At(r_, "/verification/checks");
+      std::string failed;
+      if (checks.is_array())
+        for (const json& c : checks)
+          if (Get(c, "met") == false)
+            failed += fmt::format("{}{} = {} (required {})", failed.empty() ? " " : "; ",
+                                  Text(Get(c, "name")), Num(c, "value"), Num(c, "required"));
+      out_ << (failed.empty() ? " see the comparison below" : failed) << ".";
+      if (Get(v, "forced") == true) out_ << "  \n> C code was emitted anyway (forced); its header says so.";
+      out_ << "\n";
+    }
+  }
+
+  void Verdict() {
+    Heading(kVerdict);
+    const json& v = Get(r_, "verdict");
+    Header({"question", "answer"});
+    Row({"Can a controller exist? (" + Theory(3) + ")", YesNo(Get(v, "exists"))});
+    Row({"Are the specs met by the simulated saturated loop?", YesNo(Get(v, "meets_specs"), "not verified")});
+    std::string sat = YesNo(Get(v, "saturation_reached"), "not simulated");
+    if (auto f = ReadNumber(At(r_, "/verification/saturated_fraction")); f && *f > 0)
+      sat += fmt::format(" ({} % of the simulated samples)", FormatNumber(100.0 * *f, {.significant_digits = 3}));
+    Row({"Is the actuator saturation reached?", sat});
+    std::string emitted = YesNo(Get(v, "code_emitted"), "not generated");
+    if (Get(v, "forced") == true) emitted += " (forced despite failed verification)";
+    Row({"Was C code emitted?", emitted});
+  }
+
+  void Spec() {
+    Heading(kSpec);
+    const json& spec = Get(r_, "spec");
+    if (!spec.is_object()) return NotApplicable("the spec was not echoed");
+    Header({"item", "value"});
+    const json& plant = Get(spec, "plant");
+    if (plant.is_object()) {
+      std::string form = Text(Get(plant, "kind"));
+      const json& tf = Get(plant, "transfer_function");
+      Row({"plant", (form.empty() ? "" : form + ": ") + (tf.is_string() ? "`" + Text(tf) + "`" : "")});
+    }
+    const json& sat = Get(spec, "saturation");
+    if (sat.is_object()) Row({"actuator saturation", fmt::format("[{}, {}]", Num(sat, "min"), Num(sat, "max"))});
+    const json& ref = Get(spec, "reference");
+    if (ref.is_object()) {
+      if (Get(ref, "kind") == "random") {
+        Row({"reference", fmt::format("random: sigma_r = {}, mu_r = {}, Omega = {} rad/s", Num(ref, "sigma"),
+                                      Num(ref, "mean"), Num(ref, "bandwidth"))});
+      } else {
+        std::string s = "step up to r0* = " + Num(ref, "step_max");
+        if (Get(ref, "step_min").is_number()) s += ", down to " + Num(ref, "step_min");
+        Row({"reference", s});
+      }
+    }
+    const json& d = Get(spec, "disturbance");
+    if (d.is_object())
+      Row({"disturbance", fmt::format("sigma_d = {}, mu_d = {}, Omega_d = {} rad/s", Num(d, "sigma"),
+                                      Num(d, "mean"), Num(d, "bandwidth"))});
+    const json& specs = Get(spec, "specs");
+    if (specs.is_object()) {
+      if (specs.contains("overshoot_pct")) Row({"overshoot", "<= " + Num(specs, "overshoot_pct") + " %"});
+      if (specs.contains("settling_time_s")) Row({"settling time (2 %)", "<= " + Num(specs, "settling_time_s") + " s"});
+      if (specs.contains("rise_time_s")) Row({"rise time (10-90 %)", "<= " + Num(specs, "rise_time_s") + " s"});
+      if (specs.contains("steady_state_error"))
+        Row({"steady-state error (relative)", "<= " + Num(specs, "steady_state_error")});
+    }
+    const json& c = Get(spec, "controller");
+    if (c.is_object()) {
+      std::string s = Text(Get(c, "architecture"));
+      if (Get(c, "intent").is_string()) s += ", intent " + Text(Get(c, "intent"));
+      Row({"controller", s});
+    }
+    const json& impl = Get(spec, "implementation");
+    if (impl.is_object())
+      Row({"implementation", fmt::format("sample time {} s, {}", Num(impl, "sample_time_s"), Text(Get(impl, "numeric")))});
+  }
+
+  void Plant() {
+    Heading(kPlant);
+    const json& p = Get(r_, "plant");
+    if (!p.is_object()) return NotApplicable("the plant was not lowered");
+    if (Get(p, "transfer_function").is_string())
+      out_ << "G_P(s) = `" << Text(Get(p, "transfer_function")) << "`\n\n";
+    Header({"item", "value"});
+    Row({"poles", ComplexList(Get(p, "poles"))});
+    Row({"zeros", ComplexList(Get(p, "zeros"))});
+    Row({"DC gain P0 = G_P(0)", Num(p, "dc_gain")});
+    if (Get(p, "stable").is_boolean()) {
+      int unstable = 0;
+      if (Get(p, "poles").is_array())
+        for (const json& z : Get(p, "poles"))
+          if (auto c = ReadComplex(z); c && c->real() >= 0) ++unstable;
+      Row({"open-loop stability", Get(p, "stable") == true
+                                      ? std::string("stable")
+                                      : fmt::format("unstable ({} pole(s) with Re >= 0)", unstable)});
+    }
+  }
+
+  void Existence() {
+    Heading(kExistence);
+    const json& e = Get(r_, "existence");
+    if (!e.is_object()) return NotApplicable("the reference is not a step");
+    out_ << "Trackable domain (" << Theory(3) << "): steps whose steady-state actuator input stays inside the limits,\n\n"
+         << "    (1/C0 + P0) lo < r0 < (1/C0 + P0) hi\n\n"
+         << "Existence: a controller meeting r0 <= r0* and e_ss <= e_ss* exists iff\n\n"
+         << "    r0* <= hi P0 / (1 - e_ss*)\n\n";
+    Header({"quantity", "value"});
+    Row({"P0 (plant DC gain)", Num(e, "P0")});
+    if (e.contains("C0")) Row({"C0 (controller DC gain)", Num(e, "C0")});
+    Row({"limits [lo, hi]", fmt::format("[{}, {}]", Num(e, "lo"), Num(e, "hi"))});
+    const json& dom = Get(e, "trackable_domain");
+    if (dom.is_object()) Row({"trackable domain", fmt::format("({}, {})", Num(dom, "lo"), Num(dom, "hi"))});
+    Row({"r0* (largest step)", Num(e, "r0_max")});
+    if (e.contains("r0_min")) Row({"most negative step", Num(e, "r0_min")});
+    Row({"e_ss* (relative)", Num(e, "e_ss_max")});
+    Row({"hi P0 / (1 - e_ss*)", Num(e, "bound")});
+    if (e.contains("bound_negative")) Row({"lo P0 / (1 - e_ss*)", Num(e, "bound_negative")});
+    Row({"controller exists", YesNo(Get(e, "exists"))});
+  }
+
+  void Adjoint() {
+    Heading(kAdjoint);
+    const json& a = Get(r_, "adjoint_bandwidth");
+    if (!a.is_object()) return NotApplicable("no transient specs to translate into a random reference");
+    out_ << "The step specs become a random reference of bandwidth Omega_a (" << Theory(4) << "):\n"
+         << "F_d(s) = wn^2 / (s^2 + 2 zeta wn s + wn^2) meets the transient specs and, with sigma = zeta wn,\n"
+         << "wd = wn sqrt(1 - zeta^2),\n\n"
+         << "    Omega_a = sqrt(2) wn exp(-(sigma/wd) atan(wd/sigma))\n\n";
+    Header({"quantity", "value"});
+    Row({"zeta", Num(a, "zeta")});
+    Row({"wn (rad/s)", Num(a, "wn")});
+    Row({"Omega_a (rad/s)", Num(a, "omega_a")});
+  }
+
+  void Quasilinear() {
+    Heading(kQuasilinear);
+    const json& q = Get(r_, "quasilinear");
+    if (!q.is_object()) return NotApplicable("the quasilinear analysis did not run");
+    out_ << "Stochastic linearization of the saturation, v = N u + m (" << Theory(1) << "), and the gain equations\n"
+         << "(" << Theory(2) << "):\n\n"
+         << "    sigma_u(N) = sigma_r || F_Omega G_C / (1 + N G_C G_P) ||_2\n"
+         << "    N = F_N(sigma_u, mu_u),  F_M(sigma_u, mu_u) = mu_r/P0 - mu_u/(C0 P0)\n\n"
+         << "Every solution in N in (0, 1] is listed (several mean the loop can jump between them); the residual is\n"
+         << "that of the gain equations at the solution.\n\n";
+    const json& sols = Get(q, "solutions");
+    if (!sols.is_array() || sols.empty()) {
+      out_ << "No solution in (0, 1].\n";
+    } else {
+      std::size_t selected = 0;
+      if (auto s = ReadNumber(q, "selected")) selected = static_cast<std::size_t>(*s);
+      Header({"#", "N", "mu_u", "sigma_u", "m", "asymmetry A", "sigma_e", "residual"});
+      for (std::size_t i = 0; i < sols.size(); ++i) {
+        const json& s = sols[i];
+        Row({std::to_string(i + 1) + (i == selected && sols.size() > 1 ? " (used)" : ""), Num(s, "N"), Num(s, "mu_u"),
+             Num(s, "sigma_u"), Num(s, "m"), Num(s, "asymmetry"), Num(s, "sigma_e"), Num(s, "residual")});
+      }
+    }
+    if (q.contains("srs") || q.contains("truncation_indicator")) {
+      out_ << "\nIndicators (" << Theory(5) << "): ";
+      if (q.contains("srs")) out_ << "SRS = sigma_e / sigma_r = " << Num(q, "srs") << "; ";
+      if (q.contains("truncation_indicator")) {
+        auto i0 = ReadNumber(q, "truncation_indicator");
+        out_ << "I0 = " << Num(i0) << (i0 && *i0 < 0.4 ? " (< 0.4: small truncation)" : " (>= 0.4: truncation not small)");
+      }
+      out_ << ".\n";
+    }
+    const json& mc = Get(q, "monte_carlo");
+    if (mc.is_object()) {
+      out_ << "\nMonte Carlo check of the prediction on the simulated saturated loop (" << Theory(9) << "): "
+           << Num(mc, "samples") << " samples, seed " << Num(mc, "seed") << ".\n\n";
+      Header({"statistic", "simulated", "95 % half-width"});
+      for (const char* key : {"sigma_u", "mu_u", "sigma_e", "mu_e"}) {
+        const json& est = Get(mc, key);
+        if (est.is_object()) Row({key, Num(est, "mean"), Num(est, "half_width_95")});
+      }
+      if (mc.contains("N_effective")) Row({"N (fraction of samples inside the limits)", Num(mc, "N_effective"), ""});
+      if (mc.contains("saturated_fraction")) Row({"saturated fraction", Num(mc, "saturated_fraction"), ""});
+    }
+    Plot("u_histogram.svg");
+  }
+
+  void Locus() {
+    Heading(kLocus);
+    const json& rl = At(r_, "/quasilinear/root_locus");
+    bool plots = false;
+    for (const char* f : {"s_root_locus.svg", "tracking_error_locus.svg"})
+      if (const json& p = Get(r_, "plots"); p.is_array())
+        for (const json& x : p) plots = plots || Get(x, "file") == f;
+    if (!rl.is_object() && !plots) return NotApplicable("the loop has no gain parameter K to sweep");
+    out_ << "S-poles: roots of 1 + K_e G_C G_P = 0 with K_e = K N(K); the locus ends at the termination gain K_e*\n"
+         << "(infinite: it reaches the zeros), and amplitude truncation sets in at K0 = min{K : I0(K) = 0.4} ("
+         << Theory(5) << ").\n\n";
+    if (rl.is_object()) {
+      Header({"quantity", "value"});
+      Row({"termination gain K_e*", Num(rl, "termination_gain")});
+      Row({"termination points", ComplexList(Get(rl, "termination_points"))});
+      Row({"truncation gain K0", Num(rl, "truncation_gain")});
+      Row({"truncation points", ComplexList(Get(rl, "truncation_points"))});
+    }
+    Plot("s_root_locus.svg");
+    Plot("tracking_error_locus.svg");
+  }
+
+  void Design() {
+    Heading(kDesign);
+    const json& d = Get(r_, "design");
+    if (!d.is_object()) return NotApplicable("no design was made");
+    std::string arch = Text(Get(d, "architecture"));
+    int section = arch == "servo" ? 6 : arch == "adrc" ? 7 : 2;
+    out_ << "Architecture **" << arch << "**";
+    if (Get(d, "intent").is_string()) out_ << ", intent **" << Text(Get(d, "intent")) << "**";
+    out_ << " (" << Theory(section) << ").";
+    if (d.contains("N")) out_ << " Quasilinear gain used: N = " << Num(d, "N") << ".";
+    if (d.contains("sample_time_s")) out_ << " Sample time " << Num(d, "sample_time_s") << " s.";
+    out_ << "\n";
+    const json& gains = Get(d, "gains");
+    if (gains.is_object() && !gains.empty()) {
+      out_ << "\n";
+      Header({"gain", "value"});
+      for (const auto& [k, v] : gains.items()) Row({"`" + Text(k) + "`", Num(v)});
+    }
+    const json& poles = Get(d, "closed_loop_poles");
+    if (poles.is_object()) {
+      const json& cont = Get(poles, "continuous");
+      const json& disc = Get(poles, "discrete");
+      std::size_t n = std::max(cont.is_array() ? cont.size() : 0, disc.is_array() ? disc.size() : 0);
+      if (n > 0) {
+        out_ << "\nClosed-loop poles (quasilinear loop):\n\n";
+        Header({"continuous s", "discrete z", "abs(z)"});
+        for (std::size_t i = 0; i < n; ++i) {
+          std::string s = cont.is_array() && i < cont.size() ? Complex(cont[i]) : "";
+          std::string z = disc.is_array() && i < disc.size() ? Complex(disc[i]) : "";
+          std::string mag;
+          if (disc.is_array() && i < disc.size())
+            if (auto c = ReadComplex(disc[i])) mag = Num(std::optional<double>(std::abs(*c)));
+          Row({s, z, mag});
+        }
+      }
+    }
+    const json& m = Get(d, "margins");
+    if (m.is_object()) {
+      out_ << "\nStability margins of the loop at N = 1: gain " << Num(m, "gain_margin_db") << " dB, phase "
+           << Num(m, "phase_margin_deg") << " deg";
+      if (m.contains("delay_margin_s")) out_ << ", delay " << Num(m, "delay_margin_s") << " s";
+      out_ << ".\n";
+    }
+  }
+
+  void Predicted() {
+    Heading(kPredicted);
+    const json& v = Get(r_, "verification");
+    if (!v.is_object()) return NotApplicable("the design was not verified");
+    out_ << "Every figure below is from simulation of the saturated loop; relative difference = "
+            "(simulated - predicted) / |predicted| (stochastic linearization is an approximation, "
+         << Theory(9) << ").\n\n";
+    const json& cmp = Get(r_, "comparison");
+    if (cmp.is_array() && !cmp.empty()) {
+      Header({"quantity", "source", "predicted", "simulated", "relative difference"});
+      for (const json& c : cmp) {
+        auto p = ReadNumber(c, "predicted"), s = ReadNumber(c, "simulated");
+        Row({Text(Get(c, "quantity")), Get(c, "source") == "monte_carlo" ? "random reference" : "step",
+             Num(p), Num(s), p && s ? FormatRelativeDifference(*p, *s) : "n/a"});
+      }
+      out_ << "\n";
+    }
+    Header({"figure", "simulated"});
+    Row({"overshoot (%)", Num(v, "overshoot_pct")});
+    Row({"settling time 2 % (s)", Num(v, "settling_time_s")});
+    Row({"rise time 10-90 % (s)", Num(v, "rise_time_s")});
+    Row({"steady-state error (relative)", Num(v, "steady_state_error")});
+    Row({"max abs u", Num(v, "max_abs_u")});
+    Row({"saturated fraction", Num(v, "saturated_fraction")});
+    Row({"meets specs", YesNo(Get(v, "meets_specs"))});
+    const json& checks = Get(v, "checks");
+    if (checks.is_array() && !checks.empty()) {
+      out_ << "\n";
+      Header({"spec", "required", "simulated", "met"});
+      for (const json& c : checks)
+        Row({Text(Get(c, "name")), Num(c, "required"), Num(c, "value"), YesNo(Get(c, "met"))});
+    }
+    const json& steps = Get(v, "steps");
+    if (steps.is_array() && !steps.empty()) {
+      out_ << "\nPer simulated step:\n\n";
+      Header({"r0", "overshoot (%)", "settling (s)", "rise (s)", "e_ss", "max abs u", "saturated fraction"});
+      for (const json& s : steps)
+        Row({Num(s, "r0"), Num(s, "overshoot_pct"), Num(s, "settling_time_s"), Num(s, "rise_time_s"),
+             Num(s, "steady_state_error"), Num(s, "max_abs_u"), Num(s, "saturated_fraction")});
+    }
+    Plot("step_response.svg");
+    Plot("control_effort.svg");
+  }
+
+  void Baselines() {
+    Heading(kBaselines);
+    const json& b = Get(r_, "baselines");
+    if (!b.is_array() || b.empty()) return NotApplicable("no baseline design was simulated");
+    out_ << "Each design simulated on the same saturated loop.\n\n";
+    Header({"design", "overshoot (%)", "settling (s)", "rise (s)", "e_ss", "max abs u", "saturated fraction",
+            "meets specs", "note"});
+    const json& v = Get(r_, "verification");
+    if (v.is_object())
+      Row({"**qlcc design**", Num(v, "overshoot_pct"), Num(v, "settling_time_s"), Num(v, "rise_time_s"),
+           Num(v, "steady_state_error"), Num(v, "max_abs_u"), Num(v, "saturated_fraction"),
+           YesNo(Get(v, "meets_specs")), ""});
+    for (const json& row : b)
+      Row({Text(Get(row, "name")), Num(row, "overshoot_pct"), Num(row, "settling_time_s"), Num(row, "rise_time_s"),
+           Num(row, "steady_state_error"), Num(row, "max_abs_u"), Num(row, "saturated_fraction"),
+           YesNo(Get(row, "meets_specs")), Text(Get(row, "note"))});
+  }
+
+  void Code() {
+    Heading(kCode);
+    const json& c = Get(r_, "codegen");
+    if (!c.is_object()) return NotApplicable("no C code was generated");
+    if (Get(c, "forced") == true)
+      out_ << "**Forced**: this code implements a design that fails verification; its header says so.\n\n";
+    Header({"item", "value"});
+    Row({"numeric type", "`" + Text(Get(c, "numeric")) + "`"});
+    Row({"controller state (bytes)", Num(c, "state_bytes")});
+    if (c.contains("coefficient_bytes")) Row({"coefficients (bytes)", Num(c, "coefficient_bytes")});
+    if (c.contains("instructions_per_step")) Row({"instructions per step", Num(c, "instructions_per_step")});
+    const json& files = Get(c, "files");
+    if (files.is_array() && !files.empty()) {
+      out_ << "\n";
+      Header({"file", "bytes"});
+      for (const json& f : files) {
+        if (f.is_string())
+          Row({"`" + Text(f) + "`", ""});
+        else
+          Row({"`" + Text(Get(f, "name")) + "`", Num(f, "bytes")});
+      }
+    }
+    const json& q = Get(c, "q_formats");
+    if (q.is_object() && !q.empty()) {
+      out_ << "\n";
+      Header({"quantity", "Q format"});
+      for (const auto& [k, v] : q.items()) Row({"`" + Text(k) + "`", Text(v)});
+    }
+  }
+
+  const json& r_;
+  const MarkdownOptions& o_;
+  std::ostringstream out_;
+};
+
+}  // namespace
+
+const std::vector<std::string>& MarkdownSectionTitles() {
+  static const std::vector<std::string> titles = {"Verdict",
+                                                  "Spec",
+                                                  "Plant",
+                                                  "Trackable domain and existence",
+                                                  "Adjoint bandwidth",
+                                                  "Quasilinear solutions",
+                                                  "S-root locus and truncation",
+                                                  "Design",
+                                                  "Predicted against simulated",
+                                                  "Baseline designs",
+                                                  "Code"};
+  return titles;
+}
+
+std::string RenderMarkdownReport(const json& report, const MarkdownOptions& options) {
+  return Writer(report, options).Render();
+}
+
+}  // namespace qlcc::report

@@ -1,0 +1,44 @@
+#pragma once
+// The report's figures, built from PlotData (plain arrays) as svg_plot.h
+// Figures. One function per plot; ReportPlots() lists those whose data is
+// present, in the order report.md shows them.
+#include <string>
+#include <vector>
+
+#include "compiler/report/plot_data.h"
+#include "compiler/report/svg_plot.h"
+
+namespace qlcc::report {
+
+struct ReportPlotOptions {
+  // Longest polyline per series; simulated trajectories are decimated
+  // (keeping peaks) to keep the SVG small and readable on a code host.
+  std::size_t max_points_per_series = 1500;
+};
+
+// y(t) and r(t) for every step (both signs).
+Figure StepResponseFigure(const StepPlotData& d, const std::string& output_unit,
+                          const ReportPlotOptions& options = {});
+// u(t) commanded and v(t) = sat(u) applied, with the limits u_min, u_max as
+// dashed, labelled lines.
+Figure ControlEffortFigure(const StepPlotData& d, const std::string& input_unit,
+                           const ReportPlotOptions& options = {});
+// Classical locus (thin, dotted), S-locus (thick), open-loop poles (x) and
+// zeros (o), termination (square) and truncation (triangle) points, design
+// poles (diamond). Equal axis scales.
+Figure SRootLocusFigure(const RootLocusPlotData& d);
+// mu_e(K) on a logarithmic K axis; design, truncation and termination gains
+// as dashed vertical lines. Non-finite points (K -> 0) are skipped.
+Figure TrackingErrorLocusFigure(const TrackingErrorLocusPlotData& d, const std::string& input_unit,
+                                const std::string& output_unit);
+// Histogram of u as a density, the predicted Gaussian density, the limits.
+Figure UHistogramFigure(const HistogramPlotData& d, const std::string& input_unit);
+
+struct NamedPlot {
+  std::string file;     // "step_response.svg"
+  std::string caption;  // for report.md
+  Figure figure;
+};
+std::vector<NamedPlot> ReportPlots(const PlotData& data, const ReportPlotOptions& options = {});
+
+}  // namespace qlcc::report
