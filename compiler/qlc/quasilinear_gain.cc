@@ -67,7 +67,9 @@ class ReducedEquation {
 };
 
 bool SignChange(const Sample& x, const Sample& y) {
-  return std::isfinite(x.h) && std::isfinite(y.h) && ((x.h > 0) != (y.h > 0) || x.h == 0.0);
+  // A zero at either end counts (h(1) = 0 exactly when sigma_u is so small
+  // that erf rounds to 1); the duplicate of an interior zero is merged later.
+  return std::isfinite(x.h) && std::isfinite(y.h) && ((x.h > 0) != (y.h > 0) || x.h == 0.0 || y.h == 0.0);
 }
 
 // Brackets of sign changes of h, refining around local minima of |h| that
@@ -102,14 +104,19 @@ void Scan(const ReducedEquation& h, const std::vector<Sample>& s, int depth, con
 std::vector<double> GridNodes(const GainInterval& iv, bool upper_included, int n) {
   std::vector<double> nodes;
   const double w = iv.upper - iv.lower;
-  if (iv.lower == 0.0) {
-    for (int k = 8; k >= 5; --k) nodes.push_back(w * std::pow(10.0, -k));
-  }
+  // Log-spaced nodes at an end that is N = 0 or a critical N: near a critical
+  // N sigma_u blows up and a root sits very close to it (the closer, the
+  // smaller sigma_r); near 0 the gain is tiny.
+  for (int k = 12; k >= 5; --k) nodes.push_back(iv.lower + w * std::pow(10.0, -k));
   for (int i = 0; i < n; ++i) {
     const double t = 0.5 * (1.0 - std::cos(std::numbers::pi * (i + 0.5) / n));
     nodes.push_back(iv.lower + w * t);
   }
-  if (upper_included) nodes.push_back(iv.upper);
+  if (upper_included) {
+    nodes.push_back(iv.upper);
+  } else {
+    for (int k = 5; k <= 12; ++k) nodes.push_back(iv.upper - w * std::pow(10.0, -k));
+  }
   return nodes;
 }
 
@@ -242,7 +249,9 @@ QuasilinearGainResult SolveQuasilinearGain(const QuasilinearLoop& loop, const Sa
 
   std::vector<QuasilinearSolution> sols;
   for (Candidate c : candidates) {
-    if (!result.symmetric_zero_mean) PolishNewton(eq, c.interval, &c.N, &c.mu);
+    // Brent stops at a bracket of root_tolerance; where h is steep (sigma_u
+    // blowing up near a critical N) Newton brings the residual down further.
+    PolishNewton(eq, c.interval, &c.N, &c.mu);
     const GainEquationValue v = eq.Evaluate(c.N, c.mu, true);
     QuasilinearSolution s;
     s.N = c.N;

@@ -14,7 +14,7 @@
 // ever evaluated outside them. On each stable interval the reduced function
 // h(N) = N - F_N(sigma_u(N), mu_u(N)), with mu_u(N) from the mean balance, is
 // sampled on a grid (Chebyshev nodes, dense at both ends, plus log-spaced
-// nodes near N = 0), refined where |h| has a local minimum without a sign
+// nodes at an end that is 0 or a critical N), refined where |h| has a local minimum without a sign
 // change (two close roots), and every sign change is a root:
 //  - symmetric saturation, zero means: mu_u = 0 and h is the scalar equation,
 //    solved by Brent to options.root_tolerance;
@@ -38,7 +38,7 @@
 namespace qlcc::qlc {
 
 struct QuasilinearGainOptions {
-  int grid_points = 64;        // Chebyshev nodes per stable interval of N
+  int grid_points = 40;        // Chebyshev nodes per stable interval of N (plus 8 log-spaced at each open end)
   int refine_levels = 4;       // subdivisions around suspicious local minima of |h|
   int refine_points = 12;      // nodes per subdivision
   double root_tolerance = 1e-13;     // on N (Brent)

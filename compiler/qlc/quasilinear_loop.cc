@@ -1,6 +1,8 @@
 #include "compiler/qlc/quasilinear_loop.h"
 
 #include <cmath>
+#include <optional>
+#include <utility>
 
 #include <fmt/format.h>
 
@@ -27,6 +29,53 @@ void CheckSignal(const RandomSignal& s, const char* what) {
     throw NumericalError(fmt::format("quasilinear loop: the {} mean is not finite", what));
   }
 }
+
+// A X + X A' + Q = 0 for small n through its symmetric Kronecker form: the
+// n(n+1)/2 unknowns X_ij (i <= j) from one LU factorization, which the
+// derivative's equation (same A, another Q) reuses. For the loops here
+// (n <= ~12) this is several times faster than a Schur-based solver called
+// twice, and as accurate (partial pivoting on a well-scaled operator: the
+// blocks are balanced realizations).
+class SmallLyapunovSolver {
+ public:
+  explicit SmallLyapunovSolver(const Eigen::MatrixXd& A) : n_(static_cast<int>(A.rows())) {
+    const int m = n_ * (n_ + 1) / 2;
+    Eigen::MatrixXd L = Eigen::MatrixXd::Zero(m, m);
+    for (int k = 0; k < n_; ++k) {
+      for (int l = k; l < n_; ++l) {
+        const int row = Index(k, l);
+        for (int j = 0; j < n_; ++j) {
+          L(row, Index(j, l)) += A(k, j);  // (A X)_kl
+          L(row, Index(k, j)) += A(l, j);  // (X A')_kl
+        }
+      }
+    }
+    lu_.compute(L);
+  }
+  Eigen::MatrixXd Solve(const Eigen::MatrixXd& Q) const {
+    const int m = n_ * (n_ + 1) / 2;
+    Eigen::VectorXd rhs(m);
+    for (int k = 0; k < n_; ++k)
+      for (int l = k; l < n_; ++l) rhs(Index(k, l)) = -0.5 * (Q(k, l) + Q(l, k));
+    const Eigen::VectorXd x = lu_.solve(rhs);
+    Eigen::MatrixXd X(n_, n_);
+    for (int k = 0; k < n_; ++k)
+      for (int l = k; l < n_; ++l) X(k, l) = X(l, k) = x(Index(k, l));
+    return X;
+  }
+  // Reciprocal condition estimate of the Kronecker operator.
+  double rcond() const { return lu_.rcond(); }
+
+ private:
+  int Index(int i, int j) const {
+    if (i > j) std::swap(i, j);
+    return i * n_ - i * (i - 1) / 2 + (j - i);
+  }
+  int n_;
+  Eigen::PartialPivLU<Eigen::MatrixXd> lu_;
+};
+
+constexpr int kSmallLyapunovOrder = 12;
 
 }  // namespace
 
@@ -101,7 +150,22 @@ QuasilinearLoop BuildQuasilinearLoop(const lti::TransferFunction& plant,
 
 LoopVariance EvaluateLoopVariance(const QuasilinearLoop& loop, double gain, bool with_derivative) {
   const Eigen::MatrixXd A = loop.A0 + gain * loop.b * loop.c_u;
-  const Eigen::MatrixXd P = lti::SolveContinuousLyapunov(A, loop.BBt);
+  std::optional<SmallLyapunovSolver> small;
+  if (loop.order() <= kSmallLyapunovOrder) {
+    small.emplace(A);
+    // A singular operator means a pole pair with lambda_i + lambda_j = 0.
+    if (!(small->rcond() > 0.0)) {
+      throw NumericalError(
+          fmt::format("quasilinear loop: the Lyapunov equation at gain {} is singular (a closed-loop pole "
+                      "on or mirrored across the imaginary axis)",
+                      gain),
+          "the loop is marginally stable at this gain");
+    }
+  }
+  auto solve = [&](const Eigen::MatrixXd& Q) {
+    return small ? small->Solve(Q) : lti::SolveContinuousLyapunov(A, Q);
+  };
+  const Eigen::MatrixXd P = solve(loop.BBt);
   LoopVariance v;
   const Eigen::VectorXd Pcu = P * loop.c_u.transpose();
   const double su2 = loop.c_u.dot(Pcu);
@@ -115,7 +179,7 @@ LoopVariance EvaluateLoopVariance(const QuasilinearLoop& loop, double gain, bool
   v.sigma_e = std::sqrt(se2);
   if (with_derivative) {
     const Eigen::MatrixXd bPcu = loop.b * Pcu.transpose();  // b c_u P
-    const Eigen::MatrixXd dP = lti::SolveContinuousLyapunov(A, bPcu + bPcu.transpose());
+    const Eigen::MatrixXd dP = solve(bPcu + bPcu.transpose());
     v.dsigma_u_dgain = (loop.c_u * dP * loop.c_u.transpose())(0, 0) / (2.0 * v.sigma_u);
   }
   return v;
