@@ -46,7 +46,12 @@ class ReducedEquation {
     Sample s;
     s.N = N;
     const double K = eq_.controller_gain;
-    const double sigma_u = K * EvaluateLoopVariance(*eq_.loop, K * N, false).sigma_u;
+    double sigma_u = 0.0;
+    try {
+      sigma_u = K * EvaluateLoopVariance(*eq_.loop, K * N, false).sigma_u;
+    } catch (const NumericalError&) {
+      return s;  // so close to a critical N that the variance is lost in rounding
+    }
     if (symmetric_) {
       s.mu = 0.0;
       s.branches = 1;
@@ -107,7 +112,7 @@ std::vector<double> GridNodes(const GainInterval& iv, bool upper_included, int n
   // Log-spaced nodes at an end that is N = 0 or a critical N: near a critical
   // N sigma_u blows up and a root sits very close to it (the closer, the
   // smaller sigma_r); near 0 the gain is tiny.
-  for (int k = 12; k >= 5; --k) nodes.push_back(iv.lower + w * std::pow(10.0, -k));
+  for (int k = 10; k >= 4; --k) nodes.push_back(iv.lower + w * std::pow(10.0, -k));
   for (int i = 0; i < n; ++i) {
     const double t = 0.5 * (1.0 - std::cos(std::numbers::pi * (i + 0.5) / n));
     nodes.push_back(iv.lower + w * t);
@@ -115,7 +120,7 @@ std::vector<double> GridNodes(const GainInterval& iv, bool upper_included, int n
   if (upper_included) {
     nodes.push_back(iv.upper);
   } else {
-    for (int k = 5; k <= 12; ++k) nodes.push_back(iv.upper - w * std::pow(10.0, -k));
+    for (int k = 4; k <= 10; ++k) nodes.push_back(iv.upper - w * std::pow(10.0, -k));
   }
   return nodes;
 }
@@ -249,6 +254,7 @@ QuasilinearGainResult SolveQuasilinearGain(const QuasilinearLoop& loop, const Sa
 
   std::vector<QuasilinearSolution> sols;
   for (Candidate c : candidates) {
+    try {
     // Brent stops at a bracket of root_tolerance; where h is steep (sigma_u
     // blowing up near a critical N) Newton brings the residual down further.
     PolishNewton(eq, c.interval, &c.N, &c.mu);
@@ -273,6 +279,9 @@ QuasilinearGainResult SolveQuasilinearGain(const QuasilinearLoop& loop, const Sa
       continue;
     }
     sols.push_back(s);
+    } catch (const NumericalError&) {
+      ++rejected;  // a root lost in rounding next to a critical N
+    }
   }
   std::sort(sols.begin(), sols.end(), [](const auto& a, const auto& b) { return a.N < b.N; });
   for (const QuasilinearSolution& s : sols) {

@@ -38,7 +38,7 @@
 namespace qlcc::qlc {
 
 struct QuasilinearGainOptions {
-  int grid_points = 40;        // Chebyshev nodes per stable interval of N (plus 8 log-spaced at each open end)
+  int grid_points = 40;        // Chebyshev nodes per stable interval of N (plus 7 log-spaced at each open end)
   int refine_levels = 4;       // subdivisions around suspicious local minima of |h|
   int refine_points = 12;      // nodes per subdivision
   double root_tolerance = 1e-13;     // on N (Brent)
