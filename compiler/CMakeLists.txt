@@ -35,6 +35,8 @@ if(codegen_type STREQUAL "STATIC_LIBRARY")
   target_compile_definitions(qlcc_codegen PUBLIC
     QLCC_TEMPLATE_DIR="${PROJECT_SOURCE_DIR}/codegen-templates"
     QLCC_RUNTIME_DIR="${PROJECT_SOURCE_DIR}/runtime")
+  # Templates and runtime headers embedded into the library (codegen owns it).
+  include(${CMAKE_CURRENT_SOURCE_DIR}/codegen/embed_files.cmake)
 endif()
 get_target_property(report_type qlcc_report TYPE)
 if(report_type STREQUAL "STATIC_LIBRARY")
@@ -45,4 +47,14 @@ file(GLOB cli_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cc)
 if(cli_sources)
   add_executable(qlcc ${cli_sources})
   target_link_libraries(qlcc PRIVATE qlcc_report)
+endif()
+
+# The design stage searches its speed parameter by simulating candidates with
+# the verify stage (issue 4), and verify uses design's DiscreteController: a
+# cycle of two static libraries, which CMake allows (it repeats them on the
+# link line).
+get_target_property(design_type qlcc_design TYPE)
+get_target_property(verify_type qlcc_verify TYPE)
+if(design_type STREQUAL "STATIC_LIBRARY" AND verify_type STREQUAL "STATIC_LIBRARY")
+  target_link_libraries(qlcc_design PUBLIC qlcc_verify)
 endif()

@@ -1,0 +1,79 @@
+#include "compiler/codegen/fixed_point_step.h"
+
+#include <cassert>
+#include <cmath>
+
+#include "runtime/qlcc_fixed.h"
+
+namespace qlcc::codegen {
+
+FixedPointStep::FixedPointStep(const FixedPointRealization& fx) : fx_(fx) {
+  x_.assign(static_cast<size_t>(fx.order), 0);
+  next_ = x_;
+  operands_.assign(static_cast<size_t>(fx.order) + 3, 0);
+}
+
+int64_t FixedPointStep::EvalRow(const FixedRow& row, const std::vector<int64_t>& operands,
+                                bool* saturated) const {
+  const double word_max = std::ldexp(1.0, fx_.word_bits - 1);
+  if (fx_.word_bits == 16) {
+    int32_t acc = 0;
+    for (const auto& t : row.terms) {
+      acc = acc + qlcc_mul_rshift_i16(static_cast<int16_t>(t.raw),
+                                      static_cast<int16_t>(operands[static_cast<size_t>(t.operand)]),
+                                      t.shift);
+    }
+    const double exact = std::round(std::ldexp(static_cast<double>(acc), -row.store_shift));
+    *saturated = exact > word_max - 1.0 || exact < -word_max;
+    return qlcc_store_i16(acc, row.store_shift);
+  }
+  int64_t acc = 0;
+  for (const auto& t : row.terms) {
+    acc = acc + qlcc_mul_rshift_i32(static_cast<int32_t>(t.raw),
+                                    static_cast<int32_t>(operands[static_cast<size_t>(t.operand)]),
+                                    t.shift);
+  }
+  const double exact = std::round(std::ldexp(static_cast<double>(acc), -row.store_shift));
+  *saturated = exact > word_max - 1.0 || exact < -word_max;
+  return qlcc_store_i32(acc, row.store_shift);
+}
+
+void FixedPointStep::Init(int64_t y0_raw) {
+  operands_.assign(operands_.size(), 0);
+  operands_[static_cast<size_t>(fx_.order) + 1] = y0_raw;
+  for (int i = 0; i < fx_.order; ++i) {
+    bool sat = false;
+    x_[static_cast<size_t>(i)] = EvalRow(fx_.init_rows[static_cast<size_t>(i)], operands_, &sat);
+    if (sat) ++state_saturations_;
+  }
+}
+
+void FixedPointStep::Reset() { x_.assign(x_.size(), 0); }
+
+int64_t FixedPointStep::Step(int64_t r_raw, int64_t y_raw) {
+  const auto n = static_cast<size_t>(fx_.order);
+  for (size_t j = 0; j < n; ++j) operands_[j] = x_[j];
+  operands_[n] = r_raw;
+  operands_[n + 1] = y_raw;
+  operands_[n + 2] = 0;
+  bool sat = false;
+  const int64_t u = EvalRow(fx_.u_row, operands_, &sat);
+  const int64_t v = u < fx_.u_min_raw ? fx_.u_min_raw : (u > fx_.u_max_raw ? fx_.u_max_raw : u);
+  operands_[n + 2] = v;
+  for (size_t i = 0; i < n; ++i) {
+    next_[i] = EvalRow(fx_.state_rows[i], operands_, &sat);
+    if (sat) ++state_saturations_;
+  }
+  x_.swap(next_);
+  return v;
+}
+
+void FixedPointStep::InitReal(double y0) { Init(QuantizeSignal(y0, fx_.y.frac_bits, fx_.word_bits)); }
+
+double FixedPointStep::StepReal(double r, double y) {
+  const int64_t v = Step(QuantizeSignal(r, fx_.r.frac_bits, fx_.word_bits),
+                         QuantizeSignal(y, fx_.y.frac_bits, fx_.word_bits));
+  return DequantizeSignal(v, fx_.u.frac_bits);
+}
+
+}  // namespace qlcc::codegen

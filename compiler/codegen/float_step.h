@@ -1,0 +1,74 @@
+#pragma once
+// The floating-point step of the emitted C, in C++, in the arithmetic order
+// of design::ControllerUpdate (discrete_controller.h), which is the contract:
+//
+//   u  = ((0 + Cc[0] x[0] + ... + Cc[n-1] x[n-1]) + Dr r) + Dy y   (left to right)
+//   v  = min(max(u, u_min), u_max)
+//   x+[i] = (((0 + Ac[i][0] x[0] + ... ) + Br[i] r) + By[i] y) + Bv[i] v
+//   init:  x[i] = init_per_y[i] y0;  reset: x = 0
+//
+// in the type T: float32 rounds every coefficient to float and computes in
+// float, as the emitted float C does (C99 with FLT_EVAL_METHOD 0, no
+// contraction under -std=c99). For T = double it is bit-identical to
+// design::ControllerUpdate (tested).
+#include <vector>
+
+#include "compiler/design/discrete_controller.h"
+
+namespace qlcc::codegen {
+
+template <typename T>
+class FloatStateSpaceStep {
+ public:
+  explicit FloatStateSpaceStep(const design::DiscreteController& c)
+      : n_(c.order()), u_min_(static_cast<T>(c.limits.min)), u_max_(static_cast<T>(c.limits.max)) {
+    const auto n = static_cast<size_t>(n_);
+    ac_.resize(n * n);
+    for (int i = 0; i < n_; ++i) {
+      for (int j = 0; j < n_; ++j) ac_[static_cast<size_t>(i) * n + static_cast<size_t>(j)] = static_cast<T>(c.Ac(i, j));
+      br_.push_back(static_cast<T>(c.Br(i)));
+      by_.push_back(static_cast<T>(c.By(i)));
+      bv_.push_back(static_cast<T>(c.Bv(i)));
+      cc_.push_back(static_cast<T>(c.Cc(i)));
+      init_.push_back(static_cast<T>(c.init_per_y(i)));
+    }
+    dr_ = static_cast<T>(c.Dr);
+    dy_ = static_cast<T>(c.Dy);
+    x_.assign(n, T(0));
+    next_.assign(n, T(0));
+  }
+
+  void Init(T y0) {
+    for (size_t i = 0; i < x_.size(); ++i) x_[i] = init_[i] * y0;
+  }
+  void Reset() { x_.assign(x_.size(), T(0)); }
+
+  T Step(T r, T y) {
+    const auto n = static_cast<size_t>(n_);
+    T u = T(0);
+    for (size_t j = 0; j < n; ++j) u += cc_[j] * x_[j];
+    u += dr_ * r;
+    u += dy_ * y;
+    const T v = u < u_min_ ? u_min_ : (u > u_max_ ? u_max_ : u);
+    for (size_t i = 0; i < n; ++i) {
+      T acc = T(0);
+      for (size_t j = 0; j < n; ++j) acc += ac_[i * n + j] * x_[j];
+      acc += br_[i] * r;
+      acc += by_[i] * y;
+      acc += bv_[i] * v;
+      next_[i] = acc;
+    }
+    x_.swap(next_);
+    return v;
+  }
+
+  const std::vector<T>& state() const { return x_; }
+
+ private:
+  int n_;
+  std::vector<T> ac_, br_, by_, bv_, cc_, init_;
+  T dr_ = T(0), dy_ = T(0), u_min_, u_max_;
+  std::vector<T> x_, next_;
+};
+
+}  // namespace qlcc::codegen

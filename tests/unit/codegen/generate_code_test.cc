@@ -1,0 +1,161 @@
+#include "compiler/codegen/generate_code.h"
+
+#include <regex>
+
+#include <gtest/gtest.h>
+
+#include "compiler/codegen/float_step.h"
+#include "compiler/codegen/manifest.h"
+#include "tests/unit/codegen/golden_files.h"
+#include "tests/unit/codegen/test_controllers.h"
+
+namespace qlcc::codegen {
+namespace {
+
+using namespace qlcc::codegen::testing;
+
+const Numeric kAllNumerics[] = {Numeric::kFloat32, Numeric::kFloat64, Numeric::kQ15, Numeric::kQ31};
+
+std::string ErrorsOf(const CodegenResult& r) {
+  std::string s;
+  for (const auto& d : r.diagnostics.items()) s += d.pointer + ": " + d.code + ": " + d.message + "\n";
+  return s;
+}
+
+// Golden files of every hand-made controller in every numeric type (the
+// prefix names the case: tests/golden/codegen/<prefix>/).
+TEST(GenerateCode, GoldenFiles) {
+  for (const auto& tc : AllTestControllers()) {
+    for (Numeric numeric : kAllNumerics) {
+      const std::string prefix = tc.name + "_" + NumericName(numeric);
+      const CodegenResult r = GenerateCode(TestInput(tc.make(), prefix, numeric));
+      ASSERT_FALSE(r.diagnostics.HasErrors()) << prefix << "\n" << ErrorsOf(r);
+      const std::string diff =
+          CompareGolden(std::filesystem::path(QLCC_SOURCE_DIR) / "tests/golden/codegen" / prefix, r.files);
+      EXPECT_TRUE(diff.empty()) << prefix << "\n" << diff;
+    }
+  }
+}
+
+TEST(GenerateCode, TwoRendersAreByteIdentical) {
+  for (Numeric numeric : kAllNumerics) {
+    const auto a = GenerateCode(TestInput(AdrcFirstOrder(), "ctl", numeric));
+    const auto b = GenerateCode(TestInput(AdrcFirstOrder(), "ctl", numeric));
+    ASSERT_FALSE(a.diagnostics.HasErrors()) << ErrorsOf(a);
+    EXPECT_EQ(a.files, b.files);
+  }
+}
+
+TEST(GenerateCode, FilesOfTheManifest) {
+  const auto f = GenerateCode(TestInput(PiBackCalculation(), "pi", Numeric::kFloat64));
+  std::vector<std::string> names;
+  for (const auto& [n, t] : f.files) names.push_back(n);
+  EXPECT_EQ(names, (std::vector<std::string>{"CMakeLists.txt", "README.md", "codegen-model.json", "pi.c", "pi.h"}));
+  const auto q = GenerateCode(TestInput(PiBackCalculation(), "pi", Numeric::kQ15));
+  EXPECT_TRUE(q.files.count("qlcc_fixed.h"));
+  EXPECT_EQ(q.files.at("codegen-model.json"), q.view_model.dump(2) + "\n");
+  EXPECT_NE(q.files.at("CMakeLists.txt").find("add_library(pi STATIC pi.c)"), std::string::npos);
+}
+
+// Every symbol defined at file scope and every macro carries the prefix.
+TEST(GenerateCode, EverySymbolCarriesThePrefix) {
+  for (Numeric numeric : kAllNumerics) {
+    const auto r = GenerateCode(TestInput(AdrcFirstOrder(), "ctl", numeric));
+    for (const char* file : {"ctl.h", "ctl.c"}) {
+      const std::string& text = r.files.at(file);
+      std::smatch m;
+      const std::regex define(R"(#define\s+(\w+))");
+      for (auto it = std::sregex_iterator(text.begin(), text.end(), define); it != std::sregex_iterator(); ++it) {
+        EXPECT_EQ((*it)[1].str().rfind("CTL_", 0), 0u) << file << ": " << (*it)[1];
+      }
+      // File-scope definitions start at column 0 with a type.
+      const std::regex definition(R"(\n(?:static const |typedef struct|void |float |double |int16_t |int32_t )\s*(?:\w+ )?(\w+)[\[\( =])");
+      for (auto it = std::sregex_iterator(text.begin(), text.end(), definition); it != std::sregex_iterator(); ++it) {
+        EXPECT_EQ((*it)[1].str().rfind("ctl_", 0), 0u) << file << ": " << (*it)[0];
+      }
+      EXPECT_EQ(text.find("malloc"), std::string::npos);
+    }
+  }
+}
+
+TEST(GenerateCode, ForcedEmissionSaysSoInTheFirstLine) {
+  CodegenInput in = TestInput(PiBackCalculation(), "pi", Numeric::kFloat32);
+  in.forced = true;
+  const auto r = GenerateCode(in);
+  for (const char* file : {"pi.h", "pi.c"}) {
+    EXPECT_EQ(r.files.at(file).rfind("/* WARNING: FORCED EMISSION", 0), 0u) << file;
+  }
+}
+
+TEST(GenerateCode, Q15RefusesRangesThatDoNotFit) {
+  CodegenInput in = TestInput(PiBackCalculation(), "pi", Numeric::kQ15);
+  // 0.25 * 1e-4 * 1.0 = 2.5e-5 resolution over |y| <= 2: log2(2 / 2.5e-5) = 16.3 -> 18 bits.
+  in.spec.specs.steady_state_error = 1e-4;
+  const auto r = GenerateCode(in);
+  ASSERT_TRUE(r.diagnostics.HasErrors());
+  EXPECT_TRUE(r.files.empty());
+  const auto& d = r.diagnostics.items().front();
+  EXPECT_EQ(d.code, "range-does-not-fit");
+  EXPECT_NE(d.message.find("y range [-2, 2] needs 18 bits"), std::string::npos) << d.message;
+  EXPECT_NE(d.hint.find("q31"), std::string::npos);
+  in.spec.implementation->numeric = Numeric::kQ31;
+  in.spec.implementation->prefix = "pi";
+  EXPECT_FALSE(GenerateCode(in).diagnostics.HasErrors());
+}
+
+TEST(GenerateCode, QuantizedLoopThatFailsIsNotEmitted) {
+  CodegenOptions options;
+  options.loop.max_u_deviation_fraction = 1e-9;  // q15 cannot follow float64 this closely
+  const auto r = GenerateCode(TestInput(AdrcFirstOrder(), "adrc", Numeric::kQ15), options);
+  ASSERT_TRUE(r.diagnostics.HasErrors());
+  EXPECT_TRUE(r.files.empty());
+  EXPECT_EQ(r.diagnostics.items().front().code, "quantized-loop-fails");
+  EXPECT_NE(r.diagnostics.items().front().message.find("deviates by"), std::string::npos);
+}
+
+TEST(GenerateCode, FixedPointNeedsTheLoop) {
+  CodegenInput in = TestInput(AdrcFirstOrder(), "adrc", Numeric::kQ31);
+  in.plant.reset();
+  const auto r = GenerateCode(in);
+  ASSERT_TRUE(r.diagnostics.HasErrors());
+  EXPECT_EQ(r.diagnostics.items().front().code, "codegen-needs-loop");
+}
+
+TEST(GenerateCode, BadPrefixes) {
+  for (const char* bad : {"int", "9lives", "qlcc_ctl", "has space", "", "a_very_long_prefix_name_x"}) {
+    const auto r = GenerateCode(TestInput(PiBackCalculation(), bad, Numeric::kFloat64));
+    ASSERT_TRUE(r.diagnostics.HasErrors()) << bad;
+    EXPECT_EQ(r.diagnostics.items().front().pointer, "/implementation/prefix");
+  }
+}
+
+// The float64 step in C++ is bit-identical to the design stage's update (the
+// contract of discrete_controller.h), which the C mirrors.
+TEST(FloatStep, Float64IsTheDesignUpdateBitForBit) {
+  for (const auto& tc : AllTestControllers()) {
+    const auto c = tc.make();
+    FloatStateSpaceStep<double> mine(c);
+    design::ControllerState ref = design::InitControllerState(c, 0.3);
+    mine.Init(0.3);
+    for (int k = 0; k < 500; ++k) {
+      const double r = k < 250 ? 1.0 : -0.7, y = 0.2 * std::sin(0.05 * k);
+      ASSERT_EQ(mine.Step(r, y), design::ControllerUpdate(c, &ref, r, y).v) << tc.name << " " << k;
+    }
+  }
+}
+
+TEST(GenerateCode, ReportFiguresForTheLoop) {
+  const auto r = GenerateCode(TestInput(AdrcFirstOrder(), "adrc", Numeric::kQ31));
+  ASSERT_TRUE(r.loop);
+  EXPECT_TRUE(r.loop->passed);
+  EXPECT_TRUE(r.loop->poles_checked);
+  // q31 coefficients move the poles by ~1e-9: the radii agree to 1e-6.
+  EXPECT_NEAR(r.loop->spectral_radius_quantized, r.loop->spectral_radius_reference, 1e-6);
+  EXPECT_LT(r.loop->spectral_radius_reference, 1.0);
+  const auto j = r.ReportJson();
+  EXPECT_EQ(j["numeric"], "q31");
+  EXPECT_EQ(j["state_bytes"], 8);
+}
+
+}  // namespace
+}  // namespace qlcc::codegen
