@@ -1,0 +1,605 @@
+#include "compiler/design/design_controller.h"
+
+#include <algorithm>
+#include <cmath>
+#include <functional>
+#include <limits>
+#include <optional>
+
+#include <fmt/format.h>
+
+#include "compiler/design/sampled_closed_loop.h"
+#include "compiler/design/speed_search.h"
+#include "compiler/lti/numerical_error.h"
+
+namespace qlcc::design {
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+std::vector<double> DeclaredSteps(const Reference& reference) {
+  if (reference.kind != Reference::Kind::kStep) return {};
+  return verify::StepsToVerify(reference);
+}
+
+double MaxAbs(const std::vector<double>& v) {
+  double m = 0.0;
+  for (double x : v) m = std::max(m, std::abs(x));
+  return m;
+}
+
+// Fast verification options for the search (no trajectories, a coarse
+// frequency grid: only the effort and the specs are looked at).
+verify::VerifyOptions SearchVerifyOptions(const ControllerSpec& controller) {
+  verify::VerifyOptions o = verify::VerifyOptionsForController(controller);
+  o.keep_trajectories = false;
+  o.simulation.sub_steps = 2;
+  o.sampled_loop.frequency_points = 200;
+  return o;
+}
+
+// Effort inside the limits with the margin, for every run.
+bool EffortInside(const verify::Verification& v, double margin) {
+  for (const verify::StepRun& run : v.runs) {
+    if (run.effort.saturated_fraction > 0.0 || run.effort.limit_usage > 1.0 - margin) return false;
+  }
+  return true;
+}
+
+std::string Failures(const verify::Verification& v) {
+  std::string s;
+  for (const std::string& f : v.failures) s += (s.empty() ? "" : "; ") + f;
+  return s;
+}
+
+double WorstSettling(const verify::Verification& v) {
+  double ts = 0.0;
+  for (const auto& run : v.runs) ts = std::max(ts, run.response.settling_time_s);
+  return ts;
+}
+
+double MaxPoleModulus(const Eigen::VectorXcd& p) {
+  double m = 0.0;
+  for (Eigen::Index i = 0; i < p.size(); ++i) m = std::max(m, std::abs(p(i)));
+  return m;
+}
+
+// ---------------------------------------------------------------------------
+// Servo.
+
+struct ServoFamily {
+  const Problem& problem;
+  const DesignOptions& options;
+  DominantPair pair;
+  double sample_time;
+  double gain_boost = 1.0;
+
+  ServoDesign Build(double scale) const {
+    const int n = problem.plant_ss.order();
+    const Eigen::VectorXcd poles = SelectClosedLoopPoles(pair, scale, n + 1, options.poles);
+    const Eigen::VectorXcd obs =
+        options.servo_observer_ratio * SelectClosedLoopPoles(pair, scale, n, options.poles);
+    ServoOptions so = options.servo;
+    so.gain_boost = gain_boost;
+    return DesignServo(problem.plant_ss, sample_time, problem.spec.saturation, poles, obs, so);
+  }
+  // Largest |pole| at scale 1 (the observer's fastest).
+  double FastestPoleAtUnitScale() const {
+    const int n = problem.plant_ss.order();
+    return options.servo_observer_ratio *
+           MaxPoleModulus(SelectClosedLoopPoles(pair, 1.0, std::max(n, 2), options.poles));
+  }
+};
+
+struct AdrcFamily {
+  const Problem& problem;
+  DominantPair pair;
+  double sample_time;
+  double ratio;
+
+  AdrcDesign Build(double scale) const {
+    AdrcOptions o;
+    o.b0 = problem.spec.controller.b0;
+    o.observer_bandwidth_ratio = ratio;
+    o.max_observer_bandwidth_ratio = ratio;  // no growth inside the search
+    return DesignAdrc(problem.plant_tf, problem.plant_ss, sample_time, problem.spec.saturation,
+                      scale * pair.wn, o);
+  }
+};
+
+struct Evaluated {
+  SpeedCandidate candidate;
+  std::optional<SampledQuasilinearResult> ql;
+};
+
+// The three admissibility checks shared by both architectures.
+Evaluated Check(const Problem& problem, const DiscreteController& c,
+                const lti::DiscreteStateSpace& plant_zoh, const RandomSignal& ref,
+                const std::vector<double>& steps) {
+  Evaluated e;
+  const ControllerSpec& cs = problem.spec.controller;
+  if (!lti::IsSchur(SampledClosedLoop(plant_zoh, c, 1.0).A)) {
+    e.candidate = {false, true, "stability"};
+    return e;
+  }
+  e.ql = SolveSampledQuasilinearGain(plant_zoh, c, ref, problem.plant_dc);
+  if (e.ql->principal.N < cs.n_min) {
+    e.candidate = {false, true, "quasilinear_gain"};
+    return e;
+  }
+  const verify::Verification v =
+      verify::VerifyDesign(problem.plant_ss, c, steps, problem.spec.specs, SearchVerifyOptions(cs));
+  if (!EffortInside(v, cs.effort_margin)) {
+    e.candidate = {false, true, "effort"};
+    return e;
+  }
+  e.candidate = {true, true, ""};
+  return e;
+}
+
+void Finish(const Problem& problem, const DiscreteController& c,
+            const lti::DiscreteStateSpace& plant_zoh, const std::vector<double>& steps,
+            DesignResult* r) {
+  r->controller = c;
+  r->quasilinear = SolveSampledQuasilinearGain(plant_zoh, c, r->reference_class, problem.plant_dc);
+  r->verification = verify::VerifyDesign(problem.plant_ss, c, steps, problem.spec.specs,
+                                         verify::VerifyOptionsForController(problem.spec.controller));
+  r->feasible = r->verification->meets_specs;
+  if (!r->feasible) {
+    r->reason = fmt::format(
+        "at the fastest speed that keeps the effort inside the limits (limited by {}) the "
+        "simulated loop misses the specs: {}; fastest settling time reached inside the limits: "
+        "{:.6g} s",
+        r->limiting_constraint, Failures(*r->verification), WorstSettling(*r->verification));
+  }
+}
+
+// When the fastest admissible speed misses a spec (e.g. the overshoot of a
+// non-minimum-phase loop grows with speed), slower speeds are tried in
+// geometric steps for the fastest one that meets every spec while staying
+// admissible. Returns that speed, or nullopt.
+std::optional<double> SlowerSpeedMeetingSpecs(
+    const Problem& problem, double fastest, double slowest,
+    const std::function<DiscreteController(double)>& build,
+    const lti::DiscreteStateSpace& plant_zoh, const RandomSignal& ref,
+    const std::vector<double>& steps) {
+  for (double s = fastest * 0.9; s >= slowest; s *= 0.9) {
+    try {
+      const DiscreteController c = build(s);
+      if (!Check(problem, c, plant_zoh, ref, steps).candidate.admissible) continue;
+      const verify::Verification v = verify::VerifyDesign(
+          problem.plant_ss, c, steps, problem.spec.specs, SearchVerifyOptions(problem.spec.controller));
+      if (v.meets_specs) return s;
+    } catch (const NumericalError&) {
+      continue;
+    }
+  }
+  return std::nullopt;
+}
+
+void DesignServoArchitecture(const Problem& problem, const DesignOptions& options,
+                             const std::vector<double>& steps, DesignResult* r) {
+  const double T = problem.spec.implementation->sample_time_s;
+  ServoFamily family{problem, options, r->pair, T};
+  const lti::DiscreteStateSpace plant_zoh = lti::DiscretizeZoh(problem.plant_ss, T);
+  r->speed_meaning = "scale of every pole (dominant wn x scale)";
+  const double max_scale = options.max_pole_times_sample / (T * family.FastestPoleAtUnitScale());
+
+  if (problem.spec.controller.intent == "boost") {
+    // Poles from the specs alone (scale 1), gains boosted by 1/N at the
+    // quasilinear solution of the boosted loop (fixed point b = 1/N(b)).
+    r->speed = 1.0;
+    r->limiting_constraint = "none (intent boost: saturation accepted)";
+    double boost = 1.0;
+    for (int it = 0; it < 50; ++it) {
+      family.gain_boost = boost;
+      const ServoDesign d = family.Build(1.0);
+      const SampledQuasilinearResult ql =
+          SolveSampledQuasilinearGain(plant_zoh, d.controller, r->reference_class, problem.plant_dc);
+      if (!(ql.principal.N > 0.0)) {
+        throw NumericalError("intent boost: the boosted servo loop has no quasilinear solution",
+                             "use intent \"inactive\" or slower specs");
+      }
+      const double next = 1.0 / ql.principal.N;
+      if (std::abs(next - boost) < 1e-9 * next) break;
+      boost = next;
+    }
+    family.gain_boost = boost;
+    r->gain_boost = boost;
+    r->servo = family.Build(1.0);
+    Finish(problem, r->servo->controller, plant_zoh, steps, r);
+    return;
+  }
+
+  SpeedSearchOptions so;
+  so.initial = std::min(1.0, max_scale);
+  so.max = max_scale;
+  so.min = std::min(so.initial, 1.0 / 64.0);
+  const SpeedSearchResult found = SearchFastestSpeed(
+      [&](double s) {
+        try {
+          const ServoDesign d = family.Build(s);
+          return Check(problem, d.controller, plant_zoh, r->reference_class, steps).candidate;
+        } catch (const NumericalError& e) {
+          return SpeedCandidate{false, true, std::string("numerical: ") + e.what()};
+        }
+      },
+      so);
+  r->evaluations = found.evaluations;
+  r->limiting_constraint = found.limiting;
+  if (!found.found) {
+    r->reason = fmt::format(
+        "no pole scale in [{:.4g}, {:.4g}] keeps the servo inside the limits (violated: {})",
+        so.min, so.max, found.limiting);
+    return;
+  }
+  r->speed = found.speed;
+  r->servo = family.Build(found.speed);
+  Finish(problem, r->servo->controller, plant_zoh, steps, r);
+  if (!r->feasible) {
+    const std::optional<double> slower = SlowerSpeedMeetingSpecs(
+        problem, found.speed, so.min,
+        [&](double s) { return family.Build(s).controller; }, plant_zoh, r->reference_class,
+        steps);
+    if (slower) {
+      r->limiting_constraint = "specs (the faster admissible designs miss one: " +
+                               Failures(*r->verification) + ")";
+      r->reason.clear();
+      r->speed = *slower;
+      r->servo = family.Build(*slower);
+      Finish(problem, r->servo->controller, plant_zoh, steps, r);
+    }
+  }
+}
+
+void DesignAdrcArchitecture(const Problem& problem, const DesignOptions& options,
+                            const std::vector<double>& steps, DesignResult* r) {
+  const double T = problem.spec.implementation->sample_time_s;
+  const lti::DiscreteStateSpace plant_zoh = lti::DiscretizeZoh(problem.plant_ss, T);
+  r->speed_meaning = "wc / wn (wc = speed x dominant wn, rad/s)";
+  const double ratio0 = problem.spec.controller.observer_bandwidth_ratio;
+  std::string notes;
+  // The observer ratio is grown (x1.5) only when the search at the given one
+  // finds no design that meets the specs; the report says so.
+  for (double ratio = ratio0; ratio <= 60.0; ratio *= 1.5) {
+    AdrcFamily family{problem, r->pair, T, ratio};
+    r->observer_ratio = ratio;
+    SpeedSearchOptions so;
+    so.max = options.max_pole_times_sample / (T * ratio * r->pair.wn);
+    so.initial = std::min(2.0, so.max);
+    so.min = std::min(so.initial, 1.0 / 8.0);
+    const SpeedSearchResult found = SearchFastestSpeed(
+        [&](double s) {
+          try {
+            const AdrcDesign d = family.Build(s);
+            return Check(problem, d.controller, plant_zoh, r->reference_class, steps).candidate;
+          } catch (const NumericalError& e) {
+            // DesignAdrc throws when the loop with the real plant is unstable:
+            // for an unstable plant that happens when wc is too small.
+            return SpeedCandidate{false, false, "stability"};
+          }
+        },
+        so);
+    r->evaluations += found.evaluations;
+    r->limiting_constraint = found.limiting;
+    if (!found.found) {
+      notes += fmt::format("observer ratio {:.4g}: no admissible wc (violated: {}); ", ratio,
+                           found.limiting);
+      continue;
+    }
+    r->speed = found.speed;
+    r->adrc = family.Build(found.speed);
+    Finish(problem, r->adrc->controller, plant_zoh, steps, r);
+    if (!r->feasible) {
+      const std::string missed = Failures(*r->verification);
+      const std::optional<double> slower = SlowerSpeedMeetingSpecs(
+          problem, found.speed, so.min, [&](double s) { return family.Build(s).controller; },
+          plant_zoh, r->reference_class, steps);
+      if (slower) {
+        r->reason.clear();
+        r->speed = *slower;
+        r->adrc = family.Build(*slower);
+        Finish(problem, r->adrc->controller, plant_zoh, steps, r);
+        if (r->feasible) {
+          r->limiting_constraint = "specs (the faster admissible designs miss one: " + missed + ")";
+        }
+      }
+    }
+    if (r->feasible) {
+      r->reason.clear();
+      if (ratio != ratio0) {
+        r->diagnostics.Warning("/controller/observer_bandwidth_ratio", "observer-ratio-raised",
+                               fmt::format("the observer ratio was raised from {:.4g} to {:.4g}: {}",
+                                           ratio0, ratio, notes),
+                               "set observer_bandwidth_ratio to the reported value");
+      }
+      return;
+    }
+    notes += fmt::format("observer ratio {:.4g}: {}; ", ratio, r->reason);
+  }
+  r->reason = "no ADRC design meets the specs inside the limits: " + notes;
+}
+
+}  // namespace
+
+StepExistence CheckStepExistence(const Problem& problem) {
+  StepExistence ex;
+  const Saturation& sat = problem.spec.saturation;
+  const lti::DcGain& dc = problem.plant_dc;
+  ex.steps = DeclaredSteps(problem.spec.reference);
+  if (dc.infinite) {
+    // A free integrator holds any output with zero input (section 3: always true).
+    ex.plant_dc_gain = dc.value * kInf;
+    ex.largest_positive_step = kInf;
+    ex.largest_negative_step = -kInf;
+    ex.steady_state_inputs.assign(ex.steps.size(), 0.0);
+    return ex;
+  }
+  const double P0 = dc.value;
+  ex.plant_dc_gain = P0;
+  if (P0 == 0.0) {
+    ex.exists = false;
+    ex.reason = "the plant has zero DC gain: no constant input holds a step";
+    return ex;
+  }
+  ex.largest_positive_step = P0 > 0 ? sat.max * P0 : sat.min * P0;
+  ex.largest_negative_step = P0 > 0 ? sat.min * P0 : sat.max * P0;
+  if (problem.spec.specs.steady_state_error && *problem.spec.specs.steady_state_error < 1.0) {
+    ex.existence_bound = ex.largest_positive_step / (1.0 - *problem.spec.specs.steady_state_error);
+  }
+  for (double r0 : ex.steps) {
+    const double u = r0 / P0;
+    ex.steady_state_inputs.push_back(u);
+    if (!(u > sat.min && u < sat.max) && ex.exists) {
+      ex.exists = false;
+      ex.reason = fmt::format(
+          "the step {:.6g} needs the steady-state input {:.6g} (= r0 / P0, P0 = {:.6g}), outside "
+          "the limits [{:.6g}, {:.6g}]: the largest trackable steps are {:.6g} and {:.6g}",
+          r0, u, P0, sat.min, sat.max, ex.largest_positive_step, ex.largest_negative_step);
+    }
+  }
+  return ex;
+}
+
+DesignResult DesignController(const Problem& problem, const DesignOptions& options) {
+  DesignResult r;
+  const Spec& spec = problem.spec;
+  r.architecture = spec.controller.architecture;
+  r.intent = spec.controller.intent;
+  r.effort_margin = spec.controller.effort_margin;
+  r.n_min = spec.controller.n_min;
+  r.far_pole_ratio = options.poles.far_pole_ratio;
+  r.observer_ratio = options.servo_observer_ratio;
+
+  // 1. Existence.
+  r.existence = CheckStepExistence(problem);
+  const std::vector<double> steps = r.existence.steps;
+  if (steps.empty()) {
+    r.diagnostics.Error("/reference", "design-needs-steps",
+                        "the servo and ADRC designs are specified by step references",
+                        "declare a step reference");
+    r.reason = "no step reference";
+    return r;
+  }
+  if (!r.existence.exists) {
+    r.reason = r.existence.reason;
+    r.diagnostics.Error("/reference", "infeasible", r.existence.reason,
+                        "reduce the step or widen the limits");
+    return r;
+  }
+  if (!spec.implementation || !(spec.implementation->sample_time_s > 0.0)) {
+    r.diagnostics.Error("/implementation/sample_time_s", "missing",
+                        "the design is made in discrete time and needs a sample time");
+    r.reason = "no sample time";
+    return r;
+  }
+  if (!spec.specs.settling_time_s && !spec.specs.rise_time_s) {
+    r.diagnostics.Error("/specs", "missing",
+                        "a settling or rise time is needed to choose the closed-loop speed");
+    r.reason = "no time spec";
+    return r;
+  }
+
+  // 2. Adjoint bandwidth and the reference class.
+  r.adjoint_bandwidth = qlc::ComputeAdjointBandwidth(spec.specs.overshoot_pct,
+                                                     spec.specs.settling_time_s,
+                                                     spec.specs.rise_time_s);
+  r.reference_class.sigma = MaxAbs(steps);
+  r.reference_class.bandwidth = r.adjoint_bandwidth->omega_a;
+  r.reference_class.mean = 0.0;
+  r.pair = DominantPairFromSpecs(spec.specs, options.poles);
+
+  // 3. The architecture.
+  try {
+    switch (spec.controller.architecture) {
+      case Architecture::kServo:
+        DesignServoArchitecture(problem, options, steps, &r);
+        break;
+      case Architecture::kAdrc:
+        if (spec.controller.intent == "boost") {
+          r.diagnostics.Warning("/controller/intent", "boost-not-for-adrc",
+                                "intent \"boost\" applies to the servo; the ADRC is designed "
+                                "with saturation inactive");
+        }
+        DesignAdrcArchitecture(problem, options, steps, &r);
+        break;
+      case Architecture::kTf:
+      case Architecture::kFixed:
+        r.diagnostics.Error("/controller/architecture", "not-implemented",
+                            "the tf and fixed architectures are not implemented yet");
+        r.reason = "architecture not implemented";
+        return r;
+    }
+  } catch (const NumericalError& e) {
+    r.diagnostics.Error("/controller", "numerical", e.what(), e.hint());
+    r.reason = e.what();
+    r.feasible = false;
+  }
+  if (!r.feasible && !r.reason.empty()) {
+    r.diagnostics.Error("/specs", "design-failed", r.reason);
+  }
+  return r;
+}
+
+// ---------------------------------------------------------------------------
+// JSON.
+
+namespace {
+
+nlohmann::json Num(double x) {
+  if (!std::isfinite(x)) return nullptr;
+  return x;
+}
+
+nlohmann::json Vec(const Eigen::Ref<const Eigen::VectorXd>& v) {
+  nlohmann::json a = nlohmann::json::array();
+  for (Eigen::Index i = 0; i < v.size(); ++i) a.push_back(Num(v(i)));
+  return a;
+}
+
+nlohmann::json Complex(const Eigen::VectorXcd& v) {
+  nlohmann::json a = nlohmann::json::array();
+  for (Eigen::Index i = 0; i < v.size(); ++i) a.push_back({Num(v(i).real()), Num(v(i).imag())});
+  return a;
+}
+
+nlohmann::json Mat(const Eigen::MatrixXd& m) {
+  nlohmann::json a = nlohmann::json::array();
+  for (Eigen::Index i = 0; i < m.rows(); ++i) a.push_back(Vec(m.row(i).transpose()));
+  return a;
+}
+
+const char* ArchitectureName(Architecture a) {
+  switch (a) {
+    case Architecture::kServo: return "servo";
+    case Architecture::kAdrc: return "adrc";
+    case Architecture::kTf: return "tf";
+    case Architecture::kFixed: return "fixed";
+  }
+  return "?";
+}
+
+}  // namespace
+
+nlohmann::json ToJson(const DesignResult& r) {
+  nlohmann::json d;
+  d["architecture"] = ArchitectureName(r.architecture);
+  d["intent"] = r.intent;
+  d["feasible"] = r.feasible;
+  d["reason"] = r.reason;
+  const StepExistence& ex = r.existence;
+  d["existence"] = {{"exists", ex.exists},
+                    {"steps", ex.steps},
+                    {"steady_state_inputs", ex.steady_state_inputs},
+                    {"largest_trackable_step",
+                     {{"positive", Num(ex.largest_positive_step)},
+                      {"negative", Num(ex.largest_negative_step)}}},
+                    {"existence_bound", ex.existence_bound ? Num(*ex.existence_bound) : nullptr},
+                    {"plant_dc_gain", Num(ex.plant_dc_gain)}};
+  if (r.adjoint_bandwidth) {
+    d["adjoint_bandwidth"] = {{"omega_a", r.adjoint_bandwidth->omega_a},
+                              {"zeta", r.adjoint_bandwidth->zeta},
+                              {"wn", r.adjoint_bandwidth->wn},
+                              {"binding", r.adjoint_bandwidth->binding}};
+    d["reference_class"] = {{"sigma_r", r.reference_class.sigma},
+                            {"bandwidth", r.reference_class.bandwidth}};
+    d["pole_selection"] = {{"zeta", r.pair.zeta},
+                           {"wn", r.pair.wn},
+                           {"wn_from", r.pair.wn_from},
+                           {"far_pole_ratio", r.far_pole_ratio},
+                           {"observer_ratio", r.observer_ratio}};
+  }
+  d["search"] = {{"speed", Num(r.speed)},
+                 {"speed_meaning", r.speed_meaning},
+                 {"limiting_constraint", r.limiting_constraint},
+                 {"evaluations", r.evaluations},
+                 {"effort_margin", r.effort_margin},
+                 {"n_min", r.n_min}};
+  if (r.servo) {
+    const ServoDesign& s = *r.servo;
+    d["servo"] = {{"K", Vec(s.K.transpose())},
+                  {"k_i", s.k_i},
+                  {"L", Vec(s.L)},
+                  {"k_aw", s.k_aw},
+                  {"observer_form", "current"},
+                  {"poles_s", Complex(s.poles_s)},
+                  {"poles_z", Complex(s.poles_z)},
+                  {"achieved_poles_z", Complex(s.achieved_poles_z)},
+                  {"observer_poles_s", Complex(s.observer_poles_s)},
+                  {"observer_poles_z", Complex(s.observer_poles_z)},
+                  {"achieved_observer_poles_z", Complex(s.achieved_observer_poles_z)},
+                  {"gain_boost", r.gain_boost}};
+  }
+  if (r.adrc) {
+    const AdrcDesign& a = *r.adrc;
+    d["adrc"] = {{"b0", a.b0},
+                 {"wc", a.wc},
+                 {"wo", a.wo},
+                 {"observer_bandwidth_ratio", a.observer_bandwidth_ratio},
+                 {"k", Vec(a.k)},
+                 {"l_continuous", Vec(a.l_continuous)},
+                 {"L", Vec(a.L)},
+                 {"observer_form", "current"},
+                 {"closed_loop_poles_s", Complex(a.closed_loop_poles_s)},
+                 {"closed_loop_poles_z", Complex(a.closed_loop_poles_z)}};
+  }
+  if (r.quasilinear) {
+    const SampledQuasilinearResult& q = *r.quasilinear;
+    nlohmann::json sols = nlohmann::json::array();
+    for (const auto& s : q.solutions) {
+      sols.push_back({{"N", s.N}, {"mu_u", Num(s.mu_u)}, {"sigma_u", Num(s.sigma_u)},
+                      {"sigma_e", Num(s.sigma_e)}});
+    }
+    d["quasilinear"] = {{"N", q.principal.N},
+                        {"mu_u", Num(q.principal.mu_u)},
+                        {"sigma_u", Num(q.principal.sigma_u)},
+                        {"sigma_e", Num(q.principal.sigma_e)},
+                        {"sigma_u_linear", Num(q.sigma_u_linear)},
+                        {"sigma_u_bound", Num(q.sigma_u_bound)},
+                        {"solutions", sols}};
+  }
+  if (r.controller) {
+    const DiscreteController& c = *r.controller;
+    d["controller"] = {{"order", c.order()},
+                       {"sample_time", c.sample_time},
+                       {"Ac", Mat(c.Ac)},
+                       {"Br", Vec(c.Br)},
+                       {"By", Vec(c.By)},
+                       {"Bv", Vec(c.Bv)},
+                       {"Cc", Vec(c.Cc.transpose())},
+                       {"Dr", c.Dr},
+                       {"Dy", c.Dy},
+                       {"init_per_y", Vec(c.init_per_y)},
+                       {"state_names", c.state_names},
+                       {"limits", {c.limits.min, c.limits.max}}};
+  }
+  if (r.verification) {
+    const verify::Verification& v = *r.verification;
+    d["margins"] = {{"phase_margin_deg", Num(v.sampled_loop.phase_margin_deg)},
+                    {"gain_margin_db", Num(v.sampled_loop.gain_margin_db)},
+                    {"lower_gain_margin_db", Num(v.sampled_loop.lower_gain_margin_db)},
+                    {"modulus_margin", Num(v.sampled_loop.modulus_margin)},
+                    {"max_pole_modulus", Num(v.sampled_loop.max_pole_modulus)}};
+    double max_abs_u = 0, min_u = kInf, max_u = -kInf, usage = 0, sat = 0, os = 0, ts = 0, tr = 0,
+           ess = 0;
+    for (const auto& run : v.runs) {
+      max_abs_u = std::max(max_abs_u, run.effort.max_abs_u);
+      min_u = std::min(min_u, run.effort.min_u);
+      max_u = std::max(max_u, run.effort.max_u);
+      usage = std::max(usage, run.effort.limit_usage);
+      sat = std::max(sat, run.effort.saturated_fraction);
+      os = std::max(os, run.response.overshoot_pct);
+      ts = std::max(ts, run.response.settling_time_s);
+      tr = std::max(tr, run.response.rise_time_s);
+      ess = std::max(ess, run.response.steady_state_error);
+    }
+    d["simulated"] = {{"max_abs_u", Num(max_abs_u)}, {"min_u", Num(min_u)},
+                      {"max_u", Num(max_u)},         {"limit_usage", Num(usage)},
+                      {"saturated_fraction", sat},   {"overshoot_pct", Num(os)},
+                      {"settling_time_s", Num(ts)},  {"rise_time_s", Num(tr)},
+                      {"steady_state_error", Num(ess)}, {"meets_specs", v.meets_specs}};
+  }
+  return nlohmann::json{{"design", d}};
+}
+
+}  // namespace qlcc::design

@@ -1,0 +1,82 @@
+#include "compiler/design/speed_search.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace qlcc::design {
+
+SpeedSearchResult SearchFastestSpeed(const std::function<SpeedCandidate(double)>& evaluate,
+                                     const SpeedSearchOptions& options) {
+  SpeedSearchResult result;
+  auto eval = [&](double s) {
+    ++result.evaluations;
+    return evaluate(s);
+  };
+  double s = std::clamp(options.initial, options.min, options.max);
+  SpeedCandidate c = eval(s);
+  // 1. The first admissible speed.
+  while (!c.admissible) {
+    const double next = c.too_fast ? s / 2.0 : s * 2.0;
+    if (next < options.min || next > options.max) {
+      // One last try at the bound itself.
+      const double bound = c.too_fast ? options.min : options.max;
+      if (bound == s) {
+        result.limiting = c.violated;
+        return result;
+      }
+      s = bound;
+      c = eval(s);
+      if (!c.admissible) {
+        result.limiting = c.violated;
+        return result;
+      }
+      break;
+    }
+    const bool was_too_fast = c.too_fast;
+    s = next;
+    c = eval(s);
+    if (!c.admissible && c.too_fast != was_too_fast) {
+      // Too slow below, too fast above: no admissible speed in between at
+      // this resolution; report the later violation.
+      result.limiting = c.violated;
+      return result;
+    }
+  }
+  // 2. Expand.
+  double lo = s, hi = 0.0;
+  std::string hi_violation;
+  while (true) {
+    if (lo >= options.max) {
+      result.found = true;
+      result.speed = lo;
+      result.limiting = "sample_rate";
+      return result;
+    }
+    const double next = std::min(2.0 * lo, options.max);
+    const SpeedCandidate cn = eval(next);
+    if (cn.admissible) {
+      lo = next;
+    } else {
+      hi = next;
+      hi_violation = cn.violated;
+      break;
+    }
+  }
+  // 3. Bisect.
+  while (hi / lo > 1.0 + options.rel_tol) {
+    const double mid = std::sqrt(lo * hi);
+    const SpeedCandidate cm = eval(mid);
+    if (cm.admissible) {
+      lo = mid;
+    } else {
+      hi = mid;
+      hi_violation = cm.violated;
+    }
+  }
+  result.found = true;
+  result.speed = lo;
+  result.limiting = hi_violation;
+  return result;
+}
+
+}  // namespace qlcc::design

@@ -1,0 +1,44 @@
+#pragma once
+// Search of the fastest admissible speed of a design family (issue 4): one
+// speed parameter s (a multiple of the closed-loop poles, or ADRC's wc), an
+// evaluation that says whether the design at s is admissible (effort inside
+// the limits, quasilinear N >= n_min, stable, inside the sampling range) and,
+// when it is not, whether s was too fast or too slow.
+//
+//   1. from s0, step by factors of 2 (down when too fast, up when too slow)
+//      to the first admissible s;
+//   2. double s while admissible, to the first inadmissible one (or s_max);
+//   3. bisect (geometric mean) between the last admissible and the first
+//      inadmissible s until they differ by rel_tol.
+// The result is the last admissible s and the constraint that stopped it
+// ("limiting"): the violation at the first inadmissible speed above it, or
+// "sample_rate" when s_max itself is admissible.
+#include <functional>
+#include <string>
+
+namespace qlcc::design {
+
+struct SpeedCandidate {
+  bool admissible = false;
+  bool too_fast = true;   // when not admissible: true = slow down, false = speed up
+  std::string violated;   // e.g. "effort", "quasilinear_gain", "stability"
+};
+
+struct SpeedSearchOptions {
+  double initial = 1.0;
+  double min = 1.0 / 64.0;
+  double max = 64.0;
+  double rel_tol = 2e-3;
+};
+
+struct SpeedSearchResult {
+  bool found = false;
+  double speed = 0.0;
+  std::string limiting;    // the constraint above `speed`
+  int evaluations = 0;
+};
+
+SpeedSearchResult SearchFastestSpeed(const std::function<SpeedCandidate(double)>& evaluate,
+                                     const SpeedSearchOptions& options = {});
+
+}  // namespace qlcc::design

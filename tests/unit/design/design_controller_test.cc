@@ -1,0 +1,114 @@
+#include "compiler/design/design_controller.h"
+
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+#include "design_test_plants.h"
+
+namespace qlcc::design {
+namespace {
+
+// Every spec met in the simulated saturated sampled loop (compiler/verify),
+// for both step signs, with the effort strictly inside the limits (margin 10 %).
+void ExpectMeetsEverySpecInsideTheLimits(const DesignResult& r, double margin) {
+  ASSERT_TRUE(r.feasible) << r.reason;
+  ASSERT_TRUE(r.verification.has_value());
+  const verify::Verification& v = *r.verification;
+  ASSERT_EQ(v.runs.size(), 2u);
+  EXPECT_GT(v.runs[0].step * v.runs[1].step, 0.0 - 1e300);  // both runs present
+  EXPECT_LT(v.runs[0].step * v.runs[1].step, 0.0);           // opposite signs
+  for (const verify::StepRun& run : v.runs) {
+    EXPECT_TRUE(run.meets_specs) << "step " << run.step;
+    EXPECT_EQ(run.effort.saturated_fraction, 0.0);
+    EXPECT_LE(run.effort.limit_usage, 1.0 - margin + 1e-12);
+    EXPECT_LE(run.response.overshoot_pct, 5.0);
+    EXPECT_LE(run.response.settling_time_s, 0.15);
+    EXPECT_LE(run.response.steady_state_error, 0.01);
+  }
+  ASSERT_TRUE(r.quasilinear.has_value());
+  EXPECT_GE(r.quasilinear->principal.N, 0.99);
+}
+
+TEST(DesignController, MaglevServoMeetsTheSpecsWithoutSaturating) {
+  const DesignResult r = DesignController(testing::MaglevProblem(Architecture::kServo));
+  ExpectMeetsEverySpecInsideTheLimits(r, 0.1);
+  EXPECT_EQ(r.limiting_constraint, "effort");
+  ASSERT_TRUE(r.servo.has_value());
+  const nlohmann::json j = ToJson(r);
+  EXPECT_EQ(j["design"]["architecture"], "servo");
+  EXPECT_EQ(j["design"]["servo"]["observer_form"], "current");
+}
+
+TEST(DesignController, MaglevAdrcMeetsTheSpecsWithoutSaturating) {
+  const DesignResult r = DesignController(testing::MaglevProblem(Architecture::kAdrc));
+  ExpectMeetsEverySpecInsideTheLimits(r, 0.1);
+  ASSERT_TRUE(r.adrc.has_value());
+  EXPECT_DOUBLE_EQ(r.adrc->b0, -3473120.0);
+  EXPECT_TRUE(r.adrc->stable);
+  // The initial kick of u is Dr r = k1 r / b0 = wc^3 r / b0: the effort bound
+  // |wc^3 * 2 / b0| <= 0.9 * 1.2 caps wc (the search is limited by effort).
+  EXPECT_LE(std::pow(r.adrc->wc, 3) * 2.0 / 3473120.0, 0.9 * 1.2 + 1e-9);
+}
+
+// The seed's problem as stated (metres, unit step, |u| <= 18): infeasible;
+// the largest trackable step is 18 P0 with P0 = 3473.12 / 208362.7 (section 8).
+TEST(DesignController, SeedProblemIsInfeasibleWithLargestStep) {
+  const auto g = lti::MakeTransferFunction(
+      Eigen::VectorXd::Constant(1, -3473.12),
+      (Eigen::VectorXd(4) << 1, 212.615, -980, -208362.7).finished());
+  const Problem p = testing::MakeProblem(g, {-18, 18}, 1.0, 5.0, 0.4, 0.0002, Architecture::kServo);
+  const DesignResult r = DesignController(p);
+  EXPECT_FALSE(r.feasible);
+  EXPECT_FALSE(r.existence.exists);
+  const double P0 = 3473.12 / 208362.7;
+  EXPECT_NEAR(r.existence.largest_positive_step, 18.0 * P0, 1e-12);
+  EXPECT_NEAR(r.existence.largest_positive_step, 0.300, 5e-4);
+  EXPECT_TRUE(r.diagnostics.HasErrors());
+  EXPECT_NE(r.reason.find("largest trackable"), std::string::npos);
+}
+
+// A free integrator, G = 10/(s (s + 10)), symmetric limits.
+TEST(DesignController, FreeIntegratorServo) {
+  const auto g = lti::MakeTransferFunction(Eigen::VectorXd::Constant(1, 10.0),
+                                           (Eigen::VectorXd(3) << 1, 10, 0).finished());
+  const Problem p = testing::MakeProblem(g, {-1, 1}, 0.3, 5.0, 3.0, 0.01, Architecture::kServo);
+  const DesignResult r = DesignController(p);
+  ASSERT_TRUE(r.feasible) << r.reason;
+  EXPECT_TRUE(std::isinf(r.existence.largest_positive_step));
+  for (const auto& run : r.verification->runs) EXPECT_LE(run.effort.limit_usage, 0.9 + 1e-12);
+}
+
+// Non-minimum phase, G = (2 - s)/((s + 1)(s + 3)), asymmetric limits [-1.5, 3].
+// (With [-0.5, 1.5] the quasilinear criterion N >= 0.99 fails at every speed:
+// sigma_u >= sigma_r / P0 = 0.3 at low frequency while N >= 0.99 needs
+// sigma_u <~ 0.5 / 2.58.)
+TEST(DesignController, NonMinimumPhaseServoWithAsymmetricLimits) {
+  const auto g = lti::MakeTransferFunction((Eigen::VectorXd(2) << -1, 2).finished(),
+                                           (Eigen::VectorXd(3) << 1, 4, 3).finished());
+  // Steps +-0.2 need u_ss = +-0.3 (P0 = 2/3).
+  Problem p = testing::MakeProblem(g, {-1.5, 3.0}, 0.2, 10.0, 6.0, 0.01, Architecture::kServo);
+  const DesignResult r = DesignController(p);
+  ASSERT_TRUE(r.feasible) << r.reason;
+  for (const auto& run : r.verification->runs) {
+    EXPECT_EQ(run.effort.saturated_fraction, 0.0);
+    EXPECT_LE(run.effort.limit_usage, 0.9 + 1e-12);
+  }
+  // The step that needs u_ss = r0/P0 outside [-1.5, 3] is refused (P0 = 2/3).
+  p.spec.reference.step_max = 1.2;  // -1.2 needs u = -1.8 < -1.5
+  const DesignResult bad = DesignController(p);
+  EXPECT_FALSE(bad.existence.exists);
+  EXPECT_NEAR(bad.existence.largest_negative_step, -1.5 * 2.0 / 3.0, 1e-12);
+  EXPECT_NEAR(bad.existence.largest_positive_step, 3.0 * 2.0 / 3.0, 1e-12);
+}
+
+TEST(DesignController, TfArchitectureIsNotImplementedYet) {
+  Problem p = testing::MaglevProblem(Architecture::kTf);
+  const DesignResult r = DesignController(p);
+  EXPECT_FALSE(r.feasible);
+  ASSERT_FALSE(r.diagnostics.items().empty());
+  EXPECT_EQ(r.diagnostics.items().back().code, "not-implemented");
+}
+
+}  // namespace
+}  // namespace qlcc::design
