@@ -103,8 +103,7 @@ class Writer {
     for (char c : s) {
       switch (c) {
         case '|': out += "\\|"; break;
-        case '<': out += "&lt;"; break;
-        case '>': out += "&gt;"; break;
+        case '<': out += "&lt;"; break;  // no HTML from a spec string; '>' alone is harmless
         case '\n': case '\r': out += ' '; break;
         default: out += c;
       }
@@ -170,6 +169,9 @@ class Writer {
           if (Get(c, "met") == false)
             failed += fmt::format("{}{} = {} (required {})", failed.empty() ? " " : "; ",
                                   Text(Get(c, "name")), Num(c, "value"), Num(c, "required"));
+      const json& failures = At(r_, "/verification/failures");
+      if (failed.empty() && failures.is_array())
+        for (const json& f : failures) failed += (failed.empty() ? " " : "; ") + Text(f);
       out_ << (failed.empty() ? " see the comparison below" : failed) << ".";
       if (Get(v, "forced") == true) out_ << "  \n> C code was emitted anyway (forced); its header says so.";
       out_ << "\n";
@@ -279,6 +281,7 @@ class Writer {
     Row({"hi P0 / (1 - e_ss*)", Num(e, "bound")});
     if (e.contains("bound_negative")) Row({"lo P0 / (1 - e_ss*)", Num(e, "bound_negative")});
     Row({"controller exists", YesNo(Get(e, "exists"))});
+    if (Get(e, "reason").is_string()) out_ << "\n" << Text(Get(e, "reason")) << "\n";
   }
 
   void Adjoint() {
@@ -482,6 +485,8 @@ class Writer {
     Row({"controller state (bytes)", Num(c, "state_bytes")});
     if (c.contains("coefficient_bytes")) Row({"coefficients (bytes)", Num(c, "coefficient_bytes")});
     if (c.contains("instructions_per_step")) Row({"instructions per step", Num(c, "instructions_per_step")});
+    if (c.contains("multiply_accumulates_per_step"))
+      Row({"multiply-accumulates per step", Num(c, "multiply_accumulates_per_step")});
     const json& files = Get(c, "files");
     if (files.is_array() && !files.empty()) {
       out_ << "\n";

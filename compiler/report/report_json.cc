@@ -56,6 +56,11 @@ std::optional<double> ReadNumber(const nlohmann::json& document, const std::stri
 
 std::optional<std::complex<double>> ReadComplex(const nlohmann::json& value) {
   if (auto re = ReadNumber(value)) return std::complex<double>(*re, 0.0);
+  if (value.is_array() && value.size() == 2) {  // [re, im], as the design stage writes them
+    auto re = ReadNumber(value[0]), im = ReadNumber(value[1]);
+    if (re && im) return std::complex<double>(*re, *im);
+    return std::nullopt;
+  }
   if (!value.is_object()) return std::nullopt;
   auto re = ReadNumber(value, "re");
   auto im = ReadNumber(value, "im");

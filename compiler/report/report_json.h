@@ -33,7 +33,7 @@ std::optional<double> ReadNumber(const nlohmann::json& value);
 // document[key] through ReadNumber; nullopt when document is not an object
 // or has no such key.
 std::optional<double> ReadNumber(const nlohmann::json& document, const std::string& key);
-// {"re", "im"} or a plain number (real).
+// {"re", "im"}, [re, im] or a plain number (real).
 std::optional<std::complex<double>> ReadComplex(const nlohmann::json& value);
 // document at a JSON pointer ("/design/gains"); nullptr json when absent.
 const nlohmann::json& At(const nlohmann::json& document, const std::string& pointer);

@@ -4,6 +4,7 @@
 
 #include "compiler/report/markdown_report.h"
 #include "compiler/report/report_json.h"
+#include "compiler/report/stage_layouts.h"
 #include "compiler/report/svg_plot.h"
 
 #ifndef QLCC_VERSION
@@ -93,7 +94,7 @@ json Comparison(const json& doc) {
 }  // namespace
 
 json CompleteReport(const json& document, const std::vector<NamedPlot>& plots) {
-  json doc = document.is_object() ? document : json::object();
+  json doc = LiftStageLayouts(document);
   doc["report_version"] = 1;
   doc["generator"] = {{"name", "qlcc"}, {"version", QLCC_VERSION}};
   // The contract's sections are always present; a stage that did not run is null.

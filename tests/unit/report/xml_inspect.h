@@ -216,11 +216,12 @@ inline std::vector<std::pair<double, double>> PolylinePoints(const XmlElement& p
   std::vector<std::pair<double, double>> pts;
   const std::string s = polyline.attr("points");
   std::size_t i = 0;
+  // PLplot wraps long point lists over several lines.
   while (i < s.size()) {
-    while (i < s.size() && s[i] == ' ') ++i;
+    while (i < s.size() && std::isspace(static_cast<unsigned char>(s[i]))) ++i;
     if (i >= s.size()) break;
     std::size_t comma = s.find(',', i);
-    std::size_t space = s.find(' ', comma);
+    std::size_t space = s.find_first_of(" \t\r\n", comma);
     if (comma == std::string::npos) throw XmlError("bad points attribute");
     double x = std::stod(s.substr(i, comma - i));
     double y = std::stod(s.substr(comma + 1, space == std::string::npos ? std::string::npos : space - comma - 1));

@@ -1,0 +1,29 @@
+# Report checks that run outside C++: report.json against the JSON Schema
+# (python3-jsonschema of Debian's /usr/bin/python3), the SVG plots parsed as
+# XML and rendered to PNG by rsvg-convert (librsvg2-bin), and byte-identical
+# output across two processes. The sample report is the one of
+# tests/unit/report/sample_report.h, written by report_sample_writer.
+find_program(QLCC_SYSTEM_PYTHON python3 PATHS /usr/bin NO_DEFAULT_PATH)
+qlcc_require(QLCC_SYSTEM_PYTHON python3-jsonschema "/usr/bin/python3 (with python3-jsonschema)")
+find_program(QLCC_RSVG_CONVERT rsvg-convert)
+qlcc_require(QLCC_RSVG_CONVERT librsvg2-bin "rsvg-convert")
+
+add_executable(report_sample_writer write_sample_report.cc)
+target_link_libraries(report_sample_writer PRIVATE qlcc_report)
+
+set(out ${CMAKE_CURRENT_BINARY_DIR}/sample)
+set(check ${CMAKE_CURRENT_SOURCE_DIR}/check_report.py)
+add_test(NAME report_sample_write COMMAND report_sample_writer ${out}/first)
+add_test(NAME report_sample_write_again COMMAND report_sample_writer ${out}/second)
+add_test(NAME report_infeasible_write COMMAND report_sample_writer ${out}/infeasible infeasible)
+set_tests_properties(report_sample_write report_sample_write_again report_infeasible_write
+  PROPERTIES FIXTURES_SETUP report_sample)
+
+add_test(NAME report_json_schema
+  COMMAND ${QLCC_SYSTEM_PYTHON} ${check} schema ${PROJECT_SOURCE_DIR}/dsl-spec/report.schema.json
+          ${out}/first ${out}/infeasible)
+add_test(NAME report_svg_well_formed COMMAND ${QLCC_SYSTEM_PYTHON} ${check} svg ${out}/first)
+add_test(NAME report_svg_to_png COMMAND ${QLCC_SYSTEM_PYTHON} ${check} png ${QLCC_RSVG_CONVERT} ${out}/first)
+add_test(NAME report_deterministic COMMAND ${QLCC_SYSTEM_PYTHON} ${check} same ${out}/first ${out}/second)
+set_tests_properties(report_json_schema report_svg_well_formed report_svg_to_png report_deterministic
+  PROPERTIES FIXTURES_REQUIRED report_sample)

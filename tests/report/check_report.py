@@ -1,0 +1,146 @@
+#!/usr/bin/python3
+"""Checks of a written report folder (see CMakeLists.txt beside this file).
+
+  check_report.py schema SCHEMA DIR...   report.json of each DIR validates; a
+                                         report without a required key does not
+  check_report.py svg DIR                every listed plot is well-formed SVG with
+                                         polylines and its axis labels
+  check_report.py png RSVG_CONVERT DIR   each plot converts to a non-trivial PNG
+  check_report.py same DIR1 DIR2         the two folders are byte-identical
+"""
+import copy
+import json
+import os
+import struct
+import subprocess
+import sys
+import tempfile
+import xml.etree.ElementTree as ET
+
+import jsonschema
+
+SVG = "{http://www.w3.org/2000/svg}"
+
+# Axis labels each plot must carry (with units), from compiler/report/report_plots.cc.
+LABELS = {
+    "step_response.svg": ["time t (s)", "output y (m)"],
+    "control_effort.svg": ["time t (s)", "actuator input (V)", "umax = 5", "umin = -5"],
+    "s_root_locus.svg": ["Re(s) (rad/s)", "Im(s) (rad/s)"],
+    "tracking_error_locus.svg": ["controller gain K on GC (dimensionless)"],
+    "u_histogram.svg": ["controller output u (V)", "probability density (1/V)"],
+}
+
+
+def fail(message):
+    print("FAIL: " + message)
+    sys.exit(1)
+
+
+def load(folder):
+    with open(os.path.join(folder, "report.json"), encoding="utf-8") as f:
+        return json.load(f)
+
+
+def check_schema(schema_path, folders):
+    with open(schema_path, encoding="utf-8") as f:
+        schema = json.load(f)
+    jsonschema.Draft202012Validator.check_schema(schema)
+    validator = jsonschema.Draft202012Validator(schema)
+    for folder in folders:
+        report = load(folder)
+        errors = sorted(validator.iter_errors(report), key=lambda e: list(e.path))
+        for e in errors:
+            print("%s: /%s: %s" % (folder, "/".join(map(str, e.path)), e.message))
+        if errors:
+            fail("%s/report.json does not match the schema" % folder)
+    # The schema can fail: a report without verification, with a number as
+    # "infinity" or with a bad plot name is rejected.
+    report = load(folders[0])
+    for mutate in (lambda r: r.pop("verification"),
+                   lambda r: r["existence"].__setitem__("C0", "infinity"),
+                   lambda r: r["verification"].pop("saturated_fraction"),
+                   lambda r: r["plots"].append({"file": "../x.svg", "caption": ""})):
+        bad = copy.deepcopy(report)
+        mutate(bad)
+        if validator.is_valid(bad):
+            fail("the schema accepts a broken report")
+    print("%d passed, 0 failed" % (len(folders) + 4))
+
+
+def text_of(element):
+    return "".join(element.itertext())
+
+
+def check_svg(folder):
+    report = load(folder)
+    plots = [p["file"] for p in report["plots"]]
+    if sorted(plots) != sorted(LABELS):
+        fail("plots listed: %s" % plots)
+    for name in plots:
+        root = ET.parse(os.path.join(folder, name)).getroot()  # raises on malformed XML
+        if root.tag != SVG + "svg":
+            fail("%s: root is %s" % (name, root.tag))
+        polylines = root.findall(".//" + SVG + "polyline")
+        if len(polylines) < 10:
+            fail("%s: only %d polylines" % (name, len(polylines)))
+        texts = [text_of(t) for t in root.iter(SVG + "text")]
+        for label in LABELS[name]:
+            if label not in texts:
+                fail("%s: no text %r among %s" % (name, label, texts))
+    md = open(os.path.join(folder, "report.md"), encoding="utf-8").read()
+    for name in plots:
+        if "](%s)" % name not in md:
+            fail("report.md does not link %s" % name)
+    print("%d passed, 0 failed" % len(plots))
+
+
+def png_size(path):
+    with open(path, "rb") as f:
+        head = f.read(24)
+    if head[:8] != b"\x89PNG\r\n\x1a\n" or head[12:16] != b"IHDR":
+        fail("%s is not a PNG" % path)
+    return struct.unpack(">II", head[16:24])
+
+
+def check_png(rsvg, folder):
+    report = load(folder)
+    with tempfile.TemporaryDirectory() as tmp:
+        for p in report["plots"]:
+            png = os.path.join(tmp, p["file"] + ".png")
+            subprocess.run([rsvg, os.path.join(folder, p["file"]), "-o", png], check=True)
+            width, height = png_size(png)
+            size = os.path.getsize(png)
+            # 900 x 500 pt at 96 dpi: 1200 x 667 px; a blank page compresses
+            # to a few kB, a plot with curves and text to tens of kB.
+            if width < 1000 or height < 500 or size < 15000:
+                fail("%s: %dx%d px, %d bytes" % (p["file"], width, height, size))
+    print("%d passed, 0 failed" % len(report["plots"]))
+
+
+def check_same(first, second):
+    names = sorted(os.listdir(first))
+    if names != sorted(os.listdir(second)):
+        fail("different files: %s / %s" % (names, sorted(os.listdir(second))))
+    for name in names:
+        with open(os.path.join(first, name), "rb") as a, open(os.path.join(second, name), "rb") as b:
+            if a.read() != b.read():
+                fail("%s differs between two runs" % name)
+    print("%d passed, 0 failed" % len(names))
+
+
+def main(argv):
+    if len(argv) >= 3 and argv[0] == "schema":
+        check_schema(argv[1], argv[2:])
+    elif len(argv) == 2 and argv[0] == "svg":
+        check_svg(argv[1])
+    elif len(argv) == 3 and argv[0] == "png":
+        check_png(argv[1], argv[2])
+    elif len(argv) == 3 and argv[0] == "same":
+        check_same(argv[1], argv[2])
+    else:
+        print(__doc__)
+        sys.exit(2)
+
+
+if __name__ == "__main__":
+    main(sys.argv[1:])

@@ -1,0 +1,139 @@
+#include "compiler/report/markdown_report.h"
+
+#include <fstream>
+#include <regex>
+#include <set>
+#include <sstream>
+
+#include <gtest/gtest.h>
+
+#include "compiler/report/write_report.h"
+#include "tests/unit/report/sample_report.h"
+
+namespace qlcc::report {
+namespace {
+
+using nlohmann::json;
+
+std::string Markdown(const json& document) { return RenderMarkdownReport(CompleteReport(document, {})); }
+
+std::vector<std::string> Lines(const std::string& text) {
+  std::vector<std::string> lines;
+  std::istringstream in(text);
+  for (std::string l; std::getline(in, l);) lines.push_back(l);
+  return lines;
+}
+
+// Position of every "## " heading, in order.
+std::vector<std::string> Headings(const std::string& md) {
+  std::vector<std::string> h;
+  for (const auto& l : Lines(md))
+    if (l.rfind("## ", 0) == 0) h.push_back(l.substr(3));
+  return h;
+}
+
+TEST(MarkdownReport, SectionsInPipelineOrderVerdictFirst) {
+  const auto sample = testing::MakeSampleReport();
+  const std::string md = Markdown(sample.document);
+  EXPECT_EQ(Headings(md), MarkdownSectionTitles());
+  EXPECT_EQ(MarkdownSectionTitles().front(), "Verdict");
+  auto lines = Lines(md);
+  ASSERT_GE(lines.size(), 3u);
+  EXPECT_EQ(lines[0], "# qlcc report: second-order servo");
+  EXPECT_EQ(lines[2], "## Verdict");  // no failure block for a good design
+  // The sample saturates (its simulated u leaves [-5, 5]): the verdict says so.
+  EXPECT_NE(md.find("| Is the actuator saturation reached? | **yes** ("), std::string::npos);
+  EXPECT_NE(md.find("| Are the specs met by the simulated saturated loop? | **yes** |"), std::string::npos);
+}
+
+TEST(MarkdownReport, InfeasibleSpecGivesTheReasonAtTheTop) {
+  const std::string md = Markdown(testing::MakeInfeasibleDocument());
+  auto lines = Lines(md);
+  ASSERT_GE(lines.size(), 3u);
+  // The bound hi P0 / (1 - e_ss*) = 5 / 0.99 = 5.0505 (qlc-theory.md section 3
+  // gives 5.05 for hi = 5, e_ss* = 1 %), below the step 6.
+  EXPECT_EQ(lines[2].rfind("> **No controller exists**: the largest step r0* = 6 exceeds hi P0 / (1 - e_ss*) = 5.0505", 0), 0u)
+      << lines[2];
+  EXPECT_EQ(Headings(md), MarkdownSectionTitles());
+  EXPECT_NE(md.find("| Can a controller exist? ("), std::string::npos);
+  // Stages that did not run are "Not applicable", not missing or crashing.
+  for (const char* why : {"no design was made", "the design was not verified", "no C code was generated",
+                          "the quasilinear analysis did not run"})
+    EXPECT_NE(md.find(std::string("Not applicable: ") + why), std::string::npos) << why;
+}
+
+TEST(MarkdownReport, DriverFailureAndFailedChecksComeFirst) {
+  json doc = testing::MakeSampleReport().document;
+  doc["failure"] = {{"stage", "design"}, {"message", "no speed meets N >= 0.99"}, {"hint", "relax the settling time"}};
+  auto lines = Lines(Markdown(doc));
+  EXPECT_EQ(lines[2], "> **Failed** (design): no speed meets N >= 0.99  ");
+  EXPECT_EQ(lines[3], "> Hint: relax the settling time");
+
+  json failed = testing::MakeSampleReport().document;
+  failed["verification"]["meets_specs"] = false;
+  failed["verification"]["checks"][1]["met"] = false;
+  failed["verification"]["checks"][1]["required"] = 1.0;
+  const std::string md = Markdown(failed);
+  lines = Lines(md);
+  EXPECT_EQ(lines[2].rfind("> **The design does not meet the specs** in simulation of the saturated loop: "
+                           "settling_time_s = ", 0), 0u) << lines[2];
+  EXPECT_NE(lines[2].find("(required 1)"), std::string::npos);
+}
+
+TEST(MarkdownReport, EmptyDocumentRendersEverySectionAsNotApplicable) {
+  const std::string md = Markdown(json::object());
+  EXPECT_EQ(Headings(md), MarkdownSectionTitles());
+  EXPECT_NE(md.find("| Can a controller exist? ("), std::string::npos);
+  EXPECT_NE(md.find("not checked"), std::string::npos);
+  EXPECT_EQ(RenderMarkdownReport(json(nullptr)).substr(0, 13), "# qlcc report");
+}
+
+TEST(MarkdownReport, NumbersRoundedForReadingJsonExact) {
+  const auto sample = testing::MakeSampleReport();
+  const json report = CompleteReport(sample.document, {});
+  const std::string md = RenderMarkdownReport(report);
+  EXPECT_NE(md.find("| hi P0 / (1 - e_ss*) | 5.0505 |"), std::string::npos);
+  EXPECT_EQ(report["existence"]["bound"].get<double>(), 5.0 / 0.99);
+  // Infinite C0 (integral action) is "inf" in both.
+  EXPECT_EQ(report["existence"]["C0"], "inf");
+  EXPECT_NE(md.find("| C0 (controller DC gain) | inf |"), std::string::npos);
+  // Counts are exact, not rounded to 5 digits.
+  EXPECT_NE(md.find("1000000 samples, seed 20261212"), std::string::npos);
+}
+
+TEST(MarkdownReport, TableCellsEscapePipesAndMarkup) {
+  const std::string md = Markdown(testing::MakeSampleReport().document);
+  EXPECT_NE(md.find("k1 = 47, k2 = 11.6, ki = 64 \\| same plant"), std::string::npos);
+  json doc = json::object();
+  doc["name"] = "<script>";
+  EXPECT_EQ(Lines(Markdown(doc))[0], "# qlcc report: &lt;script>");
+}
+
+TEST(MarkdownReport, TheoryLinksPointAtHeadingsOfTheShippedTheoryPage) {
+  const std::string md = Markdown(testing::MakeSampleReport().document);
+  std::ifstream in(std::string(QLCC_SOURCE_DIR) + "/dsl-spec/qlc-theory.md");
+  if (!in) GTEST_SKIP() << "dsl-spec/qlc-theory.md not shipped yet";
+  // GitHub's anchors of the page's "## N. ..." headings.
+  std::set<std::string> anchors;
+  for (std::string line; std::getline(in, line);) {
+    if (line.rfind("## ", 0) != 0) continue;
+    std::string slug;
+    for (char c : line.substr(3)) {
+      if (std::isalnum(static_cast<unsigned char>(c))) slug += static_cast<char>(std::tolower(c));
+      else if (c == ' ' || c == '-') slug += '-';
+      else if (c == '_') slug += c;
+    }
+    anchors.insert(slug);
+  }
+  std::regex link(R"(\[qlc-theory\.md section (\d+)\]\(qlc-theory\.md#([^)]+)\))");
+  int links = 0;
+  for (auto it = std::sregex_iterator(md.begin(), md.end(), link); it != std::sregex_iterator(); ++it) {
+    ++links;
+    EXPECT_TRUE(anchors.count((*it)[2])) << (*it)[2];
+    EXPECT_EQ((*it)[2].str().rfind((*it)[1].str() + "-", 0), 0u);  // section N links to heading N
+  }
+  EXPECT_GE(links, 8);
+}
+
+}  // namespace
+}  // namespace qlcc::report

@@ -1,0 +1,138 @@
+#include "compiler/report/report_plots.h"
+
+#include <cmath>
+#include <limits>
+#include <set>
+
+#include <gtest/gtest.h>
+
+#include "tests/unit/report/sample_report.h"
+#include "tests/unit/report/xml_inspect.h"
+
+namespace qlcc::report {
+namespace {
+
+using testing::ParseXml;
+using testing::PolylinePoints;
+using testing::PolylinesOfColor;
+using testing::SvgTexts;
+
+bool HasText(const testing::XmlElement& root, const std::string& s) {
+  for (const auto& t : SvgTexts(root))
+    if (t == s) return true;
+  return false;
+}
+
+int CountText(const testing::XmlElement& root, const std::string& s) {
+  int n = 0;
+  for (const auto& t : SvgTexts(root)) n += t == s;
+  return n;
+}
+
+TEST(ControlEffortFigure, LimitsDashedAndLabelledAboveAndBelowTheData) {
+  const auto sample = testing::MakeSampleReport();
+  const std::string svg = RenderSvg(ControlEffortFigure(*sample.plots.step, sample.plots.input_unit));
+  auto root = ParseXml(svg);
+  EXPECT_TRUE(HasText(*root, "time t (s)"));
+  EXPECT_TRUE(HasText(*root, "actuator input (V)"));
+  // "u#dmax#u = 5": PLplot writes the subscript as a nested tspan.
+  EXPECT_TRUE(HasText(*root, "umax = 5"));
+  EXPECT_TRUE(HasText(*root, "umin = -5"));
+  // Two dashed horizontal lines (many dash polylines at two heights); SVG y
+  // is flipped by the group transform, so u_max has the larger y.
+  std::set<double> heights;
+  auto dashes = PolylinesOfColor(*root, ReferenceLineColor());
+  ASSERT_GT(dashes.size(), 20u);
+  for (auto* d : dashes) {
+    auto pts = PolylinePoints(*d);
+    ASSERT_EQ(pts.size(), 2u);
+    EXPECT_DOUBLE_EQ(pts[0].second, pts[1].second);
+    heights.insert(pts[0].second);
+  }
+  ASSERT_EQ(heights.size(), 2u);
+  // u of the positive step (colour 0) goes above u_max (it saturates): its
+  // highest SVG point is above the upper limit line.
+  double top = -1e300;
+  for (auto* p : PolylinesOfColor(*root, SeriesColors()[0]))
+    for (auto [x, y] : PolylinePoints(*p)) top = std::max(top, y);
+  EXPECT_GT(top, *heights.rbegin());
+  // u and v for both steps: colours 0, 1 (u) and the pale 9, 10 (v).
+  for (int c : {0, 1, 9, 10}) EXPECT_FALSE(PolylinesOfColor(*root, SeriesColors()[c]).empty()) << c;
+}
+
+TEST(StepResponseFigure, BothSignsAndReferences) {
+  const auto sample = testing::MakeSampleReport();
+  auto root = ParseXml(RenderSvg(StepResponseFigure(*sample.plots.step, sample.plots.output_unit)));
+  EXPECT_TRUE(HasText(*root, "output y (m)"));
+  EXPECT_TRUE(HasText(*root, "y, r0 = +4.5"));
+  EXPECT_TRUE(HasText(*root, "y, r0 = -4.5"));
+  EXPECT_FALSE(PolylinesOfColor(*root, SeriesColors()[0]).empty());
+  EXPECT_FALSE(PolylinesOfColor(*root, SeriesColors()[1]).empty());
+  EXPECT_FALSE(PolylinesOfColor(*root, SeriesColors()[8]).empty());  // r, dashed grey
+}
+
+TEST(SRootLocusFigure, MarksTerminationTruncationPolesAndZeros) {
+  auto sample = testing::MakeSampleReport();
+  RootLocusPlotData locus = *sample.plots.root_locus;
+  locus.truncation_points = {locus.s_branches[0][100], locus.s_branches[1][100]};
+  auto root = ParseXml(RenderSvg(SRootLocusFigure(locus)));
+  EXPECT_TRUE(HasText(*root, "Re(s) (rad/s)"));
+  EXPECT_TRUE(HasText(*root, "Im(s) (rad/s)"));
+  // One glyph per point plus one in the legend.
+  EXPECT_EQ(CountText(*root, "\xE2\x96\xA0"), static_cast<int>(locus.termination_points.size()) + 1);  // square
+  EXPECT_EQ(CountText(*root, "\xE2\x96\xB2"), 3);                                                     // triangle
+  EXPECT_EQ(CountText(*root, "\xC3\x97"), 3 + 1);  // poles 0, -0.2 +- 0.98j
+  EXPECT_EQ(CountText(*root, "\xE2\x97\x8B"), 1 + 1);  // zero -0.5
+  EXPECT_TRUE(HasText(*root, "termination (Ke*)"));
+  // The S-locus branches (colour 0): three polylines of 200 points each (the
+  // legend sample is a 2-point line).
+  int branches = 0;
+  for (auto* p : PolylinesOfColor(*root, SeriesColors()[0])) branches += PolylinePoints(*p).size() == 200;
+  EXPECT_EQ(branches, 3);
+}
+
+TEST(UHistogramFigure, DensityIntegratesToOneAndLimitsDrawn) {
+  const auto sample = testing::MakeSampleReport();
+  const HistogramPlotData& h = *sample.plots.u_histogram;
+  Figure f = UHistogramFigure(h, "V");
+  // Area under the histogram step line = 1 (counts / (total width)).
+  const PlotSeries& bars = f.series[0];
+  double area = 0;
+  for (std::size_t i = 1; i + 1 < bars.x.size(); i += 2) area += (bars.x[i + 1] - bars.x[i]) * bars.y[i];
+  EXPECT_NEAR(area, 1.0, 1e-12);
+  // The Gaussian: trapezoid integral over +-4 sigma and beyond ~ 1.
+  const PlotSeries& g = f.series[1];
+  double ga = 0;
+  for (std::size_t i = 1; i < g.x.size(); ++i) ga += 0.5 * (g.y[i] + g.y[i - 1]) * (g.x[i] - g.x[i - 1]);
+  EXPECT_NEAR(ga, 1.0, 1e-3);
+  auto root = ParseXml(RenderSvg(f));
+  EXPECT_TRUE(HasText(*root, "controller output u (V)"));
+  EXPECT_TRUE(HasText(*root, "umax = 1"));
+  EXPECT_FALSE(PolylinesOfColor(*root, ReferenceLineColor()).empty());
+}
+
+TEST(TrackingErrorLocusFigure, SkipsNonFinitePointsOnTheLogAxis) {
+  TrackingErrorLocusPlotData d;
+  d.gain = {0.0, 0.1, 1.0, 10.0};
+  d.mu_e = {std::numeric_limits<double>::infinity(), 0.9, 0.5, 0.09};
+  Figure f = TrackingErrorLocusFigure(d, "V", "m");
+  ASSERT_EQ(f.series.size(), 1u);
+  EXPECT_EQ(f.series[0].x, (std::vector<double>{0.1, 1.0, 10.0}));
+  auto root = ParseXml(RenderSvg(f));
+  EXPECT_TRUE(HasText(*root, "mean tracking error \xCE\xBC" "e (m)"));
+  d.mu_e.pop_back();
+  EXPECT_THROW(TrackingErrorLocusFigure(d, "V", "m"), PlotError);
+}
+
+TEST(ReportPlots, OnlyThePlotsWithData) {
+  PlotData empty;
+  EXPECT_TRUE(ReportPlots(empty).empty());
+  auto sample = testing::MakeSampleReport();
+  sample.plots.root_locus.reset();
+  auto plots = ReportPlots(sample.plots);
+  ASSERT_EQ(plots.size(), 4u);
+  EXPECT_EQ(plots[2].file, "tracking_error_locus.svg");
+}
+
+}  // namespace
+}  // namespace qlcc::report
