@@ -11,6 +11,7 @@
 #include "compiler/design/sampled_closed_loop.h"
 #include "compiler/design/speed_search.h"
 #include "compiler/lti/numerical_error.h"
+#include "compiler/qlc/trackable_domain.h"
 
 namespace qlcc::design {
 namespace {
@@ -327,35 +328,34 @@ StepExistence CheckStepExistence(const Problem& problem) {
   const Saturation& sat = problem.spec.saturation;
   const lti::DcGain& dc = problem.plant_dc;
   ex.steps = DeclaredSteps(problem.spec.reference);
-  if (dc.infinite) {
-    // A free integrator holds any output with zero input (section 3: always true).
-    ex.plant_dc_gain = dc.value * kInf;
-    ex.largest_positive_step = kInf;
-    ex.largest_negative_step = -kInf;
-    ex.steady_state_inputs.assign(ex.steps.size(), 0.0);
-    return ex;
-  }
-  const double P0 = dc.value;
-  ex.plant_dc_gain = P0;
-  if (P0 == 0.0) {
-    ex.exists = false;
-    ex.reason = "the plant has zero DC gain: no constant input holds a step";
-    return ex;
-  }
-  ex.largest_positive_step = P0 > 0 ? sat.max * P0 : sat.min * P0;
-  ex.largest_negative_step = P0 > 0 ? sat.min * P0 : sat.max * P0;
-  if (problem.spec.specs.steady_state_error && *problem.spec.specs.steady_state_error < 1.0) {
-    ex.existence_bound = ex.largest_positive_step / (1.0 - *problem.spec.specs.steady_state_error);
+  ex.plant_dc_gain = qlc::DcGainValue(dc);
+  // Both architectures integrate the error (C0 = inf): the trackable domain
+  // is P0 [lo, hi] (qlc/trackable_domain.h).
+  lti::DcGain integral_action;
+  integral_action.infinite = true;
+  integral_action.value = 1.0;
+  integral_action.integrators = 1;
+  const qlc::TrackableDomain domain = qlc::ComputeTrackableDomain(dc, integral_action, sat);
+  ex.largest_positive_step = domain.max;
+  ex.largest_negative_step = domain.min;
+  if (!ex.steps.empty() && problem.spec.specs.steady_state_error &&
+      *problem.spec.specs.steady_state_error >= 0.0 && *problem.spec.specs.steady_state_error < 1.0) {
+    qlc::ExistenceOptions eo;
+    eo.steady_state_error = *problem.spec.specs.steady_state_error;
+    const qlc::Existence e = qlc::CheckControllerExistence(
+        dc, sat, problem.spec.reference.step_max,
+        problem.spec.reference.step_min.value_or(-problem.spec.reference.step_max), eo);
+    ex.existence_bound = e.max_step;
   }
   for (double r0 : ex.steps) {
-    const double u = r0 / P0;
+    const double u = dc.infinite ? 0.0 : (dc.value == 0.0 ? r0 * kInf : r0 / dc.value);
     ex.steady_state_inputs.push_back(u);
-    if (!(u > sat.min && u < sat.max) && ex.exists) {
+    if (!(r0 > domain.min && r0 < domain.max) && ex.exists) {
       ex.exists = false;
       ex.reason = fmt::format(
           "the step {:.6g} needs the steady-state input {:.6g} (= r0 / P0, P0 = {:.6g}), outside "
           "the limits [{:.6g}, {:.6g}]: the largest trackable steps are {:.6g} and {:.6g}",
-          r0, u, P0, sat.min, sat.max, ex.largest_positive_step, ex.largest_negative_step);
+          r0, u, ex.plant_dc_gain, sat.min, sat.max, domain.max, domain.min);
     }
   }
   return ex;

@@ -85,7 +85,9 @@ struct StepExistence {
   std::string reason;
 };
 
-// Section 3 for the declared steps and limits.
+// Section 3 for the declared steps and limits, from qlc/trackable_domain.h:
+// the trackable domain of a controller with integral action, P0 [lo, hi],
+// and the existence bound max_step = hi P0 / (1 - e_ss*).
 StepExistence CheckStepExistence(const Problem& problem);
 
 struct DesignResult {
