@@ -20,7 +20,9 @@ ComparisonRow Measure(const std::string& name, const std::string& note, const Pr
   verify::VerifyOptions o;
   o.require_unsaturated = false;  // measure, do not judge the effort
   o.keep_trajectories = false;
-  o.duration_s = std::max(1.0, 5.0 * problem.spec.specs.settling_time_s.value_or(0.2));
+  // Long enough for the seed controller's slow zero at s = -1.705 (time
+  // constant ~0.6 s) to settle, so its steady-state error is not a transient.
+  o.duration_s = std::max(5.0, 20.0 * problem.spec.specs.settling_time_s.value_or(0.2));
   try {
     const verify::Verification v = verify::VerifyDesign(
         problem.plant_ss, c, verify::StepsToVerify(problem.spec.reference), problem.spec.specs, o);
