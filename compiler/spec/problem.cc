@@ -1,6 +1,7 @@
 #include "compiler/spec/problem.h"
 
 #include "compiler/lti/polynomial.h"
+#include "compiler/spec/nonlinear_plant.h"
 
 namespace qlcc {
 
@@ -39,16 +40,16 @@ LowerResult Lower(const Spec& spec) {
       problem.plant_ss = *plant.ss;
       problem.plant_tf = lti::ToTransferFunction(problem.plant_ss);
       break;
-    case PlantSpec::Kind::kNonlinear:
-      // Hook for issue 7: compiler/spec/nonlinear_plant.* will parse the
-      // equations (GiNaC), solve for the equilibrium at the operating point,
-      // linearize there and fill plant_tf / plant_ss (scaled by
-      // output_scale). Until then a nonlinear plant cannot be lowered.
-      result.diagnostics.Error("/plant/nonlinear", "not-implemented",
-                               "nonlinear plants are lowered by compiler/spec/nonlinear_plant, "
-                               "which this qlcc does not have yet",
-                               "give the linearization as \"tf\", \"zpk\" or \"ss\" for now");
-      return result;
+    case PlantSpec::Kind::kNonlinear: {
+      // Issue 7: parse the equations, solve the equilibrium, linearize there
+      // (deviation variables, output scaled by output_scale).
+      LinearizationResult linearized = LinearizeNonlinearPlant(*plant.nonlinear);
+      result.diagnostics.Append(linearized.diagnostics);
+      if (!linearized.linearization) return result;
+      problem.plant_ss = linearized.linearization->model;
+      problem.plant_tf = lti::ToTransferFunction(problem.plant_ss);
+      break;
+    }
   }
   plant.tf = problem.plant_tf;
   problem.plant_dc = lti::ComputeDcGain(problem.plant_tf);

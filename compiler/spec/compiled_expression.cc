@@ -1,0 +1,159 @@
+#include "compiler/spec/compiled_expression.h"
+
+#include <array>
+#include <cmath>
+#include <cstdlib>
+#include <map>
+#include <sstream>
+#include <string>
+
+#include <fmt/format.h>
+
+#include "compiler/lti/numerical_error.h"
+
+namespace qlcc {
+namespace {
+
+std::string Print(const GiNaC::ex& e) {
+  std::ostringstream out;
+  out << e;
+  return out.str();
+}
+
+}  // namespace
+
+CompiledExpression CompiledExpression::Compile(const GiNaC::ex& e,
+                                               const std::vector<GiNaC::ex>& variables) {
+  GiNaC::exmap index_of;
+  for (std::size_t k = 0; k < variables.size(); ++k) index_of[variables[k]] = static_cast<int>(k);
+  CompiledExpression compiled;
+  compiled.Emit(e, index_of, 0);
+  return compiled;
+}
+
+void CompiledExpression::Emit(const GiNaC::ex& e, const GiNaC::exmap& index_of, int depth) {
+  max_stack_ = std::max(max_stack_, depth + 1);
+  if (GiNaC::is_a<GiNaC::numeric>(e) || GiNaC::is_a<GiNaC::constant>(e)) {
+    const GiNaC::ex value = e.evalf();
+    if (!GiNaC::is_a<GiNaC::numeric>(value) || !GiNaC::ex_to<GiNaC::numeric>(value).is_real())
+      throw NumericalError(fmt::format("the number {} is not real", Print(e)),
+                           "write the model in real arithmetic (the literal I is the imaginary unit)");
+    program_.push_back({Op::kConstant, 0, GiNaC::ex_to<GiNaC::numeric>(value).to_double()});
+    return;
+  }
+  if (GiNaC::is_a<GiNaC::symbol>(e)) {
+    auto it = index_of.find(e);
+    if (it == index_of.end())
+      throw NumericalError(fmt::format("the symbol {} has no value", Print(e)),
+                           "declare it as a state, the input or a parameter");
+    program_.push_back({Op::kVariable, GiNaC::ex_to<GiNaC::numeric>(it->second).to_int(), 0.0});
+    return;
+  }
+  if (GiNaC::is_a<GiNaC::add>(e) || GiNaC::is_a<GiNaC::mul>(e)) {
+    const int n = static_cast<int>(e.nops());
+    for (int k = 0; k < n; ++k) Emit(e.op(k), index_of, depth + k);
+    program_.push_back({GiNaC::is_a<GiNaC::add>(e) ? Op::kAdd : Op::kMul, n, 0.0});
+    return;
+  }
+  if (GiNaC::is_a<GiNaC::power>(e)) {
+    const GiNaC::ex exponent = e.op(1);
+    // Integer exponents (the common i^2, h^-3) by repeated multiplication:
+    // exact sign for negative bases, and much cheaper than std::pow.
+    if (GiNaC::is_a<GiNaC::numeric>(exponent) && GiNaC::ex_to<GiNaC::numeric>(exponent).is_integer() &&
+        std::abs(GiNaC::ex_to<GiNaC::numeric>(exponent).to_double()) <= 64) {
+      Emit(e.op(0), index_of, depth);
+      program_.push_back({Op::kIntPower, GiNaC::ex_to<GiNaC::numeric>(exponent).to_int(), 0.0});
+      return;
+    }
+    Emit(e.op(0), index_of, depth);
+    Emit(exponent, index_of, depth + 1);
+    program_.push_back({Op::kPower, 0, 0.0});
+    return;
+  }
+  if (GiNaC::is_a<GiNaC::function>(e) && e.nops() == 1) {
+    static const std::map<std::string, Op> kFunctions = {
+        {"sin", Op::kSin},     {"cos", Op::kCos},     {"tan", Op::kTan},     {"asin", Op::kAsin},
+        {"acos", Op::kAcos},   {"atan", Op::kAtan},   {"sinh", Op::kSinh},   {"cosh", Op::kCosh},
+        {"tanh", Op::kTanh},   {"asinh", Op::kAsinh}, {"acosh", Op::kAcosh}, {"atanh", Op::kAtanh},
+        {"exp", Op::kExp},     {"log", Op::kLog},     {"abs", Op::kAbs},
+    };
+    auto it = kFunctions.find(GiNaC::ex_to<GiNaC::function>(e).get_name());
+    if (it != kFunctions.end()) {
+      Emit(e.op(0), index_of, depth);
+      program_.push_back({it->second, 0, 0.0});
+      return;
+    }
+  }
+  throw NumericalError(fmt::format("cannot evaluate {} in real arithmetic", Print(e)),
+                       "use only + - * / ^ and the functions sin cos tan asin acos atan sinh "
+                       "cosh tanh asinh acosh atanh exp log sqrt abs");
+}
+
+double CompiledExpression::Evaluate(const double* values) const {
+  if (program_.empty()) return 0.0;
+  // The stack is tiny for any model a user writes; spill to the heap only
+  // for pathological nesting.
+  std::array<double, 64> small;
+  std::vector<double> large;
+  double* stack = small.data();
+  if (max_stack_ > static_cast<int>(small.size())) {
+    large.resize(max_stack_);
+    stack = large.data();
+  }
+  int top = 0;  // number of values on the stack
+  for (const Instruction& in : program_) {
+    switch (in.op) {
+      case Op::kConstant: stack[top++] = in.value; break;
+      case Op::kVariable: stack[top++] = values[in.arg]; break;
+      case Op::kAdd: {
+        double sum = 0.0;
+        for (int k = top - in.arg; k < top; ++k) sum += stack[k];
+        top -= in.arg;
+        stack[top++] = sum;
+        break;
+      }
+      case Op::kMul: {
+        double product = 1.0;
+        for (int k = top - in.arg; k < top; ++k) product *= stack[k];
+        top -= in.arg;
+        stack[top++] = product;
+        break;
+      }
+      case Op::kIntPower: {
+        const double base = stack[top - 1];
+        int n = std::abs(in.arg);
+        double result = 1.0, square = base;
+        while (n > 0) {
+          if (n & 1) result *= square;
+          square *= square;
+          n >>= 1;
+        }
+        stack[top - 1] = in.arg < 0 ? 1.0 / result : result;
+        break;
+      }
+      case Op::kPower: {
+        const double exponent = stack[--top];
+        stack[top - 1] = std::pow(stack[top - 1], exponent);
+        break;
+      }
+      case Op::kSin: stack[top - 1] = std::sin(stack[top - 1]); break;
+      case Op::kCos: stack[top - 1] = std::cos(stack[top - 1]); break;
+      case Op::kTan: stack[top - 1] = std::tan(stack[top - 1]); break;
+      case Op::kAsin: stack[top - 1] = std::asin(stack[top - 1]); break;
+      case Op::kAcos: stack[top - 1] = std::acos(stack[top - 1]); break;
+      case Op::kAtan: stack[top - 1] = std::atan(stack[top - 1]); break;
+      case Op::kSinh: stack[top - 1] = std::sinh(stack[top - 1]); break;
+      case Op::kCosh: stack[top - 1] = std::cosh(stack[top - 1]); break;
+      case Op::kTanh: stack[top - 1] = std::tanh(stack[top - 1]); break;
+      case Op::kAsinh: stack[top - 1] = std::asinh(stack[top - 1]); break;
+      case Op::kAcosh: stack[top - 1] = std::acosh(stack[top - 1]); break;
+      case Op::kAtanh: stack[top - 1] = std::atanh(stack[top - 1]); break;
+      case Op::kExp: stack[top - 1] = std::exp(stack[top - 1]); break;
+      case Op::kLog: stack[top - 1] = std::log(stack[top - 1]); break;
+      case Op::kAbs: stack[top - 1] = std::abs(stack[top - 1]); break;
+    }
+  }
+  return stack[0];
+}
+
+}  // namespace qlcc
