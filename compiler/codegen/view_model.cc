@@ -43,6 +43,7 @@ std::string CoefficientExpression(const std::string& prefix, const std::string& 
   if (matrix == "ac") return fmt::format("{}_ac[{}][{}]", prefix, row, col);
   if (matrix == "cc") return fmt::format("{}_cc[{}]", prefix, col);
   if (matrix == "dr" || matrix == "dy") return fmt::format("{}_{}", prefix, matrix);
+  if (matrix == "init") return fmt::format("{}_init_per_y[{}]", prefix, row);
   return fmt::format("{}_{}[{}]", prefix, matrix, row);
 }
 
@@ -104,12 +105,21 @@ void AddFloatModel(const ViewModelInput& in, json& m) {
   m["state_rows"] = rows;
 }
 
+// Fixed-point tables are one-dimensional (row-major), one per matrix that
+// has a coefficient in use, so no table or entry is left unused.
+std::string FlatCoefficientExpression(const std::string& prefix, const std::string& matrix, int row,
+                                      int col, int order) {
+  const std::string name = matrix == "init" ? "init_per_y" : matrix;
+  const int index = matrix == "ac" ? row * order + col : matrix == "cc" ? col : matrix == "dr" || matrix == "dy" ? 0 : row;
+  return fmt::format("{}_{}[{}]", prefix, name, index);
+}
+
 json FixedTerms(const FixedRow& row, const ViewModelInput& in, int order, const char* v_name) {
   json terms = json::array();
   for (const auto& t : row.terms) {
     std::string operand = OperandExpression(t.operand, order, v_name);
     if (std::string(v_name) == "y0" && t.operand == order + 1) operand = "y0";
-    terms.push_back({{"coef", CoefficientExpression(in.prefix, t.matrix, t.row, t.col)},
+    terms.push_back({{"coef", FlatCoefficientExpression(in.prefix, t.matrix, t.row, t.col, order)},
                      {"operand", operand},
                      {"shift", std::to_string(t.shift)}});
   }
@@ -185,24 +195,22 @@ void AddFixedModel(const ViewModelInput& in, json& m) {
                : fmt::format("{}: below the resolution, not used", Readable(e.value));
     return json{{"value", FormatIntLiteral(e.raw, fx.word_bits)}, {"comment", comment}};
   };
-  auto vector_json = [&](const std::string& name) {
-    json out = json::array();
-    for (const auto& e : tables[name]) out.push_back(entry_json(e));
-    return out;
-  };
-  json ac = json::array();
-  for (int i = 0; i < n; ++i) {
-    json row = json::array();
-    for (int j = 0; j < n; ++j) row.push_back(entry_json(tables["ac"][static_cast<size_t>(i * n + j)]));
-    ac.push_back({{"row", row}});
+  json coefficient_tables = json::array();
+  for (const char* name : {"ac", "br", "by", "bv", "cc", "dr", "dy", "init"}) {
+    const auto& entries = tables[name];
+    bool used = false;
+    json list = json::array();
+    for (const auto& e : entries) {
+      used = used || e.kept;
+      list.push_back(entry_json(e));
+    }
+    if (!used) continue;
+    const std::string c_name = std::string(name) == "init" ? "init_per_y" : name;
+    coefficient_tables.push_back({{"name", in.prefix + "_" + c_name},
+                                  {"size", std::to_string(entries.size())},
+                                  {"entries", list}});
   }
-  m["ac"] = ac;
-  for (const char* name : {"br", "by", "bv", "cc", "init"}) m[name] = vector_json(name);
-  m["dr"] = entry_json(tables["dr"][0])["value"];
-  m["dr_comment"] = entry_json(tables["dr"][0])["comment"];
-  m["dy"] = entry_json(tables["dy"][0])["value"];
-  m["dy_comment"] = entry_json(tables["dy"][0])["comment"];
-
+  m["coefficient_tables"] = coefficient_tables;
   m["u_terms"] = FixedTerms(fx.u_row, in, n, "v");
   m["u_store_shift"] = std::to_string(fx.u_row.store_shift);
   m["u_acc_frac_bits"] = std::to_string(fx.u_row.acc_frac_bits);

@@ -5,19 +5,13 @@
 #include "adrc_q15.h"
 #include "qlcc_fixed.h"
 
-static const int16_t adrc_q15_ac[2][2] = {
-  {
-    27926, /* 0.213061 = 27926 * 2^-17 */
-    20972, /* 0.01 = 20972 * 2^-21 */
-  },
-  {
-    -31707, /* -15.4818 = -31707 * 2^-11 */
-    16384, /* 1 = 16384 * 2^-14 */
-  },
-};
-static const int16_t adrc_q15_br[2] = {
-  0, /* 0: below the resolution, not used */
-  0, /* 0: below the resolution, not used */
+/* Coefficients, row-major; a table only when the step uses one of its
+ * entries (an entry below the resolution is 0 and not used). */
+static const int16_t adrc_q15_ac[4] = {
+  27926, /* 0.213061 = 27926 * 2^-17 */
+  20972, /* 0.01 = 20972 * 2^-21 */
+  -31707, /* -15.4818 = -31707 * 2^-11 */
+  16384, /* 1 = 16384 * 2^-14 */
 };
 static const int16_t adrc_q15_by[2] = {
   25786, /* 0.786939 = 25786 * 2^-15 */
@@ -31,21 +25,22 @@ static const int16_t adrc_q15_cc[2] = {
   -20480, /* -10 = -20480 * 2^-11 */
   -16384, /* -1 = -16384 * 2^-14 */
 };
-static const int16_t adrc_q15_init[2] = {
+static const int16_t adrc_q15_dr[1] = {
+  20480, /* 10 = 20480 * 2^-11 */
+};
+static const int16_t adrc_q15_init_per_y[2] = {
   16384, /* 1 = 16384 * 2^-14 */
   -16384, /* -1 = -16384 * 2^-14 */
 };
-static const int16_t adrc_q15_dr = 20480; /* 10 = 20480 * 2^-11 */
-static const int16_t adrc_q15_dy = 0; /* 0: below the resolution, not used */
 
 void adrc_q15_init(adrc_q15_state_t *s, int16_t y0) {
   int32_t acc;
 
   acc = 0;
-  acc += qlcc_mul_rshift_i16(adrc_q15_init[0], y0, 0);
+  acc += qlcc_mul_rshift_i16(adrc_q15_init_per_y[0], y0, 0);
   s->x[0] = qlcc_store_i16(acc, 16);
   acc = 0;
-  acc += qlcc_mul_rshift_i16(adrc_q15_init[1], y0, 0);
+  acc += qlcc_mul_rshift_i16(adrc_q15_init_per_y[1], y0, 0);
   s->x[1] = qlcc_store_i16(acc, 20);
 }
 
@@ -67,20 +62,20 @@ int16_t adrc_q15_step(adrc_q15_state_t *s, int16_t r, int16_t y) {
   acc = 0;
   acc += qlcc_mul_rshift_i16(adrc_q15_cc[0], s->x[0], 1);
   acc += qlcc_mul_rshift_i16(adrc_q15_cc[1], s->x[1], 0);
-  acc += qlcc_mul_rshift_i16(adrc_q15_dr, r, 4);
+  acc += qlcc_mul_rshift_i16(adrc_q15_dr[0], r, 4);
   u = qlcc_store_i16(acc, 7);
   v = qlcc_clamp_i16(u, ADRC_Q15_U_MIN, ADRC_Q15_U_MAX);
   /* x[0]: accumulator 27 fraction bits */
   acc = 0;
-  acc += qlcc_mul_rshift_i16(adrc_q15_ac[0][0], s->x[0], 1);
-  acc += qlcc_mul_rshift_i16(adrc_q15_ac[0][1], s->x[1], 1);
+  acc += qlcc_mul_rshift_i16(adrc_q15_ac[0], s->x[0], 1);
+  acc += qlcc_mul_rshift_i16(adrc_q15_ac[1], s->x[1], 1);
   acc += qlcc_mul_rshift_i16(adrc_q15_by[0], y, 1);
   acc += qlcc_mul_rshift_i16(adrc_q15_bv[0], v, 8);
   x_next[0] = qlcc_store_i16(acc, 16);
   /* x[1]: accumulator 21 fraction bits */
   acc = 0;
-  acc += qlcc_mul_rshift_i16(adrc_q15_ac[1][0], s->x[0], 1);
-  acc += qlcc_mul_rshift_i16(adrc_q15_ac[1][1], s->x[1], 0);
+  acc += qlcc_mul_rshift_i16(adrc_q15_ac[2], s->x[0], 1);
+  acc += qlcc_mul_rshift_i16(adrc_q15_ac[3], s->x[1], 0);
   acc += qlcc_mul_rshift_i16(adrc_q15_by[1], y, 3);
   x_next[1] = qlcc_store_i16(acc, 14);
   for (i = 0; i < ADRC_Q15_ORDER; ++i) s->x[i] = x_next[i];

@@ -5,19 +5,13 @@
 #include "adrc_q31.h"
 #include "qlcc_fixed.h"
 
-static const int32_t adrc_q31_ac[2][2] = {
-  {
-    1830182798, /* 0.213061 = 1830182798 * 2^-33 */
-    1374389535, /* 0.01 = 1374389535 * 2^-37 */
-  },
-  {
-    -2077933655, /* -15.4818 = -2077933655 * 2^-27 */
-    1073741824, /* 1 = 1073741824 * 2^-30 */
-  },
-};
-static const int32_t adrc_q31_br[2] = {
-  0, /* 0: below the resolution, not used */
-  0, /* 0: below the resolution, not used */
+/* Coefficients, row-major; a table only when the step uses one of its
+ * entries (an entry below the resolution is 0 and not used). */
+static const int32_t adrc_q31_ac[4] = {
+  1830182798, /* 0.213061 = 1830182798 * 2^-33 */
+  1374389535, /* 0.01 = 1374389535 * 2^-37 */
+  -2077933655, /* -15.4818 = -2077933655 * 2^-27 */
+  1073741824, /* 1 = 1073741824 * 2^-30 */
 };
 static const int32_t adrc_q31_by[2] = {
   1689937949, /* 0.786939 = 1689937949 * 2^-31 */
@@ -31,21 +25,22 @@ static const int32_t adrc_q31_cc[2] = {
   -1342177280, /* -10 = -1342177280 * 2^-27 */
   -1073741824, /* -1 = -1073741824 * 2^-30 */
 };
-static const int32_t adrc_q31_init[2] = {
+static const int32_t adrc_q31_dr[1] = {
+  1342177280, /* 10 = 1342177280 * 2^-27 */
+};
+static const int32_t adrc_q31_init_per_y[2] = {
   1073741824, /* 1 = 1073741824 * 2^-30 */
   -1073741824, /* -1 = -1073741824 * 2^-30 */
 };
-static const int32_t adrc_q31_dr = 1342177280; /* 10 = 1342177280 * 2^-27 */
-static const int32_t adrc_q31_dy = 0; /* 0: below the resolution, not used */
 
 void adrc_q31_init(adrc_q31_state_t *s, int32_t y0) {
   int64_t acc;
 
   acc = 0;
-  acc += qlcc_mul_rshift_i32(adrc_q31_init[0], y0, 0);
+  acc += qlcc_mul_rshift_i32(adrc_q31_init_per_y[0], y0, 0);
   s->x[0] = qlcc_store_i32(acc, 32);
   acc = 0;
-  acc += qlcc_mul_rshift_i32(adrc_q31_init[1], y0, 0);
+  acc += qlcc_mul_rshift_i32(adrc_q31_init_per_y[1], y0, 0);
   s->x[1] = qlcc_store_i32(acc, 36);
 }
 
@@ -67,20 +62,20 @@ int32_t adrc_q31_step(adrc_q31_state_t *s, int32_t r, int32_t y) {
   acc = 0;
   acc += qlcc_mul_rshift_i32(adrc_q31_cc[0], s->x[0], 1);
   acc += qlcc_mul_rshift_i32(adrc_q31_cc[1], s->x[1], 0);
-  acc += qlcc_mul_rshift_i32(adrc_q31_dr, r, 4);
+  acc += qlcc_mul_rshift_i32(adrc_q31_dr[0], r, 4);
   u = qlcc_store_i32(acc, 23);
   v = qlcc_clamp_i32(u, ADRC_Q31_U_MIN, ADRC_Q31_U_MAX);
   /* x[0]: accumulator 59 fraction bits */
   acc = 0;
-  acc += qlcc_mul_rshift_i32(adrc_q31_ac[0][0], s->x[0], 1);
-  acc += qlcc_mul_rshift_i32(adrc_q31_ac[0][1], s->x[1], 1);
+  acc += qlcc_mul_rshift_i32(adrc_q31_ac[0], s->x[0], 1);
+  acc += qlcc_mul_rshift_i32(adrc_q31_ac[1], s->x[1], 1);
   acc += qlcc_mul_rshift_i32(adrc_q31_by[0], y, 1);
   acc += qlcc_mul_rshift_i32(adrc_q31_bv[0], v, 8);
   x_next[0] = qlcc_store_i32(acc, 32);
   /* x[1]: accumulator 53 fraction bits */
   acc = 0;
-  acc += qlcc_mul_rshift_i32(adrc_q31_ac[1][0], s->x[0], 1);
-  acc += qlcc_mul_rshift_i32(adrc_q31_ac[1][1], s->x[1], 0);
+  acc += qlcc_mul_rshift_i32(adrc_q31_ac[2], s->x[0], 1);
+  acc += qlcc_mul_rshift_i32(adrc_q31_ac[3], s->x[1], 0);
   acc += qlcc_mul_rshift_i32(adrc_q31_by[1], y, 3);
   x_next[1] = qlcc_store_i32(acc, 30);
   for (i = 0; i < ADRC_Q31_ORDER; ++i) s->x[i] = x_next[i];

@@ -5,9 +5,14 @@
 #include "gain_q15.h"
 #include "qlcc_fixed.h"
 
-
-static const int16_t gain_q15_dr = 26214; /* 0.8 = 26214 * 2^-15 */
-static const int16_t gain_q15_dy = -26214; /* -0.8 = -26214 * 2^-15 */
+/* Coefficients, row-major; a table only when the step uses one of its
+ * entries (an entry below the resolution is 0 and not used). */
+static const int16_t gain_q15_dr[1] = {
+  26214, /* 0.8 = 26214 * 2^-15 */
+};
+static const int16_t gain_q15_dy[1] = {
+  -26214, /* -0.8 = -26214 * 2^-15 */
+};
 
 void gain_q15_init(gain_q15_state_t *s, int16_t y0) {
 
@@ -30,8 +35,8 @@ int16_t gain_q15_step(gain_q15_state_t *s, int16_t r, int16_t y) {
   (void)y;
   /* u: accumulator 28 fraction bits, stored at 14 */
   acc = 0;
-  acc += qlcc_mul_rshift_i16(gain_q15_dr, r, 1);
-  acc += qlcc_mul_rshift_i16(gain_q15_dy, y, 0);
+  acc += qlcc_mul_rshift_i16(gain_q15_dr[0], r, 1);
+  acc += qlcc_mul_rshift_i16(gain_q15_dy[0], y, 0);
   u = qlcc_store_i16(acc, 14);
   v = qlcc_clamp_i16(u, GAIN_Q15_U_MIN, GAIN_Q15_U_MAX);
 

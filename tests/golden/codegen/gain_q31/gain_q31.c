@@ -5,9 +5,14 @@
 #include "gain_q31.h"
 #include "qlcc_fixed.h"
 
-
-static const int32_t gain_q31_dr = 1717986918; /* 0.8 = 1717986918 * 2^-31 */
-static const int32_t gain_q31_dy = -1717986918; /* -0.8 = -1717986918 * 2^-31 */
+/* Coefficients, row-major; a table only when the step uses one of its
+ * entries (an entry below the resolution is 0 and not used). */
+static const int32_t gain_q31_dr[1] = {
+  1717986918, /* 0.8 = 1717986918 * 2^-31 */
+};
+static const int32_t gain_q31_dy[1] = {
+  -1717986918, /* -0.8 = -1717986918 * 2^-31 */
+};
 
 void gain_q31_init(gain_q31_state_t *s, int32_t y0) {
 
@@ -30,8 +35,8 @@ int32_t gain_q31_step(gain_q31_state_t *s, int32_t r, int32_t y) {
   (void)y;
   /* u: accumulator 60 fraction bits, stored at 30 */
   acc = 0;
-  acc += qlcc_mul_rshift_i32(gain_q31_dr, r, 1);
-  acc += qlcc_mul_rshift_i32(gain_q31_dy, y, 0);
+  acc += qlcc_mul_rshift_i32(gain_q31_dr[0], r, 1);
+  acc += qlcc_mul_rshift_i32(gain_q31_dy[0], y, 0);
   u = qlcc_store_i32(acc, 30);
   v = qlcc_clamp_i32(u, GAIN_Q31_U_MIN, GAIN_Q31_U_MAX);
 

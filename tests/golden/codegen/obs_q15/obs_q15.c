@@ -5,15 +5,13 @@
 #include "obs_q15.h"
 #include "qlcc_fixed.h"
 
-static const int16_t obs_q15_ac[2][2] = {
-  {
-    25888, /* 0.79005 = 25888 * 2^-15 */
-    0, /* 0: below the resolution, not used */
-  },
-  {
-    0, /* 0: below the resolution, not used */
-    16384, /* 1 = 16384 * 2^-14 */
-  },
+/* Coefficients, row-major; a table only when the step uses one of its
+ * entries (an entry below the resolution is 0 and not used). */
+static const int16_t obs_q15_ac[4] = {
+  25888, /* 0.79005 = 25888 * 2^-15 */
+  0, /* 0: below the resolution, not used */
+  0, /* 0: below the resolution, not used */
+  16384, /* 1 = 16384 * 2^-14 */
 };
 static const int16_t obs_q15_br[2] = {
   0, /* 0: below the resolution, not used */
@@ -31,21 +29,19 @@ static const int16_t obs_q15_cc[2] = {
   -16384, /* -1 = -16384 * 2^-14 */
   20480, /* 10 = 20480 * 2^-11 */
 };
-static const int16_t obs_q15_init[2] = {
+static const int16_t obs_q15_init_per_y[2] = {
   16384, /* 1 = 16384 * 2^-14 */
   26214, /* 0.2 = 26214 * 2^-17 */
 };
-static const int16_t obs_q15_dr = 0; /* 0: below the resolution, not used */
-static const int16_t obs_q15_dy = 0; /* 0: below the resolution, not used */
 
 void obs_q15_init(obs_q15_state_t *s, int16_t y0) {
   int32_t acc;
 
   acc = 0;
-  acc += qlcc_mul_rshift_i16(obs_q15_init[0], y0, 0);
+  acc += qlcc_mul_rshift_i16(obs_q15_init_per_y[0], y0, 0);
   s->x[0] = qlcc_store_i16(acc, 15);
   acc = 0;
-  acc += qlcc_mul_rshift_i16(obs_q15_init[1], y0, 0);
+  acc += qlcc_mul_rshift_i16(obs_q15_init_per_y[1], y0, 0);
   s->x[1] = qlcc_store_i16(acc, 16);
 }
 
@@ -71,13 +67,13 @@ int16_t obs_q15_step(obs_q15_state_t *s, int16_t r, int16_t y) {
   v = qlcc_clamp_i16(u, OBS_Q15_U_MIN, OBS_Q15_U_MAX);
   /* x[0]: accumulator 27 fraction bits */
   acc = 0;
-  acc += qlcc_mul_rshift_i16(obs_q15_ac[0][0], s->x[0], 0);
+  acc += qlcc_mul_rshift_i16(obs_q15_ac[0], s->x[0], 0);
   acc += qlcc_mul_rshift_i16(obs_q15_by[0], y, 3);
   acc += qlcc_mul_rshift_i16(obs_q15_bv[0], v, 8);
   x_next[0] = qlcc_store_i16(acc, 15);
   /* x[1]: accumulator 28 fraction bits */
   acc = 0;
-  acc += qlcc_mul_rshift_i16(obs_q15_ac[1][1], s->x[1], 0);
+  acc += qlcc_mul_rshift_i16(obs_q15_ac[3], s->x[1], 0);
   acc += qlcc_mul_rshift_i16(obs_q15_br[1], r, 7);
   acc += qlcc_mul_rshift_i16(obs_q15_by[1], y, 6);
   x_next[1] = qlcc_store_i16(acc, 14);

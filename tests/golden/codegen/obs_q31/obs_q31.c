@@ -5,15 +5,13 @@
 #include "obs_q31.h"
 #include "qlcc_fixed.h"
 
-static const int32_t obs_q31_ac[2][2] = {
-  {
-    1696619099, /* 0.79005 = 1696619099 * 2^-31 */
-    0, /* 0: below the resolution, not used */
-  },
-  {
-    0, /* 0: below the resolution, not used */
-    1073741824, /* 1 = 1073741824 * 2^-30 */
-  },
+/* Coefficients, row-major; a table only when the step uses one of its
+ * entries (an entry below the resolution is 0 and not used). */
+static const int32_t obs_q31_ac[4] = {
+  1696619099, /* 0.79005 = 1696619099 * 2^-31 */
+  0, /* 0: below the resolution, not used */
+  0, /* 0: below the resolution, not used */
+  1073741824, /* 1 = 1073741824 * 2^-30 */
 };
 static const int32_t obs_q31_br[2] = {
   0, /* 0: below the resolution, not used */
@@ -31,21 +29,19 @@ static const int32_t obs_q31_cc[2] = {
   -1073741824, /* -1 = -1073741824 * 2^-30 */
   1342177280, /* 10 = 1342177280 * 2^-27 */
 };
-static const int32_t obs_q31_init[2] = {
+static const int32_t obs_q31_init_per_y[2] = {
   1073741824, /* 1 = 1073741824 * 2^-30 */
   1717986918, /* 0.2 = 1717986918 * 2^-33 */
 };
-static const int32_t obs_q31_dr = 0; /* 0: below the resolution, not used */
-static const int32_t obs_q31_dy = 0; /* 0: below the resolution, not used */
 
 void obs_q31_init(obs_q31_state_t *s, int32_t y0) {
   int64_t acc;
 
   acc = 0;
-  acc += qlcc_mul_rshift_i32(obs_q31_init[0], y0, 0);
+  acc += qlcc_mul_rshift_i32(obs_q31_init_per_y[0], y0, 0);
   s->x[0] = qlcc_store_i32(acc, 31);
   acc = 0;
-  acc += qlcc_mul_rshift_i32(obs_q31_init[1], y0, 0);
+  acc += qlcc_mul_rshift_i32(obs_q31_init_per_y[1], y0, 0);
   s->x[1] = qlcc_store_i32(acc, 32);
 }
 
@@ -71,13 +67,13 @@ int32_t obs_q31_step(obs_q31_state_t *s, int32_t r, int32_t y) {
   v = qlcc_clamp_i32(u, OBS_Q31_U_MIN, OBS_Q31_U_MAX);
   /* x[0]: accumulator 59 fraction bits */
   acc = 0;
-  acc += qlcc_mul_rshift_i32(obs_q31_ac[0][0], s->x[0], 0);
+  acc += qlcc_mul_rshift_i32(obs_q31_ac[0], s->x[0], 0);
   acc += qlcc_mul_rshift_i32(obs_q31_by[0], y, 3);
   acc += qlcc_mul_rshift_i32(obs_q31_bv[0], v, 8);
   x_next[0] = qlcc_store_i32(acc, 31);
   /* x[1]: accumulator 60 fraction bits */
   acc = 0;
-  acc += qlcc_mul_rshift_i32(obs_q31_ac[1][1], s->x[1], 0);
+  acc += qlcc_mul_rshift_i32(obs_q31_ac[3], s->x[1], 0);
   acc += qlcc_mul_rshift_i32(obs_q31_br[1], r, 7);
   acc += qlcc_mul_rshift_i32(obs_q31_by[1], y, 6);
   x_next[1] = qlcc_store_i32(acc, 30);

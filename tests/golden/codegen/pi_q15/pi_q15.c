@@ -5,10 +5,10 @@
 #include "pi_q15.h"
 #include "qlcc_fixed.h"
 
-static const int16_t pi_q15_ac[1][1] = {
-  {
-    19661, /* 0.6 = 19661 * 2^-15 */
-  },
+/* Coefficients, row-major; a table only when the step uses one of its
+ * entries (an entry below the resolution is 0 and not used). */
+static const int16_t pi_q15_ac[1] = {
+  19661, /* 0.6 = 19661 * 2^-15 */
 };
 static const int16_t pi_q15_br[1] = {
   -31457, /* -0.03 = -31457 * 2^-20 */
@@ -22,17 +22,21 @@ static const int16_t pi_q15_bv[1] = {
 static const int16_t pi_q15_cc[1] = {
   20480, /* 20 = 20480 * 2^-10 */
 };
-static const int16_t pi_q15_init[1] = {
+static const int16_t pi_q15_dr[1] = {
+  16384, /* 2 = 16384 * 2^-13 */
+};
+static const int16_t pi_q15_dy[1] = {
+  -16384, /* -2 = -16384 * 2^-13 */
+};
+static const int16_t pi_q15_init_per_y[1] = {
   26214, /* 0.05 = 26214 * 2^-19 */
 };
-static const int16_t pi_q15_dr = 16384; /* 2 = 16384 * 2^-13 */
-static const int16_t pi_q15_dy = -16384; /* -2 = -16384 * 2^-13 */
 
 void pi_q15_init(pi_q15_state_t *s, int16_t y0) {
   int32_t acc;
 
   acc = 0;
-  acc += qlcc_mul_rshift_i16(pi_q15_init[0], y0, 0);
+  acc += qlcc_mul_rshift_i16(pi_q15_init_per_y[0], y0, 0);
   s->x[0] = qlcc_store_i16(acc, 17);
 }
 
@@ -53,13 +57,13 @@ int16_t pi_q15_step(pi_q15_state_t *s, int16_t r, int16_t y) {
   /* u: accumulator 25 fraction bits, stored at 14 */
   acc = 0;
   acc += qlcc_mul_rshift_i16(pi_q15_cc[0], s->x[0], 0);
-  acc += qlcc_mul_rshift_i16(pi_q15_dr, r, 2);
-  acc += qlcc_mul_rshift_i16(pi_q15_dy, y, 1);
+  acc += qlcc_mul_rshift_i16(pi_q15_dr[0], r, 2);
+  acc += qlcc_mul_rshift_i16(pi_q15_dy[0], y, 1);
   u = qlcc_store_i16(acc, 11);
   v = qlcc_clamp_i16(u, PI_Q15_U_MIN, PI_Q15_U_MAX);
   /* x[0]: accumulator 30 fraction bits */
   acc = 0;
-  acc += qlcc_mul_rshift_i16(pi_q15_ac[0][0], s->x[0], 0);
+  acc += qlcc_mul_rshift_i16(pi_q15_ac[0], s->x[0], 0);
   acc += qlcc_mul_rshift_i16(pi_q15_br[0], r, 4);
   acc += qlcc_mul_rshift_i16(pi_q15_by[0], y, 3);
   acc += qlcc_mul_rshift_i16(pi_q15_bv[0], v, 4);

@@ -5,10 +5,10 @@
 #include "pi_q31.h"
 #include "qlcc_fixed.h"
 
-static const int32_t pi_q31_ac[1][1] = {
-  {
-    1288490189, /* 0.6 = 1288490189 * 2^-31 */
-  },
+/* Coefficients, row-major; a table only when the step uses one of its
+ * entries (an entry below the resolution is 0 and not used). */
+static const int32_t pi_q31_ac[1] = {
+  1288490189, /* 0.6 = 1288490189 * 2^-31 */
 };
 static const int32_t pi_q31_br[1] = {
   -2061584302, /* -0.03 = -2061584302 * 2^-36 */
@@ -22,17 +22,21 @@ static const int32_t pi_q31_bv[1] = {
 static const int32_t pi_q31_cc[1] = {
   1342177280, /* 20 = 1342177280 * 2^-26 */
 };
-static const int32_t pi_q31_init[1] = {
+static const int32_t pi_q31_dr[1] = {
+  1073741824, /* 2 = 1073741824 * 2^-29 */
+};
+static const int32_t pi_q31_dy[1] = {
+  -1073741824, /* -2 = -1073741824 * 2^-29 */
+};
+static const int32_t pi_q31_init_per_y[1] = {
   1717986918, /* 0.05 = 1717986918 * 2^-35 */
 };
-static const int32_t pi_q31_dr = 1073741824; /* 2 = 1073741824 * 2^-29 */
-static const int32_t pi_q31_dy = -1073741824; /* -2 = -1073741824 * 2^-29 */
 
 void pi_q31_init(pi_q31_state_t *s, int32_t y0) {
   int64_t acc;
 
   acc = 0;
-  acc += qlcc_mul_rshift_i32(pi_q31_init[0], y0, 0);
+  acc += qlcc_mul_rshift_i32(pi_q31_init_per_y[0], y0, 0);
   s->x[0] = qlcc_store_i32(acc, 33);
 }
 
@@ -53,13 +57,13 @@ int32_t pi_q31_step(pi_q31_state_t *s, int32_t r, int32_t y) {
   /* u: accumulator 57 fraction bits, stored at 30 */
   acc = 0;
   acc += qlcc_mul_rshift_i32(pi_q31_cc[0], s->x[0], 0);
-  acc += qlcc_mul_rshift_i32(pi_q31_dr, r, 2);
-  acc += qlcc_mul_rshift_i32(pi_q31_dy, y, 1);
+  acc += qlcc_mul_rshift_i32(pi_q31_dr[0], r, 2);
+  acc += qlcc_mul_rshift_i32(pi_q31_dy[0], y, 1);
   u = qlcc_store_i32(acc, 27);
   v = qlcc_clamp_i32(u, PI_Q31_U_MIN, PI_Q31_U_MAX);
   /* x[0]: accumulator 62 fraction bits */
   acc = 0;
-  acc += qlcc_mul_rshift_i32(pi_q31_ac[0][0], s->x[0], 0);
+  acc += qlcc_mul_rshift_i32(pi_q31_ac[0], s->x[0], 0);
   acc += qlcc_mul_rshift_i32(pi_q31_br[0], r, 4);
   acc += qlcc_mul_rshift_i32(pi_q31_by[0], y, 3);
   acc += qlcc_mul_rshift_i32(pi_q31_bv[0], v, 4);

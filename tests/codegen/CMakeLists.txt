@@ -1,0 +1,27 @@
+# Tests of the emitted C on real compilers and on an emulated Cortex-M4:
+# strict host compiles (gcc, clang), back-to-back replay against the
+# compiler's own simulation, and QEMU runs. The tools are Debian packages of
+# the top-level Makefile's PACKAGES; a missing one fails the test that needs
+# it with the package's name (no silent skip).
+find_program(QLCC_GCC gcc)
+find_program(QLCC_CLANG clang)
+find_program(QLCC_NM nm)
+find_program(QLCC_ARM_GCC arm-none-eabi-gcc)
+find_program(QLCC_ARM_SIZE arm-none-eabi-size)
+find_program(QLCC_QEMU_ARM qemu-system-arm)
+foreach(tool QLCC_GCC QLCC_CLANG QLCC_NM QLCC_ARM_GCC QLCC_ARM_SIZE QLCC_QEMU_ARM)
+  if(NOT ${tool})
+    set(${tool} "")
+  endif()
+endforeach()
+
+add_executable(codegen_target_tests target_test.cc)
+target_link_libraries(codegen_target_tests PRIVATE qlcc_codegen GTest::gtest_main)
+target_compile_definitions(codegen_target_tests PRIVATE
+  QLCC_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  CODEGEN_WORK_DIR="${CMAKE_CURRENT_BINARY_DIR}/work"
+  CODEGEN_ARM_DIR="${CMAKE_CURRENT_SOURCE_DIR}/arm"
+  CODEGEN_DRIVER="${CMAKE_CURRENT_SOURCE_DIR}/driver.c.in"
+  TOOL_GCC="${QLCC_GCC}" TOOL_CLANG="${QLCC_CLANG}" TOOL_NM="${QLCC_NM}"
+  TOOL_ARM_GCC="${QLCC_ARM_GCC}" TOOL_ARM_SIZE="${QLCC_ARM_SIZE}" TOOL_QEMU_ARM="${QLCC_QEMU_ARM}")
+gtest_discover_tests(codegen_target_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
