@@ -130,5 +130,24 @@ TEST(FixedPointStep, FollowsTheFloatUpdateOpenLoop) {
   EXPECT_GT(worst[1], 0.0);  // it is quantized at all
 }
 
+// An integrator bounded from the verification runs can be wound up further
+// than verified (open loop: y stuck at 0, r = 1, for 20000 samples); its store
+// saturates, so the raw state rises monotonically to the word's maximum and
+// stays there: it clamps, it never wraps around to a negative value.
+TEST(FixedPointStep, MarginalIntegratorClampsInsteadOfWrapping) {
+  const auto c = ObserverServoMarginal();
+  const auto fx = DesignFixedPoint(c, TestRanges(), Numeric::kQ15, Eigen::Vector2d(0.0, 0.6));
+  FixedPointStep model(fx);
+  model.InitReal(0.0);
+  int64_t previous = model.state()[1];
+  for (int k = 0; k < 20000; ++k) {
+    model.StepReal(1.0, 0.0);
+    ASSERT_GE(model.state()[1], previous) << k;
+    previous = model.state()[1];
+  }
+  EXPECT_EQ(previous, 32767);
+  EXPECT_GT(model.state_saturations(), 0);
+}
+
 }  // namespace
 }  // namespace qlcc::codegen
