@@ -93,10 +93,10 @@ std::string CheckCPrefix(const std::string& prefix) {
 std::string CheckSpecName(const std::string& name) {
   if (name.empty()) return "it is empty";
   if (name.size() > 64) return fmt::format("it has {} characters, at most 64 are allowed", name.size());
+  if (name.find_first_of("/\\") != std::string::npos) return "it contains a path separator";
   if (!IsAlpha(name[0])) return "it must start with a letter";
   for (char c : name) {
     if (!IsAlpha(c) && !IsDigit(c) && c != '_' && c != '-') {
-      if (c == '/' || c == '\\') return "it contains a path separator";
       return fmt::format("it contains '{}': only letters, digits, '_' and '-' are allowed",
                          std::isprint(static_cast<unsigned char>(c)) ? std::string(1, c)
                                                                      : std::string("?"));

@@ -167,15 +167,15 @@ std::optional<lti::StateSpace> ParseSs(SpecFieldReader& reader, const SpecJson& 
     const char* why;
   };
   const Shape wanted[4] = {{0, n, n, "A is square"},
-                           {1, n, 1, "B is n x 1 (one input)"},
-                           {2, 1, n, "C is 1 x n (one output)"},
-                           {3, 1, 1, "D is 1 x 1"}};
+                           {1, n, 1, "B is a column, one input"},
+                           {2, 1, n, "C is a row, one output"},
+                           {3, 1, 1, "D is a scalar"}};
   for (const Shape& s : wanted) {
     if (!m[s.index]) continue;
     const auto& x = *m[s.index];
     if (rows(x) != s.r || cols(x) != s.c) {
       reader.Error(JsonPointerAppend(pointer, names[s.index]), "shape",
-                   fmt::format("{} is {} x {}, expected {} x {} ({}; the plant is SISO of order {})",
+                   fmt::format("{} is {} x {}, expected {} x {}: {}, for a SISO plant of order {}",
                                names[s.index], rows(x), cols(x), s.r, s.c, s.why, n));
       ok = false;
     }
@@ -494,8 +494,8 @@ std::optional<PlantSpec> ParsePlantSpec(SpecFieldReader& reader, const SpecJson&
   }
   if (given.size() > 1) {
     reader.Error(JsonPointerAppend(pointer, given[1]), "exclusive",
-                 fmt::format("the plant is given twice, as {}: give exactly one form",
-                             QuotedList(given)));
+                 fmt::format("the plant is given more than once, as {}: give exactly one form",
+                             QuotedList(given, "and")));
     return std::nullopt;
   }
   PlantSpec plant;

@@ -81,7 +81,8 @@ std::string OneOf(SpecFieldReader& r, const SpecJson& j, const std::string& p,
   }
   if (given.size() > 1) {
     r.Error(JsonPointerAppend(p, given[1]), "exclusive",
-            fmt::format("the {} is given twice, as {}: give exactly one", what, QuotedList(given)));
+            fmt::format("the {} is given more than once, as {}: give exactly one", what,
+                        QuotedList(given, "and")));
     return "";
   }
   return given[0];

@@ -54,10 +54,10 @@ std::string ClosestMatch(std::string_view word, const std::vector<std::string>& 
   return best_distance <= allowed ? best : "";
 }
 
-std::string QuotedList(const std::vector<std::string>& words) {
+std::string QuotedList(const std::vector<std::string>& words, const char* conjunction) {
   std::string out;
   for (std::size_t i = 0; i < words.size(); ++i) {
-    if (i > 0) out += i + 1 == words.size() ? " or " : ", ";
+    if (i > 0) out += i + 1 == words.size() ? std::string(" ") + conjunction + " " : std::string(", ");
     out += "\"" + words[i] + "\"";
   }
   return out;
@@ -192,8 +192,8 @@ std::optional<std::vector<std::vector<double>>> SpecFieldReader::Matrix(
     }
     if (!rows.empty() && row->size() != rows.front().size()) {
       Error(JsonPointerAppend(pointer, i), "shape",
-            fmt::format("row {} has {} columns, row 0 has {}", i, row->size(),
-                        rows.front().size()));
+            fmt::format("rows differ in length: row {} has {} entries, row 0 has {}", i,
+                        row->size(), rows.front().size()));
       ok = false;
     }
     rows.push_back(std::move(*row));

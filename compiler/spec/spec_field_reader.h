@@ -19,8 +19,8 @@ namespace qlcc {
 // when none is.
 std::string ClosestMatch(std::string_view word, const std::vector<std::string>& candidates);
 
-// "\"a\", \"b\" or \"c\"".
-std::string QuotedList(const std::vector<std::string>& words);
+// "\"a\", \"b\" or \"c\"" (or with another conjunction, e.g. "and").
+std::string QuotedList(const std::vector<std::string>& words, const char* conjunction = "or");
 
 // "object", "array", "string", "number", "boolean", "null".
 const char* JsonTypeName(const SpecJson& j);

@@ -1,0 +1,28 @@
+#pragma once
+// The first steps of every command that takes a spec: read the file, parse
+// and validate it, lower it. Only this layer touches the disk (style.md).
+#include <optional>
+#include <string>
+
+#include "compiler/cli/command.h"
+#include "compiler/spec/diagnostic.h"
+#include "compiler/spec/problem.h"
+
+namespace qlcc::cli {
+
+struct LoadedProblem {
+  std::optional<Problem> problem;  // set when exit_code == kExitOk
+  Diagnostics diagnostics;         // everything found, errors and warnings
+  int exit_code = kExitOk;         // kExitInvalid when the spec could not be read or lowered
+};
+
+// Never throws on bad input: a missing file, a directory, an unreadable file
+// or an invalid spec give diagnostics (pointer "" for file errors) and
+// kExitInvalid. A NumericalError while lowering propagates (the caller maps
+// it to kExitInfeasible).
+LoadedProblem LoadProblem(const std::string& path);
+
+// Diagnostics rendered as `FILE: /pointer: error: message` to `err`.
+void PrintDiagnostics(const std::string& path, const Diagnostics& diagnostics, std::ostream& err);
+
+}  // namespace qlcc::cli
