@@ -73,7 +73,7 @@ std::string ArchitectureName(Architecture a) {
 // Six significant digits for people; JSON gets the round-trip form.
 std::string Human(double v) {
   if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
-  return fmt::format("{:.6g}", v);
+  return fmt::format("{:.6g}", v + 0.0);  // + 0.0: no "-0"
 }
 
 std::string HumanComplex(std::complex<double> z) {
@@ -160,7 +160,7 @@ OutputJson CheckJson(const Problem& problem, const PlantFacts& f, const Verdict&
                      const Diagnostics& ds) {
   const Spec& spec = problem.spec;
   OutputJson poles = OutputJson::array();
-  for (const auto& p : f.poles) poles.push_back({p.real(), p.imag()});
+  for (const auto& p : f.poles) poles.push_back({p.real() + 0.0, p.imag() + 0.0});
   OutputJson plant = {{"form", PlantForm(spec.plant.kind)},
                       {"order", problem.plant_tf.den.size() - 1},
                       {"transfer_function", lti::ToString(problem.plant_tf)},
@@ -268,10 +268,12 @@ Diagnostic InfeasibleDiagnostic(const Problem& problem, const Verdict& v) {
       "no controller can track a step of {}: the largest {} step is {} (r0* <= hi P0 / (1 - e_ss*), "
       "qlc-theory.md section 3)",
       Human(required), max_side ? "positive" : "negative", Human(limit));
-  d.hint = fmt::format(
-      "the steady state needs an input beyond the actuator limits: reduce the step to {} or widen "
-      "actuator.saturation",
-      Human(limit));
+  d.hint = problem.plant_dc.value == 0.0 && !problem.plant_dc.infinite
+               ? std::string("the plant's DC gain is 0 (a zero at s = 0): no input holds a constant "
+                             "output, so no step can be tracked")
+               : fmt::format("the steady state needs an input beyond the actuator limits: reduce the "
+                             "step to {} or widen actuator.saturation",
+                             Human(limit));
   return d;
 }
 

@@ -12,6 +12,8 @@ namespace qlcc::qlc {
 
 namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
+// x + 0.0 turns -0 into +0 (P0 = 0 gives 0 * lo = -0), so that bounds print as 0.
+double NoNegativeZero(double x) { return x + 0.0; }
 }  // namespace
 
 double DcGainValue(const lti::DcGain& g) {
@@ -39,8 +41,8 @@ TrackableDomain ComputeTrackableDomain(const lti::DcGain& plant_dc,
   const double a = d.steady_gain * saturation.min;
   const double b = d.steady_gain * saturation.max;
   // g = 0 (1/C0 = -P0): u_ss is unbounded for any r0 != 0, the domain is {0}.
-  d.min = std::min(a, b);
-  d.max = std::max(a, b);
+  d.min = NoNegativeZero(std::min(a, b));
+  d.max = NoNegativeZero(std::max(a, b));
   return d;
 }
 
@@ -59,8 +61,8 @@ Existence CheckControllerExistence(const lti::DcGain& plant_dc, const Saturation
     x.reachable_min = -kInf;
     x.reachable_max = kInf;
   } else {
-    x.reachable_min = std::min(p0 * saturation.min, p0 * saturation.max);
-    x.reachable_max = std::max(p0 * saturation.min, p0 * saturation.max);
+    x.reachable_min = NoNegativeZero(std::min(p0 * saturation.min, p0 * saturation.max));
+    x.reachable_max = NoNegativeZero(std::max(p0 * saturation.min, p0 * saturation.max));
   }
   // |r0 - y| <= e |r0| with y reachable: for r0 > 0 this needs
   // r0 (1 - e) <= reachable_max, for r0 < 0 it needs r0 (1 - e) >= reachable_min.

@@ -42,3 +42,6 @@ endif()
 qlcc_require(QLCC_JSONSCHEMA_FOUND python3-jsonschema "python3 with jsonschema (/usr/bin/python3)")
 add_test(NAME spec_schema
   COMMAND ${QLCC_DEBIAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/spec_schema_test.py ${PROJECT_SOURCE_DIR})
+add_test(NAME check_mutations
+  COMMAND ${QLCC_DEBIAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_mutations_test.py
+          ${PROJECT_SOURCE_DIR} $<TARGET_FILE:qlcc> 300)

@@ -82,6 +82,8 @@ TEST(ControllerExistence, IntegratingPlantAlwaysAndDcZeroNever) {
   Existence z = CheckControllerExistence(Dc({1, 0}, {1, 1}), {-1, 1}, 1e-3, -1e-3);
   EXPECT_FALSE(z.exists);
   EXPECT_EQ(z.max_step, 0);
+  EXPECT_FALSE(std::signbit(z.max_step));  // +0, not -0 (prints as "0")
+  EXPECT_FALSE(std::signbit(z.reachable_min));
 }
 
 TEST(ControllerExistence, RejectsAnErrorOutsideTheUnitInterval) {
