@@ -321,6 +321,35 @@ void DesignAdrcArchitecture(const Problem& problem, const DesignOptions& options
   r->reason = "no ADRC design meets the specs inside the limits: " + notes;
 }
 
+// tf: the gain K of the given structure by the S-root locus; fixed: the
+// given controller analysed and verified (tf_gain_design.h).
+void DesignTfArchitecture(const Problem& problem, const std::vector<double>& steps, DesignResult* r) {
+  const Spec& spec = problem.spec;
+  if (!spec.controller.tf) {
+    r->diagnostics.Error("/controller/tf", "missing", "the tf and fixed architectures need a controller tf");
+    r->reason = "no controller tf";
+    return;
+  }
+  TfGainDesignOptions o;
+  o.verify = verify::VerifyOptionsForController(spec.controller);
+  const double T = spec.implementation->sample_time_s;
+  TfGainDesign d =
+      spec.controller.architecture == Architecture::kTf
+          ? DesignTfGain(problem.plant_tf, *spec.controller.tf, spec.saturation, steps, spec.specs, T, o)
+          : AnalyzeFixedController(problem.plant_tf, *spec.controller.tf, spec.saturation, steps,
+                                   spec.specs, T, o);
+  r->adjoint_bandwidth = d.prototype;
+  r->reference_class = d.reference_class;
+  r->speed = d.K;
+  r->speed_meaning = "controller gain K";
+  if (d.realization) r->controller = d.realization->controller;
+  r->verification = d.verification;
+  r->feasible = d.feasible;
+  r->reason = d.reason;
+  for (const std::string& note : d.notes) r->diagnostics.Warning("/controller/tf", "tf-analysis", note);
+  r->tf = std::move(d);
+}
+
 }  // namespace
 
 StepExistence CheckStepExistence(const Problem& problem) {
@@ -425,10 +454,8 @@ DesignResult DesignController(const Problem& problem, const DesignOptions& optio
         break;
       case Architecture::kTf:
       case Architecture::kFixed:
-        r.diagnostics.Error("/controller/architecture", "not-implemented",
-                            "the tf and fixed architectures are not implemented yet");
-        r.reason = "architecture not implemented";
-        return r;
+        DesignTfArchitecture(problem, steps, &r);
+        break;
     }
   } catch (const NumericalError& e) {
     r.diagnostics.Error("/controller", "numerical", e.what(), e.hint());
@@ -543,6 +570,7 @@ nlohmann::json ToJson(const DesignResult& r) {
                  {"closed_loop_poles_s", Complex(a.closed_loop_poles_s)},
                  {"closed_loop_poles_z", Complex(a.closed_loop_poles_z)}};
   }
+  if (r.tf) d["tf"] = ToJson(*r.tf);
   if (r.quasilinear) {
     const SampledQuasilinearResult& q = *r.quasilinear;
     nlohmann::json sols = nlohmann::json::array();

@@ -16,7 +16,7 @@
 //      and then (c) checked against every spec in that simulation. Intent
 //      "boost" instead accepts saturation: the poles from the specs alone
 //      (speed 1) with the gains boosted by 1/N at the quasilinear solution.
-//      `tf` and `fixed` are not implemented here (a diagnostic says so).
+//      `tf` and `fixed`: DesignTfGain / AnalyzeFixedController (tf_gain_design.h).
 //   4. the verification of the chosen design (compiler/verify).
 //
 // ToJson layout, under the key "design" (numbers as doubles, complex numbers
@@ -58,6 +58,7 @@
 #include "compiler/design/pole_selection.h"
 #include "compiler/design/sampled_quasilinear_gain.h"
 #include "compiler/design/servo_design.h"
+#include "compiler/design/tf_gain_design.h"
 #include "compiler/qlc/adjoint_bandwidth.h"
 #include "compiler/spec/diagnostic.h"
 #include "compiler/spec/problem.h"
@@ -110,6 +111,7 @@ struct DesignResult {
   double gain_boost = 1.0;     // intent "boost": 1/N
   std::optional<ServoDesign> servo;
   std::optional<AdrcDesign> adrc;
+  std::optional<TfGainDesign> tf;  // tf and fixed (tf_gain_design.h); JSON under "tf"
   std::optional<DiscreteController> controller;
   std::optional<SampledQuasilinearResult> quasilinear;
   std::optional<verify::Verification> verification;

@@ -527,4 +527,116 @@ TfGainDesign AnalyzeFixedController(const lti::TransferFunction& plant,
   return d;
 }
 
+namespace {
+
+nlohmann::json Num(double x) {
+  if (!std::isfinite(x)) return nullptr;
+  return x;
+}
+
+nlohmann::json ComplexList(const Eigen::VectorXcd& v) {
+  nlohmann::json a = nlohmann::json::array();
+  for (Eigen::Index i = 0; i < v.size(); ++i) a.push_back({Num(v(i).real()), Num(v(i).imag())});
+  return a;
+}
+
+nlohmann::json RealList(const Eigen::VectorXd& v) {
+  nlohmann::json a = nlohmann::json::array();
+  for (Eigen::Index i = 0; i < v.size(); ++i) a.push_back(Num(v(i)));
+  return a;
+}
+
+nlohmann::json IntervalList(const std::vector<KInterval>& v) {
+  nlohmann::json a = nlohmann::json::array();
+  for (const KInterval& i : v) a.push_back({Num(i.lower), Num(i.upper)});
+  return a;
+}
+
+nlohmann::json SosJson(const SosCascade& sos) {
+  nlohmann::json sections = nlohmann::json::array();
+  for (const SecondOrderSection& s : sos.sections) {
+    sections.push_back({Num(s.b0), Num(s.b1), Num(s.b2), Num(s.a1), Num(s.a2)});
+  }
+  return {{"gain", Num(sos.gain)}, {"sections", sections}, {"layout", "b0 b1 b2 a1 a2"}};
+}
+
+}  // namespace
+
+nlohmann::json ToJson(const TfGainDesign& d) {
+  nlohmann::json j;
+  j["feasible"] = d.feasible;
+  j["reason"] = d.reason;
+  j["notes"] = d.notes;
+  j["gain_designed"] = d.gain_designed;
+  j["K"] = Num(d.K);
+  j["choice"] = d.choice;
+  j["prototype"] = {{"zeta", Num(d.prototype.zeta)},
+                    {"wn", Num(d.prototype.wn)},
+                    {"omega_a", Num(d.prototype.omega_a)},
+                    {"binding", d.prototype.binding}};
+  j["prefilter"] = {{"zeta", Num(d.prefilter.zeta)},
+                    {"wn", Num(d.prefilter.wn)},
+                    {"num", RealList(d.prefilter.tf.num)},
+                    {"den", RealList(d.prefilter.tf.den)},
+                    {"omega_a", Num(d.prefilter.omega_a)},
+                    {"overshoot_pct", Num(d.prefilter.overshoot_pct)},
+                    {"settling_time_s", Num(d.prefilter.settling_time_s)},
+                    {"rise_time_s", Num(d.prefilter.rise_time_s)},
+                    {"binding", d.prefilter.binding}};
+  j["region"] = {{"max_real_part", Num(d.region.max_real_part)},
+                 {"min_damping", Num(d.region.min_damping)}};
+  j["reference_class"] = {{"sigma_r", Num(d.reference_class.sigma)},
+                          {"bandwidth", Num(d.reference_class.bandwidth)},
+                          {"mean", Num(d.reference_class.mean)}};
+  j["k_range"] = {Num(d.k_min), Num(d.k_max)};
+  nlohmann::json constraints = nlohmann::json::array();
+  for (const TfGainConstraint& c : d.constraints) {
+    constraints.push_back({{"name", c.name}, {"meaning", c.meaning}, {"intervals", IntervalList(c.intervals)}});
+  }
+  j["constraints"] = constraints;
+  j["admissible"] = IntervalList(d.admissible);
+  j["meets_specs"] = IntervalList(d.meets_specs);
+  nlohmann::json sols = nlohmann::json::array();
+  for (const auto& s : d.solutions) {
+    sols.push_back({{"N", Num(s.N)}, {"sigma_u", Num(s.sigma_u)}, {"sigma_e", Num(s.sigma_e)},
+                    {"residual", Num(s.residual)}});
+  }
+  j["at_K"] = {{"N", Num(d.N)},
+               {"solutions", sols},
+               {"effective_gain", Num(d.effective_gain)},
+               {"s_poles", ComplexList(d.s_poles)},
+               {"truncation_indicator", Num(d.truncation_indicator)},
+               {"static_error", Num(d.static_error)},
+               {"crossover_frequency", Num(d.crossover_frequency)},
+               {"closed_loop_poles_z", ComplexList(d.closed_loop_poles_z)},
+               {"max_pole_modulus", Num(d.max_pole_modulus)}};
+  j["termination"] = {{"effective_gain", std::isinf(d.termination_gain) ? nlohmann::json("inf")
+                                                                        : Num(d.termination_gain)},
+                      {"s_poles", ComplexList(d.termination_poles)}};
+  if (d.realization) {
+    const TfRealization& r = *d.realization;
+    j["realization"] = {{"controller_method", r.controller_method},
+                        {"prewarp_frequency", Num(r.prewarp_frequency)},
+                        {"prefilter_method", r.prefilter_method},
+                        {"anti_windup", r.anti_windup},
+                        {"anti_windup_gain", RealList(r.anti_windup_gain)},
+                        {"anti_windup_poles_z", ComplexList(r.anti_windup_poles_z)},
+                        {"controller_poles_z", ComplexList(r.controller_poles_z)}};
+    const TfControllerSections sos = SecondOrderSectionsOf(r);
+    j["sos"] = {{"controller", SosJson(sos.controller)}, {"prefilter", SosJson(sos.prefilter)}};
+  }
+  nlohmann::json locus = nlohmann::json::array();
+  for (const SLocusPoint& p : d.locus) {
+    locus.push_back({{"K", Num(p.K)},
+                     {"N", p.N},
+                     {"effective_gain", Num(p.effective_gain)},
+                     {"s_poles", ComplexList(p.s_poles)},
+                     {"in_region", p.in_region},
+                     {"truncation_indicator", Num(p.truncation_indicator)},
+                     {"static_error", Num(p.static_error)}});
+  }
+  j["locus"] = locus;
+  return j;
+}
+
 }  // namespace qlcc::design

@@ -67,6 +67,7 @@
 #include <vector>
 
 #include <Eigen/Dense>
+#include <nlohmann/json.hpp>
 
 #include "compiler/design/prefilter.h"
 #include "compiler/design/tf_realization.h"
@@ -120,7 +121,7 @@ struct TfGainDesignOptions {
   // with wn of the pre-filter (loop gain 1 there is K = 1 on that scale).
   double k_min = 0.0;
   double k_max = 0.0;
-  int points_per_decade = 12;
+  int points_per_decade = 8;
   int refine_iterations = 40;         // bisection steps of the cheap constraints
   int refine_iterations_simulated = 14;  // of the simulated ones
   PrefilterOptions prefilter;
@@ -184,6 +185,11 @@ TfGainDesign AnalyzeFixedController(const lti::TransferFunction& plant,
                                     const Saturation& saturation, const std::vector<double>& steps,
                                     const PerformanceSpecs& specs, double sample_time,
                                     const TfGainDesignOptions& options = {});
+
+// The report's view (under design.tf): every field above; complex numbers as
+// [re, im], intervals as [lower, upper], infinite or NaN numbers as null; the
+// controller's and the pre-filter's second-order sections under "sos".
+nlohmann::json ToJson(const TfGainDesign& design);
 
 // Intersection of two sorted lists of disjoint intervals.
 std::vector<KInterval> IntersectIntervals(const std::vector<KInterval>& a,

@@ -102,12 +102,14 @@ TEST(DesignController, NonMinimumPhaseServoWithAsymmetricLimits) {
   EXPECT_NEAR(bad.existence.largest_positive_step, 3.0 * 2.0 / 3.0, 1e-12);
 }
 
-TEST(DesignController, TfArchitectureIsNotImplementedYet) {
+TEST(DesignController, TfArchitectureNeedsAControllerTf) {
+  // The tf design itself is tested in tf_gain_design_test.cc.
   Problem p = testing::MaglevProblem(Architecture::kTf);
   const DesignResult r = DesignController(p);
   EXPECT_FALSE(r.feasible);
   ASSERT_FALSE(r.diagnostics.items().empty());
-  EXPECT_EQ(r.diagnostics.items().back().code, "not-implemented");
+  EXPECT_EQ(r.diagnostics.items().front().code, "missing");
+  EXPECT_EQ(r.diagnostics.items().front().pointer, "/controller/tf");
 }
 
 }  // namespace

@@ -1,16 +1,21 @@
 #include "compiler/design/tf_gain_design.h"
 
 #include <cmath>
+#include <fstream>
+#include <sstream>
 #include <string>
 #include <vector>
 
 #include <gtest/gtest.h>
 
+#include "compiler/design/design_controller.h"
 #include "compiler/design/prefilter.h"
 #include "compiler/lti/discretize.h"
 #include "compiler/lti/numerical_error.h"
 #include "compiler/lti/polynomial.h"
 #include "compiler/qlc/adjoint_bandwidth.h"
+#include "compiler/spec/parse_spec.h"
+#include "compiler/spec/problem.h"
 
 namespace qlcc::design {
 namespace {
@@ -257,6 +262,67 @@ TEST(AnalyzeFixedController, SimulationDecides) {
                                                      {1.0, -1.0}, Specs(0.01), 0.001, Options(true));
   EXPECT_TRUE(fixed2.feasible) << fixed2.reason;
   EXPECT_TRUE(fixed2.notes.empty());
+}
+
+TEST(DesignController, DispatchesTheTfArchitecture) {
+  // The pipeline entry with a Problem built by hand (as the parser would).
+  Problem p;
+  p.plant_tf = kPlant2;
+  p.plant_ss = lti::ToStateSpace(kPlant2);
+  p.plant_dc = lti::ComputeDcGain(kPlant2);
+  p.spec.plant.tf = kPlant2;
+  p.spec.saturation = {-1.5, 1.5};
+  p.spec.reference.kind = Reference::Kind::kStep;
+  p.spec.reference.step_max = 0.5;
+  p.spec.specs = Specs(0.025);
+  p.spec.controller.architecture = Architecture::kTf;
+  p.spec.controller.tf = kCancel2;
+  ImplementationSpec im;
+  im.sample_time_s = 0.001;
+  p.spec.implementation = im;
+  const DesignResult r = DesignController(p);
+  ASSERT_TRUE(r.tf.has_value());
+  EXPECT_TRUE(r.feasible) << r.reason;
+  ASSERT_TRUE(r.controller.has_value());
+  EXPECT_EQ(r.controller->architecture, Architecture::kTf);
+  ASSERT_TRUE(r.verification.has_value());
+  EXPECT_TRUE(r.verification->meets_specs);
+  const nlohmann::json j = ToJson(r);
+  EXPECT_EQ(j["design"]["architecture"], "tf");
+  EXPECT_EQ(j["design"]["tf"]["K"].get<double>(), r.tf->K);
+  EXPECT_EQ(j["design"]["tf"]["constraints"].size(), 5u);
+  EXPECT_TRUE(j["design"]["tf"]["sos"]["controller"]["sections"].is_array());
+}
+
+// The seed examples of the tf and fixed architectures (examples/seed/).
+std::optional<Problem> LoadExample(const std::string& name) {
+  std::ifstream in(std::string(QLCC_SOURCE_DIR) + "/examples/seed/" + name);
+  std::stringstream text;
+  text << in.rdbuf();
+  const ParseResult parsed = ParseSpec(text.str());
+  EXPECT_TRUE(parsed.spec.has_value()) << name << "\n" << Render(name, parsed.diagnostics);
+  if (!parsed.spec) return std::nullopt;
+  LowerResult lowered = Lower(*parsed.spec);
+  EXPECT_TRUE(lowered.problem.has_value()) << name;
+  return lowered.problem;
+}
+
+TEST(SeedExamples, ParseAndTheFixedOneVerifies) {
+  for (const char* name : {"tf-e52-alpha25.json", "tf-e52-alpha10.json", "tf-e52-alpha5.json",
+                           "tf-e512-alpha25.json", "tf-e513.json", "tf-e513-pi.json",
+                           "fixed-e52-alpha25.json"}) {
+    const std::optional<Problem> p = LoadExample(name);
+    ASSERT_TRUE(p.has_value()) << name;
+    EXPECT_TRUE(p->spec.controller.tf.has_value()) << name;
+  }
+  // fixed-e52-alpha25: 2.5 (22 s + 200)/(0.01 s + 1) inside the gains whose
+  // simulation met every spec in SeedExample1Alpha25.
+  const std::optional<Problem> p = LoadExample("fixed-e52-alpha25.json");
+  ASSERT_TRUE(p.has_value());
+  const DesignResult r = DesignController(*p);
+  ASSERT_TRUE(r.tf.has_value());
+  EXPECT_FALSE(r.tf->gain_designed);
+  EXPECT_TRUE(r.feasible) << r.reason;
 }
 
 }  // namespace
