@@ -1,5 +1,6 @@
 #include "compiler/spec/compiled_expression.h"
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdlib>
@@ -10,15 +11,12 @@
 #include <fmt/format.h>
 
 #include "compiler/lti/numerical_error.h"
+#include "compiler/spec/parse_expression.h"
 
 namespace qlcc {
 namespace {
 
-std::string Print(const GiNaC::ex& e) {
-  std::ostringstream out;
-  out << e;
-  return out.str();
-}
+std::string Print(const GiNaC::ex& e) { return FormatExpression(e); }
 
 }  // namespace
 
@@ -50,8 +48,14 @@ void CompiledExpression::Emit(const GiNaC::ex& e, const GiNaC::exmap& index_of, 
     return;
   }
   if (GiNaC::is_a<GiNaC::add>(e) || GiNaC::is_a<GiNaC::mul>(e)) {
+    // Operands in a canonical order (GiNaC's depends on the run): the
+    // rounding of a sum of three or more terms must be the same every run.
     const int n = static_cast<int>(e.nops());
-    for (int k = 0; k < n; ++k) Emit(e.op(k), index_of, depth + k);
+    std::vector<std::pair<std::string, GiNaC::ex>> operands;
+    for (int k = 0; k < n; ++k) operands.emplace_back(FormatExpression(e.op(k)), e.op(k));
+    std::stable_sort(operands.begin(), operands.end(),
+                     [](const auto& a, const auto& b) { return a.first < b.first; });
+    for (int k = 0; k < n; ++k) Emit(operands[k].second, index_of, depth + k);
     program_.push_back({GiNaC::is_a<GiNaC::add>(e) ? Op::kAdd : Op::kMul, n, 0.0});
     return;
   }

@@ -11,33 +11,13 @@
 
 #include "compiler/lti/numerical_error.h"
 #include "compiler/spec/compiled_expression.h"
+#include "compiler/spec/parse_expression.h"
 
 namespace qlcc {
 namespace {
 
-// Functions an equation may call: GiNaC's reader knows them and
-// CompiledExpression evaluates them and their derivatives (sqrt and pow
-// become powers).
-const std::set<std::string>& AllowedFunctions() {
-  static const std::set<std::string> kFunctions = {
-      "sin",  "cos",  "tan",   "asin",  "acos",  "atan", "sinh", "cosh", "tanh",
-      "asinh", "acosh", "atanh", "exp", "log", "sqrt", "abs", "pow"};
-  return kFunctions;
-}
-std::string AllowedFunctionList() {
-  std::string list;
-  for (const std::string& f : AllowedFunctions()) list += (list.empty() ? "" : " ") + f;
-  return list;
-}
-// Literals of GiNaC's reader: they win over the symbol table, so no declared
-// name may take them.
-const std::set<std::string> kReservedNames = {"I", "Pi", "Euler", "Catalan"};
-
-std::string Print(const GiNaC::ex& e) {
-  std::ostringstream out;
-  out << e;
-  return out.str();
-}
+// Deterministic text (GiNaC's own printing orders terms by run-dependent hashes).
+std::string Print(const GiNaC::ex& e) { return FormatExpression(e); }
 
 // RFC 6901 escaping of one reference token.
 std::string PointerToken(const std::string& name) {
@@ -61,143 +41,18 @@ bool HasErrors(const Diagnostics& diagnostics) {
                      [](const Diagnostic& d) { return d.severity == Severity::kError; });
 }
 
-// A name GiNaC's lexer reads as one identifier: a letter, then letters,
-// digits or underscores.
-bool IsIdentifier(const std::string& name) {
-  if (name.empty() || !std::isalpha(static_cast<unsigned char>(name[0]))) return false;
-  return std::all_of(name.begin(), name.end(),
-                     [](char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '_'; });
-}
-
-// Tokens as GiNaC's lexer splits the text (identifiers, numbers, one-character
-// operators), with their positions, so that errors can name a column: GiNaC's
-// parse_error always reports column 0.
-struct Token {
-  enum class Kind { kIdentifier, kNumber, kOperator };
-  Kind kind;
-  std::string text;
-  std::size_t begin = 0;  // 0-based offset
-  std::size_t end = 0;    // one past the last character
-};
-
-struct LexicalError {
-  std::size_t column = 0;  // 1-based
-  std::string code;
-  std::string message;
-  std::string hint;
-};
-
-std::optional<LexicalError> Tokenize(const std::string& text, std::vector<Token>* tokens) {
-  std::size_t k = 0;
-  const auto at = [&](std::size_t j) { return j < text.size() ? text[j] : '\0'; };
-  while (k < text.size()) {
-    const unsigned char c = text[k];
-    if (std::isspace(c)) {
-      ++k;
-      continue;
-    }
-    const std::size_t begin = k;
-    if (std::isalpha(c)) {
-      while (std::isalnum(static_cast<unsigned char>(at(k))) || at(k) == '_') ++k;
-      tokens->push_back({Token::Kind::kIdentifier, text.substr(begin, k - begin), begin, k});
-      continue;
-    }
-    if (std::isdigit(c) || c == '.') {
-      int dots = 0, digits = 0;
-      while (std::isdigit(static_cast<unsigned char>(at(k))) || at(k) == '.') {
-        (at(k) == '.' ? dots : digits) += 1;
-        ++k;
-      }
-      bool ok = dots <= 1 && digits > 0;
-      if (ok && (at(k) == 'e' || at(k) == 'E')) {
-        ++k;
-        if (at(k) == '+' || at(k) == '-') ++k;
-        if (!std::isdigit(static_cast<unsigned char>(at(k)))) ok = false;
-        while (std::isdigit(static_cast<unsigned char>(at(k)))) ++k;
-      }
-      if (!ok)
-        return LexicalError{begin + 1, "nonlinear-syntax",
-                            fmt::format("malformed number \"{}\"", text.substr(begin, k - begin)),
-                            "write numbers as 12, 0.5, 1.5e-3"};
-      tokens->push_back({Token::Kind::kNumber, text.substr(begin, k - begin), begin, k});
-      continue;
-    }
-    if (std::string("+-*/^(),").find(static_cast<char>(c)) != std::string::npos) {
-      tokens->push_back({Token::Kind::kOperator, std::string(1, static_cast<char>(c)), begin, k + 1});
-      ++k;
-      continue;
-    }
-    std::string shown = c >= 0x20 && c < 0x7f ? fmt::format("'{}'", static_cast<char>(c))
-                                             : fmt::format("byte 0x{:02x}", static_cast<unsigned>(c));
-    return LexicalError{begin + 1, "nonlinear-syntax", fmt::format("unexpected character {}", shown),
-                        "expressions use names, numbers, + - * / ^ ( ) and function calls such as exp(x); "
-                        "a derivative is written as the equation of its state, not with '"};
-  }
+// An expression of the plant, with an error rendered as
+// "<message> at column <c> of "<text>"".
+std::optional<GiNaC::ex> ParsePlantExpression(const std::string& text, const GiNaC::symtab& names,
+                                              const std::string& pointer, Diagnostics* diagnostics) {
+  ParsedExpression parsed = ParseExpression(text, names);
+  if (parsed.expression) return parsed.expression;
+  const ExpressionError& e = *parsed.error;
+  AddError(diagnostics, pointer, e.code,
+           e.column > 0 ? fmt::format("{} at column {} of \"{}\"", e.message, e.column, text)
+                        : fmt::format("{} in \"{}\"", e.message, text),
+           e.hint);
   return std::nullopt;
-}
-
-// The names an expression may use, with the GiNaC object each stands for.
-struct SymbolTable {
-  GiNaC::symtab table;
-  std::string what;  // "a state, the input or a parameter", for the hint
-};
-
-// Parses one expression. Errors carry the column: lexical ones from our
-// scan, grammatical ones from the stream position where GiNaC's parser
-// stopped (its lexer has read the offending token plus one character).
-std::optional<GiNaC::ex> ParseExpression(const std::string& text, const SymbolTable& symbols,
-                                         const std::string& pointer, Diagnostics* diagnostics) {
-  const auto fail = [&](std::size_t column, std::string code, const std::string& message, std::string hint) {
-    AddError(diagnostics, pointer, std::move(code),
-             fmt::format("{} at column {} of \"{}\"", message, column, text), std::move(hint));
-    return std::nullopt;
-  };
-  std::vector<Token> tokens;
-  if (auto error = Tokenize(text, &tokens)) return fail(error->column, error->code, error->message, error->hint);
-  if (tokens.empty()) {
-    AddError(diagnostics, pointer, "nonlinear-syntax", "the expression is empty");
-    return std::nullopt;
-  }
-  for (std::size_t k = 0; k < tokens.size(); ++k) {
-    const Token& t = tokens[k];
-    if (t.kind != Token::Kind::kIdentifier) continue;
-    const bool is_call = k + 1 < tokens.size() && tokens[k + 1].text == "(";
-    if (is_call) {
-      if (!AllowedFunctions().count(t.text))
-        return fail(t.begin + 1, "unknown-function", fmt::format("unknown function \"{}\"", t.text),
-                    "available functions: " + AllowedFunctionList());
-    } else if (!symbols.table.count(t.text) && t.text != "Pi" && t.text != "Euler") {
-      return fail(t.begin + 1, "unknown-symbol", fmt::format("unknown symbol \"{}\"", t.text),
-                  fmt::format("an expression here may use {}", symbols.what));
-    }
-  }
-  GiNaC::parser reader(symbols.table, /*strict=*/true);
-  std::istringstream in(text);
-  try {
-    return reader(in);
-  } catch (const GiNaC::parse_error& e) {
-    in.clear();
-    const std::streamoff position = static_cast<std::streamoff>(in.tellg());
-    const std::streamoff stopped = position < 0 ? static_cast<std::streamoff>(text.size()) : position;
-    std::string what = e.what();
-    // "GiNaC: parse error at line 0, column 0: expected ')', got: EOF\n[...]"
-    if (auto colon = what.find("column 0: "); colon != std::string::npos) what = what.substr(colon + 10);
-    if (auto newline = what.find('\n'); newline != std::string::npos) what = what.substr(0, newline);
-    std::size_t column = text.size() + 1;  // "got: EOF": just past the end
-    if (what.find("got: EOF") != std::string::npos) {
-      what = what.substr(0, what.find(", got: EOF")) + " but the expression ends";
-    } else {
-      for (const Token& t : tokens)
-        if (std::min<std::streamoff>(t.end + 1, static_cast<std::streamoff>(text.size())) <= stopped) column = t.begin + 1;
-    }
-    return fail(column, "nonlinear-syntax", "syntax error: " + what, "");
-  } catch (const GiNaC::pole_error&) {
-    AddError(diagnostics, pointer, "not-finite", fmt::format("division by zero in \"{}\"", text));
-    return std::nullopt;
-  } catch (const std::exception& e) {
-    AddError(diagnostics, pointer, "nonlinear-syntax", fmt::format("cannot read \"{}\": {}", text, e.what()));
-    return std::nullopt;
-  }
 }
 
 // Substitutes the parameter values; a division by zero that appears only
@@ -282,10 +137,10 @@ std::optional<NonlinearPlant> ParseNonlinearPlant(const NonlinearPlantSpec& spec
   // Names: identifiers, not reserved, unique across states, input, parameters.
   std::set<std::string> seen;
   const auto check_name = [&](const std::string& name, const std::string& pointer, const char* role) {
-    if (!IsIdentifier(name)) {
+    if (!IsExpressionIdentifier(name)) {
       AddError(diagnostics, pointer, "bad-name", fmt::format("\"{}\" is not a valid {} name", name, role),
                "a name is a letter followed by letters, digits or underscores");
-    } else if (kReservedNames.count(name) || AllowedFunctions().count(name)) {
+    } else if (IsReservedExpressionName(name)) {
       AddError(diagnostics, pointer, "bad-name",
                fmt::format("\"{}\" cannot name a {}: it is a constant or function of the expression language",
                            name, role),
@@ -315,21 +170,19 @@ std::optional<NonlinearPlant> ParseNonlinearPlant(const NonlinearPlantSpec& spec
   if (diagnostics->items().size() != errors_before) return std::nullopt;
 
   // Symbols: real, so that GiNaC simplifies abs() and conjugates.
-  SymbolTable dynamics{{}, "a state, the input or a parameter"};
-  SymbolTable output_symbols{{}, "a state, the input or a parameter"};
+  GiNaC::symtab names;
   GiNaC::exmap parameter_values;
   for (const std::string& name : spec.states) {
     plant.states.push_back(GiNaC::realsymbol(name));
-    dynamics.table[name] = plant.states.back();
+    names[name] = plant.states.back();
   }
   plant.input = GiNaC::realsymbol(spec.input);
-  dynamics.table[spec.input] = plant.input;
+  names[spec.input] = plant.input;
   for (const auto& [name, value] : spec.parameters) {
     GiNaC::realsymbol p(name);
-    dynamics.table[name] = p;
+    names[name] = p;
     parameter_values[p] = GiNaC::numeric(value);
   }
-  output_symbols.table = dynamics.table;
 
   const int n = plant.order();
   plant.derivatives.resize(n);
@@ -344,7 +197,7 @@ std::optional<NonlinearPlant> ParseNonlinearPlant(const NonlinearPlantSpec& spec
       ok = false;
       continue;
     }
-    auto parsed = ParseExpression(text, dynamics, pointer, diagnostics);
+    auto parsed = ParsePlantExpression(text, names, pointer, diagnostics);
     if (!parsed) {
       ok = false;
       continue;
@@ -357,7 +210,7 @@ std::optional<NonlinearPlant> ParseNonlinearPlant(const NonlinearPlantSpec& spec
     }
     plant.derivatives[i] = *numeric;
   }
-  if (auto parsed = ParseExpression(spec.output, output_symbols, base + "/output", diagnostics)) {
+  if (auto parsed = ParsePlantExpression(spec.output, names, base + "/output", diagnostics)) {
     plant.output_symbolic = *parsed;
     if (auto numeric = Substitute(*parsed, parameter_values, base + "/output", spec.output, diagnostics)) {
       plant.output = *numeric;
@@ -416,10 +269,11 @@ std::optional<OperatingPoint> SolveOperatingPoint(const NonlinearPlant& plant,
   }
   if (static_cast<int>(unknown.size()) != n) {
     AddError(diagnostics, pointer, "operating-point-count",
-             fmt::format("the operating point gives {} value{} ({}) where exactly one of {} is needed: "
+             fmt::format("the operating point gives {} where exactly one of {} is needed: "
                          "the {} equations then fix the other {}",
-                         given_names.size(), given_names.size() == 1 ? "" : "s",
-                         given_names.empty() ? "none" : JoinNames(given_names), JoinNames(names), n, n),
+                         given_names.empty() ? std::string("no value")
+                                             : fmt::format("{} values ({})", given_names.size(), JoinNames(given_names)),
+                         JoinNames(names), n, n),
              "give one state or the input, e.g. the output state at its set point");
     return std::nullopt;
   }
@@ -457,8 +311,35 @@ std::optional<OperatingPoint> SolveOperatingPoint(const NonlinearPlant& plant,
     return true;
   };
 
-  enum class Failure { kNone, kNotFinite, kSingular, kNoConvergence };
-  Failure last_failure = Failure::kNone;
+  CompiledExpression output;
+  try {
+    output = CompiledExpression::Compile(plant.output, variables);
+  } catch (const NumericalError& e) {
+    AddError(diagnostics, options.pointer + "/output", "not-evaluable", e.what(), e.hint());
+    return std::nullopt;
+  }
+  // The converged point, or nullopt (with an error) when the output is not
+  // finite there.
+  const auto finish = [&](const std::vector<double>& values, const Eigen::VectorXd& f,
+                          int iterations) -> std::optional<OperatingPoint> {
+    OperatingPoint op;
+    op.x = Eigen::Map<const Eigen::VectorXd>(values.data(), n);
+    op.u = values[n];
+    op.y = output.Evaluate(values.data());
+    op.residual = f.cwiseAbs().maxCoeff();
+    op.newton_iterations = iterations;
+    op.solved = unknown_names;
+    if (!std::isfinite(op.y)) {
+      AddError(diagnostics, options.pointer + "/output", "not-finite",
+               fmt::format("the output is not finite at the operating point ({}): {} is not finite",
+                           DescribePoint(plant, values.data()),
+                           Print(FirstNonFinite(plant.output, variables, values.data()))));
+      return std::nullopt;
+    }
+    return op;
+  };
+
+  enum class Failure { kNotFinite, kSingular, kNoConvergence };
   int non_finite_starts = 0, singular_starts = 0;
   double best_residual = std::numeric_limits<double>::infinity();
   int best_equation = 0;
@@ -492,26 +373,7 @@ std::optional<OperatingPoint> SolveOperatingPoint(const NonlinearPlant& plant,
           failure = Failure::kSingular;
           break;
         }
-        OperatingPoint op;
-        op.x = Eigen::Map<const Eigen::VectorXd>(values.data(), n);
-        op.u = values[n];
-        op.residual = f.cwiseAbs().maxCoeff();
-        op.newton_iterations = iteration;
-        op.solved = unknown_names;
-        try {
-          op.y = CompiledExpression::Compile(plant.output, variables).Evaluate(values.data());
-        } catch (const NumericalError& e) {
-          AddError(diagnostics, options.pointer + "/output", "not-evaluable", e.what(), e.hint());
-          return std::nullopt;
-        }
-        if (!std::isfinite(op.y)) {
-          AddError(diagnostics, options.pointer + "/output", "not-finite",
-                   fmt::format("the output is not finite at the operating point ({}): {} is not finite",
-                               DescribePoint(plant, values.data()),
-                               Print(FirstNonFinite(plant.output, variables, values.data()))));
-          return std::nullopt;
-        }
-        return op;
+        return finish(values, f, iteration);
       }
       if (singular) {
         failure = Failure::kSingular;
@@ -535,22 +397,13 @@ std::optional<OperatingPoint> SolveOperatingPoint(const NonlinearPlant& plant,
         // is convergence when the Newton step is negligible.
         Eigen::VectorXd z(n);
         for (int j = 0; j < n; ++j) z(j) = values[unknown[j]];
-        if (step.lpNorm<Eigen::Infinity>() <= 16 * std::numeric_limits<double>::epsilon() * z.lpNorm<Eigen::Infinity>()) {
-          OperatingPoint op;
-          op.x = Eigen::Map<const Eigen::VectorXd>(values.data(), n);
-          op.u = values[n];
-          op.residual = f.cwiseAbs().maxCoeff();
-          op.newton_iterations = iteration;
-          op.solved = unknown_names;
-          op.y = CompiledExpression::Compile(plant.output, variables).Evaluate(values.data());
-          if (std::isfinite(op.y)) return op;
-        }
+        if (step.lpNorm<Eigen::Infinity>() <= 16 * std::numeric_limits<double>::epsilon() * z.lpNorm<Eigen::Infinity>())
+          return finish(values, f, iteration);
         break;
       }
       values = trial;
       f = f_trial;
     }
-    last_failure = failure;
     if (failure == Failure::kSingular) ++singular_starts;
     Eigen::Index worst = 0;
     const double residual = f.cwiseAbs().maxCoeff(&worst);
@@ -568,15 +421,21 @@ std::optional<OperatingPoint> SolveOperatingPoint(const NonlinearPlant& plant,
     residuals(non_finite_point, &f0);
     int i = 0;
     while (i < n && std::isfinite(f0(i))) ++i;
+    std::string given_values;
+    for (int k = 0; k <= n; ++k)
+      if (is_given[k]) given_values += fmt::format("{}{} = {:.6g}", given_values.empty() ? "" : ", ", names[k], point[k]);
     AddError(diagnostics, EquationPointer(plant, std::min(i, n - 1), options), "not-finite",
-             fmt::format("the equation of \"{}\" is not finite at the operating point ({}): {} is not finite",
-                         plant.state_names[std::min(i, n - 1)], DescribePoint(plant, non_finite_point.data()),
+             fmt::format("the equation of \"{}\" is not finite at the operating point {} whatever {}: {} is not "
+                         "finite",
+                         plant.state_names[std::min(i, n - 1)], given_values, JoinNames(unknown_names),
                          Print(FirstNonFinite(plant.derivatives[std::min(i, n - 1)], variables,
                                               non_finite_point.data()))),
              "a division by zero: choose another operating point or reformulate the equation");
     return std::nullopt;
   }
-  if (singular_starts > 0 && (last_failure == Failure::kSingular || best_residual == 0.0)) {
+  // Every start that could be evaluated ran into a singular Jacobian: the
+  // unknowns are not all determined by the equations.
+  if (singular_starts > 0 && singular_starts + non_finite_starts == starts_count) {
     AddError(diagnostics, pointer, "singular-jacobian",
              fmt::format("the Jacobian of the equations with respect to the unknowns ({}) is singular: "
                          "the equilibrium is not isolated",
@@ -657,6 +516,55 @@ LinearizationResult LinearizeNonlinearPlant(const NonlinearPlantSpec& spec, cons
   lin.operating_point = std::move(*op);
   result.linearization = std::move(lin);
   return result;
+}
+
+namespace {
+
+nlohmann::json MatrixToJson(const Eigen::MatrixXd& m) {
+  nlohmann::json rows = nlohmann::json::array();
+  for (Eigen::Index i = 0; i < m.rows(); ++i) {
+    nlohmann::json row = nlohmann::json::array();
+    for (Eigen::Index j = 0; j < m.cols(); ++j) row.push_back(m(i, j));
+    rows.push_back(row);
+  }
+  return rows;
+}
+
+}  // namespace
+
+nlohmann::json ToJson(const Linearization& lin) {
+  const NonlinearPlant& plant = lin.plant;
+  const OperatingPoint& op = lin.operating_point;
+  nlohmann::json j;
+  j["states"] = plant.state_names;
+  j["input"] = plant.input_name;
+  j["output"] = Print(plant.output_symbolic);
+  j["output_scale"] = plant.output_scale;
+  nlohmann::json equations = nlohmann::json::object();
+  for (int i = 0; i < plant.order(); ++i) equations[plant.state_names[i]] = Print(plant.derivatives_symbolic[i]);
+  j["equations"] = equations;
+  nlohmann::json point = nlohmann::json::object();
+  for (int i = 0; i < plant.order(); ++i) point[plant.state_names[i]] = op.x(i);
+  point[plant.input_name] = op.u;
+  j["operating_point"] = {{"values", point},
+                          {"output", op.y},
+                          {"solved", op.solved},
+                          {"residual", op.residual},
+                          {"newton_iterations", op.newton_iterations}};
+  j["jacobians"] = {{"df_dx", MatrixToJson(lin.dfdx)},
+                    {"df_du", MatrixToJson(lin.dfdu)},
+                    {"dh_dx", MatrixToJson(lin.dhdx)},
+                    {"dh_du", lin.dhdu},
+                    {"df_dx_symbolic", lin.dfdx_symbolic},
+                    {"df_du_symbolic", lin.dfdu_symbolic},
+                    {"dh_dx_symbolic", lin.dhdx_symbolic},
+                    {"dh_du_symbolic", lin.dhdu_symbolic}};
+  j["model"] = {{"A", MatrixToJson(lin.model.A)},
+                {"B", MatrixToJson(lin.model.B)},
+                {"C", MatrixToJson(lin.model.C)},
+                {"D", MatrixToJson(lin.model.D)},
+                {"deviation_variables", "u = input - input0, y = output_scale * (output - output0)"}};
+  return j;
 }
 
 }  // namespace qlcc

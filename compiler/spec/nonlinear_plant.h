@@ -25,6 +25,7 @@
 
 #include <Eigen/Dense>
 #include <ginac/ginac.h>
+#include <nlohmann/json.hpp>
 
 #include "compiler/lti/state_space.h"
 #include "compiler/spec/diagnostic.h"
@@ -121,5 +122,10 @@ struct LinearizationResult {
 // operating point (e.g. d sqrt(h)/dh at h = 0).
 LinearizationResult LinearizeNonlinearPlant(const NonlinearPlantSpec& spec,
                                             const NonlinearPlantOptions& options = {});
+
+// For the report (every number traceable): the equations as parsed, the
+// operating point by name with what was solved and the Newton residual, the
+// Jacobians symbolic and numeric, and the linear model (A, B, C, D).
+nlohmann::json ToJson(const Linearization& linearization);
 
 }  // namespace qlcc

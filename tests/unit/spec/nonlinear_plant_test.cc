@@ -16,6 +16,7 @@
 #include "compiler/spec/parse_spec.h"
 #include "compiler/spec/problem.h"
 #include "compiler/spec/compiled_expression.h"
+#include "compiler/spec/parse_expression.h"
 
 namespace qlcc {
 namespace {
@@ -68,6 +69,17 @@ TEST(CompiledExpression, MatchesGinacEvaluation) {
   const double expected =
       GiNaC::ex_to<GiNaC::numeric>(e.subs(GiNaC::lst{x == 1.3, y == 0.7}).evalf()).to_double();
   EXPECT_NEAR(compiled.Evaluate(values), expected, 1e-13 * std::abs(expected));
+}
+
+// Canonical text: the same whatever order GiNaC keeps the terms in.
+TEST(FormatExpression, CanonicalText) {
+  GiNaC::realsymbol g("g"), kL("kL"), i("i"), h("h"), m("m");
+  GiNaC::symtab names = {{"g", g}, {"kL", kL}, {"i", i}, {"h", h}, {"m", m}};
+  const ParsedExpression parsed = ParseExpression("g - kL*(i/h)^2/m", names);
+  ASSERT_TRUE(parsed.expression.has_value());
+  EXPECT_EQ(FormatExpression(*parsed.expression), "g - i^2*kL/(h^2*m)");
+  EXPECT_EQ(FormatExpression(parsed.expression->diff(h)), "2*i^2*kL/(h^3*m)");
+  EXPECT_EQ(FormatExpression(GiNaC::sqrt(h) / 2 - GiNaC::exp(-i)), "sqrt(h)/2 - exp(-i)");
 }
 
 TEST(CompiledExpression, DivisionByZeroIsNotFiniteAndUnknownSymbolThrows) {
@@ -136,6 +148,18 @@ TEST(NonlinearPlant, MaglevOperatingPointAndLinearization) {
   EXPECT_NEAR(tf.den(3) / -208362.7, 1.0, 5e-5);
   // The report's symbolic Jacobian keeps parameter names.
   EXPECT_NE(lin.dfdx_symbolic[1][2].find("kL"), std::string::npos) << lin.dfdx_symbolic[1][2];
+}
+
+TEST(NonlinearPlant, ToJsonNamesTheOperatingPointAndJacobians) {
+  const LinearizationResult result = LinearizeNonlinearPlant(Maglev());
+  ASSERT_TRUE(result.linearization.has_value());
+  const nlohmann::json j = ToJson(*result.linearization);
+  EXPECT_EQ(j["operating_point"]["values"]["h"].get<double>(), 0.02);
+  EXPECT_EQ(j["operating_point"]["values"]["v"].get<double>(), result.linearization->operating_point.u);
+  EXPECT_EQ(j["operating_point"]["solved"], nlohmann::json({"w", "i", "v"}));
+  EXPECT_EQ(j["jacobians"]["df_dx"][1][0].get<double>(), result.linearization->dfdx(1, 0));
+  EXPECT_EQ(j["jacobians"]["df_dx_symbolic"][0][1], "1");
+  EXPECT_EQ(j["model"]["C"][0][0].get<double>(), 1.0);
 }
 
 TEST(NonlinearPlant, OutputScaleScalesOnlyTheOutput) {
@@ -264,7 +288,7 @@ TEST(NonlinearPlantDiagnostics, NotFiniteAtTheOperatingPoint) {
   const Diagnostic* d = Find(ds, "not-finite");
   ASSERT_NE(d, nullptr) << Messages(ds);
   EXPECT_EQ(d->pointer, "/plant/nonlinear/equations/w");
-  EXPECT_NE(d->message.find("h^(-2)"), std::string::npos) << d->message;
+  EXPECT_NE(d->message.find("1/h^2 is not finite"), std::string::npos) << d->message;
 }
 
 TEST(NonlinearPlantDiagnostics, JacobianNotFinite) {
