@@ -21,6 +21,17 @@ foreach(case_file IN LISTS golden_cases)
             -P ${CMAKE_CURRENT_SOURCE_DIR}/run_golden_diagnostic.cmake)
 endforeach()
 
+# Bad nonlinear plants (issue 7): the same driver on tests/golden/nonlinear.
+set(nonlinear_golden_dir ${PROJECT_SOURCE_DIR}/tests/golden/nonlinear)
+file(GLOB nonlinear_golden_cases CONFIGURE_DEPENDS ${nonlinear_golden_dir}/bad-*.json)
+foreach(case_file IN LISTS nonlinear_golden_cases)
+  get_filename_component(case ${case_file} NAME_WE)
+  add_test(NAME golden_nonlinear.${case}
+    COMMAND ${CMAKE_COMMAND} -DQLCC=$<TARGET_FILE:qlcc> -DCASE_DIR=${nonlinear_golden_dir} -DCASE=${case}
+            -DACTUAL_DIR=${CMAKE_CURRENT_BINARY_DIR}/golden-actual-nonlinear
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/run_golden_diagnostic.cmake)
+endforeach()
+
 add_executable(cli_tests check_command_test.cc)
 target_link_libraries(cli_tests PRIVATE qlcc_spec GTest::gtest_main)
 target_compile_definitions(cli_tests PRIVATE
