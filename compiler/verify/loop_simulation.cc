@@ -1,0 +1,75 @@
+#include "compiler/verify/loop_simulation.h"
+
+#include <cmath>
+#include <memory>
+
+#include <fmt/format.h>
+
+#include "compiler/lti/numerical_error.h"
+#include "compiler/verify/colored_noise.h"
+
+namespace qlcc::verify {
+
+LoopTrajectory SimulateSampledLoop(PlantSimulator& plant,
+                                   const design::DiscreteController& controller,
+                                   const LoopScenario& scenario,
+                                   const LoopSimulationOptions& options) {
+  const double T = controller.sample_time;
+  if (!(T > 0.0) || !std::isfinite(T)) {
+    throw NumericalError(fmt::format("verification: the controller's sample time is {} s", T),
+                         "discretize the controller at a positive sample time");
+  }
+  const int sub = std::max(1, options.sub_steps);
+  const double dt = T / sub;
+  const long samples = std::max(1L, std::lround(scenario.duration_s / T));
+
+  const LoadDisturbance& dist = scenario.disturbance;
+  std::unique_ptr<ColoredNoise> noise;
+  if (dist.kind == LoadDisturbance::Kind::kRandom)
+    noise = std::make_unique<ColoredNoise>(dist.random, dt, dist.seed);
+
+  LoopTrajectory tr;
+  tr.sample_time = T;
+  plant.Reset();
+  tr.y0 = plant.Output();
+  const double r = tr.y0 + scenario.reference_step;
+  design::ControllerState state = design::InitControllerState(controller, tr.y0);
+
+  tr.t.reserve(samples);
+  tr.t_fine.reserve(samples * sub + 1);
+  tr.t_fine.push_back(0.0);
+  tr.y_fine.push_back(tr.y0);
+  for (long k = 0; k < samples; ++k) {
+    const double y = plant.Output();
+    const design::ControllerStep step = design::ControllerUpdate(controller, &state, r, y);
+    tr.t.push_back(k * T);
+    tr.r.push_back(r);
+    tr.y.push_back(y);
+    tr.u.push_back(step.u);
+    tr.v.push_back(step.v);
+    for (int j = 0; j < sub; ++j) {
+      const long index = k * sub + j;  // sub-step [index dt, (index + 1) dt)
+      double d = 0.0;
+      if (dist.kind == LoadDisturbance::Kind::kStep) {
+        // Times are index * dt exactly; a step starting inside a sub-step
+        // takes effect at the next one.
+        d = (index * dt >= dist.start_s) ? dist.step : 0.0;
+      } else if (noise) {
+        d = noise->Value();
+        noise->Advance();
+      }
+      plant.Advance(step.v + d, dt);
+      tr.d_fine.push_back(d);
+      tr.t_fine.push_back((index + 1) * dt);
+      tr.y_fine.push_back(plant.Output());
+    }
+    if (!std::isfinite(tr.y_fine.back())) {
+      throw NumericalError(
+          fmt::format("verification: the simulated loop diverged at t = {} s", (k + 1) * T),
+          "the sampled loop is unstable: check the closed-loop poles of the design");
+    }
+  }
+  return tr;
+}
+
+}  // namespace qlcc::verify

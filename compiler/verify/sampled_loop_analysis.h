@@ -1,0 +1,62 @@
+#pragma once
+// Discrete-time re-check of a design: the linear (unsaturated, v = u) loop
+// of the plant sampled by zero-order hold at the controller's sample time T
+// and the discrete controller.
+//
+// Plant: xp_{k+1} = Ad xp_k + Bd v_k, y_k = Cd xp_k  (lti::DiscretizeZoh).
+// Controller from y to u with its own v = u fed back (r = 0):
+//   K(z) = Cc (zI - Ac - Bv Cc)^-1 (By + Bv Dy) + Dy.
+// Closed loop (r = 0): [xp; x]_{k+1} = [[Ad + Bd Dy Cd, Bd Cc],
+//                                       [(By + Bv Dy) Cd, Ac + Bv Cc]] [xp; x]_k.
+// Loop broken at the plant input (the wire from the actuator to the plant is
+// cut; the controller still sees its own command, as an observer driven by v
+// does): L(z) = -K(z) P(z), closed loop 1 + L = 0.
+// Margins from L(e^{j w T}) on a logarithmic grid of w up to the Nyquist
+// frequency pi/T, crossings refined by bisection:
+//   phase margin  = min over gain crossovers (|L| = 1) of 180 deg + arg L, wrapped to (-180, 180]
+//   gain margin   = min over phase crossovers (L real negative) with |L| < 1 of -20 log10 |L| (> 0 dB)
+//   lower gain margin = max over phase crossovers with |L| > 1 of -20 log10 |L| (< 0 dB; a
+//                   conditionally stable loop, e.g. an unstable plant, loses stability when the
+//                   gain drops by that much)
+//   modulus margin = min |1 + L| on the grid (distance of the Nyquist curve from -1)
+// A margin with no crossing is +inf (or -inf for the lower gain margin).
+// The Nyquist frequency itself counts as a phase crossover when L(-1) < 0.
+#include <complex>
+
+#include <Eigen/Dense>
+
+#include "compiler/design/discrete_controller.h"
+#include "compiler/lti/state_space.h"
+
+namespace qlcc::verify {
+
+struct SampledLoopOptions {
+  int frequency_points = 4000;
+  double lowest_frequency_fraction = 1e-5;  // grid from this fraction of pi/T up to pi/T
+  double stability_tolerance = 0.0;         // stable when max |pole| < 1 - tolerance
+};
+
+struct SampledLoopAnalysis {
+  Eigen::VectorXcd closed_loop_poles;  // in z
+  double max_pole_modulus = 0.0;
+  bool stable = false;
+  double phase_margin_deg = 0.0;
+  double gain_crossover_rad_s = 0.0;  // where the phase margin is (NaN when none)
+  double gain_margin_db = 0.0;
+  double phase_crossover_rad_s = 0.0;  // where the gain margin is (NaN when none)
+  double lower_gain_margin_db = 0.0;
+  double modulus_margin = 0.0;
+  double nyquist_rad_s = 0.0;
+};
+
+// Throws NumericalError if the plant is not SISO or not strictly proper, or
+// the controller's sample time is not positive.
+SampledLoopAnalysis AnalyzeSampledLoop(const lti::StateSpace& plant,
+                                       const design::DiscreteController& controller,
+                                       const SampledLoopOptions& options = {});
+
+// L(e^{j w T}) of the loop above (for plots and tests).
+std::complex<double> SampledLoopGain(const lti::StateSpace& plant,
+                                     const design::DiscreteController& controller, double w);
+
+}  // namespace qlcc::verify

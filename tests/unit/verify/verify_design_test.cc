@@ -1,0 +1,282 @@
+#include "compiler/verify/verify_design.h"
+
+#include <cmath>
+#include <complex>
+#include <limits>
+#include <numbers>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "compiler/verify/loop_simulation.h"
+#include "compiler/verify/sampled_loop_analysis.h"
+
+namespace qlcc::verify {
+namespace {
+
+// Plant b / (s + a) and a discrete PI written by hand:
+//   u_k = Ki x_k + Kp (r_k - y_k),  x_{k+1} = x_k + T (r_k - y_k).
+constexpr double kA = 1.0, kB = 2.0, kT = 0.1, kKp = 1.0, kKi = 2.0;
+
+lti::StateSpace FirstOrderPlant() {
+  lti::StateSpace p;
+  p.A = Eigen::MatrixXd::Constant(1, 1, -kA);
+  p.B = Eigen::MatrixXd::Constant(1, 1, kB);
+  p.C = Eigen::MatrixXd::Constant(1, 1, 1.0);
+  p.D = Eigen::MatrixXd::Zero(1, 1);
+  return p;
+}
+
+design::DiscreteController HandPi(Saturation limits) {
+  design::DiscreteController c;
+  c.sample_time = kT;
+  c.Ac = Eigen::MatrixXd::Identity(1, 1);
+  c.Br = Eigen::VectorXd::Constant(1, kT);
+  c.By = Eigen::VectorXd::Constant(1, -kT);
+  c.Bv = Eigen::VectorXd::Zero(1);
+  c.Cc = Eigen::RowVectorXd::Constant(1, kKi);
+  c.Dr = kKp;
+  c.Dy = -kKp;
+  c.limits = limits;
+  c.state_names = {"integral"};
+  return c;
+}
+
+// Static gain u = K (r - y): a controller without states.
+design::DiscreteController StaticGain(double k, double T, Saturation limits) {
+  design::DiscreteController c;
+  c.sample_time = T;
+  c.Ac.resize(0, 0);
+  c.Br.resize(0);
+  c.By.resize(0);
+  c.Bv.resize(0);
+  c.Cc.resize(0);
+  c.Dr = k;
+  c.Dy = -k;
+  c.limits = limits;
+  return c;
+}
+
+TEST(LoopSimulationTest, MatchesAHandSimulationOfThePiLoop) {
+  const Saturation limits{-1.0, 1.0};
+  LinearPlantSimulator plant(FirstOrderPlant());
+  LoopScenario sc;
+  sc.reference_step = 1.5;  // u_0 = Kp 1.5 > 1: the hand loop saturates too
+  sc.duration_s = 8.0;
+  LoopSimulationOptions opt;
+  opt.sub_steps = 10;
+  const LoopTrajectory tr = SimulateSampledLoop(plant, HandPi(limits), sc, opt);
+  ASSERT_EQ(tr.t.size(), 80u);
+  ASSERT_EQ(tr.y_fine.size(), 801u);
+  // Hand simulation: exact sub-steps of the lag with the input held.
+  const double dt = kT / 10, phi = std::exp(-kA * dt), g = kB / kA * (1.0 - phi);
+  double y = 0.0, x = 0.0;
+  for (int k = 0; k < 80; ++k) {
+    const double e = 1.5 - y;
+    const double u = kKi * x + kKp * e;
+    const double v = std::min(std::max(u, -1.0), 1.0);
+    x = x + kT * e;
+    EXPECT_NEAR(tr.y[k], y, 1e-12) << k;
+    EXPECT_NEAR(tr.u[k], u, 1e-12) << k;
+    EXPECT_EQ(tr.v[k], std::min(std::max(tr.u[k], -1.0), 1.0));
+    for (int j = 0; j < 10; ++j) {
+      y = phi * y + g * v;
+      EXPECT_NEAR(tr.y_fine[k * 10 + j + 1], y, 1e-12);
+    }
+  }
+  EXPECT_GT(tr.u[0], 1.0);  // it did saturate
+}
+
+TEST(SampledLoopAnalysisTest, PiLoopPolesAndPhaseMarginFromTheZTransferFunction) {
+  const design::DiscreteController c = HandPi({-1.0, 1.0});
+  const SampledLoopAnalysis a = AnalyzeSampledLoop(FirstOrderPlant(), c);
+  // (z - 1)(z - phi) + g (Kp (z - 1) + Ki T) = 0, P(z) = g / (z - phi),
+  // C(z) = Kp + Ki T / (z - 1), phi = e^{-a T}, g = (b / a)(1 - phi).
+  const double phi = std::exp(-kA * kT), g = kB / kA * (1.0 - phi);
+  const double b1 = -(1.0 + phi) + g * kKp, b0 = phi - g * kKp + g * kKi * kT;
+  const std::complex<double> disc = std::sqrt(std::complex<double>(b1 * b1 - 4.0 * b0));
+  const std::complex<double> z1 = 0.5 * (-b1 + disc), z2 = 0.5 * (-b1 - disc);
+  ASSERT_EQ(a.closed_loop_poles.size(), 2);
+  EXPECT_NEAR(a.max_pole_modulus, std::max(std::abs(z1), std::abs(z2)), 1e-12);
+  EXPECT_TRUE(a.stable);
+  // Phase margin: dense scan of |C P| = 1 on the unit circle, in the test.
+  auto L = [&](double w) {
+    const std::complex<double> z = std::polar(1.0, w * kT);
+    return (kKp + kKi * kT / (z - 1.0)) * g / (z - phi);
+  };
+  double wc = 0.0;
+  for (double w = 1e-3; w < std::numbers::pi / kT; w += 1e-5) {
+    if (std::abs(L(w)) < 1.0) {
+      wc = w;
+      break;
+    }
+  }
+  ASSERT_GT(wc, 0.0);
+  const double pm = 180.0 + std::arg(L(wc)) * 180.0 / std::numbers::pi;
+  EXPECT_NEAR(a.gain_crossover_rad_s, wc, 2e-5);
+  EXPECT_NEAR(a.phase_margin_deg, pm, 1e-2);
+  EXPECT_NEAR(std::abs(SampledLoopGain(FirstOrderPlant(), c, 1.3) - L(1.3)), 0.0, 1e-12);
+}
+
+TEST(SampledLoopAnalysisTest, ProportionalLoopGainMarginAtNyquist) {
+  // L(z) = K g / (z - phi): its phase reaches -180 deg only at z = -1, where
+  // |L| = K g / (1 + phi), so GM = (1 + phi) / (K g); the closed-loop pole is
+  // z = phi - K g, unstable exactly when K g > 1 + phi.
+  const double T = 0.2, phi = std::exp(-kA * T), g = kB / kA * (1.0 - phi);
+  for (double k : {1.0, 3.0, 8.0}) {
+    const SampledLoopAnalysis a = AnalyzeSampledLoop(FirstOrderPlant(), StaticGain(k, T, {-1, 1}));
+    EXPECT_NEAR(a.max_pole_modulus, std::abs(phi - k * g), 1e-12) << k;
+    EXPECT_EQ(a.stable, k * g < 1.0 + phi) << k;
+    const double gm_db = 20.0 * std::log10((1.0 + phi) / (k * g));
+    if (gm_db > 0.0) {
+      EXPECT_NEAR(a.gain_margin_db, gm_db, 1e-9) << k;
+      EXPECT_NEAR(a.phase_crossover_rad_s, std::numbers::pi / T, 1e-9);
+    } else {
+      EXPECT_TRUE(std::isinf(a.gain_margin_db));
+      EXPECT_NEAR(a.lower_gain_margin_db, gm_db, 1e-9) << k;
+    }
+  }
+}
+
+TEST(VerifyDesignTest, UnsaturatedPiLoopMeetsLooseSpecs) {
+  PerformanceSpecs specs;
+  specs.overshoot_pct = 50.0;
+  specs.settling_time_s = 10.0;
+  specs.steady_state_error = 0.01;
+  const Verification v =
+      VerifyDesign(FirstOrderPlant(), HandPi({-1.0, 1.0}), {0.5, -0.5}, specs);
+  ASSERT_EQ(v.runs.size(), 2u);
+  for (const StepRun& r : v.runs) {
+    EXPECT_EQ(r.effort.saturated_fraction, 0.0);
+    EXPECT_LE(r.effort.max_abs_u, 1.0);
+    EXPECT_LT(r.response.steady_state_error, 1e-6);  // integral action
+    EXPECT_TRUE(r.meets_specs);
+  }
+  // Linear loop: the response to -0.5 mirrors the one to +0.5.
+  EXPECT_NEAR(v.runs[0].response.overshoot_pct, v.runs[1].response.overshoot_pct, 1e-9);
+  EXPECT_TRUE(v.sampled_loop.stable);
+  EXPECT_TRUE(v.meets_specs) << (v.failures.empty() ? "" : v.failures[0]);
+}
+
+TEST(VerifyDesignTest, SaturatingLoopFailsWhenSaturationIsNotAllowed) {
+  // Step 1.5: u_0 = Kp 1.5 = 1.5 outside [-1, 1].
+  const PerformanceSpecs no_specs;
+  VerifyOptions inactive;
+  const Verification v = VerifyDesign(FirstOrderPlant(), HandPi({-1.0, 1.0}), {1.5}, no_specs, inactive);
+  EXPECT_GT(v.runs[0].effort.saturated_fraction, 0.0);
+  EXPECT_GT(v.runs[0].effort.max_abs_u, 1.0);
+  EXPECT_FALSE(v.meets_specs);
+  ASSERT_FALSE(v.failures.empty());
+  EXPECT_NE(v.failures[0].find("saturated_fraction"), std::string::npos) << v.failures[0];
+  // The "boost" intent accepts saturation: the same loop passes (stable, no specs).
+  ControllerSpec boost;
+  boost.intent = "boost";
+  const Verification b =
+      VerifyDesign(FirstOrderPlant(), HandPi({-1.0, 1.0}), {1.5}, no_specs, VerifyOptionsForController(boost));
+  EXPECT_TRUE(b.meets_specs);
+  EXPECT_EQ(b.runs[0].effort.saturated_fraction, v.runs[0].effort.saturated_fraction);
+}
+
+TEST(VerifyDesignTest, EffortMarginTightensTheLimit) {
+  // Step 0.9: peak u = Kp 0.9 = 0.9 inside [-1, 1], but above 1 - 0.2.
+  ControllerSpec inactive;
+  inactive.effort_margin = 0.2;
+  const Verification v = VerifyDesign(FirstOrderPlant(), HandPi({-1.0, 1.0}), {0.9}, {},
+                                      VerifyOptionsForController(inactive));
+  EXPECT_EQ(v.runs[0].effort.saturated_fraction, 0.0);
+  EXPECT_FALSE(v.meets_specs);
+}
+
+TEST(VerifyDesignTest, FineGridSeesOvershootBetweenSamples) {
+  // A lightly damped plant 25/(s^2 + 0.5 s + 25) sampled at 0.3 s (1.5 samples
+  // per period of its 5 rad/s mode) with a small gain: the peaks fall between
+  // the samples.
+  lti::StateSpace p;
+  p.A.resize(2, 2);
+  p.A << 0.0, 1.0, -25.0, -0.5;
+  p.B = Eigen::MatrixXd::Zero(2, 1);
+  p.B(1, 0) = 25.0;
+  p.C = Eigen::MatrixXd::Zero(1, 2);
+  p.C(0, 0) = 1.0;
+  p.D = Eigen::MatrixXd::Zero(1, 1);
+  const design::DiscreteController c = StaticGain(0.2, 0.3, {-10.0, 10.0});
+  VerifyOptions coarse, fine;
+  coarse.simulation.sub_steps = 1;
+  fine.simulation.sub_steps = 30;
+  coarse.duration_s = fine.duration_s = 60.0;
+  const Verification a = VerifyDesign(p, c, {1.0}, {}, coarse);
+  const Verification b = VerifyDesign(p, c, {1.0}, {}, fine);
+  // The peak (normalized by the step; overshoot divides it by a small final
+  // value here, which only magnifies the same effect).
+  const double coarse_peak = a.runs[0].response.peak_value, fine_peak = b.runs[0].response.peak_value;
+  EXPECT_GT(fine_peak, 1.05 * coarse_peak);
+  // Independent check of the fine figure: the continuous output between the
+  // samples, from the exact ZOH solution at 300 points per sample. A grid of
+  // dt misses a peak of a 5 rad/s oscillation by at most 1 - cos(5 dt / 2),
+  // 3e-4 of its amplitude for dt = 0.01 s.
+  VerifyOptions finer = fine;
+  finer.simulation.sub_steps = 300;
+  const Verification d = VerifyDesign(p, c, {1.0}, {}, finer);
+  EXPECT_NEAR(fine_peak, d.runs[0].response.peak_value, 5e-4 * d.runs[0].response.peak_value);
+}
+
+TEST(VerifyDesignTest, StepLoadDisturbanceIsRejectedByIntegralAction) {
+  VerifyOptions o;
+  o.duration_s = 20.0;
+  o.simulation.sub_steps = 1;
+  LoadDisturbance d;
+  d.kind = LoadDisturbance::Kind::kStep;
+  d.step = 0.2;
+  o.disturbance = d;
+  const Verification v = VerifyDesign(FirstOrderPlant(), HandPi({-1.0, 1.0}), {0.5}, {}, o);
+  ASSERT_TRUE(v.disturbance.has_value());
+  // Hand simulation (r = 0, plant input v + 0.2).
+  const double phi = std::exp(-kA * kT), g = kB / kA * (1.0 - phi);
+  double y = 0.0, x = 0.0, peak = 0.0;
+  for (int k = 0; k < 200; ++k) {
+    const double e = -y, u = kKi * x + kKp * e;
+    x += kT * e;
+    y = phi * y + g * (u + 0.2);
+    peak = std::max(peak, std::abs(y));
+  }
+  EXPECT_NEAR(v.disturbance->peak_deviation, peak, 1e-12);
+  EXPECT_LT(std::abs(v.disturbance->final_deviation), 1e-3 * peak);
+}
+
+TEST(VerifyDesignTest, RandomLoadDisturbanceIsDeterministic) {
+  VerifyOptions o;
+  o.duration_s = 50.0;
+  LoadDisturbance d;
+  d.kind = LoadDisturbance::Kind::kRandom;
+  d.random = RandomSignal{0.1, 0.0, 2.0};
+  o.disturbance = d;
+  const Verification a = VerifyDesign(FirstOrderPlant(), HandPi({-1.0, 1.0}), {0.5}, {}, o);
+  const Verification b = VerifyDesign(FirstOrderPlant(), HandPi({-1.0, 1.0}), {0.5}, {}, o);
+  EXPECT_GT(a.disturbance->rms_deviation, 0.0);
+  EXPECT_EQ(a.disturbance->peak_deviation, b.disturbance->peak_deviation);
+  EXPECT_EQ(a.disturbance->rms_deviation, b.disturbance->rms_deviation);
+}
+
+TEST(VerifyDesignTest, ToJsonReportsTheWorstCaseAndPerRunFigures) {
+  const Verification v =
+      VerifyDesign(FirstOrderPlant(), HandPi({-1.0, 1.0}), {0.5, 1.5}, PerformanceSpecs{});
+  const nlohmann::json j = ToJson(v);
+  for (const char* key : {"overshoot_pct", "settling_time_s", "rise_time_s", "steady_state_error",
+                          "max_abs_u", "saturated_fraction", "meets_specs", "runs", "sampled_loop"})
+    EXPECT_TRUE(j.contains(key)) << key;
+  ASSERT_EQ(j["runs"].size(), 2u);
+  const double worst_u = std::max(v.runs[0].effort.max_abs_u, v.runs[1].effort.max_abs_u);
+  EXPECT_EQ(j["max_abs_u"].get<double>(), worst_u);
+  EXPECT_EQ(j["saturated_fraction"].get<double>(), v.runs[1].effort.saturated_fraction);
+  EXPECT_EQ(j["runs"][1]["saturated_fraction"].get<double>(), v.runs[1].effort.saturated_fraction);
+  EXPECT_EQ(j["meets_specs"].get<bool>(), false);  // the 1.5 step saturates
+  // A run that never settles reports null, not a number.
+  Verification unsettled = v;
+  unsettled.runs[0].response.settling_time_s = std::numeric_limits<double>::infinity();
+  const nlohmann::json ju = ToJson(unsettled);
+  EXPECT_TRUE(ju["settling_time_s"].is_null());
+  EXPECT_TRUE(ju["runs"][0]["settling_time_s"].is_null());
+}
+
+}  // namespace
+}  // namespace qlcc::verify
