@@ -1,7 +1,7 @@
 # The two commands of the README: `make run` and `make test`. Each installs what
 # is missing (Debian packages), configures, builds, then runs.
 #   make run    compile the maglev example into C and a report in out/maglev
-#   make test   build and run every test with ctest (plus the sanitizer build)
+#   make test   build and run every test with ctest, then again under ASan+UBSan (build-asan)
 #   make bench  build and run the benchmarks (Google Benchmark, callgrind)
 #   make fuzz   run the libFuzzer target for FUZZ_SECONDS (default 600)
 
@@ -16,7 +16,7 @@ BUILD ?= build
 JOBS ?= $(shell nproc)
 CMAKE_FLAGS ?=
 
-.PHONY: setup configure build run test bench fuzz clean
+.PHONY: setup configure build run test test-sanitize bench fuzz clean
 
 setup:
 	@missing=$$(for p in $(PACKAGES); do \
@@ -40,8 +40,49 @@ build: configure
 run: build
 	$(BUILD)/compiler/qlcc compile examples/maglev/maglev.json -o out/maglev
 
+# `make test` runs the suite twice: the Release build, then the whole suite
+# again built with AddressSanitizer + UndefinedBehaviorSanitizer (LeakSanitizer
+# included) in $(ASAN_BUILD). Third-party frames only (Ipopt, GiNaC/CLN,
+# SLICOT, LAPACK) are suppressed: tests/sanitizers/*.supp says which and why.
+ASAN_BUILD ?= build-asan
+SANITIZER_ENV := \
+  ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:strict_string_checks=1:detect_stack_use_after_return=0:check_initialization_order=1 \
+  UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1:suppressions=$(CURDIR)/tests/sanitizers/ubsan.supp \
+  LSAN_OPTIONS=suppressions=$(CURDIR)/tests/sanitizers/lsan.supp:print_suppressions=0
+
 test: build
 	cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
+	$(MAKE) --no-print-directory test-sanitize
+
+test-sanitize: setup
+	cmake -S . -B $(ASAN_BUILD) -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+	  "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -g" "-DCMAKE_C_FLAGS_RELWITHDEBINFO=-O1 -g" -DQLCC_SANITIZE=ON $(CMAKE_FLAGS)
+	$(SANITIZER_ENV) cmake --build $(ASAN_BUILD) -j $(JOBS)
+	cd $(ASAN_BUILD) && $(SANITIZER_ENV) ctest --output-on-failure -j $(JOBS)
+
+# `make fuzz`: the libFuzzer target tests/fuzz/spec_fuzzer.cc (clang, with
+# the whole library instrumented) for FUZZ_SECONDS, seeded from examples/ and
+# tests/golden/**/bad-*.json, one process. What it finds lands in
+# $(FUZZ_BUILD)/artifacts/; a crash is fixed and its input kept in
+# tests/fuzz/regressions/ (replayed by ctest).
+FUZZ_BUILD ?= build-fuzz
+FUZZ_SECONDS ?= 600
+FUZZ_MAX_LEN ?= 8192
+FUZZ_TIMEOUT ?= 60
+FUZZ_SANITIZE := -fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined
+fuzz: setup
+	cmake -S . -B $(FUZZ_BUILD) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DQLCC_FUZZ=ON \
+	  -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ \
+	  "-DCMAKE_CXX_FLAGS=$(FUZZ_SANITIZE)" "-DCMAKE_C_FLAGS=$(FUZZ_SANITIZE)" \
+	  "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -g" "-DCMAKE_C_FLAGS_RELWITHDEBINFO=-O1 -g"
+	cmake --build $(FUZZ_BUILD) -j $(JOBS) --target qlcc_spec_fuzzer
+	rm -rf $(FUZZ_BUILD)/seeds && mkdir -p $(FUZZ_BUILD)/seeds $(FUZZ_BUILD)/corpus $(FUZZ_BUILD)/artifacts
+	find examples tests/golden -name '*.json' \( -path 'examples/*' -o -name 'bad-*.json' \) \
+	  -exec sh -c 'cp "$$1" "$(FUZZ_BUILD)/seeds/$$(echo "$$1" | tr / _)"' _ {} \;
+	$(SANITIZER_ENV) $(FUZZ_BUILD)/tests/fuzz/qlcc_spec_fuzzer $(FUZZ_BUILD)/corpus $(FUZZ_BUILD)/seeds \
+	  tests/fuzz/regressions -dict=tests/fuzz/spec.dict -max_total_time=$(FUZZ_SECONDS) \
+	  -max_len=$(FUZZ_MAX_LEN) -timeout=$(FUZZ_TIMEOUT) -rss_limit_mb=4096 -print_final_stats=1 \
+	  -artifact_prefix=$(FUZZ_BUILD)/artifacts/
 
 clean:
 	rm -rf $(BUILD) out

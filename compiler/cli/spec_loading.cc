@@ -6,6 +6,8 @@
 #include <fstream>
 #include <sstream>
 
+#include <fmt/format.h>
+
 #include "compiler/spec/parse_spec.h"
 
 namespace qlcc::cli {
@@ -23,6 +25,17 @@ std::optional<std::string> ReadSpecFile(const std::string& path, Diagnostics& di
   }
   if (std::filesystem::is_directory(status)) {
     diagnostics.Error("", "file", "cannot read the spec: it is a directory, not a file", example);
+    return std::nullopt;
+  }
+  // Refused before reading: a spec is a few kilobytes, and a 100 MB file took
+  // seconds to parse before any diagnostic (issue 8).
+  const std::uintmax_t bytes = std::filesystem::file_size(path, ec);
+  if (!ec && bytes > kMaxSpecFileBytes) {
+    diagnostics.Error("", "file",
+                      fmt::format("cannot read the spec: it is {} bytes, the largest spec qlcc reads is "
+                                  "{} bytes (16 MiB)",
+                                  bytes, kMaxSpecFileBytes),
+                      "a spec is a small JSON object; check that SPEC is the right file");
     return std::nullopt;
   }
   std::ifstream in(path, std::ios::binary);

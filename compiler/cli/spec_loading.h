@@ -1,6 +1,7 @@
 #pragma once
 // The first steps of every command that takes a spec: read the file, parse
 // and validate it, lower it. Only this layer touches the disk (style.md).
+#include <cstdint>
 #include <optional>
 #include <string>
 
@@ -20,6 +21,8 @@ struct LoadedProblem {
 // or an invalid spec give diagnostics (pointer "" for file errors) and
 // kExitInvalid. A NumericalError while lowering propagates (the caller maps
 // it to kExitInfeasible).
+// A file larger than kMaxSpecFileBytes is refused unread (a "file" diagnostic).
+inline constexpr std::uintmax_t kMaxSpecFileBytes = 16u << 20;
 LoadedProblem LoadProblem(const std::string& path);
 
 // Diagnostics rendered as `FILE: /pointer: error: message` to `err`.

@@ -37,7 +37,12 @@ class Diagnostics {
 // diagnostic has a hint, "FILE: /pointer: note: hint" on the next line.
 // A diagnostic with no pointer renders as "FILE:LINE:COLUMN: error: message"
 // when it has a line (JSON syntax errors), else as "FILE: error: message".
-// Each rendered line ends with '\n'.
+// Each rendered line ends with '\n'. Spec text in a pointer, message or hint
+// is rendered on one line (control characters escaped as \n, \t, \xNN) and
+// cut to about 400 bytes (head and tail kept, the middle counted).
+// Render(file, ds) shows the first kMaxRenderedDiagnostics, then one note
+// with the number left out.
+inline constexpr std::size_t kMaxRenderedDiagnostics = 100;
 std::string Render(const std::string& file, const Diagnostic& d);
 std::string Render(const std::string& file, const Diagnostics& ds);
 

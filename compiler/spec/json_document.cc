@@ -1,5 +1,6 @@
 #include "compiler/spec/json_document.h"
 
+#include <unordered_set>
 #include <vector>
 
 #include <fmt/format.h>
@@ -65,8 +66,10 @@ class StrictDomBuilder : public nlohmann::json_sax<SpecJson> {
   bool end_array() override { return Close(); }
 
   bool key(string_t& k) override {
-    const SpecJson& object = *stack_.back();
-    if (object.contains(k)) {
+    // A set per open object: ordered_json's own lookup is linear, which made
+    // an object of 10^5 keys take minutes (issue 8).
+    duplicate_ = !keys_.back().insert(k).second;
+    if (duplicate_) {
       diagnostics_.Error(JsonPointerAppend(PointerOfTop(), k), "duplicate-key",
                          fmt::format("duplicate key \"{}\": a key may appear once per object", k),
                          "remove one of the two; JSON parsers disagree on which one wins");
@@ -117,17 +120,28 @@ class StrictDomBuilder : public nlohmann::json_sax<SpecJson> {
   }
 
   bool Open(SpecJson container) {
+    if (stack_.size() >= kMaxJsonDepth) {
+      // Deeper documents are refused before anything recursive (dump, copy,
+      // validation) sees them: 10^5 brackets overflowed the stack (issue 8).
+      failed_ = true;
+      diagnostics_.Error(JsonPointerAppend(PointerOfTop(), Token()), "too-deep",
+                         fmt::format("the JSON nests deeper than {} levels", kMaxJsonDepth),
+                         "a spec nests a few levels only: look for unbalanced brackets");
+      return false;
+    }
     std::string token = stack_.empty() ? "" : Token();
     SpecJson& slot = Slot();
     slot = std::move(container);
     stack_.push_back(&slot);
     tokens_.push_back(std::move(token));
+    keys_.emplace_back();
     return true;
   }
 
   bool Close() {
     stack_.pop_back();
     tokens_.pop_back();
+    keys_.pop_back();
     return true;
   }
 
@@ -153,7 +167,11 @@ class StrictDomBuilder : public nlohmann::json_sax<SpecJson> {
       top.push_back(nullptr);
       return top.back();
     }
-    return top[key_];
+    if (duplicate_) return top[key_];  // the last value wins, as in nlohmann
+    // A new key: append without ordered_map's linear search.
+    auto& members = static_cast<SpecJson::object_t::Container&>(top.get_ref<SpecJson::object_t&>());
+    members.emplace_back(key_, nullptr);
+    return members.back().second;
   }
 
   const std::string& text_;
@@ -161,7 +179,9 @@ class StrictDomBuilder : public nlohmann::json_sax<SpecJson> {
   SpecJson root_;
   std::vector<SpecJson*> stack_;
   std::vector<std::string> tokens_;
+  std::vector<std::unordered_set<std::string>> keys_;  // per entry of stack_
   std::string key_;
+  bool duplicate_ = false;
   bool failed_ = false;
 };
 

@@ -17,6 +17,10 @@ namespace qlcc {
 
 using SpecJson = nlohmann::ordered_json;
 
+// Arrays and objects nested deeper than this are a "too-deep" error: a spec
+// needs about six levels, and nothing recursive ever sees a deeper document.
+inline constexpr std::size_t kMaxJsonDepth = 64;
+
 struct JsonDocument {
   std::optional<SpecJson> json;  // set unless there is a syntax error
   Diagnostics diagnostics;       // syntax error ("json-syntax") or duplicate keys ("duplicate-key")

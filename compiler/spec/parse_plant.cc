@@ -39,6 +39,40 @@ bool CheckPolynomial(SpecFieldReader& reader, const std::vector<double>& c,
   return true;
 }
 
+// The order limit (parse_plant.h).
+bool CheckOrder(SpecFieldReader& reader, std::size_t order, const std::string& pointer,
+                const std::string& what) {
+  if (order <= kMaxOrder) return true;
+  reader.Error(pointer, "too-large",
+               fmt::format("the {} has order {}, qlcc handles orders up to {}", what, order, kMaxOrder),
+               "reduce the model (e.g. balanced truncation) to its dominant dynamics");
+  return false;
+}
+
+// Bounds of a nonlinear expression (parse_plant.h), before GiNaC reads it.
+bool CheckExpressionSize(SpecFieldReader& reader, const std::string& text, const std::string& pointer) {
+  if (text.size() > kMaxExpressionBytes) {
+    reader.Error(pointer, "too-large",
+                 fmt::format("the expression is {} bytes long, at most {} are allowed", text.size(),
+                             kMaxExpressionBytes),
+                 "name repeated subexpressions as parameters or states");
+    return false;
+  }
+  int depth = 0, deepest = 0;
+  for (char c : text) {
+    if (c == '(') deepest = std::max(deepest, ++depth);
+    if (c == ')') --depth;
+  }
+  if (deepest > kMaxExpressionNesting) {
+    reader.Error(pointer, "too-deep",
+                 fmt::format("the expression nests parentheses {} deep, at most {} are allowed", deepest,
+                             kMaxExpressionNesting),
+                 "remove redundant parentheses");
+    return false;
+  }
+  return true;
+}
+
 // A real or complex value: a number, or [re, im].
 std::optional<std::complex<double>> ParseComplex(SpecFieldReader& reader, const SpecJson& j,
                                                  const std::string& pointer) {
@@ -124,6 +158,7 @@ std::optional<ZpkSpec> ParseZpk(SpecFieldReader& reader, const SpecJson& j,
   if (poles != nullptr) p = ParseRoots(reader, *poles, JsonPointerAppend(pointer, "poles"));
   ok = ok && p.has_value();
   if (p) zpk.poles = *p;
+  if (p && !CheckOrder(reader, p->size(), JsonPointerAppend(pointer, "poles"), "plant")) ok = false;
   auto gain = reader.RequiredNumber(j, pointer, "gain");
   if (gain && !reader.CheckNonZero(*gain, JsonPointerAppend(pointer, "gain"), "gain")) {
     gain.reset();
@@ -161,6 +196,7 @@ std::optional<lti::StateSpace> ParseSs(SpecFieldReader& reader, const SpecJson& 
   auto rows = [](const std::vector<std::vector<double>>& x) { return x.size(); };
   auto cols = [](const std::vector<std::vector<double>>& x) { return x.front().size(); };
   const std::size_t n = rows(*m[0]);
+  if (!CheckOrder(reader, n, JsonPointerAppend(pointer, "A"), "plant")) return std::nullopt;
   struct Shape {
     int index;
     std::size_t r, c;
@@ -270,6 +306,7 @@ std::optional<std::vector<std::string>> ParseEquations(SpecFieldReader& reader, 
       reader.Error(p, "empty", "the equation is empty");
       s.reset();
     }
+    if (s && !CheckExpressionSize(reader, *s, p)) s.reset();
     return s;
   };
   bool ok = true;
@@ -351,6 +388,7 @@ std::optional<NonlinearPlantSpec> ParseNonlinear(SpecFieldReader& reader, const 
         }
       }
       nl.states = *names;
+      ok = ok && CheckOrder(reader, names->size(), ptr("states"), "nonlinear plant");
     } else {
       ok = false;
     }
@@ -379,6 +417,7 @@ std::optional<NonlinearPlantSpec> ParseNonlinear(SpecFieldReader& reader, const 
       reader.Error(ptr("output"), "empty", "the output expression is empty");
       s.reset();
     }
+    if (s && !CheckExpressionSize(reader, *s, ptr("output"))) s.reset();
     ok = ok && s.has_value();
     if (s) nl.output = *s;
   } else {
@@ -462,6 +501,7 @@ std::optional<lti::TransferFunction> ParseTransferFunctionSpec(SpecFieldReader& 
   const bool num_ok = num && CheckPolynomial(reader, *num, JsonPointerAppend(pointer, "num"), "num", what);
   const bool den_ok = den && CheckPolynomial(reader, *den, JsonPointerAppend(pointer, "den"), "den", what);
   if (!num_ok || !den_ok) return std::nullopt;
+  if (!CheckOrder(reader, den->size() - 1, JsonPointerAppend(pointer, "den"), what)) return std::nullopt;
   if (num->size() > den->size()) {
     reader.Error(JsonPointerAppend(pointer, "num"), "improper",
                  fmt::format("improper transfer function: numerator degree {} exceeds "

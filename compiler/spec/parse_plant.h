@@ -10,6 +10,16 @@
 
 namespace qlcc {
 
+// Limits of the spec language (issue 8), each an error with its pointer: a
+// plant or controller of order above kMaxOrder (a degree-5000 polynomial took
+// minutes in its roots), and a nonlinear expression longer than
+// kMaxExpressionBytes or nesting parentheses deeper than
+// kMaxExpressionNesting (GiNaC's parser recurses: 10^5 brackets overflowed
+// the stack).
+inline constexpr std::size_t kMaxOrder = 100;
+inline constexpr std::size_t kMaxExpressionBytes = 4096;
+inline constexpr int kMaxExpressionNesting = 64;
+
 // {num, den}, descending powers of s: non-empty arrays of finite numbers, no
 // leading zero coefficient, non-zero numerator and denominator, proper
 // (deg num <= deg den). `what` names it in messages ("plant", "controller").

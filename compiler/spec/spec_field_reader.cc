@@ -40,17 +40,23 @@ std::string Lower(std::string_view s) {
 std::string ClosestMatch(std::string_view word, const std::vector<std::string>& candidates) {
   std::string best;
   int best_distance = 1 << 30;
+  const int allowed = std::max<int>(1, static_cast<int>(word.size()) / 3);
   const std::string lowered = Lower(word);
   for (const std::string& c : candidates) {
-    int distance = TypoDistance(lowered, Lower(c));
     // "settling" for "settling_time_s": a truncated key is a typo too.
-    if (lowered.size() >= 4 && Lower(c).rfind(lowered, 0) == 0) distance = std::min(distance, 1);
+    const bool truncated = lowered.size() >= 4 && Lower(c).rfind(lowered, 0) == 0;
+    // The distance is at least the difference of the lengths: a candidate
+    // that cannot be within `allowed` is not measured (a 10 MB word made the
+    // O(n m) table take minutes; issue 8).
+    const std::size_t gap = lowered.size() > c.size() ? lowered.size() - c.size() : c.size() - lowered.size();
+    if (!truncated && gap > static_cast<std::size_t>(allowed)) continue;
+    int distance = TypoDistance(lowered, Lower(c));
+    if (truncated) distance = std::min(distance, 1);
     if (distance < best_distance) {
       best_distance = distance;
       best = c;
     }
   }
-  const int allowed = std::max<int>(1, static_cast<int>(word.size()) / 3);
   return best_distance <= allowed ? best : "";
 }
 

@@ -1,0 +1,30 @@
+# The adversarial corpus (issue 8): every cases/*.json is one ctest
+# `adversarial.<case>`, run through the real qlcc binary by run_case.py, which
+# asserts the exit code, the diagnostics and a wall-time bound (run_case.py's
+# docstring gives the case format). Inputs too big to commit (a 100 MB file, a
+# 10 MB name, 10^5 brackets) are generated at test time into this build folder.
+# The sanitizer build (QLCC_SANITIZE) runs several times slower: its time
+# bounds are scaled by QLCC_ADVERSARIAL_TIME_SCALE.
+if(NOT TARGET qlcc)
+  return()
+endif()
+find_program(QLCC_ADVERSARIAL_PYTHON python3 PATHS /usr/bin NO_DEFAULT_PATH)
+qlcc_require(QLCC_ADVERSARIAL_PYTHON python3 "python3 (/usr/bin/python3)")
+
+if(QLCC_SANITIZE)
+  set(QLCC_ADVERSARIAL_TIME_SCALE 6 CACHE STRING "time bounds of adversarial cases x this")
+else()
+  set(QLCC_ADVERSARIAL_TIME_SCALE 1 CACHE STRING "time bounds of adversarial cases x this")
+endif()
+
+file(GLOB adversarial_cases CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cases/*.json)
+foreach(case_file IN LISTS adversarial_cases)
+  get_filename_component(case ${case_file} NAME_WE)
+  add_test(NAME adversarial.${case}
+    COMMAND ${QLCC_ADVERSARIAL_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/run_case.py
+            --qlcc $<TARGET_FILE:qlcc> --case ${case_file}
+            --work ${CMAKE_CURRENT_BINARY_DIR}/${case}
+            --source-dir ${PROJECT_SOURCE_DIR}
+            --time-scale ${QLCC_ADVERSARIAL_TIME_SCALE})
+  set_tests_properties(adversarial.${case} PROPERTIES LABELS "adversarial" TIMEOUT 600)
+endforeach()

@@ -1,0 +1,41 @@
+# Fuzzing of the spec pipeline (issue 8). See README.md here.
+#  - qlcc_fuzz_pipeline: the harness (spec_pipeline.h), parse -> lower ->
+#    analyze -> design of a spec given as bytes;
+#  - replay_corpus + ctest `fuzz_regressions.*`: every input in regressions/
+#    (what the fuzzer found) and the seeds (examples/, tests/golden/**/bad-*.json)
+#    through the harness, in every build (so under ASan/UBSan in build-asan);
+#  - qlcc_spec_fuzzer (only with -DQLCC_FUZZ=ON, clang): the libFuzzer target.
+#    `make fuzz` configures build-fuzz with clang and
+#    -fsanitize=fuzzer-no-link,address,undefined for the whole library.
+add_library(qlcc_fuzz_pipeline STATIC spec_pipeline.cc)
+target_include_directories(qlcc_fuzz_pipeline PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(qlcc_fuzz_pipeline PUBLIC qlcc_design)
+
+add_executable(fuzz_replay_corpus replay_corpus.cc)
+target_link_libraries(fuzz_replay_corpus PRIVATE qlcc_fuzz_pipeline)
+
+# A time bound per input (seconds); the sanitizer build runs several times
+# slower, so the bound is scaled there.
+set(replay_bound 20)
+if(QLCC_SANITIZE)
+  set(replay_bound 120)
+endif()
+add_test(NAME fuzz_regressions.found
+  COMMAND fuzz_replay_corpus --max-seconds ${replay_bound} ${CMAKE_CURRENT_SOURCE_DIR}/regressions)
+add_test(NAME fuzz_regressions.golden_bad
+  COMMAND fuzz_replay_corpus --max-seconds ${replay_bound} --prefix bad- --suffix .json
+          ${PROJECT_SOURCE_DIR}/tests/golden)
+add_test(NAME fuzz_regressions.examples
+  COMMAND fuzz_replay_corpus --max-seconds ${replay_bound} --suffix .json ${PROJECT_SOURCE_DIR}/examples)
+set_tests_properties(fuzz_regressions.found fuzz_regressions.golden_bad fuzz_regressions.examples
+  PROPERTIES LABELS "fuzz" TIMEOUT 900)
+
+if(QLCC_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "qlcc: QLCC_FUZZ needs clang (libFuzzer): configure with -DCMAKE_CXX_COMPILER=clang++ (Debian packages clang, libclang-rt-14-dev)")
+  endif()
+  add_executable(qlcc_spec_fuzzer spec_fuzzer.cc)
+  target_link_libraries(qlcc_spec_fuzzer PRIVATE qlcc_fuzz_pipeline)
+  target_compile_options(qlcc_spec_fuzzer PRIVATE -fsanitize=fuzzer,address,undefined)
+  target_link_options(qlcc_spec_fuzzer PRIVATE -fsanitize=fuzzer,address,undefined)
+endif()

@@ -1,0 +1,44 @@
+#pragma once
+// The pipeline a spec's bytes go through under the fuzzer (issue 8): parse and
+// validate, lower, analyze (existence, trackable domain, the quasilinear gain
+// equations of a fixed controller), design. Shared by the libFuzzer target
+// (spec_fuzzer.cc) and by the regression replay run by ctest
+// (replay_corpus.cc), so a crash the fuzzer found stays a test.
+//
+// What counts as a bug (the harness aborts, the fuzzer reports a crash):
+//  - any exception other than qlcc::NumericalError escaping a stage (the CLI
+//    turns those into exit 3, "internal error");
+//  - a failed stage that returns no diagnostic, or a value with errors;
+//  - a sanitizer report or a failed assertion inside a stage.
+// A NumericalError is a legitimate outcome (the CLI's exit 1).
+//
+// Bounds, so that one input is bounded in time without hiding a crash: the
+// design (a search over simulated loops) runs only for plants of order
+// <= max_design_order, and the Monte Carlo check of the analysis runs on a
+// short horizon. Every stage still sees every input that reaches it.
+#include <cstddef>
+#include <cstdint>
+#include <string_view>
+
+namespace qlcc::fuzz {
+
+struct SpecPipelineOptions {
+  int max_design_order = 12;        // plant order above which design is skipped
+  int max_analysis_order = 40;      // plant order above which AnalyzeLoop is skipped
+  double monte_carlo_horizon = 50;  // time constants (the CLI's default is 20000)
+  bool design = true;
+};
+
+// Which stages the input reached (for the replay's summary).
+struct SpecPipelineOutcome {
+  bool parsed = false;
+  bool lowered = false;
+  bool analyzed = false;
+  bool designed = false;
+  bool numerical_error = false;
+};
+
+// Aborts (after printing what broke) on a bug; returns normally otherwise.
+SpecPipelineOutcome RunSpecPipeline(std::string_view bytes, const SpecPipelineOptions& options = {});
+
+}  // namespace qlcc::fuzz
