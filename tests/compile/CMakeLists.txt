@@ -1,0 +1,58 @@
+# End-to-end tests of `qlcc compile SPEC -o DIR` through the real binary
+# (compile_test.py, Debian's /usr/bin/python3 with python3-jsonschema):
+#  - golden: report.json, report.md and the emitted C of each example that
+#    compiles, and the DIR.failed report of one that cannot, against
+#    tests/compile/golden/<case>/ (QLCC_REBASE=1 in the environment rebases;
+#    a mismatch prints a unified diff); schema and SVG checks on each;
+#  - variants of examples/maglev/maglev.json (cases/: servo and ADRC in every
+#    numeric type): exit 0, meets_specs with the peak effort margin, the C
+#    built strictly with gcc and run in the codegen harness's driver;
+#  - determinism, a failed design beside a good output, stale temporary
+#    folders of a killed run, usage errors, --force.
+if(NOT TARGET qlcc)
+  return()
+endif()
+find_program(QLCC_COMPILE_PYTHON python3 PATHS /usr/bin NO_DEFAULT_PATH)
+qlcc_require(QLCC_COMPILE_PYTHON python3-jsonschema "/usr/bin/python3 (with python3-jsonschema)")
+find_program(QLCC_COMPILE_GCC gcc)
+qlcc_require(QLCC_COMPILE_GCC gcc "gcc")
+
+set(script ${CMAKE_CURRENT_SOURCE_DIR}/compile_test.py)
+set(work ${CMAKE_CURRENT_BINARY_DIR}/work)
+set(qlcc $<TARGET_FILE:qlcc>)
+set(src ${PROJECT_SOURCE_DIR})
+
+function(qlcc_compile_test name)
+  add_test(NAME compile.${name} COMMAND ${QLCC_COMPILE_PYTHON} ${script} ${ARGN} WORKING_DIRECTORY ${src})
+  set_tests_properties(compile.${name} PROPERTIES TIMEOUT 600 ENVIRONMENT "QLCC_SOURCE_DIR=${src}")
+endfunction()
+
+# Golden cases: <case> -> spec (relative to the source folder).
+set(golden_cases
+  "maglev=examples/maglev/maglev.json"
+  "maglev-seed=examples/maglev/maglev-seed.json"
+  # The ADRC in q15 with the default y range [-5, 5]: one bit short, the
+  # quantized loop deviates beyond 5 % of the actuator range and codegen
+  # refuses it (cases/maglev-adrc-q15.json declares [-2.5, 2.5] and passes).
+  "maglev-adrc-q15-wide-range=tests/compile/failing/maglev-adrc-q15-wide-range.json")
+foreach(entry IN LISTS golden_cases)
+  string(REPLACE "=" ";" pair ${entry})
+  list(GET pair 0 case)
+  list(GET pair 1 spec)
+  qlcc_compile_test(golden.${case} golden ${qlcc} ${src} ${case} ${spec} ${work}/golden)
+endforeach()
+
+qlcc_compile_test(variant.maglev variant ${qlcc} ${src} examples/maglev/maglev.json ${work}/variant ${QLCC_COMPILE_GCC})
+file(GLOB variant_specs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cases/*.json)
+foreach(spec_file IN LISTS variant_specs)
+  get_filename_component(case ${spec_file} NAME_WE)
+  file(RELATIVE_PATH spec ${src} ${spec_file})
+  qlcc_compile_test(variant.${case} variant ${qlcc} ${src} ${spec} ${work}/variant ${QLCC_COMPILE_GCC})
+endforeach()
+
+qlcc_compile_test(deterministic deterministic ${qlcc} ${src} examples/maglev/maglev.json ${work}/deterministic)
+qlcc_compile_test(failed_keeps_good failed ${qlcc} ${src} examples/maglev/maglev.json
+                  examples/maglev/maglev-seed.json ${work}/failed)
+qlcc_compile_test(stale_temporaries stale ${qlcc} ${src} examples/maglev/maglev.json ${work}/stale)
+qlcc_compile_test(usage usage ${qlcc} ${src} examples/maglev/maglev.json ${work}/usage)
+qlcc_compile_test(force force ${qlcc} ${src} examples/maglev/maglev.json ${work}/force)

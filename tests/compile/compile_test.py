@@ -1,0 +1,435 @@
+#!/usr/bin/python3
+"""End-to-end tests of `qlcc compile` through the real binary (see
+CMakeLists.txt beside this file). Each subcommand is one ctest test:
+
+  golden QLCC SRC CASE SPEC WORK      compile SPEC (path relative to SRC, the
+        cwd) into WORK/CASE; the exit code and report.json, report.md and the
+        C files must equal tests/compile/golden/CASE/ (QLCC_REBASE=1 rewrites
+        them; a mismatch prints a unified diff); report.json validates against
+        dsl-spec/report.schema.json; every SVG is well-formed with its labels
+        (tests/report/check_report.py).
+  variant QLCC SRC SPEC WORK GCC      a maglev.json variant: exit 0, meets_specs,
+        the peak use of the limits inside 1 - effort_margin, the emitted C
+        builds with gcc -std=c99 -Wall -Wextra -Wconversion -Wshadow -pedantic
+        -Werror and runs in the codegen harness's driver (tests/codegen/driver.c.in).
+  deterministic QLCC SRC SPEC WORK    two compiles from different working
+        folders and output paths are byte-identical.
+  failed QLCC SRC GOOD BAD WORK       GOOD compiled into DIR, then BAD (a failed
+        design) into the same DIR: exit 1, DIR byte-identical to before,
+        DIR.failed/ holds the report with the reason at the top and no C.
+  stale QLCC SRC SPEC WORK            a DIR.tmp-<pid> of a dead process is
+        removed by the next run, one of a live process is kept.
+  usage QLCC SRC SPEC WORK            usage and input errors exit 2 with
+        FILE: /pointer: error: message, and write nothing.
+  force QLCC SRC SPEC WORK            a design that misses its specs: exit 1,
+        no C; with --force the C is emitted and its first line says so.
+Each prints "N passed, 0 failed" or "FAIL: ..." and exits 1.
+"""
+import difflib
+import filecmp
+import json
+import os
+import re
+import shutil
+import subprocess
+import sys
+import xml.etree.ElementTree as ET
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+GOLDEN = os.path.join(HERE, "golden")
+SOURCE = os.path.dirname(os.path.dirname(HERE))
+sys.path.insert(0, os.path.join(SOURCE, "tests", "report"))
+import check_report  # noqa: E402  (the report developer's checks, reused)
+
+STRICT = ["-std=c99", "-Wall", "-Wextra", "-Wconversion", "-Wshadow", "-pedantic", "-Werror"]
+passed = 0
+
+
+def fail(message):
+    print("FAIL: " + message)
+    sys.exit(1)
+
+
+def ok(what):
+    global passed
+    passed += 1
+    print("ok: " + what)
+
+
+def run(cmd, cwd, env=None):
+    p = subprocess.run(cmd, cwd=cwd, capture_output=True, text=True, env=env, timeout=600)
+    return p.returncode, p.stdout, p.stderr
+
+
+def compile_spec(qlcc, src, spec, out, *extra):
+    return run([qlcc, "compile", spec, "-o", out, *extra], cwd=src)
+
+
+def read(path):
+    with open(path, encoding="utf-8") as f:
+        return f.read()
+
+
+def report_of(folder):
+    return json.loads(read(os.path.join(folder, "report.json")))
+
+
+def compared_files(folder):
+    """The files under golden comparison: everything but the SVG plots."""
+    return sorted(n for n in os.listdir(folder) if not n.endswith(".svg"))
+
+
+def check_schema(folder):
+    import jsonschema
+    schema = json.loads(read(os.path.join(SOURCE, "dsl-spec", "report.schema.json")))
+    errors = list(jsonschema.Draft202012Validator(schema).iter_errors(report_of(folder)))
+    for e in errors[:20]:
+        print("  /%s: %s" % ("/".join(map(str, e.path)), e.message[:300]))
+    if errors:
+        fail("%s/report.json does not match dsl-spec/report.schema.json" % folder)
+    ok("report.json validates against the schema")
+
+
+def svg_labels(report):
+    """Axis labels each plot must carry (compiler/report/report_plots.cc): the
+    spec declares no units, so the defaults of report/plot_data.h."""
+    lo, hi = report["spec"]["saturation"]["min"], report["spec"]["saturation"]["max"]
+    fmt = lambda v: ("%.5g" % v)
+    return {
+        "step_response.svg": ["time t (s)", "output y (output units)"],
+        "control_effort.svg": ["time t (s)", "actuator input (input units)",
+                               "umax = " + fmt(hi), "umin = " + fmt(lo)],
+        "u_histogram.svg": ["controller output u (input units)", "probability density (1/input units)"],
+        "s_root_locus.svg": ["Re(s) (rad/s)", "Im(s) (rad/s)"],
+        "tracking_error_locus.svg": [],
+    }
+
+
+def check_svgs(folder):
+    report = report_of(folder)
+    plots = [p["file"] for p in report["plots"]]
+    on_disk = sorted(n for n in os.listdir(folder) if n.endswith(".svg"))
+    if sorted(plots) != on_disk:
+        fail("plots listed %s, on disk %s" % (plots, on_disk))
+    if not plots and report["verdict"]["meets_specs"]:
+        fail("a verified design has no plot")
+    labels = svg_labels(report)
+    check_report.LABELS = {p: labels.get(p, []) for p in plots}
+    for p in plots:  # parse first: check_svg's own message is terse
+        ET.parse(os.path.join(folder, p))
+    check_report.check_svg(folder)
+    ok("%d SVG plots well-formed, with their labels" % len(plots))
+
+
+def golden(qlcc, src, case, spec, work):
+    out = os.path.join(work, case)
+    shutil.rmtree(out, ignore_errors=True)
+    shutil.rmtree(out + ".failed", ignore_errors=True)
+    code, stdout, stderr = compile_spec(qlcc, src, spec, out, "--quiet")
+    if code == 3 or code == 2:
+        fail("qlcc compile %s exited %d:\n%s" % (spec, code, stderr))
+    written = out if code == 0 or os.path.isdir(out) else out + ".failed"
+    if not os.path.isdir(written):
+        fail("no output folder after exit %d:\n%s" % (code, stderr))
+    expected_dir = os.path.join(GOLDEN, case)
+    actual = {"exit": "%d\n" % code}
+    for name in compared_files(written):
+        actual[name] = read(os.path.join(written, name))
+    if os.environ.get("QLCC_REBASE") == "1":
+        shutil.rmtree(expected_dir, ignore_errors=True)
+        os.makedirs(expected_dir)
+        for name, text in actual.items():
+            with open(os.path.join(expected_dir, name), "w", encoding="utf-8") as f:
+                f.write(text)
+        print("rebased %s (%d files)" % (expected_dir, len(actual)))
+    if not os.path.isdir(expected_dir):
+        fail("no golden folder %s: run with QLCC_REBASE=1 to create it" % expected_dir)
+    expected_names = sorted(os.listdir(expected_dir))
+    if expected_names != sorted(actual):
+        fail("files differ: expected %s, got %s (QLCC_REBASE=1 rebases)" % (expected_names, sorted(actual)))
+    mismatched = []
+    for name in expected_names:
+        want = read(os.path.join(expected_dir, name))
+        if want != actual[name]:
+            diff = difflib.unified_diff(want.splitlines(True), actual[name].splitlines(True),
+                                        "golden/%s/%s" % (case, name), "actual/%s" % name, n=2)
+            sys.stdout.writelines(list(diff)[:200])
+            mismatched.append(name)
+    if mismatched:
+        fail("%s differ from the golden files (QLCC_REBASE=1 rebases them): %s" % (case, mismatched))
+    ok("%s: exit %d and %d files equal the golden ones" % (case, code, len(expected_names)))
+    check_schema(written)
+    check_svgs(written)
+    # The report must not carry a machine path or the output folder's name.
+    text = actual["report.json"] + actual["report.md"]
+    for leak in (os.path.abspath(src), os.path.abspath(work), out):
+        if leak in text:
+            fail("the report contains the path %s" % leak)
+    ok("no machine path in the report")
+
+
+def build_and_run_c(folder, prefix, numeric, gcc):
+    """The emitted C through the codegen harness's driver (tests/codegen/driver.c.in):
+    a strict C99 build of <prefix>.c, then a replay of a short input sequence."""
+    src = os.path.join(folder, prefix + ".c")
+    build = os.path.join(folder, "build-c")
+    shutil.rmtree(build, ignore_errors=True)
+    os.makedirs(build)
+    code, out, err = run([gcc, *STRICT, "-O2", "-c", src, "-o", os.path.join(build, prefix + ".o")], cwd=folder)
+    if code != 0:
+        fail("%s does not build with gcc %s:\n%s%s" % (src, " ".join(STRICT), out, err))
+    ok("%s builds with gcc %s" % (prefix + ".c", " ".join(STRICT)))
+    fixed = numeric in ("q15", "q31")
+    ctype = {"float32": "float", "float64": "double", "q15": "int16_t", "q31": "int32_t"}[numeric]
+    # Inputs: the loop at rest at y = 0, then r steps to 1 (raw integers for fixed point).
+    model = json.loads(read(os.path.join(folder, "codegen-model.json")))
+    rows = ["  {1, 0, 0},"] + ["  {0, %s, 0}," % ("1" if not fixed else "1000") for _ in range(99)]
+    with open(os.path.join(build, "inputs.h"), "w") as f:
+        f.write("#include <stdint.h>\nstatic const int kCount = 100;\nstatic const %s kInputs[100][3] = {\n%s\n};\n"
+                % (ctype, "\n".join(rows)))
+    driver = read(os.path.join(SOURCE, "tests", "codegen", "driver.c.in"))
+    driver = driver.replace("@PREFIX@", prefix).replace("@TYPE@", ctype).replace(
+        "@PRINT@", 'printf("%ld\\n", (long)u)' if fixed else "print_value((double)u)")
+    with open(os.path.join(build, "driver.c"), "w") as f:
+        f.write(driver)
+    exe = os.path.join(build, "driver")
+    code, out, err = run([gcc, *STRICT, "-O2", "-I", folder, "-I", build, os.path.join(build, "driver.c"), src,
+                          "-o", exe], cwd=build)
+    if code != 0:
+        fail("the harness driver does not build against %s:\n%s%s" % (prefix, out, err))
+    code, out, err = run([exe], cwd=build)
+    lines = out.split()
+    if code != 0 or len(lines) != 101 or lines[-1] != "end":
+        fail("the driver of %s ran badly (exit %d, %d lines)" % (prefix, code, len(lines)))
+    if len(set(lines[:-1])) < 2:
+        fail("the controller %s does not react to the reference step" % prefix)
+    ok("%s runs in the harness driver (100 steps, reacts to r) [%s]" % (prefix, model.get("numeric")))
+
+
+def variant(qlcc, src, spec, work, gcc):
+    name = os.path.splitext(os.path.basename(spec))[0]
+    out = os.path.join(work, name)
+    shutil.rmtree(out, ignore_errors=True)
+    code, stdout, stderr = compile_spec(qlcc, src, spec, out, "--quiet")
+    if code != 0:
+        fail("qlcc compile %s exited %d (expected 0):\n%s" % (spec, code, stderr))
+    if stdout:
+        fail("--quiet printed on stdout: %r" % stdout[:200])
+    ok("%s compiles (exit 0)" % spec)
+    r = report_of(out)
+    v = r["verification"]
+    if v["meets_specs"] is not True or r["verdict"]["meets_specs"] is not True:
+        fail("report says meets_specs %s" % v["meets_specs"])
+    margin = r["spec"]["controller"]["effort_margin"]
+    usage = v["effort"]["peak_limit_usage"]
+    # The same figure from the runs themselves (limit usage of each step).
+    runs_usage = max(run["limit_usage"] for run in v["runs"])
+    if abs(usage - runs_usage) > 1e-12 or not (0 < usage <= 1 - margin):
+        fail("peak limit usage %s (runs: %s) not inside 1 - effort_margin = %s" % (usage, runs_usage, 1 - margin))
+    if v["saturated_fraction"] != 0:
+        fail("the inactive design saturates: %s" % v["saturated_fraction"])
+    ok("meets_specs true, peak use of the limits %.4f <= 1 - %.2f" % (usage, margin))
+    spec_json = json.loads(read(os.path.join(src, spec)))
+    numeric, prefix = spec_json["implementation"]["numeric"], spec_json["implementation"]["prefix"]
+    if r["codegen"]["numeric"] != numeric or r["design"]["architecture"] != spec_json["controller"]["architecture"]:
+        fail("report codegen/design do not match the spec")
+    expected = {prefix + ".h", prefix + ".c", "CMakeLists.txt", "README.md", "codegen-model.json"}
+    if numeric in ("q15", "q31"):
+        expected.add("qlcc_fixed.h")
+    listed = {f["name"] for f in r["codegen"]["files"]}
+    if listed != expected or not expected <= set(os.listdir(out)):
+        fail("codegen files %s, expected %s" % (sorted(listed), sorted(expected)))
+    ok("the C files are listed and written")
+    build_and_run_c(out, prefix, numeric, gcc)
+    check_schema(out)
+
+
+def deterministic(qlcc, src, spec, work):
+    first, second = os.path.join(work, "first"), os.path.join(work, "elsewhere", "second")
+    for d in (first, second):
+        shutil.rmtree(d, ignore_errors=True)
+    code1, _, err1 = compile_spec(qlcc, src, spec, first, "-q")
+    # From another working folder, with the spec given by an absolute path.
+    os.makedirs(os.path.join(work, "elsewhere"), exist_ok=True)
+    code2, _, err2 = run([qlcc, "compile", os.path.join(src, spec), "-o", "second", "-q"],
+                         cwd=os.path.join(work, "elsewhere"))
+    if code1 != 0 or code2 != 0:
+        fail("exit %d / %d:\n%s%s" % (code1, code2, err1, err2))
+    cmp = filecmp.dircmp(first, second)
+    if cmp.left_only or cmp.right_only:
+        fail("different file sets: %s / %s" % (cmp.left_only, cmp.right_only))
+    different = [n for n in sorted(os.listdir(first))
+                 if read(os.path.join(first, n)) != read(os.path.join(second, n))]
+    if different:
+        fail("not byte-identical: %s" % different)
+    ok("two compiles are byte-identical (%d files)" % len(os.listdir(first)))
+
+
+def snapshot(folder):
+    return {n: open(os.path.join(folder, n), "rb").read() for n in sorted(os.listdir(folder))}
+
+
+def failed(qlcc, src, good, bad, work):
+    out = os.path.join(work, "out")
+    shutil.rmtree(out, ignore_errors=True)
+    shutil.rmtree(out + ".failed", ignore_errors=True)
+    code, _, err = compile_spec(qlcc, src, good, out, "-q")
+    if code != 0:
+        fail("the good spec exited %d:\n%s" % (code, err))
+    before = snapshot(out)
+    inode = os.stat(out).st_ino
+    code, stdout, err = compile_spec(qlcc, src, bad, out)
+    if code != 1:
+        fail("the failed design exited %d (expected 1):\n%s" % (code, err))
+    if snapshot(out) != before or os.stat(out).st_ino != inode:
+        fail("the earlier good output was touched")
+    ok("exit 1, the earlier good %s is untouched" % out)
+    fdir = out + ".failed"
+    if not os.path.isdir(fdir):
+        fail("no %s" % fdir)
+    names = os.listdir(fdir)
+    if any(n.endswith((".c", ".h")) for n in names):
+        fail("C written for a failed design: %s" % names)
+    md = read(os.path.join(fdir, "report.md")).splitlines()
+    top = "\n".join(md[:8])
+    if "**Failed**" not in top and "No controller exists" not in top:
+        fail("report.md does not start with the reason:\n%s" % top)
+    r = report_of(fdir)
+    if r["verdict"]["failure"] is None or r["verdict"]["code_emitted"] is not False:
+        fail("report.json verdict: %s" % r["verdict"])
+    if fdir not in err and os.path.basename(fdir) not in err:
+        fail("stderr does not say where the report is:\n%s" % err)
+    ok("%s has the report, reason at the top (%s), no C" % (fdir, r["verdict"]["failure"]["stage"]))
+    check_schema(fdir)
+    # A failure again replaces DIR.failed (atomically) and still leaves DIR alone.
+    code, _, _ = compile_spec(qlcc, src, bad, out, "-q")
+    if code != 1 or snapshot(out) != before:
+        fail("second failed run: exit %d, DIR touched" % code)
+    # A later success removes the outdated DIR.failed.
+    code, _, _ = compile_spec(qlcc, src, good, out, "-q")
+    if code != 0 or os.path.exists(fdir):
+        fail("a success after a failure: exit %d, %s still there" % (code, fdir))
+    ok("a later success replaces DIR and removes the outdated DIR.failed")
+
+
+def dead_pid():
+    p = subprocess.Popen(["true"])
+    p.wait()
+    return p.pid  # reaped: no such process (pids are not reused this fast)
+
+
+def stale(qlcc, src, spec, work):
+    out = os.path.join(work, "out")
+    shutil.rmtree(work, ignore_errors=True)
+    os.makedirs(work)
+    dead = "%s.tmp-%d" % (out, dead_pid())
+    live = "%s.tmp-%d" % (out, os.getpid())
+    for d in (dead, live):
+        os.makedirs(d)
+        with open(os.path.join(d, "report.json"), "w") as f:
+            f.write("{}")
+    code, _, err = compile_spec(qlcc, src, spec, out, "-q")
+    if code != 0:
+        fail("exit %d:\n%s" % (code, err))
+    if os.path.exists(dead):
+        fail("the stale %s of a dead process was not removed" % dead)
+    if not os.path.exists(live):
+        fail("%s of a live process was removed" % live)
+    leftovers = [n for n in os.listdir(work) if ".tmp-" in n and n != os.path.basename(live)]
+    if leftovers:
+        fail("temporary folders left behind: %s" % leftovers)
+    ok("a dead run's temporary folder is cleaned, a live one's kept, none left by this run")
+
+
+def usage(qlcc, src, spec, work):
+    shutil.rmtree(work, ignore_errors=True)
+    os.makedirs(work)
+    out = os.path.join(work, "out")
+    cases = [
+        ([qlcc, "compile"], "no spec given"),
+        ([qlcc, "compile", spec], "no output folder"),
+        ([qlcc, "compile", spec, "-o"], "needs a folder"),
+        ([qlcc, "compile", spec, "-o", out, "--frobnicate"], "unknown option"),
+        ([qlcc, "compile", "no/such/spec.json", "-o", out], "no/such/spec.json: error: cannot read the spec"),
+    ]
+    for cmd, message in cases:
+        code, stdout, err = run(cmd, cwd=src)
+        if code != 2 or message not in err:
+            fail("%s: exit %d, stderr %r (expected 2 and %r)" % (" ".join(cmd[1:]), code, err, message))
+    ok("usage errors exit 2 and say what to do")
+    # An invalid spec: FILE: /pointer: error: message, exit 2, nothing written.
+    bad = os.path.join(work, "bad.json")
+    spec_json = json.loads(read(os.path.join(src, spec)))
+    spec_json["actuator"]["saturation"]["min"] = 1.0
+    del spec_json["implementation"]["prefix"]
+    spec_json["implementation"]["prefix"] = "1bad"
+    with open(bad, "w") as f:
+        json.dump(spec_json, f)
+    code, _, err = run([qlcc, "compile", bad, "-o", out], cwd=src)
+    if code != 2 or not re.search(r"^%s: /actuator/saturation/min: error: " % re.escape(bad), err, re.M):
+        fail("invalid spec: exit %d, stderr:\n%s" % (code, err))
+    if os.path.exists(out) or os.path.exists(out + ".failed"):
+        fail("an invalid spec wrote output")
+    ok("an invalid spec exits 2 with FILE: /pointer: error: message and writes nothing")
+    # A folder qlcc did not write is never replaced.
+    mine = os.path.join(work, "mine")
+    os.makedirs(mine)
+    with open(os.path.join(mine, "thesis.tex"), "w") as f:
+        f.write("precious")
+    code, _, err = run([qlcc, "compile", spec, "-o", mine], cwd=src)
+    if code != 2 or "will not write" not in err or read(os.path.join(mine, "thesis.tex")) != "precious":
+        fail("a foreign folder: exit %d, stderr %s" % (code, err))
+    ok("a folder without report.json is refused (exit 2) and untouched")
+    code, stdout, _ = run([qlcc, "compile", "--help"], cwd=src)
+    if code != 0 or "qlcc compile examples/maglev/maglev.json -o out/maglev" not in stdout:
+        fail("compile --help has no example")
+    ok("qlcc compile --help shows an example")
+
+
+def force(qlcc, src, spec, work):
+    shutil.rmtree(work, ignore_errors=True)
+    os.makedirs(work)
+    # The maglev asked to settle in 5 ms: existence holds (the steps are
+    # trackable), but no design inside the limits is that fast.
+    spec_json = json.loads(read(os.path.join(src, spec)))
+    spec_json["specs"]["settling_time_s"] = 0.005
+    spec_json["name"] = "maglev-too-fast"
+    fast = os.path.join(work, "maglev-too-fast.json")
+    with open(fast, "w") as f:
+        json.dump(spec_json, f, indent=2)
+    out = os.path.join(work, "out")
+    code, _, err = run([qlcc, "compile", fast, "-o", out, "-q"], cwd=src)
+    if code != 1 or os.path.exists(out) or not os.path.isdir(out + ".failed"):
+        fail("a design missing its specs: exit %d, DIR exists %s:\n%s" % (code, os.path.exists(out), err))
+    r = report_of(out + ".failed")
+    if r["verdict"]["failure"]["stage"] not in ("design", "verification") or r["verdict"]["exists"] is not True:
+        fail("verdict %s" % r["verdict"])
+    ok("a design that misses its specs writes only %s.failed (stage %s)" % (out, r["verdict"]["failure"]["stage"]))
+    code, _, err = run([qlcc, "compile", fast, "-o", out, "--force", "-q"], cwd=src)
+    if r["verdict"]["failure"]["stage"] == "design" and code == 1 and not os.path.exists(out):
+        ok("--force: no controller was produced at all, so there is nothing to emit")
+        return
+    prefix = spec_json["implementation"]["prefix"]
+    if code != 1 or not os.path.exists(os.path.join(out, prefix + ".c")):
+        fail("--force: exit %d, files %s:\n%s" % (code, os.listdir(out) if os.path.exists(out) else None, err))
+    for name in (prefix + ".c", prefix + ".h"):
+        first = read(os.path.join(out, name)).splitlines()[0]
+        if "FORCED" not in first.upper() and "FAIL" not in first.upper():
+            fail("%s first line does not say the design failed: %r" % (name, first))
+    r = report_of(out)
+    if r["verdict"]["forced"] is not True or r["codegen"]["forced"] is not True:
+        fail("report does not say forced")
+    ok("--force emits C whose first line says the design failed; exit 1")
+
+
+def main(argv):
+    if len(argv) < 2:
+        fail(__doc__)
+    what, args = argv[1], argv[2:]
+    {"golden": golden, "variant": variant, "deterministic": deterministic, "failed": failed,
+     "stale": stale, "usage": usage, "force": force}[what](*args)
+    print("%d passed, 0 failed" % passed)
+
+
+if __name__ == "__main__":
+    main(sys.argv)
