@@ -37,7 +37,9 @@ configure: setup $(BUILD)/CMakeCache.txt
 build: configure
 	cmake --build $(BUILD) -j $(JOBS)
 
-run: build
+# Only the qlcc executable is needed here (not the tests): the build stays short.
+run: configure
+	cmake --build $(BUILD) -j $(JOBS) --target qlcc
 	$(BUILD)/compiler/qlcc compile examples/maglev/maglev.json -o out/maglev
 
 # `make test` runs the suite twice: the Release build, then the whole suite
