@@ -237,7 +237,12 @@ NonlinearCheck CheckNonlinear(const Problem& problem, const design::DesignResult
     return nl;
   }
   const Linearization& model = *lin.linearization;
-  const verify::VerifyOptions options = verify::VerifyOptionsForController(problem.spec.controller);
+  // The effort margin is the design's reserve for model error (it is chosen
+  // on the linear model); on the nonlinear model, the truth the margin
+  // protects against, the verdict asks for u inside the limits (margin 0)
+  // and every spec.
+  verify::VerifyOptions options = verify::VerifyOptionsForController(problem.spec.controller);
+  options.effort_margin = 0.0;
   try {
     verify::NonlinearPlantSimulator sim(model);
     nl.verification =
@@ -549,8 +554,14 @@ int RunCompile(const std::vector<std::string>& args, CommandIo& io) {
     PrintVerification(v, spec, a.verbose, io.out);
     double usage = 0.0;
     for (const auto& r : v.runs) usage = std::max(usage, r.effort.limit_usage);
-    io.out << fmt::format("  peak use of the limits {} (effort margin {} required, {} left)\n", Human(usage),
-                          Human(spec.controller.effort_margin), Human(1.0 - usage));
+    if (run.nonlinear) {
+      io.out << fmt::format("  peak use of the limits {} on the nonlinear model (inside the limits required; "
+                            "the design kept the effort margin {} on the linear model)\n",
+                            Human(usage), Human(spec.controller.effort_margin));
+    } else {
+      io.out << fmt::format("  peak use of the limits {} (effort margin {} required, {} left)\n", Human(usage),
+                            Human(spec.controller.effort_margin), Human(1.0 - usage));
+    }
     if (run.nonlinear && run.nonlinear->largest_steps) {
       io.out << fmt::format("  nonlinear model: largest passing steps {} and {}\n",
                             Human(run.nonlinear->largest_steps->positive.largest_passing),

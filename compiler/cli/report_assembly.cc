@@ -267,6 +267,10 @@ json VerificationJson(const CompileRun& run) {
     }
     v["plant_model"] = nl.verification ? "nonlinear" : "linearized (the nonlinear run failed)";
     v["linear_model"] = verify::ToJson(linear);
+    nonlinear["effort_margin"] = 0.0;
+    nonlinear["effort_margin_note"] =
+        "on the nonlinear model the verdict needs u inside the limits (margin 0): the spec's effort "
+        "margin is the reserve, chosen on the linear model, for exactly this model error";
     v["nonlinear"] = nonlinear;
     if (!nl.error.empty()) v["failures"].push_back("nonlinear model: " + nl.error);
   } else {
@@ -276,7 +280,7 @@ json VerificationJson(const CompileRun& run) {
   v["meets_specs"] = meets;
   const double usage = PeakLimitUsage(*main);
   v["effort"] = {{"peak_limit_usage", JsonNumber(usage)},
-                 {"effort_margin_required", cs.effort_margin},
+                 {"effort_margin_required", run.nonlinear && run.nonlinear->verification ? 0.0 : cs.effort_margin},
                  {"effort_margin_achieved", JsonNumber(1.0 - usage)},
                  {"require_unsaturated", main->require_unsaturated},
                  {"meaning", "limit usage = peak of u / hi (or u / lo) over the simulated steps; the "

@@ -31,6 +31,10 @@ endfunction()
 set(golden_cases
   "maglev=examples/maglev/maglev.json"
   "maglev-seed=examples/maglev/maglev-seed.json"
+  "maglev-nonlinear=examples/maglev/maglev-nonlinear.json"
+  "seed-fixed-e52-alpha25=examples/seed/fixed-e52-alpha25.json"
+  "seed-tf-e513-pi=examples/seed/tf-e513-pi.json"
+  "seed-tf-e52-alpha25=examples/seed/tf-e52-alpha25.json"
   # The ADRC in q15 with the default y range [-5, 5]: one bit short, the
   # quantized loop deviates beyond 5 % of the actuator range and codegen
   # refuses it (cases/maglev-adrc-q15.json declares [-2.5, 2.5] and passes).
