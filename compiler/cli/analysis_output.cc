@@ -143,7 +143,9 @@ void AddDesignedLoop(const AnalyzedLoop& loop, OutputJson& j) {
       {"the designed loop is sampled: its Monte Carlo counterpart is the simulation of the saturated "
        "sampled loop for steps of both signs, under design.simulated and in qlcc compile's report "
        "(verification)"});
-  j["design"] = OutputJson(design::ToJson(d));
+  // design::ToJson wraps its layout in {"design": ...} (design_controller.h).
+  const nlohmann::json dj = design::ToJson(d);
+  j["design"] = OutputJson(dj.contains("design") ? dj["design"] : dj);
 }
 
 }  // namespace

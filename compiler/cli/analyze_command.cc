@@ -26,6 +26,7 @@
 #include "compiler/lti/numerical_error.h"
 #include "compiler/qlc/adjoint_bandwidth.h"
 #include "compiler/qlc/analysis.h"
+#include "compiler/qlc/stochastic_linearization.h"
 #include "compiler/qlc/trackable_domain.h"
 
 namespace qlcc::cli {
@@ -288,6 +289,26 @@ void JudgeAnalysis(const Problem& problem, const qlc::Analysis& a, const Analyze
   }
 }
 
+// The design stage finds its sampled solutions on a grid refined by
+// bisection; a sign change across a discontinuity (a stability boundary of
+// the sampled loop) is not a root. The residual of section 1 at the reported
+// (mu_u, sigma_u) tells them apart.
+void JudgeDesignedLoop(const Problem& problem, const design::DesignResult& d, Diagnostics& ds) {
+  if (!d.quasilinear) return;
+  const Saturation& sat = problem.spec.saturation;
+  for (const design::SampledQuasilinearSolution& s : d.quasilinear->solutions) {
+    if (!(std::isfinite(s.sigma_u) && s.sigma_u > 0.0 && std::isfinite(s.mu_u))) continue;
+    const double residual = std::abs(s.N - qlc::LinearizeSaturation(sat.min, sat.max, s.mu_u, s.sigma_u).N);
+    if (residual <= 1e-6) continue;
+    ds.Warning("/controller", "unconverged-solution",
+               fmt::format("the design stage's sampled quasilinear solution N = {:.6g} has |N - F_N| = {:.3g}: it "
+                           "is not a converged root (a sign change across a stability boundary of the sampled "
+                           "loop, or a bracket that did not close)",
+                           s.N, residual),
+               "treat that solution as a bound, not a prediction; the principal solution is the design's");
+  }
+}
+
 Diagnostic NumericalDiagnostic(const NumericalError& e, const std::string& pointer) {
   Diagnostic d;
   d.code = "analysis";
@@ -350,6 +371,7 @@ int RunAnalyze(const std::vector<std::string>& args, CommandIo& io) {
   loop.diagnostics = loaded.diagnostics;
   loop.monte_carlo_options = f.monte_carlo_options;
   bool failed = false;
+  bool design_explained = false;
 
   const std::optional<ReferenceClass> rc = ChooseReference(spec, loop.diagnostics);
   if (spec.reference.kind == Reference::Kind::kStep) loop.existence = StepVerdict(problem);
@@ -380,7 +402,10 @@ int RunAnalyze(const std::vector<std::string>& args, CommandIo& io) {
       loop.design = WithProgress("designing the controller", !f.quiet, io,
                                  [&] { return design::DesignController(problem); });
       loop.diagnostics.Append(loop.design->diagnostics);
-      if (!loop.design->quasilinear) {
+      // The design stage's own errors (e.g. its existence check) say why it stopped.
+      design_explained = loop.design->diagnostics.HasErrors();
+      JudgeDesignedLoop(problem, *loop.design, loop.diagnostics);
+      if (!loop.design->quasilinear && !design_explained) {
         loop.diagnostics.Error("/controller", "no-design",
                                "the design stage produced no loop to analyse" +
                                    (loop.design->reason.empty() ? std::string() : ": " + loop.design->reason),
@@ -397,7 +422,8 @@ int RunAnalyze(const std::vector<std::string>& args, CommandIo& io) {
     loop.design.reset();
     failed = true;
   }
-  if (loop.existence && !loop.existence->existence.exists) loop.diagnostics.Add(InfeasibleDiagnostic(*loop.existence));
+  if (loop.existence && !loop.existence->existence.exists && !design_explained)
+    loop.diagnostics.Add(InfeasibleDiagnostic(*loop.existence));
   if (!failed) failed = loop.diagnostics.HasErrors();
   if (!failed && !loop.analysis && !loop.design) failed = true;
   Render(f, loop, io);

@@ -365,4 +365,55 @@ TEST(QlccAnalyze, HelpAndUsageErrors) {
   EXPECT_EQ(Qlcc("analyze no/such/spec.json").exit_code, 2);
 }
 
+// Servo and ADRC: the designed sampled loop's quasilinear analysis under the
+// same keys. Each solution's N is checked here against section 1,
+// N = Phi((hi - mu_u)/sigma_u) - Phi((lo - mu_u)/sigma_u), with std::erf.
+TEST(QlccAnalyze, DesignedLoopsServoAndAdrc) {
+  for (const char* spec : {"examples/maglev/maglev.json", "tests/analyze/cases/maglev-adrc.json"}) {
+    SCOPED_TRACE(spec);
+    const nlohmann::json j = AnalyzeJson(spec, 0);
+    const double lo = -1.2, hi = 10.8;  // the spec's limits
+    const auto& sols = j["quasilinear"]["solutions"];
+    ASSERT_FALSE(sols.empty()) << j.dump(1);
+    auto Phi = [](double x) { return 0.5 * std::erfc(-x / std::numbers::sqrt2); };
+    for (const auto& s : sols) {
+      for (const char* key : {"N", "mu_u", "sigma_u", "m", "asymmetry", "sigma_e", "residual"})
+        ASSERT_TRUE(s.contains(key)) << key;
+      const double mu = Get(s, "mu_u"), sigma = Get(s, "sigma_u");
+      // The residual shown is at least |N - F_N| (it is the max of both equations).
+      const double n_error = std::abs(Get(s, "N") - (Phi((hi - mu) / sigma) - Phi((lo - mu) / sigma)));
+      EXPECT_GE(Get(s, "residual"), n_error - 1e-12);
+      EXPECT_NEAR(Get(s, "asymmetry"), (1.0 - Phi((hi - mu) / sigma)) - Phi((lo - mu) / sigma), 1e-9);
+    }
+    // Intent "inactive": the principal solution keeps N >= n_min = 0.99, and
+    // it is a converged root.
+    const auto& principal = j["quasilinear"]["principal"];
+    EXPECT_GE(Get(principal, "N"), 0.99);
+    EXPECT_LE(Get(principal, "residual"), 1e-9);
+    // A design solution that is not a converged root is flagged, not hidden.
+    for (const auto& s : sols) {
+      if (Get(s, "residual") <= 1e-6) continue;
+      bool warned = false;
+      for (const auto& d : j["diagnostics"]) warned |= d["code"] == "unconverged-solution";
+      EXPECT_TRUE(warned) << "N = " << Get(s, "N");
+    }
+    // Section 4 for 5 % overshoot and a 0.15 s settling time.
+    const double zeta = -std::log(0.05) / std::sqrt(std::numbers::pi * std::numbers::pi + std::log(0.05) * std::log(0.05));
+    EXPECT_NEAR(Get(j["adjoint_bandwidth"], "zeta"), zeta, 1e-9);
+    EXPECT_NEAR(Get(j["adjoint_bandwidth"], "wn"), 4.0 / (zeta * 0.15), 1e-6);
+    EXPECT_EQ(Get(j["reference_class"], "sigma_r"), 2.0);
+    EXPECT_TRUE(j["existence"]["exists"].get<bool>());
+    EXPECT_TRUE(j["design"]["feasible"].get<bool>());
+  }
+}
+
+// The seed's maglev problem as stated: no controller exists (section 8), so
+// the design stage stops; one explanation, exit 1.
+TEST(QlccAnalyze, DesignedLoopInfeasibleExitsOne) {
+  const QlccRun r = Qlcc("analyze examples/maglev/maglev-seed.json");
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.err.find("0.300035"), std::string::npos) << r.err;
+  EXPECT_EQ(r.err.find("produced no loop"), std::string::npos) << r.err;
+}
+
 }  // namespace
