@@ -166,10 +166,13 @@ auto WithProgress(const char* what, bool show, CommandIo& io, Work work) -> decl
   auto future = std::async(std::launch::async, work);
   const auto start = std::chrono::steady_clock::now();
   bool shown = false;
+  long last_second = 0;
   while (future.wait_for(std::chrono::milliseconds(200)) != std::future_status::ready) {
-    const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    if (s < 1.0) continue;
-    io.err << fmt::format("\rqlcc analyze: {}... {:.0f} s", what, s) << std::flush;
+    const long second = static_cast<long>(
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+    if (second < 1 || second == last_second) continue;
+    last_second = second;
+    io.err << fmt::format("\rqlcc analyze: {}... {} s", what, second) << std::flush;
     shown = true;
   }
   if (shown) io.err << "\r\033[K" << std::flush;

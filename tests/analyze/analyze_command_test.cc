@@ -339,6 +339,8 @@ TEST(QlccAnalyze, TextSummaryAndNoProgressLineWhenStderrIsAFile) {
   for (const char* text : {"critical N", "N = 0.656", "residual", "Monte Carlo", "predicted", "simulated", "%"}) {
     EXPECT_NE(r.out.find(text), std::string::npos) << text << "\n" << r.out;
   }
+  const QlccRun v = Qlcc("analyze examples/seed/analysis-reference-sym.json --monte-carlo-horizon 1000 --verbose");
+  for (const char* text : {"+-", "solver: brent", "SRS"}) EXPECT_NE(v.out.find(text), std::string::npos) << text;
 }
 
 TEST(QlccAnalyze, JsonIsDeterministic) {
@@ -414,6 +416,29 @@ TEST(QlccAnalyze, DesignedLoopInfeasibleExitsOne) {
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_NE(r.err.find("0.300035"), std::string::npos) << r.err;
   EXPECT_EQ(r.err.find("produced no loop"), std::string::npos) << r.err;
+}
+
+// The progress line appears only on a terminal: run qlcc under script(1),
+// which gives it a pseudo-terminal, for a Monte Carlo of a few seconds
+// (40000 time constants: about 3 s on an idle machine, well over the 1 s delay).
+TEST(QlccAnalyze, ProgressLineOnATerminalOnlyAndNotWhenQuiet) {
+  if (std::system("command -v script >/dev/null 2>&1") != 0) GTEST_SKIP() << "script(1) not installed";
+  auto under_tty = [](const std::string& extra) {
+    const std::string inner = std::string("'") + QLCC_BINARY +
+                              "' analyze examples/seed/analysis-reference-linear.json --monte-carlo-horizon 40000 " + extra + " >/dev/null";
+    const auto file = std::filesystem::temp_directory_path() / ("qlcc_analyze_tty_" + std::to_string(::getpid()));
+    const std::string cmd = std::string("cd '") + QLCC_SOURCE_DIR + "' && script -q -c \"" + inner +
+                            "\" /dev/null </dev/null >'" + file.string() + "' 2>&1";
+    EXPECT_EQ(std::system(cmd.c_str()), 0);
+    const std::string text = ReadAll(file);
+    std::filesystem::remove(file);
+    return text;
+  };
+  const std::string shown = under_tty("");
+  EXPECT_NE(shown.find("qlcc analyze: Monte Carlo of the saturated loop... 1 s"), std::string::npos) << shown;
+  EXPECT_NE(shown.find("\r\033[K"), std::string::npos) << "the line is cleared at the end";
+  const std::string quiet = under_tty("--quiet");
+  EXPECT_EQ(quiet.find("Monte Carlo of the saturated loop"), std::string::npos) << quiet;
 }
 
 }  // namespace
