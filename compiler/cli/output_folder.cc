@@ -129,7 +129,7 @@ std::string CheckReplaceable(const fs::path& dir_in) {
   return "it is a folder that qlcc did not write (no report.json), and replacing it would delete its files";
 }
 
-FolderWrite ReplaceFolder(const fs::path& dir_in, const OutputFiles& files) {
+FolderWrite ReplaceFolder(const fs::path& dir_in, const OutputFiles& files, const ReplaceFolderOptions& options) {
   FolderWrite w;
   const fs::path dir = Normalize(dir_in);
   if (dir.empty() || dir.filename() == "." || dir.filename() == "..") {
@@ -186,8 +186,8 @@ FolderWrite ReplaceFolder(const fs::path& dir_in, const OutputFiles& files) {
     return w;
   }
   // Step 3a.
-  bool unsupported = false;
-  if (ExchangeNames(tmp, dir, &unsupported)) {
+  bool unsupported = true;
+  if (options.use_exchange && ExchangeNames(tmp, dir, &unsupported)) {
     FsyncFolder(parent);
     RemoveQuietly(tmp);  // the old output
     w.ok = true;

@@ -49,9 +49,16 @@ struct FolderWrite {
 // folder, or a folder with report.json), else why not.
 std::string CheckReplaceable(const std::filesystem::path& dir);
 
+struct ReplaceFolderOptions {
+  // Try step 3a; false goes straight to the fallback 3b (for tests, and for
+  // file systems known not to support the exchange).
+  bool use_exchange = true;
+};
+
 // Steps 1-3 above. Never throws for file-system errors (they are returned);
 // on any failure the temporary folder is removed and `dir` is unchanged.
-FolderWrite ReplaceFolder(const std::filesystem::path& dir, const OutputFiles& files);
+FolderWrite ReplaceFolder(const std::filesystem::path& dir, const OutputFiles& files,
+                          const ReplaceFolderOptions& options = {});
 
 // Removes DIR.tmp-<pid> (and restores or removes DIR.old-<pid>) siblings of
 // `dir` whose process <pid> is no longer alive, left by a killed run.

@@ -60,3 +60,14 @@ qlcc_compile_test(failed_keeps_good failed ${qlcc} ${src} examples/maglev/maglev
 qlcc_compile_test(stale_temporaries stale ${qlcc} ${src} examples/maglev/maglev.json ${work}/stale)
 qlcc_compile_test(usage usage ${qlcc} ${src} examples/maglev/maglev.json ${work}/usage)
 qlcc_compile_test(force force ${qlcc} ${src} examples/maglev/maglev.json ${work}/force)
+qlcc_compile_test(killed_mid_write killed ${qlcc} ${src} examples/maglev/maglev.json
+                  tests/compile/cases/maglev-servo-float64.json ${work}/killed)
+
+# The atomic folder replacement on its own (the cli sources are compiled
+# into the executable, not a library, so the one file is compiled here).
+add_executable(compile_output_folder_tests output_folder_test.cc ${PROJECT_SOURCE_DIR}/compiler/cli/output_folder.cc)
+target_include_directories(compile_output_folder_tests PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(compile_output_folder_tests PRIVATE fmt::fmt GTest::gtest_main)
+target_compile_definitions(compile_output_folder_tests PRIVATE
+  OUTPUT_FOLDER_WORK_DIR="${CMAKE_CURRENT_BINARY_DIR}/output-folder-work")
+gtest_discover_tests(compile_output_folder_tests DISCOVERY_TIMEOUT 60)

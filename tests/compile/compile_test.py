@@ -23,6 +23,9 @@ CMakeLists.txt beside this file). Each subcommand is one ctest test:
         FILE: /pointer: error: message, and write nothing.
   force QLCC SRC SPEC WORK            a design that misses its specs: exit 1,
         no C; with --force the C is emitted and its first line says so.
+  killed QLCC SRC OLD NEW WORK        OLD compiled into DIR, then compiles of NEW
+        SIGKILLed at spread-out moments: DIR is always exactly OLD's or NEW's
+        output, never a mix or missing, and the next run cleans the leftovers.
 Each prints "N passed, 0 failed" or "FAIL: ..." and exits 1.
 """
 import difflib
@@ -422,12 +425,54 @@ def force(qlcc, src, spec, work):
     ok("--force emits C whose first line says the design failed; exit 1")
 
 
+def killed(qlcc, src, old, new, work):
+    import signal
+    import time
+    shutil.rmtree(work, ignore_errors=True)
+    os.makedirs(work)
+    out, ref = os.path.join(work, "out"), os.path.join(work, "new-reference")
+    start = time.monotonic()
+    code, _, err = compile_spec(qlcc, src, new, ref, "-q")
+    duration = time.monotonic() - start
+    if code != 0:
+        fail("NEW exited %d:\n%s" % (code, err))
+    code, _, err = compile_spec(qlcc, src, old, out, "-q")
+    if code != 0:
+        fail("OLD exited %d:\n%s" % (code, err))
+    old_snapshot, new_snapshot = snapshot(out), snapshot(ref)
+    if old_snapshot == new_snapshot:
+        fail("OLD and NEW give the same output: the test could not tell them apart")
+    seen = set()
+    for fraction in (0.1, 0.5, 0.85, 0.95, 1.0, 1.05):
+        p = subprocess.Popen([qlcc, "compile", new, "-o", out, "-q"], cwd=src,
+                             stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+        time.sleep(duration * fraction)
+        p.send_signal(signal.SIGKILL)
+        p.wait()
+        state = snapshot(out)
+        if state == old_snapshot:
+            seen.add("old")
+        elif state == new_snapshot:
+            seen.add("new")
+        else:
+            fail("after SIGKILL at %.0f %% of the run, %s is neither output: %s" % (100 * fraction, out, sorted(state)))
+        # Put OLD back for the next round (after the cleaning a later run does).
+        code, _, err = compile_spec(qlcc, src, old, out, "-q")
+        if code != 0 or snapshot(out) != old_snapshot:
+            fail("the run after a kill exited %d:\n%s" % (code, err))
+        leftovers = [n for n in os.listdir(work) if ".tmp-" in n or ".old-" in n]
+        if leftovers:
+            fail("leftovers of the killed run not cleaned: %s" % leftovers)
+    ok("SIGKILL at 6 moments: %s always complete (%s seen), leftovers cleaned by the next run"
+       % (out, " and ".join(sorted(seen))))
+
+
 def main(argv):
     if len(argv) < 2:
         fail(__doc__)
     what, args = argv[1], argv[2:]
     {"golden": golden, "variant": variant, "deterministic": deterministic, "failed": failed,
-     "stale": stale, "usage": usage, "force": force}[what](*args)
+     "stale": stale, "usage": usage, "force": force, "killed": killed}[what](*args)
     print("%d passed, 0 failed" % passed)
 
 
