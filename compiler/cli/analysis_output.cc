@@ -183,7 +183,8 @@ OutputJson AnalysisJson(const AnalyzedLoop& loop) {
   const Problem& problem = *loop.problem;
   const Spec& spec = problem.spec;
   OutputJson j = {{"valid", true}, {"name", spec.name},
-                  {"architecture", ArchitectureKeyword(spec.controller.architecture)}};
+                  {"architecture", ArchitectureKeyword(spec.controller.architecture)},
+                  {"analyzed", loop.analysis.has_value() || loop.design.has_value()}};
   OutputJson l = {{"plant", lti::ToString(problem.plant_tf)}};
   if (spec.controller.tf) {
     l["controller"] = lti::ToString(*spec.controller.tf);
@@ -360,6 +361,8 @@ void PrintAnalysisText(const std::string& path, const AnalyzedLoop& loop, bool v
     for (const std::string& n : a.notes) out << "note:             " << n << "\n";
   } else if (loop.design) {
     PrintDesignedLoop(loop, out);
+  } else {
+    out << "analysis:         none (see the diagnostics on stderr)\n";
   }
   if (loop.existence) PrintExistence(*loop.existence, out);
 }

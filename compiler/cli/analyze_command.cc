@@ -212,7 +212,8 @@ std::optional<ReferenceClass> ChooseReference(const Spec& spec, Diagnostics& ds)
     return std::nullopt;
   }
   const qlc::AdjointBandwidth ab = qlc::ComputeAdjointBandwidth(s.overshoot_pct, s.settling_time_s, s.rise_time_s);
-  const double step = std::max(spec.reference.step_max, std::abs(spec.reference.step_min.value_or(0.0)));
+  const double step_min = spec.reference.step_min.value_or(-spec.reference.step_max);
+  const double step = std::max(spec.reference.step_max, std::abs(step_min));
   RandomSignal r;
   r.sigma = step;
   r.mean = 0.0;
@@ -220,9 +221,9 @@ std::optional<ReferenceClass> ChooseReference(const Spec& spec, Diagnostics& ds)
   rc.source = "step";
   rc.signal = r;
   rc.statement = fmt::format(
-      "steps up to {:.6g}, analysed as the random reference class sigma_r = {:.6g} (the largest step), "
+      "steps {:.6g} .. {:.6g}, analysed as the random reference class sigma_r = {:.6g} (the largest |step|), "
       "bandwidth Omega_a = {:.6g} rad/s (adjoint bandwidth of the specs, qlc-theory.md section 4)",
-      step, r.sigma, r.bandwidth);
+      step_min, spec.reference.step_max, r.sigma, r.bandwidth);
   return rc;
 }
 

@@ -306,6 +306,9 @@ TEST(QlccAnalyze, ControllerUnstableForEveryNIsExitOne) {
       << r.err;
   EXPECT_NE(r.err.find("note: the controller does not stabilize the plant"), std::string::npos) << r.err;
   EXPECT_EQ(r.out.find("N ="), std::string::npos) << "a failed analysis prints no solution: " << r.out;
+  const nlohmann::json j = AnalyzeJson("tests/analyze/cases/bad-unstable-controller.json", 1);
+  EXPECT_FALSE(j["analyzed"].get<bool>());
+  EXPECT_EQ(j["diagnostics"][0]["pointer"], "/controller/tf");
 }
 
 // sigma 0 and a bandwidth <= 0 (an unstable or degenerate coloring filter)
