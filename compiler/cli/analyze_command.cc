@@ -4,15 +4,11 @@
 // (servo / ADRC, whose sampled loop it analyses itself); this file picks the
 // signals from the spec, maps failures to diagnostics and exit codes, and
 // shows progress while the Monte Carlo runs.
-#include <unistd.h>
-
 #include <algorithm>
 #include <cerrno>
-#include <chrono>
 #include <cmath>
 #include <cstdint>
 #include <cstdlib>
-#include <future>
 #include <optional>
 #include <string>
 
@@ -21,6 +17,7 @@
 #include "compiler/cli/analysis_output.h"
 #include "compiler/cli/command.h"
 #include "compiler/cli/json_output.h"
+#include "compiler/cli/progress_line.h"
 #include "compiler/cli/spec_loading.h"
 #include "compiler/design/design_controller.h"
 #include "compiler/lti/numerical_error.h"
@@ -157,26 +154,15 @@ std::optional<AnalyzeFlags> ParseFlags(const std::vector<std::string>& args, Com
   return f;
 }
 
-// Runs `work` and, while it is still running after a second, rewrites one
-// line on stderr with the elapsed time. Only for a terminal: a log or a pipe
-// gets nothing. The worker never touches the streams.
+// Runs `work` with the shared progress line (progress_line.h: stderr only, a
+// terminal only, after a second).
 template <class Work>
-auto WithProgress(const char* what, bool show, CommandIo& io, Work work) -> decltype(work()) {
-  if (!show || !::isatty(STDERR_FILENO)) return work();
-  auto future = std::async(std::launch::async, work);
-  const auto start = std::chrono::steady_clock::now();
-  bool shown = false;
-  long last_second = 0;
-  while (future.wait_for(std::chrono::milliseconds(200)) != std::future_status::ready) {
-    const long second = static_cast<long>(
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
-    if (second < 1 || second == last_second) continue;
-    last_second = second;
-    io.err << fmt::format("\rqlcc analyze: {}... {} s", what, second) << std::flush;
-    shown = true;
-  }
-  if (shown) io.err << "\r\033[K" << std::flush;
-  return future.get();
+auto WithProgress(const char* what, bool show, Work work) -> decltype(work()) {
+  ProgressLine progress("qlcc analyze", show);
+  progress.Stage(what);
+  auto result = work();
+  progress.Finish();
+  return result;
 }
 
 // The random reference to analyse: the spec's own, the adjoint class of a
@@ -396,14 +382,14 @@ int RunAnalyze(const std::vector<std::string>& args, CommandIo& io) {
       const std::optional<PerformanceSpecs> step_specs =
           rc->source == "step" ? std::optional<PerformanceSpecs>(spec.specs) : std::nullopt;
       loop.analysis = WithProgress(f.monte_carlo ? "Monte Carlo of the saturated loop" : "analysing",
-                                   !f.quiet, io, [&] {
+                                   !f.quiet, [&] {
                                      return qlc::AnalyzeLoop(problem.plant_tf, *spec.controller.tf,
                                                              spec.saturation, rc->signal, spec.disturbance,
                                                              step_specs, options);
                                    });
       JudgeAnalysis(problem, *loop.analysis, f, loop.diagnostics);
     } else {
-      loop.design = WithProgress("designing the controller", !f.quiet, io,
+      loop.design = WithProgress("designing the controller", !f.quiet,
                                  [&] { return design::DesignController(problem); });
       loop.diagnostics.Append(loop.design->diagnostics);
       // The design stage's own errors (e.g. its existence check) say why it stopped.

@@ -438,7 +438,7 @@ TEST(QlccAnalyze, ProgressLineOnATerminalOnlyAndNotWhenQuiet) {
     return text;
   };
   const std::string shown = under_tty("");
-  EXPECT_NE(shown.find("qlcc analyze: Monte Carlo of the saturated loop... 1 s"), std::string::npos) << shown;
+  EXPECT_NE(shown.find("qlcc analyze: Monte Carlo of the saturated loop... (1 s)"), std::string::npos) << shown;
   EXPECT_NE(shown.find("\r\033[K"), std::string::npos) << "the line is cleared at the end";
   const std::string quiet = under_tty("--quiet");
   EXPECT_EQ(quiet.find("Monte Carlo of the saturated loop"), std::string::npos) << quiet;
