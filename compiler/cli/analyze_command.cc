@@ -65,7 +65,7 @@ options:
                               solver details
   -h, --help                  this text
 
-A progress line is shown on stderr when the simulation takes longer than a
+A progress line is shown on stderr when the analysis takes longer than a
 second and stderr is a terminal.
 
 exit status: 0 analysed; 1 the analysis fails or has no meaning (a
