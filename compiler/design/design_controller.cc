@@ -428,6 +428,19 @@ DesignResult DesignController(const Problem& problem, const DesignOptions& optio
     r.reason = "no time spec";
     return r;
   }
+  // A static plant has no poles to place (issue 8: SelectClosedLoopPoles
+  // threw std::invalid_argument on it, an internal error).
+  if ((spec.controller.architecture == Architecture::kServo ||
+       spec.controller.architecture == Architecture::kAdrc) &&
+      problem.plant_tf.den.size() < 2) {
+    r.diagnostics.Error("/plant", "static-plant",
+                        "the plant has no dynamics (order 0): the servo and ADRC designs need a "
+                        "plant of order 1 or more",
+                        "model the actuator or sensor lag (e.g. den [tau, 1]), or use the \"tf\" "
+                        "or \"fixed\" architecture");
+    r.reason = "static plant";
+    return r;
+  }
 
   // 2. Adjoint bandwidth and the reference class.
   r.adjoint_bandwidth = qlc::ComputeAdjointBandwidth(spec.specs.overshoot_pct,

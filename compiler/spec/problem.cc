@@ -1,5 +1,12 @@
 #include "compiler/spec/problem.h"
 
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include <fmt/format.h>
+
+#include "compiler/lti/controllability.h"
 #include "compiler/lti/polynomial.h"
 #include "compiler/spec/nonlinear_plant.h"
 
@@ -18,6 +25,105 @@ lti::TransferFunction ExpandZpk(const ZpkSpec& zpk) {
   const lti::Polynomial num = lti::PolyScale(lti::PolyFromRoots(to_vector(zpk.zeros)), zpk.gain);
   const lti::Polynomial den = lti::PolyFromRoots(to_vector(zpk.poles));
   return lti::MakeTransferFunction(num, den);
+}
+
+std::string Factor(std::complex<double> p) {
+  auto num = [](double v) { return fmt::format("{:.6g}", v); };
+  if (p.imag() == 0.0) {
+    return p.real() == 0.0 ? "s" : fmt::format("s {} {}", p.real() < 0 ? "+" : "-", num(std::abs(p.real())));
+  }
+  return fmt::format("s^2 {} {} s + {}", p.real() < 0 ? "+" : "-", num(std::abs(2 * p.real())),
+                     num(std::norm(p)));
+}
+
+// Modes no controller can stabilize (issue 8): an unstable or marginal mode
+// (Re p >= 0) that the input cannot move or the output cannot see. In a tf or
+// zpk plant it is a root common to num and den; in an ss plant the PBH test
+// of (A, B) and (A', C'). Such a plant is refused: a design on it would be
+// wrong or fail with a message about the realization, not the spec. A stable
+// common factor is removed (with a warning), so that the design works on a
+// minimal model.
+bool CheckHiddenModes(Problem& problem, Diagnostics& diagnostics) {
+  const PlantSpec& plant = problem.spec.plant;
+  const char* pointer = plant.kind == PlantSpec::Kind::kZpk ? "/plant/zpk" : "/plant/tf";
+  auto unstable = [](std::complex<double> p, double scale) { return p.real() > -1e-9 * scale; };
+  if (plant.kind == PlantSpec::Kind::kSs) {
+    const Eigen::MatrixXd& A = problem.plant_ss.A;
+    double scale = 1.0;
+    const Eigen::VectorXcd eig = A.eigenvalues();
+    for (Eigen::Index i = 0; i < eig.size(); ++i) scale = std::max(scale, std::abs(eig(i)));
+    bool ok = true;
+    const Eigen::VectorXcd uncontrollable = lti::UncontrollableEigenvalues(A, problem.plant_ss.B);
+    const Eigen::VectorXcd unobservable =
+        lti::UncontrollableEigenvalues(A.transpose(), problem.plant_ss.C.transpose());
+    for (Eigen::Index i = 0; i < uncontrollable.size(); ++i) {
+      if (!unstable(uncontrollable(i), scale)) continue;
+      diagnostics.Error("/plant/ss/B", "unstabilizable",
+                        fmt::format("the plant's mode at s = {:.6g}{} is not stable and the input cannot "
+                                    "move it (uncontrollable): no controller can stabilize the plant",
+                                    uncontrollable(i).real(),
+                                    uncontrollable(i).imag() != 0.0 ? fmt::format(" +- {:.6g}j", std::abs(uncontrollable(i).imag())) : ""),
+                        "check A and B (the input must reach every unstable mode), or drop the mode if it is not physical");
+      ok = false;
+    }
+    for (Eigen::Index i = 0; i < unobservable.size(); ++i) {
+      if (!unstable(unobservable(i), scale)) continue;
+      diagnostics.Error("/plant/ss/C", "undetectable",
+                        fmt::format("the plant's mode at s = {:.6g}{} is not stable and the output does "
+                                    "not see it (unobservable): no controller can stabilize the plant",
+                                    unobservable(i).real(),
+                                    unobservable(i).imag() != 0.0 ? fmt::format(" +- {:.6g}j", std::abs(unobservable(i).imag())) : ""),
+                        "check A and C (the measurement must see every unstable mode), or drop the mode if it is not physical");
+      ok = false;
+    }
+    return ok;
+  }
+  if (plant.kind != PlantSpec::Kind::kTf && plant.kind != PlantSpec::Kind::kZpk) return true;
+  if (lti::PolyDegree(problem.plant_tf.num) < 1) return true;
+  Eigen::VectorXcd zeros = lti::PolyRoots(problem.plant_tf.num);
+  Eigen::VectorXcd poles = lti::PolyRoots(problem.plant_tf.den);
+  double scale = 1.0;
+  for (Eigen::Index i = 0; i < poles.size(); ++i) scale = std::max(scale, std::abs(poles(i)));
+  std::vector<bool> zero_used(static_cast<std::size_t>(zeros.size()), false);
+  std::vector<bool> pole_used(static_cast<std::size_t>(poles.size()), false);
+  bool ok = true, reduced = false;
+  for (Eigen::Index i = 0; i < poles.size(); ++i) {
+    for (Eigen::Index k = 0; k < zeros.size(); ++k) {
+      if (zero_used[k] || std::abs(poles(i) - zeros(k)) > 1e-7 * std::max(1.0, std::abs(poles(i)))) continue;
+      zero_used[k] = pole_used[i] = true;
+      if (poles(i).imag() < 0.0) break;  // the pair was reported with its other member
+      if (unstable(poles(i), scale)) {
+        diagnostics.Error(pointer, "unstabilizable",
+                          fmt::format("the factor ({}) cancels between the numerator and the denominator: "
+                                      "it hides a mode that is not stable, which no controller can stabilize",
+                                      Factor(poles(i))),
+                          "if the mode is real, the plant cannot be controlled this way; if the "
+                          "cancellation is an artefact of the model, remove the factor from both");
+        ok = false;
+      } else {
+        diagnostics.Warning(pointer, "cancellation",
+                            fmt::format("the factor ({}) cancels between the numerator and the "
+                                        "denominator; it is removed (a stable hidden mode)",
+                                        Factor(poles(i))),
+                            "write the plant without the common factor");
+        reduced = true;
+      }
+      break;
+    }
+  }
+  if (!ok || !reduced) return ok;
+  // The minimal plant: the remaining roots, with the leading coefficients.
+  auto rebuild = [](const Eigen::VectorXcd& roots, const std::vector<bool>& used, double lead) {
+    std::vector<std::complex<double>> keep;
+    for (Eigen::Index i = 0; i < roots.size(); ++i) if (!used[i]) keep.push_back(roots(i));
+    Eigen::VectorXcd v(static_cast<Eigen::Index>(keep.size()));
+    for (std::size_t i = 0; i < keep.size(); ++i) v(static_cast<Eigen::Index>(i)) = keep[i];
+    return lti::PolyScale(lti::PolyFromRoots(v), lead);
+  };
+  problem.plant_tf = lti::MakeTransferFunction(rebuild(zeros, zero_used, problem.plant_tf.num(0)),
+                                               rebuild(poles, pole_used, problem.plant_tf.den(0)));
+  problem.plant_ss = lti::ToStateSpace(problem.plant_tf);
+  return true;
 }
 
 }  // namespace
@@ -51,6 +157,7 @@ LowerResult Lower(const Spec& spec) {
       break;
     }
   }
+  if (!CheckHiddenModes(problem, result.diagnostics)) return result;
   plant.tf = problem.plant_tf;
   problem.plant_dc = lti::ComputeDcGain(problem.plant_tf);
   result.problem = std::move(problem);

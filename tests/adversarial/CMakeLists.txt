@@ -28,3 +28,16 @@ foreach(case_file IN LISTS adversarial_cases)
             --time-scale ${QLCC_ADVERSARIAL_TIME_SCALE})
   set_tests_properties(adversarial.${case} PROPERTIES LABELS "adversarial" TIMEOUT 600)
 endforeach()
+
+# Fail closed: SIGKILL during `qlcc compile` into an earlier good output, and
+# allocation failures (exit 3) under address-space limits -- the latter not in
+# the sanitizer build (ASan reserves terabytes of address space).
+set(fail_closed_args)
+if(NOT QLCC_SANITIZE)
+  set(fail_closed_args --oom)
+endif()
+add_test(NAME adversarial.fail_closed
+  COMMAND ${QLCC_ADVERSARIAL_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/fail_closed_test.py
+          --qlcc $<TARGET_FILE:qlcc> --work ${CMAKE_CURRENT_BINARY_DIR}/fail_closed
+          --source-dir ${PROJECT_SOURCE_DIR} ${fail_closed_args})
+set_tests_properties(adversarial.fail_closed PROPERTIES LABELS "adversarial" TIMEOUT 1800)

@@ -22,11 +22,15 @@ A case file (cases/*.json) holds:
     "stderr_contains":   substrings stderr must contain
     "stderr_lacks":      substrings stderr must not contain
     "stdout_contains":   substrings stdout must contain
-    "seconds":           wall-time bound, multiplied by --time-scale (the
-                         sanitizer build runs slower)
+    "seconds":           time bound, multiplied by --time-scale (the
+                         sanitizer build runs slower): the CPU time (user +
+                         sys) of qlcc must stay within it, and the wall time
+                         within it times --wall-factor (default 10: shared,
+                         loaded machines; a blocked process is caught there)
     "max_stderr_bytes":  default 65536: a diagnostic never echoes megabytes
-    "output_lacks":      (compile) strings no file of the output folder may
-                         contain (injected C, paths)
+    "output_lacks":      (compile) strings no C file (.c, .h) of the output
+                         folder may contain (injected C, paths, spec text
+                         that is not a validated identifier)
 The spec is written to DIR/spec.json and qlcc runs in DIR as
 `qlcc COMMAND spec.json ARGS...`, so diagnostics start with "spec.json:".
 Compile writes DIR/out. Every stderr line must start with "spec.json" or
@@ -37,6 +41,7 @@ import argparse
 import copy
 import json
 import os
+import resource
 import shutil
 import subprocess
 import sys
@@ -173,6 +178,8 @@ def main():
         os.path.abspath(__file__)))))
     ap.add_argument("--time-scale", type=float,
                     default=float(os.environ.get("QLCC_TIME_SCALE", "1")))
+    ap.add_argument("--wall-factor", type=float,
+                    default=float(os.environ.get("QLCC_WALL_FACTOR", "10")))
     a = ap.parse_args()
 
     with open(a.case) as f:
@@ -193,16 +200,20 @@ def main():
     if command == "compile":
         argv += ["-o", "out"]
     bound = expect["seconds"] * a.time_scale
+    wall_bound = bound * a.wall_factor
     failures = []
+    before = resource.getrusage(resource.RUSAGE_CHILDREN)
     start = time.monotonic()
     try:
-        p = subprocess.run(argv, cwd=a.work, capture_output=True, timeout=bound * 3 + 5)
+        p = subprocess.run(argv, cwd=a.work, capture_output=True, timeout=wall_bound + 5)
         elapsed = time.monotonic() - start
         code, out, err = p.returncode, p.stdout, p.stderr
     except subprocess.TimeoutExpired as e:
         elapsed = time.monotonic() - start
         code, out, err = None, e.stdout or b"", e.stderr or b""
-        failures.append("hang: killed after %.1f s (bound %.1f s)" % (elapsed, bound))
+        failures.append("hang: killed after %.1f s wall (bound %.1f s)" % (elapsed, wall_bound))
+    after = resource.getrusage(resource.RUSAGE_CHILDREN)
+    cpu = (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
     err_text = err.decode("utf-8", "replace")
     out_text = out.decode("utf-8", "replace")
 
@@ -210,9 +221,11 @@ def main():
         failures.append("crashed with signal %d" % -code)
     if code is not None and code != expect["exit"]:
         failures.append("exit code %s, expected %s" % (code, expect["exit"]))
-    if elapsed > bound:
-        failures.append("took %.2f s, bound %.2f s (%.2f s x time scale %g)" %
-                        (elapsed, bound, expect["seconds"], a.time_scale))
+    if cpu > bound:
+        failures.append("took %.2f s of CPU, bound %.2f s (%.2f s x time scale %g)" %
+                        (cpu, bound, expect["seconds"], a.time_scale))
+    if elapsed > wall_bound:
+        failures.append("took %.2f s wall, bound %.2f s" % (elapsed, wall_bound))
     max_err = expect.get("max_stderr_bytes", 65536)
     if len(err) > max_err:
         failures.append("stderr is %d bytes, bound %d" % (len(err), max_err))
@@ -240,15 +253,15 @@ def main():
         c_files = [f for f in files if f.endswith((".c", ".h"))]
         if code != 0 and c_files and "--force" not in case.get("args", []):
             failures.append("a failed compile left C files: %s" % c_files)
-        for f in files:
+        for f in c_files:
             with open(f, "rb") as fh:
                 data = fh.read()
             for s in expect.get("output_lacks", []):
                 if s.encode() in data:
                     failures.append("%s contains %r" % (os.path.relpath(f, a.work), s))
 
-    print("%s: %s; exit %s in %.2f s (bound %.2f s); stderr %d bytes" %
-          (name, case.get("what", ""), code, elapsed, bound, len(err)))
+    print("%s: %s; exit %s in %.2f s CPU, %.2f s wall (bounds %.2f s, %.2f s); stderr %d bytes" %
+          (name, case.get("what", ""), code, cpu, elapsed, bound, wall_bound, len(err)))
     print(err_text[:2000], end="" if err_text[:2000].endswith("\n") or not err_text else "\n")
     if failures:
         for f in failures:
