@@ -1,7 +1,8 @@
 # The two commands of the README: `make run` and `make test`. Each installs what
 # is missing (Debian packages), configures, builds, then runs.
 #   make run    compile the maglev example into C and a report in out/maglev
-#   make test   build and run every test with ctest, then again under ASan+UBSan (build-asan)
+#   make test   build and run every test with ctest
+#   make test-sanitize  the whole suite again under ASan+UBSan (build-asan)
 #   make bench  build and run the benchmarks (Google Benchmark, callgrind)
 #   make fuzz   run the libFuzzer target for FUZZ_SECONDS (default 600)
 
@@ -42,9 +43,10 @@ run: configure
 	cmake --build $(BUILD) -j $(JOBS) --target qlcc
 	$(BUILD)/compiler/qlcc compile examples/maglev/maglev.json -o out/maglev
 
-# `make test` runs the suite twice: the Release build, then the whole suite
+# `make test` runs the Release suite. `make test-sanitize` runs the whole suite
 # again built with AddressSanitizer + UndefinedBehaviorSanitizer (LeakSanitizer
-# included) in $(ASAN_BUILD). Third-party frames only (Ipopt, GiNaC/CLN,
+# included) in $(ASAN_BUILD); it is not yet part of `make test` because its
+# full run has not been measured clean inside CI's time (issue 8). Third-party frames only (Ipopt, GiNaC/CLN,
 # SLICOT, LAPACK) are suppressed: tests/sanitizers/*.supp says which and why.
 ASAN_BUILD ?= build-asan
 SANITIZER_ENV := \
@@ -54,7 +56,6 @@ SANITIZER_ENV := \
 
 test: build
 	cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
-	$(MAKE) --no-print-directory test-sanitize
 
 test-sanitize: setup
 	cmake -S . -B $(ASAN_BUILD) -DCMAKE_BUILD_TYPE=RelWithDebInfo \
@@ -85,6 +86,13 @@ fuzz: setup
 	  tests/fuzz/regressions -dict=tests/fuzz/spec.dict -max_total_time=$(FUZZ_SECONDS) \
 	  -max_len=$(FUZZ_MAX_LEN) -timeout=$(FUZZ_TIMEOUT) -rss_limit_mb=4096 -print_final_stats=1 \
 	  -artifact_prefix=$(FUZZ_BUILD)/artifacts/
+
+bench: setup
+	cmake -S . -B build-bench -DCMAKE_BUILD_TYPE=Release -DQLCC_BENCHMARKS=ON -DQLCC_TESTS=OFF
+	cmake --build build-bench -j $(JOBS) --target qlcc_bench qlcc
+	build-bench/bench/qlcc_bench
+	build-bench/compiler/qlcc compile examples/maglev/maglev.json -o build-bench/maglev --quiet
+	bench/step_instructions.sh build-bench/maglev
 
 clean:
 	rm -rf $(BUILD) out
