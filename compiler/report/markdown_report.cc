@@ -452,8 +452,36 @@ class Writer {
         Row({Num(s, "r0"), Num(s, "overshoot_pct"), Num(s, "settling_time_s"), Num(s, "rise_time_s"),
              Num(s, "steady_state_error"), Num(s, "max_abs_u"), Num(s, "saturated_fraction")});
     }
+    NonlinearModel(v);
     Plot("step_response.svg");
     Plot("control_effort.svg");
+  }
+
+  // Issue 7: when the plant was given as equations, the runs above are on the
+  // nonlinear model; the linearized model's figures stand beside them, and the
+  // largest steps of each sign that still meet the specs follow.
+  void NonlinearModel(const json& v) {
+    const json& nl = Get(v, "nonlinear");
+    if (Get(v, "plant_model") != "nonlinear" || !nl.is_object()) return;
+    const json& lin = Get(v, "linear_model");
+    out_ << "\n### On the nonlinear model\n\n"
+            "The figures above are simulated on the nonlinear equations of the plant (adaptive "
+            "Runge-Kutta, the sampled controller and the saturation as in the C); the linearized "
+            "model's figures stand beside them.\n\n";
+    Header({"figure", "linearized model", "nonlinear model"});
+    for (const char* key : {"overshoot_pct", "settling_time_s", "rise_time_s", "steady_state_error",
+                            "max_abs_u", "saturated_fraction"})
+      Row({key, Num(lin, key), Num(v, key)});
+    Row({"meets specs", YesNo(Get(lin, "meets_specs")), YesNo(Get(v, "meets_specs"))});
+    const json& steps = Get(nl, "largest_passing_steps");
+    if (steps.is_object()) {
+      out_ << "\nLargest steps for which the nonlinear loop still meets every spec (bisection):\n\n";
+      Header({"direction", "largest passing", "smallest failing"});
+      for (const char* side : {"positive", "negative"}) {
+        const json& s = Get(steps, side);
+        if (s.is_object()) Row({side, Num(s, "largest_passing"), Num(s, "smallest_failing")});
+      }
+    }
   }
 
   void Baselines() {
