@@ -79,7 +79,8 @@ SpecPipelineOutcome RunSpecPipeline(std::string_view bytes, const SpecPipelineOp
         (reference || spec.disturbance) && order <= options.max_analysis_order) {
       qlc::AnalysisOptions analysis_options;
       analysis_options.monte_carlo_options.horizon_time_constants = options.monte_carlo_horizon;
-      analysis_options.monte_carlo_options.burn_in_time_constants = 5;
+      analysis_options.monte_carlo_options.burn_in_time_constants = options.monte_carlo_burn_in;
+      analysis_options.monte_carlo_options.step_fraction = options.monte_carlo_step_fraction;
       analysis_options.monte_carlo_options.batches = 5;
       const std::optional<PerformanceSpecs> step_specs =
           spec.specs.any_transient() ? std::optional(spec.specs) : std::nullopt;
@@ -91,7 +92,9 @@ SpecPipelineOutcome RunSpecPipeline(std::string_view bytes, const SpecPipelineOp
     }
   });
 
-  if (options.design && order <= options.max_design_order) {
+  const bool tf_architecture = spec.controller.architecture == Architecture::kTf ||
+                               spec.controller.architecture == Architecture::kFixed;
+  if (options.design && order <= options.max_design_order && (options.design_tf || !tf_architecture)) {
     Stage("design", outcome, [&] {
       const design::DesignResult result = design::DesignController(problem);
       if (result.feasible && !result.controller) Bug("design", "feasible without a controller");

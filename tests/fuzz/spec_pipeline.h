@@ -26,7 +26,13 @@ struct SpecPipelineOptions {
   int max_design_order = 12;        // plant order above which design is skipped
   int max_analysis_order = 40;      // plant order above which AnalyzeLoop is skipped
   double monte_carlo_horizon = 50;  // time constants (the CLI's default is 20000)
+  double monte_carlo_burn_in = 5;   // time constants
+  double monte_carlo_step_fraction = 0.02;  // of the fastest time constant
   bool design = true;
+  // The tf and fixed architectures' design simulates the loop on a grid of
+  // gains: seconds in Release, minutes in the instrumented fuzzer build.
+  // The fuzzer skips it (their seeds are replayed by ctest instead).
+  bool design_tf = true;
 };
 
 // Which stages the input reached (for the replay's summary).
