@@ -71,7 +71,9 @@ test-sanitize: setup
 FUZZ_BUILD ?= build-fuzz
 FUZZ_SECONDS ?= 600
 FUZZ_MAX_LEN ?= 8192
-FUZZ_TIMEOUT ?= 60
+# Per input: the instrumented build runs ~50x slower than Release, so a design
+# of 3 s (a legitimate search, not a hang) takes minutes there.
+FUZZ_TIMEOUT ?= 300
 FUZZ_SANITIZE := -fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined
 fuzz: setup
 	cmake -S . -B $(FUZZ_BUILD) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DQLCC_FUZZ=ON \
