@@ -14,11 +14,12 @@ target_link_libraries(qlcc_fuzz_pipeline PUBLIC qlcc_design)
 add_executable(fuzz_replay_corpus replay_corpus.cc)
 target_link_libraries(fuzz_replay_corpus PRIVATE qlcc_fuzz_pipeline)
 
-# A time bound per input (seconds); the sanitizer build runs several times
+# A wall-time bound per input (seconds; generous for shared machines: the
+# slowest regression takes 3 s of CPU in Release); the sanitizer build runs several times
 # slower, so the bound is scaled there.
-set(replay_bound 20)
+set(replay_bound 60)
 if(QLCC_SANITIZE)
-  set(replay_bound 120)
+  set(replay_bound 600)
 endif()
 add_test(NAME fuzz_regressions.found
   COMMAND fuzz_replay_corpus --max-seconds ${replay_bound} ${CMAKE_CURRENT_SOURCE_DIR}/regressions)
