@@ -41,6 +41,8 @@ endif()
 get_target_property(report_type qlcc_report TYPE)
 if(report_type STREQUAL "STATIC_LIBRARY")
   target_link_libraries(qlcc_report PUBLIC PkgConfig::PLPLOT)
+  # The theory page report.md links to, embedded (report owns it).
+  include(${CMAKE_CURRENT_SOURCE_DIR}/report/embed_theory_page.cmake)
 endif()
 
 file(GLOB cli_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cc)

@@ -42,6 +42,7 @@
 #include "compiler/lti/discretize.h"
 #include "compiler/lti/numerical_error.h"
 #include "compiler/qlc/monte_carlo.h"
+#include "compiler/report/theory_page.h"
 #include "compiler/report/write_report.h"
 #include "compiler/spec/nonlinear_plant.h"
 #include "compiler/verify/largest_passing_step.h"
@@ -73,6 +74,7 @@ DIR receives, on success:
   codegen-model.json        what the C was rendered from
   report.json, report.md    every number the design relied on, predicted
                             against simulated (schema dsl-spec/report.schema.json)
+  qlc-theory.md             the theory page report.md's formula links point to
   *.svg                     step response, control effort, histogram of u
 
 DIR is replaced as a whole, atomically, and only on success. When the design
@@ -505,6 +507,9 @@ int RunCompile(const std::vector<std::string>& args, CommandIo& io) {
   // The report.
   clock.Start("report");
   report::ReportOptions ro;
+  // The page report.md's formula links point to, beside it in DIR (and in
+  // DIR.failed): embedded in the binary, never read from the source tree.
+  ro.theory_page = std::string(report::TheoryPage());
   const report::ReportFiles report_files =
       report::WriteReport(AssembleReportDocument(run), AssemblePlotData(run), ro);
   OutputFiles files(report_files.begin(), report_files.end());

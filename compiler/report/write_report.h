@@ -27,7 +27,8 @@ struct ReportOptions {
   // Where report.md links the theory page to (relative to report.md).
   std::string theory_href = "qlc-theory.md";
   // When given, shipped as "qlc-theory.md" beside report.md so that the
-  // links resolve in the output folder (the driver reads dsl-spec/qlc-theory.md).
+  // links resolve in the output folder (the driver passes the embedded page,
+  // theory_page.h's TheoryPage()).
   std::optional<std::string> theory_page;
   bool plots = true;  // false: report.json and report.md only
   ReportPlotOptions plot_options;

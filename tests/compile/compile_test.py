@@ -7,7 +7,9 @@ CMakeLists.txt beside this file). Each subcommand is one ctest test:
         C files must equal tests/compile/golden/CASE/ (QLCC_REBASE=1 rewrites
         them; a mismatch prints a unified diff); report.json validates against
         dsl-spec/report.schema.json; every SVG is well-formed with its labels
-        (tests/report/check_report.py).
+        (tests/report/check_report.py); qlc-theory.md beside report.md equals
+        dsl-spec/qlc-theory.md (not golden-compared) and every relative link
+        of report.md resolves inside the folder, anchors included.
   variant QLCC SRC SPEC WORK GCC      a maglev.json variant: exit 0, meets_specs,
         the peak use of the limits inside 1 - effort_margin, the emitted C
         builds with gcc -std=c99 -Wall -Wextra -Wconversion -Wshadow -pedantic
@@ -77,9 +79,29 @@ def report_of(folder):
     return json.loads(read(os.path.join(folder, "report.json")))
 
 
+THEORY_PAGE = "qlc-theory.md"
+
+
 def compared_files(folder):
-    """The files under golden comparison: everything but the SVG plots."""
-    return sorted(n for n in os.listdir(folder) if not n.endswith(".svg"))
+    """The files under golden comparison: everything but the SVG plots and
+    the theory page. The page is excluded on purpose: it is the binary's
+    embedded copy of dsl-spec/qlc-theory.md, compared byte for byte with that
+    file instead (check_theory_page), so that editing the theory does not
+    mean rebasing every golden folder."""
+    return sorted(n for n in os.listdir(folder) if not n.endswith(".svg") and n != THEORY_PAGE)
+
+
+def check_theory_page(folder):
+    page = os.path.join(folder, THEORY_PAGE)
+    if not os.path.isfile(page):
+        fail("%s: no %s beside report.md" % (folder, THEORY_PAGE))
+    if read(page) != read(os.path.join(SOURCE, "dsl-spec", THEORY_PAGE)):
+        fail("%s differs from dsl-spec/%s (rebuild qlcc: the page is embedded)" % (page, THEORY_PAGE))
+    ok("%s beside report.md is dsl-spec/%s" % (THEORY_PAGE, THEORY_PAGE))
+    # Every relative link of report.md (theory sections, plots) resolves in
+    # the folder, anchors by GitHub's heading slugs.
+    n = check_report.check_links([folder])
+    ok("%d links of report.md resolve inside %s" % (n, os.path.basename(folder)))
 
 
 def check_schema(folder):
@@ -163,6 +185,7 @@ def golden(qlcc, src, case, spec, work):
     ok("%s: exit %d and %d files equal the golden ones" % (case, code, len(expected_names)))
     check_schema(written)
     check_svgs(written)
+    check_theory_page(written)
     # The report must not carry a machine path or the output folder's name.
     text = actual["report.json"] + actual["report.md"]
     for leak in (os.path.abspath(src), os.path.abspath(work), out):
@@ -304,6 +327,7 @@ def failed(qlcc, src, good, bad, work):
         fail("stderr does not say where the report is:\n%s" % err)
     ok("%s has the report, reason at the top (%s), no C" % (fdir, r["verdict"]["failure"]["stage"]))
     check_schema(fdir)
+    check_theory_page(fdir)
     # A failure again replaces DIR.failed (atomically) and still leaves DIR alone.
     code, _, _ = compile_spec(qlcc, src, bad, out, "-q")
     if code != 1 or snapshot(out) != before:

@@ -25,5 +25,7 @@ add_test(NAME report_json_schema
 add_test(NAME report_svg_well_formed COMMAND ${QLCC_SYSTEM_PYTHON} ${check} svg ${out}/first)
 add_test(NAME report_svg_to_png COMMAND ${QLCC_SYSTEM_PYTHON} ${check} png ${QLCC_RSVG_CONVERT} ${out}/first)
 add_test(NAME report_deterministic COMMAND ${QLCC_SYSTEM_PYTHON} ${check} same ${out}/first ${out}/second)
+add_test(NAME report_links_resolve COMMAND ${QLCC_SYSTEM_PYTHON} ${check} links ${out}/first ${out}/infeasible)
 set_tests_properties(report_json_schema report_svg_well_formed report_svg_to_png report_deterministic
+  report_links_resolve
   PROPERTIES FIXTURES_REQUIRED report_sample)

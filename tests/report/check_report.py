@@ -7,8 +7,11 @@
                                          polylines and its axis labels
   check_report.py png RSVG_CONVERT DIR   each plot converts to a non-trivial PNG
   check_report.py same DIR1 DIR2         the two folders are byte-identical
+  check_report.py links DIR...           every relative link of DIR/report.md names a
+                                         file in DIR, every #anchor a heading of it
 """
 import copy
+import re
 import json
 import os
 import struct
@@ -128,6 +131,85 @@ def check_same(first, second):
     print("%d passed, 0 failed" % len(names))
 
 
+# [text](target) and ![alt](target); the target ends at the first ')' or
+# space (report.md writes no titles and no parentheses in targets).
+LINK = re.compile(r"!?\[[^\]]*\]\(([^)\s]+)\)")
+FENCE = re.compile(r"^\s*(```|~~~)")
+HEADING = re.compile(r"^(#{1,6})\s+(.*?)\s*#*\s*$")
+
+
+def github_slug(heading):
+    """The anchor GitHub gives a Markdown heading: lowercase, every character
+    that is not a letter, digit, space, '-' or '_' dropped, spaces to '-'."""
+    text = heading.strip().lower()
+    text = "".join(c for c in text if c.isalnum() or c in " -_")
+    return text.replace(" ", "-")
+
+
+def anchors_of(path):
+    """The anchors of a Markdown file's headings (outside code fences), with
+    GitHub's -1, -2 suffixes for repeated headings."""
+    seen = {}
+    anchors = set()
+    fenced = False
+    with open(path, encoding="utf-8") as f:
+        for line in f:
+            if FENCE.match(line):
+                fenced = not fenced
+                continue
+            m = None if fenced else HEADING.match(line.rstrip("\n"))
+            if not m:
+                continue
+            slug = github_slug(m.group(2))
+            n = seen.get(slug, 0)
+            seen[slug] = n + 1
+            anchors.add(slug if n == 0 else "%s-%d" % (slug, n))
+    return anchors
+
+
+def link_errors(folder, text):
+    """(links checked, errors) of the Markdown `text` read as DIR/report.md."""
+    md = os.path.join(folder, "report.md")
+    errors = []
+    checked = 0
+    for target in LINK.findall(text):
+        if re.match(r"^[a-z][a-z0-9+.-]*:", target):  # http:, mailto: ... not ours
+            continue
+        checked += 1
+        name, _, anchor = target.partition("#")
+        path = os.path.normpath(os.path.join(folder, name)) if name else md
+        if os.path.dirname(path) != os.path.normpath(folder):
+            errors.append("link %r leaves the output folder" % target)
+        elif not os.path.isfile(path):
+            errors.append("link %r: no file %s" % (target, os.path.basename(path)))
+        elif anchor and not path.endswith(".md"):
+            errors.append("link %r: an anchor into a non-Markdown file" % target)
+        elif anchor and anchor not in anchors_of(path):
+            errors.append("link %r: no heading of %s has the anchor #%s" % (target, os.path.basename(path), anchor))
+    return checked, errors
+
+
+def check_links(folders):
+    total = 0
+    for folder in folders:
+        text = open(os.path.join(folder, "report.md"), encoding="utf-8").read()
+        checked, errors = link_errors(folder, text)
+        for e in errors:
+            print("%s/report.md: %s" % (folder, e))
+        if errors:
+            fail("%s/report.md has links that do not resolve in the folder" % folder)
+        if checked == 0:
+            fail("%s/report.md has no relative link" % folder)
+        total += checked
+        # The check can fail: a wrong anchor, a missing file and a path out
+        # of the folder are each caught.
+        for bad in ("[x](qlc-theory.md#no-such-heading)", "[x](missing.svg)", "[x](../report.md)"):
+            if not link_errors(folder, text + "\n" + bad + "\n")[1]:
+                fail("the link check accepts %s" % bad)
+    print("%d passed, 0 failed" % total)
+    return total
+
+
 def main(argv):
     if len(argv) >= 3 and argv[0] == "schema":
         check_schema(argv[1], argv[2:])
@@ -135,6 +217,8 @@ def main(argv):
         check_svg(argv[1])
     elif len(argv) == 3 and argv[0] == "png":
         check_png(argv[1], argv[2])
+    elif len(argv) >= 2 and argv[0] == "links":
+        check_links(argv[1:])
     elif len(argv) == 3 and argv[0] == "same":
         check_same(argv[1], argv[2])
     else:

@@ -7,6 +7,7 @@
 #include <iostream>
 #include <string>
 
+#include "compiler/report/theory_page.h"
 #include "compiler/report/write_report.h"
 #include "tests/unit/report/sample_report.h"
 
@@ -19,9 +20,12 @@ int main(int argc, char** argv) {
   const fs::path dir = argv[1];
   const bool infeasible = argc > 2 && std::string(argv[2]) == "infeasible";
   auto sample = qlcc::report::testing::MakeSampleReport();
+  // The theory page beside report.md, as qlcc compile ships it.
+  qlcc::report::ReportOptions options;
+  options.theory_page = std::string(qlcc::report::TheoryPage());
   qlcc::report::ReportFiles files =
-      infeasible ? qlcc::report::WriteReport(qlcc::report::testing::MakeInfeasibleDocument(), {})
-                 : qlcc::report::WriteReport(sample.document, sample.plots);
+      infeasible ? qlcc::report::WriteReport(qlcc::report::testing::MakeInfeasibleDocument(), {}, options)
+                 : qlcc::report::WriteReport(sample.document, sample.plots, options);
   fs::create_directories(dir);
   for (const auto& [name, content] : files) {
     std::ofstream out(dir / name, std::ios::binary);
