@@ -1,6 +1,9 @@
 #include "compiler/codegen/view_model.h"
 
+#include <algorithm>
+#include <cassert>
 #include <cmath>
+#include <set>
 
 #include <fmt/format.h>
 
@@ -105,29 +108,31 @@ void AddFloatModel(const ViewModelInput& in, json& m) {
   m["state_rows"] = rows;
 }
 
-// Fixed-point tables are one-dimensional (row-major), one per matrix that
-// has a coefficient in use, so no table or entry is left unused.
-std::string FlatCoefficientExpression(const std::string& prefix, const std::string& matrix, int row,
-                                      int col, int order) {
-  const std::string name = matrix == "init" ? "init_per_y" : matrix;
-  const int index = matrix == "ac" ? row * order + col : matrix == "cc" ? col : matrix == "dr" || matrix == "dy" ? 0 : row;
-  return fmt::format("{}_{}[{}]", prefix, name, index);
+std::string OperandName(int operand, int order) {
+  if (operand < order) return fmt::format("x[{}]", operand);
+  if (operand == order) return "r";
+  if (operand == order + 1) return "y";
+  return "v";
 }
 
-json FixedTerms(const FixedRow& row, const ViewModelInput& in, int order, const char* v_name) {
-  json terms = json::array();
-  for (const auto& t : row.terms) {
-    std::string operand = OperandExpression(t.operand, order, v_name);
-    if (std::string(v_name) == "y0" && t.operand == order + 1) operand = "y0";
-    terms.push_back({{"coef", FlatCoefficientExpression(in.prefix, t.matrix, t.row, t.col, order)},
-                     {"operand", operand},
-                     {"shift", std::to_string(t.shift)}});
-  }
-  return terms;
+std::string CoefficientName(const FixedTerm& t) {
+  if (t.matrix == "ac") return fmt::format("ac[{}][{}]", t.row, t.col);
+  if (t.matrix == "cc") return fmt::format("cc[{}]", t.col);
+  if (t.matrix == "dr" || t.matrix == "dy") return t.matrix;
+  if (t.matrix == "init") return fmt::format("init_per_y[{}]", t.row);
+  return fmt::format("{}[{}]", t.matrix, t.row);
 }
 
-// Raw coefficient tables: every entry of every matrix, with its format in a
-// comment (entries dropped from the step are kept in the table as 0).
+// The smallest unsigned C type of stdint.h that holds max_value.
+std::string IndexType(int64_t max_value) { return max_value <= 255 ? "uint8_t" : "uint16_t"; }
+
+// Fixed point: one flat term table that the emitted C loops over, rows in
+// the order of the plan (fixed_point_step.h): row 0 is u, rows 1..n are x+,
+// rows n+1..2n the bumpless start from y0. Each term is (coefficient raw,
+// operand index into w = (x[0..n-1], r, y, v), right shift of the product);
+// the C sums a row's terms in table order, which is the plan's order, so it
+// is bit-identical to FixedPointStep. Coefficients the plan dropped (zero at
+// their resolution, or shifted out of the accumulator) are listed in a comment.
 void AddFixedModel(const ViewModelInput& in, json& m) {
   const auto& c = *in.controller;
   const auto& fx = *in.fixed;
@@ -146,88 +151,79 @@ void AddFixedModel(const ViewModelInput& in, json& m) {
   m["u_min_raw"] = FormatIntLiteral(fx.u_min_raw, fx.word_bits);
   m["u_max_raw"] = FormatIntLiteral(fx.u_max_raw, fx.word_bits);
 
-  // Collect the quantized value and format of each coefficient from the rows.
-  struct Entry { int64_t raw = 0; int frac = 0; double value = 0.0; bool kept = false; };
-  std::map<std::string, std::vector<Entry>> tables;
-  auto size_of = [n](const std::string& matrix) {
-    if (matrix == "ac") return n * n;
-    if (matrix == "dr" || matrix == "dy") return 1;
-    return n;
-  };
-  for (const char* name : {"ac", "br", "by", "bv", "cc", "init", "dr", "dy"}) {
-    tables[name].resize(static_cast<size_t>(size_of(name)));
+  std::vector<const FixedRow*> rows{&fx.u_row};
+  std::vector<std::string> row_names{"u"};
+  for (int i = 0; i < n; ++i) {
+    rows.push_back(&fx.state_rows[static_cast<size_t>(i)]);
+    row_names.push_back(fmt::format("x[{}] of the next sample", i));
   }
-  auto original = [&c](const std::string& matrix, int row, int col) {
-    if (matrix == "ac") return c.Ac(row, col);
-    if (matrix == "br") return c.Br(row);
-    if (matrix == "by") return c.By(row);
-    if (matrix == "bv") return c.Bv(row);
-    if (matrix == "cc") return c.Cc(col);
-    if (matrix == "init") return c.init_per_y(row);
-    if (matrix == "dr") return c.Dr;
-    return c.Dy;
-  };
-  for (const char* name : {"ac", "br", "by", "bv", "cc", "init", "dr", "dy"}) {
-    const int count = size_of(name);
-    for (int k = 0; k < count; ++k) {
-      int row = 0, col = 0;
-      if (std::string(name) == "ac") { row = k / n; col = k % n; }
-      else if (std::string(name) == "cc") { col = k; }
-      else if (std::string(name) != "dr" && std::string(name) != "dy") { row = k; }
-      tables[name][static_cast<size_t>(k)].value = original(name, row, col);
-    }
+  for (int i = 0; i < n; ++i) {
+    rows.push_back(&fx.init_rows[static_cast<size_t>(i)]);
+    row_names.push_back(fmt::format("x[{}] at init (from y0)", i));
   }
-  auto record = [&](const FixedRow& row) {
+  json terms = json::array(), row_list = json::array(), begins = json::array();
+  std::set<std::string> kept;
+  int count = 0, max_shift = 0;
+  for (size_t r = 0; r < rows.size(); ++r) {
+    const FixedRow& row = *rows[r];
+    begins.push_back({{"value", std::to_string(count)}});
     for (const auto& t : row.terms) {
-      const size_t k = t.matrix == "ac" ? static_cast<size_t>(t.row * n + t.col)
-                       : t.matrix == "cc" ? static_cast<size_t>(t.col)
-                       : (t.matrix == "dr" || t.matrix == "dy") ? 0
-                                                                : static_cast<size_t>(t.row);
-      tables[t.matrix][k] = {t.raw, t.frac_bits, t.value, true};
+      kept.insert(CoefficientName(t));
+      max_shift = std::max(max_shift, t.shift);
+      terms.push_back({{"value", FormatIntLiteral(t.raw, fx.word_bits)},
+                       {"operand", std::to_string(t.operand)},
+                       {"shift", std::to_string(t.shift)},
+                       {"comment", fmt::format("row {}: {} {} = {} * 2^-{}, times {}", r, CoefficientName(t),
+                                               Readable(t.value), t.raw, t.frac_bits,
+                                               OperandName(t.operand, n))}});
+      ++count;
     }
-  };
-  record(fx.u_row);
-  for (const auto& r : fx.state_rows) record(r);
-  for (const auto& r : fx.init_rows) record(r);
-  auto entry_json = [&](const Entry& e) {
-    const std::string comment =
-        e.kept ? fmt::format("{} = {} * 2^-{}", Readable(e.value), e.raw, e.frac)
-               : fmt::format("{}: below the resolution, not used", Readable(e.value));
-    return json{{"value", FormatIntLiteral(e.raw, fx.word_bits)}, {"comment", comment}};
-  };
-  json coefficient_tables = json::array();
-  for (const char* name : {"ac", "br", "by", "bv", "cc", "dr", "dy", "init"}) {
-    const auto& entries = tables[name];
-    bool used = false;
-    json list = json::array();
-    for (const auto& e : entries) {
-      used = used || e.kept;
-      list.push_back(entry_json(e));
-    }
-    if (!used) continue;
-    const std::string c_name = std::string(name) == "init" ? "init_per_y" : name;
-    coefficient_tables.push_back({{"name", in.prefix + "_" + c_name},
-                                  {"size", std::to_string(entries.size())},
-                                  {"entries", list}});
+    row_list.push_back({{"index", std::to_string(r)},
+                        {"store_shift", std::to_string(row.store_shift)},
+                        {"comment", fmt::format("row {}: {}, accumulator {} fraction bits, stored at {}", r,
+                                                row_names[r], row.acc_frac_bits, row.out_frac_bits)}});
   }
-  m["coefficient_tables"] = coefficient_tables;
-  m["u_terms"] = FixedTerms(fx.u_row, in, n, "v");
+  begins.push_back({{"value", std::to_string(count)}});
+  // Internal invariants of the plan that the C table types rely on.
+  bool shifts_fit = max_shift < fx.acc_bits && n + 3 <= 255;
+  for (const auto* row : rows) shifts_fit = shifts_fit && row->store_shift >= -128 && row->store_shift <= 127;
+  assert(shifts_fit);
+  (void)shifts_fit;
+  if (count == 0) {
+    // Every coefficient is below its resolution: a one-entry table keeps the
+    // C valid (C99 has no empty arrays); no row reads it.
+    terms.push_back({{"value", "0"}, {"operand", "0"}, {"shift", "0"}, {"comment", "unused: no term"}});
+  }
+  m["terms"] = terms;
+  m["term_table_size"] = std::to_string(terms.size());
+  m["rows"] = row_list;
+  m["row_count"] = std::to_string(rows.size());
+  m["row_begin"] = begins;
+  m["row_begin_size"] = std::to_string(begins.size());
+  m["row_index_t"] = IndexType(count);
   m["u_store_shift"] = std::to_string(fx.u_row.store_shift);
   m["u_acc_frac_bits"] = std::to_string(fx.u_row.acc_frac_bits);
-  json rows = json::array(), init_rows = json::array();
+  int macs = static_cast<int>(fx.u_row.terms.size());
+  for (const auto& r : fx.state_rows) macs += static_cast<int>(r.terms.size());
+  m["macs"] = std::to_string(macs);
+
+  // Coefficients of the matrices that no row multiplies by.
+  json dropped = json::array();
+  auto consider = [&](const std::string& name, double value) {
+    if (!kept.count(name)) dropped.push_back({{"text", fmt::format("{} = {}", name, Readable(value))}});
+  };
   for (int i = 0; i < n; ++i) {
-    const FixedRow& r = fx.state_rows[static_cast<size_t>(i)];
-    rows.push_back({{"index", std::to_string(i)},
-                    {"terms", FixedTerms(r, in, n, "v")},
-                    {"store_shift", std::to_string(r.store_shift)},
-                    {"acc_frac_bits", std::to_string(r.acc_frac_bits)}});
-    const FixedRow& ir = fx.init_rows[static_cast<size_t>(i)];
-    init_rows.push_back({{"index", std::to_string(i)},
-                         {"terms", FixedTerms(ir, in, n, "y0")},
-                         {"store_shift", std::to_string(ir.store_shift)}});
+    for (int j = 0; j < n; ++j) consider(fmt::format("ac[{}][{}]", i, j), c.Ac(i, j));
+    consider(fmt::format("br[{}]", i), c.Br(i));
+    consider(fmt::format("by[{}]", i), c.By(i));
+    consider(fmt::format("bv[{}]", i), c.Bv(i));
   }
-  m["state_rows"] = rows;
-  m["init_rows"] = init_rows;
+  for (int j = 0; j < n; ++j) consider(fmt::format("cc[{}]", j), c.Cc(j));
+  consider("dr", c.Dr);
+  consider("dy", c.Dy);
+  for (int i = 0; i < n; ++i) consider(fmt::format("init_per_y[{}]", i), c.init_per_y(i));
+  m["dropped"] = dropped;
+  m["has_dropped"] = !dropped.empty();
 }
 
 }  // namespace

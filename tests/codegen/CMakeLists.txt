@@ -25,3 +25,21 @@ target_compile_definitions(codegen_target_tests PRIVATE
   TOOL_GCC="${QLCC_GCC}" TOOL_CLANG="${QLCC_CLANG}" TOOL_NM="${QLCC_NM}"
   TOOL_ARM_GCC="${QLCC_ARM_GCC}" TOOL_ARM_SIZE="${QLCC_ARM_SIZE}" TOOL_QEMU_ARM="${QLCC_QEMU_ARM}")
 gtest_discover_tests(codegen_target_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
+
+# The maglev example and its variants as `qlcc compile` emits them: the
+# Cortex-M4 size target and host/QEMU bit-identity (example_target_test.cc).
+if(TARGET qlcc)
+  add_executable(codegen_example_target_tests example_target_test.cc)
+  target_link_libraries(codegen_example_target_tests PRIVATE qlcc_codegen GTest::gtest_main)
+  add_dependencies(codegen_example_target_tests qlcc)
+  target_compile_definitions(codegen_example_target_tests PRIVATE
+    QLCC_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    QLCC_BINARY="$<TARGET_FILE:qlcc>"
+    CODEGEN_WORK_DIR="${CMAKE_CURRENT_BINARY_DIR}/work"
+    CODEGEN_ARM_DIR="${CMAKE_CURRENT_SOURCE_DIR}/arm"
+    CODEGEN_DRIVER="${CMAKE_CURRENT_SOURCE_DIR}/driver.c.in"
+    TOOL_GCC="${QLCC_GCC}" TOOL_ARM_GCC="${QLCC_ARM_GCC}" TOOL_ARM_SIZE="${QLCC_ARM_SIZE}"
+    TOOL_QEMU_ARM="${QLCC_QEMU_ARM}")
+  # Each case compiles one spec (~3 s) and runs one QEMU replay: 60 s each.
+  gtest_discover_tests(codegen_example_target_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 60)
+endif()

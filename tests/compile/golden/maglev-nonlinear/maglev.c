@@ -5,75 +5,91 @@
 #include "maglev.h"
 #include "qlcc_fixed.h"
 
-/* Coefficients, row-major; a table only when the step uses one of its
- * entries (an entry below the resolution is 0 and not used). */
-static const int32_t maglev_ac[16] = {
-  1434385469, /* 0.667938 = 1434385469 * 2^-31 */
-  1759230098, /* 0.000200001 = 1759230098 * 2^-43 */
-  -1359888282, /* -1.93252e-05 = -1359888282 * 2^-46 */
-  0, /* 0: below the resolution, not used */
-  -1073750780, /* -128.001 = -1073750780 * 2^-23 */
-  1073762869, /* 1.00002 = 1073762869 * 2^-30 */
-  -1648343640, /* -0.191892 = -1648343640 * 2^-33 */
-  0, /* 0: below the resolution, not used */
-  1511795320, /* 22.5275 = 1511795320 * 2^-26 */
-  0, /* 0: below the resolution, not used */
-  2058080448, /* 0.958368 = 2058080448 * 2^-31 */
-  0, /* 0: below the resolution, not used */
-  -1483918502, /* -0.345502 = -1483918502 * 2^-32 */
-  1925509501, /* 0.00350248 = 1925509501 * 2^-39 */
-  -1211275999, /* -0.00881319 = -1211275999 * 2^-37 */
-  2098487044, /* 0.977184 = 2098487044 * 2^-31 */
+/* The multiply-accumulate terms of every row, row after row in the order
+ * they are summed: coefficient raw, operand (an index into
+ * w = x[0..MAGLEV_ORDER-1], r, y, v) and the right shift of the product
+ * into the row's accumulator. */
+static const int32_t maglev_coef[30] = {
+  -1875846962, /* row 0: cc[0] -7155.79 = -1875846962 * 2^-18, times x[0] */
+  1217034878, /* row 0: cc[1] 72.5409 = 1217034878 * 2^-24, times x[1] */
+  -1531194873, /* row 0: cc[2] -182.533 = -1531194873 * 2^-23, times x[2] */
+  -1981998446, /* row 0: cc[3] -472.545 = -1981998446 * 2^-22, times x[3] */
+  2142193028, /* row 0: dy 15.9606 = 2142193028 * 2^-27, times y */
+  1434385469, /* row 1: ac[0][0] 0.667938 = 1434385469 * 2^-31, times x[0] */
+  1759230098, /* row 1: ac[0][1] 0.000200001 = 1759230098 * 2^-43, times x[1] */
+  -1359888282, /* row 1: ac[0][2] -1.93252e-05 = -1359888282 * 2^-46, times x[2] */
+  1460511272, /* row 1: by[0] 0.000332082 = 1460511272 * 2^-42, times y */
+  -1320523747, /* row 1: bv[0] -4.58149e-09 = -1320523747 * 2^-58, times v */
+  -1073750780, /* row 2: ac[1][0] -128.001 = -1073750780 * 2^-23, times x[0] */
+  1073762869, /* row 2: ac[1][1] 1.00002 = 1073762869 * 2^-30, times x[1] */
+  -1648343640, /* row 2: ac[1][2] -0.191892 = -1648343640 * 2^-33, times x[2] */
+  1101204437, /* row 2: by[1] 0.128197 = 1101204437 * 2^-33, times y */
+  -1204720306, /* row 2: bv[1] -6.84804e-05 = -1204720306 * 2^-44, times v */
+  1511795320, /* row 3: ac[2][0] 22.5275 = 1511795320 * 2^-26, times x[0] */
+  2058080448, /* row 3: ac[2][2] 0.958368 = 2058080448 * 2^-31, times x[2] */
+  -1548078408, /* row 3: by[2] -0.0225275 = -1548078408 * 2^-36, times y */
+  1525814611, /* row 3: bv[2] 0.00069386 = 1525814611 * 2^-41, times v */
+  -1483918502, /* row 4: ac[3][0] -0.345502 = -1483918502 * 2^-32, times x[0] */
+  1925509501, /* row 4: ac[3][1] 0.00350248 = 1925509501 * 2^-39, times x[1] */
+  -1211275999, /* row 4: ac[3][2] -0.00881319 = -1211275999 * 2^-37, times x[2] */
+  2098487044, /* row 4: ac[3][3] 0.977184 = 2098487044 * 2^-31, times x[3] */
+  1759218604, /* row 4: br[3] 0.0002 = 1759218604 * 2^-43, times r */
+  1254811132, /* row 4: by[3] 0.000570622 = 1254811132 * 2^-41, times y */
+  -1698801013, /* row 4: bv[3] -4.82828e-05 = -1698801013 * 2^-45, times v */
+  1099511628, /* row 5: init_per_y[0] 0.001 = 1099511628 * 2^-40, times y */
+  1591, /* row 6: init_per_y[1] 3.44901e-16 = 1591 * 2^-62, times y */
+  1099511628, /* row 7: init_per_y[2] 0.001 = 1099511628 * 2^-40, times y */
+  1245159238, /* row 8: init_per_y[3] 0.0181195 = 1245159238 * 2^-36, times y */
 };
-static const int32_t maglev_br[4] = {
-  0, /* 0: below the resolution, not used */
-  0, /* 0: below the resolution, not used */
-  0, /* 0: below the resolution, not used */
-  1759218604, /* 0.0002 = 1759218604 * 2^-43 */
+static const uint8_t maglev_operand[30] = {
+  0, 1, 2, 3, 5, 0, 1, 2, 5, 6, 0, 1, 2, 5, 6, 0, 2, 5, 6, 0, 1, 2, 3, 4, 5, 6, 5, 5, 5, 5, 
 };
-static const int32_t maglev_by[4] = {
-  1460511272, /* 0.000332082 = 1460511272 * 2^-42 */
-  1101204437, /* 0.128197 = 1101204437 * 2^-33 */
-  -1548078408, /* -0.0225275 = -1548078408 * 2^-36 */
-  1254811132, /* 0.000570622 = 1254811132 * 2^-41 */
+static const uint8_t maglev_shift[30] = {
+  3, 0, 1, 2, 4, 0, 3, 8, 3, 18, 2, 0, 5, 4, 14, 2, 0, 4, 8, 6, 4, 4, 0, 10, 7, 10, 0, 0, 0, 0, 
 };
-static const int32_t maglev_bv[4] = {
-  -1320523747, /* -4.58149e-09 = -1320523747 * 2^-58 */
-  -1204720306, /* -6.84804e-05 = -1204720306 * 2^-44 */
-  1525814611, /* 0.00069386 = 1525814611 * 2^-41 */
-  -1698801013, /* -4.82828e-05 = -1698801013 * 2^-45 */
+/* Row i sums terms row_begin[i] .. row_begin[i+1]-1 and stores the sum
+ * shifted by store_shift[i] (right with rounding, or left) and saturated. */
+static const uint8_t maglev_row_begin[10] = {
+  0, 5, 10, 15, 19, 26, 27, 28, 29, 30, 
 };
-static const int32_t maglev_cc[4] = {
-  -1875846962, /* -7155.79 = -1875846962 * 2^-18 */
-  1217034878, /* 72.5409 = 1217034878 * 2^-24 */
-  -1531194873, /* -182.533 = -1531194873 * 2^-23 */
-  -1981998446, /* -472.545 = -1981998446 * 2^-22 */
+static const int8_t maglev_store_shift[9] = {
+  24, /* row 0: u, accumulator 51 fraction bits, stored at 27 */
+  31, /* row 1: x[0] of the next sample, accumulator 67 fraction bits, stored at 36 */
+  30, /* row 2: x[1] of the next sample, accumulator 57 fraction bits, stored at 27 */
+  31, /* row 3: x[2] of the next sample, accumulator 60 fraction bits, stored at 29 */
+  31, /* row 4: x[3] of the next sample, accumulator 62 fraction bits, stored at 31 */
+  32, /* row 5: x[0] at init (from y0), accumulator 68 fraction bits, stored at 36 */
+  63, /* row 6: x[1] at init (from y0), accumulator 90 fraction bits, stored at 27 */
+  39, /* row 7: x[2] at init (from y0), accumulator 68 fraction bits, stored at 29 */
+  33, /* row 8: x[3] at init (from y0), accumulator 64 fraction bits, stored at 31 */
 };
-static const int32_t maglev_dy[1] = {
-  2142193028, /* 15.9606 = 2142193028 * 2^-27 */
-};
-static const int32_t maglev_init_per_y[4] = {
-  1099511628, /* 0.001 = 1099511628 * 2^-40 */
-  1591, /* 3.44901e-16 = 1591 * 2^-62 */
-  1099511628, /* 0.001 = 1099511628 * 2^-40 */
-  1245159238, /* 0.0181195 = 1245159238 * 2^-36 */
-};
+/* Not multiplied (zero at the resolution of their row):
+ *   ac[0][3] = 0
+ *   br[0] = 0
+ *   ac[1][3] = 0
+ *   br[1] = 0
+ *   ac[2][1] = 0
+ *   ac[2][3] = 0
+ *   br[2] = 0
+ *   dr = 0
+ */
+
+static int32_t maglev_row(int row, const int32_t *w) {
+  int64_t acc = 0;
+  int k;
+  for (k = maglev_row_begin[row]; k < maglev_row_begin[row + 1]; ++k) {
+    acc += qlcc_mul_rshift_i32(maglev_coef[k], w[maglev_operand[k]], maglev_shift[k]);
+  }
+  return qlcc_store_i32(acc, maglev_store_shift[row]);
+}
 
 void maglev_init(maglev_state_t *s, int32_t y0) {
-  int64_t acc;
+  int32_t w[MAGLEV_ORDER + 3];
+  int i;
+  for (i = 0; i < MAGLEV_ORDER + 3; ++i) w[i] = 0;
+  w[MAGLEV_ORDER + 1] = y0;
+  for (i = 0; i < MAGLEV_ORDER; ++i) s->x[i] = maglev_row(MAGLEV_ORDER + 1 + i, w);
 
-  acc = 0;
-  acc += qlcc_mul_rshift_i32(maglev_init_per_y[0], y0, 0);
-  s->x[0] = qlcc_store_i32(acc, 32);
-  acc = 0;
-  acc += qlcc_mul_rshift_i32(maglev_init_per_y[1], y0, 0);
-  s->x[1] = qlcc_store_i32(acc, 63);
-  acc = 0;
-  acc += qlcc_mul_rshift_i32(maglev_init_per_y[2], y0, 0);
-  s->x[2] = qlcc_store_i32(acc, 39);
-  acc = 0;
-  acc += qlcc_mul_rshift_i32(maglev_init_per_y[3], y0, 0);
-  s->x[3] = qlcc_store_i32(acc, 33);
 }
 
 void maglev_reset(maglev_state_t *s) {
@@ -83,56 +99,15 @@ void maglev_reset(maglev_state_t *s) {
 }
 
 int32_t maglev_step(maglev_state_t *s, int32_t r, int32_t y) {
-  int64_t acc;
-  int32_t u;
-  int32_t v;
-  int32_t x_next[4];
+  int32_t w[MAGLEV_ORDER + 3];
   int i;
-  (void)r;
-  (void)y;
-  /* u: accumulator 51 fraction bits, stored at 27 */
-  acc = 0;
-  acc += qlcc_mul_rshift_i32(maglev_cc[0], s->x[0], 3);
-  acc += qlcc_mul_rshift_i32(maglev_cc[1], s->x[1], 0);
-  acc += qlcc_mul_rshift_i32(maglev_cc[2], s->x[2], 1);
-  acc += qlcc_mul_rshift_i32(maglev_cc[3], s->x[3], 2);
-  acc += qlcc_mul_rshift_i32(maglev_dy[0], y, 4);
-  u = qlcc_store_i32(acc, 24);
-  v = qlcc_clamp_i32(u, MAGLEV_U_MIN, MAGLEV_U_MAX);
-  /* x[0]: accumulator 67 fraction bits */
-  acc = 0;
-  acc += qlcc_mul_rshift_i32(maglev_ac[0], s->x[0], 0);
-  acc += qlcc_mul_rshift_i32(maglev_ac[1], s->x[1], 3);
-  acc += qlcc_mul_rshift_i32(maglev_ac[2], s->x[2], 8);
-  acc += qlcc_mul_rshift_i32(maglev_by[0], y, 3);
-  acc += qlcc_mul_rshift_i32(maglev_bv[0], v, 18);
-  x_next[0] = qlcc_store_i32(acc, 31);
-  /* x[1]: accumulator 57 fraction bits */
-  acc = 0;
-  acc += qlcc_mul_rshift_i32(maglev_ac[4], s->x[0], 2);
-  acc += qlcc_mul_rshift_i32(maglev_ac[5], s->x[1], 0);
-  acc += qlcc_mul_rshift_i32(maglev_ac[6], s->x[2], 5);
-  acc += qlcc_mul_rshift_i32(maglev_by[1], y, 4);
-  acc += qlcc_mul_rshift_i32(maglev_bv[1], v, 14);
-  x_next[1] = qlcc_store_i32(acc, 30);
-  /* x[2]: accumulator 60 fraction bits */
-  acc = 0;
-  acc += qlcc_mul_rshift_i32(maglev_ac[8], s->x[0], 2);
-  acc += qlcc_mul_rshift_i32(maglev_ac[10], s->x[2], 0);
-  acc += qlcc_mul_rshift_i32(maglev_by[2], y, 4);
-  acc += qlcc_mul_rshift_i32(maglev_bv[2], v, 8);
-  x_next[2] = qlcc_store_i32(acc, 31);
-  /* x[3]: accumulator 62 fraction bits */
-  acc = 0;
-  acc += qlcc_mul_rshift_i32(maglev_ac[12], s->x[0], 6);
-  acc += qlcc_mul_rshift_i32(maglev_ac[13], s->x[1], 4);
-  acc += qlcc_mul_rshift_i32(maglev_ac[14], s->x[2], 4);
-  acc += qlcc_mul_rshift_i32(maglev_ac[15], s->x[3], 0);
-  acc += qlcc_mul_rshift_i32(maglev_br[3], r, 10);
-  acc += qlcc_mul_rshift_i32(maglev_by[3], y, 7);
-  acc += qlcc_mul_rshift_i32(maglev_bv[3], v, 10);
-  x_next[3] = qlcc_store_i32(acc, 31);
-  for (i = 0; i < MAGLEV_ORDER; ++i) s->x[i] = x_next[i];
+  for (i = 0; i < MAGLEV_ORDER; ++i) w[i] = s->x[i];
 
-  return v;
+  w[MAGLEV_ORDER] = r;
+  w[MAGLEV_ORDER + 1] = y;
+  /* u (row 0) reads x, r and y; the saturated v is the last operand. */
+  w[MAGLEV_ORDER + 2] = qlcc_clamp_i32(maglev_row(0, w), MAGLEV_U_MIN, MAGLEV_U_MAX);
+  /* x+ (rows 1..MAGLEV_ORDER) from the old x in w. */
+  for (i = 0; i < MAGLEV_ORDER; ++i) s->x[i] = maglev_row(1 + i, w);
+  return w[MAGLEV_ORDER + 2];
 }

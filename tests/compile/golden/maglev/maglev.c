@@ -5,75 +5,91 @@
 #include "maglev.h"
 #include "qlcc_fixed.h"
 
-/* Coefficients, row-major; a table only when the step uses one of its
- * entries (an entry below the resolution is 0 and not used). */
-static const int32_t maglev_ac[16] = {
-  1344981679, /* 0.626306 = 1344981679 * 2^-31 */
-  1345586667, /* 0.0195809 = 1345586667 * 2^-36 */
-  1084094624, /* 0.00197196 = 1084094624 * 2^-39 */
-  0, /* 0: below the resolution, not used */
-  -2132523149, /* -1.98607 = -2132523149 * 2^-30 */
-  1073762869, /* 1.00002 = 1073762869 * 2^-30 */
-  1717998143, /* 0.200001 = 1717998143 * 2^-33 */
-  0, /* 0: below the resolution, not used */
-  -2117109499, /* -0.492928 = -2117109499 * 2^-32 */
-  1156530601, /* 4.10882e-06 = 1156530601 * 2^-48 */
-  1073742119, /* 1 = 1073742119 * 2^-30 */
-  0, /* 0: below the resolution, not used */
-  -1924302944, /* -6.8365e-06 = -1924302944 * 2^-48 */
-  1790656815, /* 1.59042e-06 = 1790656815 * 2^-50 */
-  1265660139, /* 8.99306e-06 = 1265660139 * 2^-47 */
-  2098487044, /* 0.977184 = 2098487044 * 2^-31 */
+/* The multiply-accumulate terms of every row, row after row in the order
+ * they are summed: coefficient raw, operand (an index into
+ * w = x[0..MAGLEV_ORDER-1], r, y, v) and the right shift of the product
+ * into the row's accumulator. */
+static const int32_t maglev_coef[31] = {
+  -1216130199, /* row 0: cc[0] -0.141576 = -1216130199 * 2^-33, times x[0] */
+  1131667878, /* row 0: cc[1] 0.0329359 = 1131667878 * 2^-35, times x[1] */
+  1599755924, /* row 0: cc[2] 0.186236 = 1599755924 * 2^-33, times x[2] */
+  -1981766942, /* row 0: cc[3] -472.49 = -1981766942 * 2^-22, times x[3] */
+  2141943670, /* row 0: dy 15.9587 = 2141943670 * 2^-27, times y */
+  1344981679, /* row 1: ac[0][0] 0.626306 = 1344981679 * 2^-31, times x[0] */
+  1345586667, /* row 1: ac[0][1] 0.0195809 = 1345586667 * 2^-36, times x[1] */
+  1084094624, /* row 1: ac[0][2] 0.00197196 = 1084094624 * 2^-39, times x[2] */
+  1114281778, /* row 1: by[0] 33.2082 = 1114281778 * 2^-25, times y */
+  -2015194694, /* row 1: bv[0] -0.000458202 = -2015194694 * 2^-42, times v */
+  -2132523149, /* row 2: ac[1][0] -1.98607 = -2132523149 * 2^-30, times x[0] */
+  1073762869, /* row 2: ac[1][1] 1.00002 = 1073762869 * 2^-30, times x[1] */
+  1717998143, /* row 2: ac[1][2] 0.200001 = 1717998143 * 2^-33, times x[2] */
+  1667677888, /* row 2: by[1] 198.803 = 1667677888 * 2^-23, times y */
+  -1193358844, /* row 2: bv[1] -0.0694626 = -1193358844 * 2^-34, times v */
+  -2117109499, /* row 3: ac[2][0] -0.492928 = -2117109499 * 2^-32, times x[0] */
+  1156530601, /* row 3: ac[2][1] 4.10882e-06 = 1156530601 * 2^-48, times x[1] */
+  1073742119, /* row 3: ac[2][2] 1 = 1073742119 * 2^-30, times x[2] */
+  1655360791, /* row 3: by[2] 49.3336 = 1655360791 * 2^-25, times y */
+  -1491693784, /* row 3: bv[2] -0.694624 = -1491693784 * 2^-31, times v */
+  -1924302944, /* row 4: ac[3][0] -6.8365e-06 = -1924302944 * 2^-48, times x[0] */
+  1790656815, /* row 4: ac[3][1] 1.59042e-06 = 1790656815 * 2^-50, times x[1] */
+  1265660139, /* row 4: ac[3][2] 8.99306e-06 = 1265660139 * 2^-47, times x[2] */
+  2098487044, /* row 4: ac[3][3] 0.977184 = 2098487044 * 2^-31, times x[3] */
+  1759218604, /* row 4: br[3] 0.0002 = 1759218604 * 2^-43, times r */
+  1254811810, /* row 4: by[3] 0.000570622 = 1254811810 * 2^-41, times y */
+  -1698999461, /* row 4: bv[3] -4.82885e-05 = -1698999461 * 2^-45, times v */
+  1677721600, /* row 5: init_per_y[0] 100 = 1677721600 * 2^-24, times y */
+  1783543890, /* row 6: init_per_y[1] 212.615 = 1783543890 * 2^-23, times y */
+  -2104533975, /* row 7: init_per_y[2] -0.98 = -2104533975 * 2^-31, times y */
+  1245159238, /* row 8: init_per_y[3] 0.0181195 = 1245159238 * 2^-36, times y */
 };
-static const int32_t maglev_br[4] = {
-  0, /* 0: below the resolution, not used */
-  0, /* 0: below the resolution, not used */
-  0, /* 0: below the resolution, not used */
-  1759218604, /* 0.0002 = 1759218604 * 2^-43 */
+static const uint8_t maglev_operand[31] = {
+  0, 1, 2, 3, 5, 0, 1, 2, 5, 6, 0, 1, 2, 5, 6, 0, 1, 2, 5, 6, 0, 1, 2, 3, 4, 5, 6, 5, 5, 5, 5, 
 };
-static const int32_t maglev_by[4] = {
-  1114281778, /* 33.2082 = 1114281778 * 2^-25 */
-  1667677888, /* 198.803 = 1667677888 * 2^-23 */
-  1655360791, /* 49.3336 = 1655360791 * 2^-25 */
-  1254811810, /* 0.000570622 = 1254811810 * 2^-41 */
+static const uint8_t maglev_shift[31] = {
+  1, 1, 0, 2, 4, 0, 3, 7, 3, 19, 2, 0, 4, 4, 14, 3, 17, 0, 5, 10, 5, 5, 3, 0, 10, 7, 10, 0, 0, 0, 0, 
 };
-static const int32_t maglev_bv[4] = {
-  -2015194694, /* -0.000458202 = -2015194694 * 2^-42 */
-  -1193358844, /* -0.0694626 = -1193358844 * 2^-34 */
-  -1491693784, /* -0.694624 = -1491693784 * 2^-31 */
-  -1698999461, /* -4.82885e-05 = -1698999461 * 2^-45 */
+/* Row i sums terms row_begin[i] .. row_begin[i+1]-1 and stores the sum
+ * shifted by store_shift[i] (right with rounding, or left) and saturated. */
+static const uint8_t maglev_row_begin[10] = {
+  0, 5, 10, 15, 20, 27, 28, 29, 30, 31, 
 };
-static const int32_t maglev_cc[4] = {
-  -1216130199, /* -0.141576 = -1216130199 * 2^-33 */
-  1131667878, /* 0.0329359 = 1131667878 * 2^-35 */
-  1599755924, /* 0.186236 = 1599755924 * 2^-33 */
-  -1981766942, /* -472.49 = -1981766942 * 2^-22 */
+static const int8_t maglev_store_shift[9] = {
+  24, /* row 0: u, accumulator 51 fraction bits, stored at 27 */
+  31, /* row 1: x[0] of the next sample, accumulator 50 fraction bits, stored at 19 */
+  30, /* row 2: x[1] of the next sample, accumulator 47 fraction bits, stored at 17 */
+  30, /* row 3: x[2] of the next sample, accumulator 48 fraction bits, stored at 18 */
+  31, /* row 4: x[3] of the next sample, accumulator 62 fraction bits, stored at 31 */
+  33, /* row 5: x[0] at init (from y0), accumulator 52 fraction bits, stored at 19 */
+  34, /* row 6: x[1] at init (from y0), accumulator 51 fraction bits, stored at 17 */
+  41, /* row 7: x[2] at init (from y0), accumulator 59 fraction bits, stored at 18 */
+  33, /* row 8: x[3] at init (from y0), accumulator 64 fraction bits, stored at 31 */
 };
-static const int32_t maglev_dy[1] = {
-  2141943670, /* 15.9587 = 2141943670 * 2^-27 */
-};
-static const int32_t maglev_init_per_y[4] = {
-  1677721600, /* 100 = 1677721600 * 2^-24 */
-  1783543890, /* 212.615 = 1783543890 * 2^-23 */
-  -2104533975, /* -0.98 = -2104533975 * 2^-31 */
-  1245159238, /* 0.0181195 = 1245159238 * 2^-36 */
-};
+/* Not multiplied (zero at the resolution of their row):
+ *   ac[0][3] = 0
+ *   br[0] = 0
+ *   ac[1][3] = 0
+ *   br[1] = 0
+ *   ac[2][3] = 0
+ *   br[2] = 0
+ *   dr = 0
+ */
+
+static int32_t maglev_row(int row, const int32_t *w) {
+  int64_t acc = 0;
+  int k;
+  for (k = maglev_row_begin[row]; k < maglev_row_begin[row + 1]; ++k) {
+    acc += qlcc_mul_rshift_i32(maglev_coef[k], w[maglev_operand[k]], maglev_shift[k]);
+  }
+  return qlcc_store_i32(acc, maglev_store_shift[row]);
+}
 
 void maglev_init(maglev_state_t *s, int32_t y0) {
-  int64_t acc;
+  int32_t w[MAGLEV_ORDER + 3];
+  int i;
+  for (i = 0; i < MAGLEV_ORDER + 3; ++i) w[i] = 0;
+  w[MAGLEV_ORDER + 1] = y0;
+  for (i = 0; i < MAGLEV_ORDER; ++i) s->x[i] = maglev_row(MAGLEV_ORDER + 1 + i, w);
 
-  acc = 0;
-  acc += qlcc_mul_rshift_i32(maglev_init_per_y[0], y0, 0);
-  s->x[0] = qlcc_store_i32(acc, 33);
-  acc = 0;
-  acc += qlcc_mul_rshift_i32(maglev_init_per_y[1], y0, 0);
-  s->x[1] = qlcc_store_i32(acc, 34);
-  acc = 0;
-  acc += qlcc_mul_rshift_i32(maglev_init_per_y[2], y0, 0);
-  s->x[2] = qlcc_store_i32(acc, 41);
-  acc = 0;
-  acc += qlcc_mul_rshift_i32(maglev_init_per_y[3], y0, 0);
-  s->x[3] = qlcc_store_i32(acc, 33);
 }
 
 void maglev_reset(maglev_state_t *s) {
@@ -83,57 +99,15 @@ void maglev_reset(maglev_state_t *s) {
 }
 
 int32_t maglev_step(maglev_state_t *s, int32_t r, int32_t y) {
-  int64_t acc;
-  int32_t u;
-  int32_t v;
-  int32_t x_next[4];
+  int32_t w[MAGLEV_ORDER + 3];
   int i;
-  (void)r;
-  (void)y;
-  /* u: accumulator 51 fraction bits, stored at 27 */
-  acc = 0;
-  acc += qlcc_mul_rshift_i32(maglev_cc[0], s->x[0], 1);
-  acc += qlcc_mul_rshift_i32(maglev_cc[1], s->x[1], 1);
-  acc += qlcc_mul_rshift_i32(maglev_cc[2], s->x[2], 0);
-  acc += qlcc_mul_rshift_i32(maglev_cc[3], s->x[3], 2);
-  acc += qlcc_mul_rshift_i32(maglev_dy[0], y, 4);
-  u = qlcc_store_i32(acc, 24);
-  v = qlcc_clamp_i32(u, MAGLEV_U_MIN, MAGLEV_U_MAX);
-  /* x[0]: accumulator 50 fraction bits */
-  acc = 0;
-  acc += qlcc_mul_rshift_i32(maglev_ac[0], s->x[0], 0);
-  acc += qlcc_mul_rshift_i32(maglev_ac[1], s->x[1], 3);
-  acc += qlcc_mul_rshift_i32(maglev_ac[2], s->x[2], 7);
-  acc += qlcc_mul_rshift_i32(maglev_by[0], y, 3);
-  acc += qlcc_mul_rshift_i32(maglev_bv[0], v, 19);
-  x_next[0] = qlcc_store_i32(acc, 31);
-  /* x[1]: accumulator 47 fraction bits */
-  acc = 0;
-  acc += qlcc_mul_rshift_i32(maglev_ac[4], s->x[0], 2);
-  acc += qlcc_mul_rshift_i32(maglev_ac[5], s->x[1], 0);
-  acc += qlcc_mul_rshift_i32(maglev_ac[6], s->x[2], 4);
-  acc += qlcc_mul_rshift_i32(maglev_by[1], y, 4);
-  acc += qlcc_mul_rshift_i32(maglev_bv[1], v, 14);
-  x_next[1] = qlcc_store_i32(acc, 30);
-  /* x[2]: accumulator 48 fraction bits */
-  acc = 0;
-  acc += qlcc_mul_rshift_i32(maglev_ac[8], s->x[0], 3);
-  acc += qlcc_mul_rshift_i32(maglev_ac[9], s->x[1], 17);
-  acc += qlcc_mul_rshift_i32(maglev_ac[10], s->x[2], 0);
-  acc += qlcc_mul_rshift_i32(maglev_by[2], y, 5);
-  acc += qlcc_mul_rshift_i32(maglev_bv[2], v, 10);
-  x_next[2] = qlcc_store_i32(acc, 30);
-  /* x[3]: accumulator 62 fraction bits */
-  acc = 0;
-  acc += qlcc_mul_rshift_i32(maglev_ac[12], s->x[0], 5);
-  acc += qlcc_mul_rshift_i32(maglev_ac[13], s->x[1], 5);
-  acc += qlcc_mul_rshift_i32(maglev_ac[14], s->x[2], 3);
-  acc += qlcc_mul_rshift_i32(maglev_ac[15], s->x[3], 0);
-  acc += qlcc_mul_rshift_i32(maglev_br[3], r, 10);
-  acc += qlcc_mul_rshift_i32(maglev_by[3], y, 7);
-  acc += qlcc_mul_rshift_i32(maglev_bv[3], v, 10);
-  x_next[3] = qlcc_store_i32(acc, 31);
-  for (i = 0; i < MAGLEV_ORDER; ++i) s->x[i] = x_next[i];
+  for (i = 0; i < MAGLEV_ORDER; ++i) w[i] = s->x[i];
 
-  return v;
+  w[MAGLEV_ORDER] = r;
+  w[MAGLEV_ORDER + 1] = y;
+  /* u (row 0) reads x, r and y; the saturated v is the last operand. */
+  w[MAGLEV_ORDER + 2] = qlcc_clamp_i32(maglev_row(0, w), MAGLEV_U_MIN, MAGLEV_U_MAX);
+  /* x+ (rows 1..MAGLEV_ORDER) from the old x in w. */
+  for (i = 0; i < MAGLEV_ORDER; ++i) s->x[i] = maglev_row(1 + i, w);
+  return w[MAGLEV_ORDER + 2];
 }

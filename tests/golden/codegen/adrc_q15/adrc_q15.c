@@ -5,43 +5,65 @@
 #include "adrc_q15.h"
 #include "qlcc_fixed.h"
 
-/* Coefficients, row-major; a table only when the step uses one of its
- * entries (an entry below the resolution is 0 and not used). */
-static const int16_t adrc_q15_ac[4] = {
-  27926, /* 0.213061 = 27926 * 2^-17 */
-  20972, /* 0.01 = 20972 * 2^-21 */
-  -31707, /* -15.4818 = -31707 * 2^-11 */
-  16384, /* 1 = 16384 * 2^-14 */
+/* The multiply-accumulate terms of every row, row after row in the order
+ * they are summed: coefficient raw, operand (an index into
+ * w = x[0..ADRC_Q15_ORDER-1], r, y, v) and the right shift of the product
+ * into the row's accumulator. */
+static const int16_t adrc_q15_coef[12] = {
+  -20480, /* row 0: cc[0] -10 = -20480 * 2^-11, times x[0] */
+  -16384, /* row 0: cc[1] -1 = -16384 * 2^-14, times x[1] */
+  20480, /* row 0: dr 10 = 20480 * 2^-11, times r */
+  27926, /* row 1: ac[0][0] 0.213061 = 27926 * 2^-17, times x[0] */
+  20972, /* row 1: ac[0][1] 0.01 = 20972 * 2^-21, times x[1] */
+  25786, /* row 1: by[0] 0.786939 = 25786 * 2^-15, times y */
+  20972, /* row 1: bv[0] 0.01 = 20972 * 2^-21, times v */
+  -31707, /* row 2: ac[1][0] -15.4818 = -31707 * 2^-11, times x[0] */
+  16384, /* row 2: ac[1][1] 1 = 16384 * 2^-14, times x[1] */
+  31707, /* row 2: by[1] 15.4818 = 31707 * 2^-11, times y */
+  16384, /* row 3: init_per_y[0] 1 = 16384 * 2^-14, times y */
+  -16384, /* row 4: init_per_y[1] -1 = -16384 * 2^-14, times y */
 };
-static const int16_t adrc_q15_by[2] = {
-  25786, /* 0.786939 = 25786 * 2^-15 */
-  31707, /* 15.4818 = 31707 * 2^-11 */
+static const uint8_t adrc_q15_operand[12] = {
+  0, 1, 2, 0, 1, 3, 4, 0, 1, 3, 3, 3, 
 };
-static const int16_t adrc_q15_bv[2] = {
-  20972, /* 0.01 = 20972 * 2^-21 */
-  0, /* 0: below the resolution, not used */
+static const uint8_t adrc_q15_shift[12] = {
+  1, 0, 4, 1, 1, 1, 8, 1, 0, 3, 0, 0, 
 };
-static const int16_t adrc_q15_cc[2] = {
-  -20480, /* -10 = -20480 * 2^-11 */
-  -16384, /* -1 = -16384 * 2^-14 */
+/* Row i sums terms row_begin[i] .. row_begin[i+1]-1 and stores the sum
+ * shifted by store_shift[i] (right with rounding, or left) and saturated. */
+static const uint8_t adrc_q15_row_begin[6] = {
+  0, 3, 7, 10, 11, 12, 
 };
-static const int16_t adrc_q15_dr[1] = {
-  20480, /* 10 = 20480 * 2^-11 */
+static const int8_t adrc_q15_store_shift[5] = {
+  7, /* row 0: u, accumulator 21 fraction bits, stored at 14 */
+  16, /* row 1: x[0] of the next sample, accumulator 27 fraction bits, stored at 11 */
+  14, /* row 2: x[1] of the next sample, accumulator 21 fraction bits, stored at 7 */
+  16, /* row 3: x[0] at init (from y0), accumulator 27 fraction bits, stored at 11 */
+  20, /* row 4: x[1] at init (from y0), accumulator 27 fraction bits, stored at 7 */
 };
-static const int16_t adrc_q15_init_per_y[2] = {
-  16384, /* 1 = 16384 * 2^-14 */
-  -16384, /* -1 = -16384 * 2^-14 */
-};
+/* Not multiplied (zero at the resolution of their row):
+ *   br[0] = 0
+ *   br[1] = 0
+ *   bv[1] = 0
+ *   dy = 0
+ */
+
+static int16_t adrc_q15_row(int row, const int16_t *w) {
+  int32_t acc = 0;
+  int k;
+  for (k = adrc_q15_row_begin[row]; k < adrc_q15_row_begin[row + 1]; ++k) {
+    acc += qlcc_mul_rshift_i16(adrc_q15_coef[k], w[adrc_q15_operand[k]], adrc_q15_shift[k]);
+  }
+  return qlcc_store_i16(acc, adrc_q15_store_shift[row]);
+}
 
 void adrc_q15_init(adrc_q15_state_t *s, int16_t y0) {
-  int32_t acc;
+  int16_t w[ADRC_Q15_ORDER + 3];
+  int i;
+  for (i = 0; i < ADRC_Q15_ORDER + 3; ++i) w[i] = 0;
+  w[ADRC_Q15_ORDER + 1] = y0;
+  for (i = 0; i < ADRC_Q15_ORDER; ++i) s->x[i] = adrc_q15_row(ADRC_Q15_ORDER + 1 + i, w);
 
-  acc = 0;
-  acc += qlcc_mul_rshift_i16(adrc_q15_init_per_y[0], y0, 0);
-  s->x[0] = qlcc_store_i16(acc, 16);
-  acc = 0;
-  acc += qlcc_mul_rshift_i16(adrc_q15_init_per_y[1], y0, 0);
-  s->x[1] = qlcc_store_i16(acc, 20);
 }
 
 void adrc_q15_reset(adrc_q15_state_t *s) {
@@ -51,34 +73,15 @@ void adrc_q15_reset(adrc_q15_state_t *s) {
 }
 
 int16_t adrc_q15_step(adrc_q15_state_t *s, int16_t r, int16_t y) {
-  int32_t acc;
-  int16_t u;
-  int16_t v;
-  int16_t x_next[2];
+  int16_t w[ADRC_Q15_ORDER + 3];
   int i;
-  (void)r;
-  (void)y;
-  /* u: accumulator 21 fraction bits, stored at 14 */
-  acc = 0;
-  acc += qlcc_mul_rshift_i16(adrc_q15_cc[0], s->x[0], 1);
-  acc += qlcc_mul_rshift_i16(adrc_q15_cc[1], s->x[1], 0);
-  acc += qlcc_mul_rshift_i16(adrc_q15_dr[0], r, 4);
-  u = qlcc_store_i16(acc, 7);
-  v = qlcc_clamp_i16(u, ADRC_Q15_U_MIN, ADRC_Q15_U_MAX);
-  /* x[0]: accumulator 27 fraction bits */
-  acc = 0;
-  acc += qlcc_mul_rshift_i16(adrc_q15_ac[0], s->x[0], 1);
-  acc += qlcc_mul_rshift_i16(adrc_q15_ac[1], s->x[1], 1);
-  acc += qlcc_mul_rshift_i16(adrc_q15_by[0], y, 1);
-  acc += qlcc_mul_rshift_i16(adrc_q15_bv[0], v, 8);
-  x_next[0] = qlcc_store_i16(acc, 16);
-  /* x[1]: accumulator 21 fraction bits */
-  acc = 0;
-  acc += qlcc_mul_rshift_i16(adrc_q15_ac[2], s->x[0], 1);
-  acc += qlcc_mul_rshift_i16(adrc_q15_ac[3], s->x[1], 0);
-  acc += qlcc_mul_rshift_i16(adrc_q15_by[1], y, 3);
-  x_next[1] = qlcc_store_i16(acc, 14);
-  for (i = 0; i < ADRC_Q15_ORDER; ++i) s->x[i] = x_next[i];
+  for (i = 0; i < ADRC_Q15_ORDER; ++i) w[i] = s->x[i];
 
-  return v;
+  w[ADRC_Q15_ORDER] = r;
+  w[ADRC_Q15_ORDER + 1] = y;
+  /* u (row 0) reads x, r and y; the saturated v is the last operand. */
+  w[ADRC_Q15_ORDER + 2] = qlcc_clamp_i16(adrc_q15_row(0, w), ADRC_Q15_U_MIN, ADRC_Q15_U_MAX);
+  /* x+ (rows 1..ADRC_Q15_ORDER) from the old x in w. */
+  for (i = 0; i < ADRC_Q15_ORDER; ++i) s->x[i] = adrc_q15_row(1 + i, w);
+  return w[ADRC_Q15_ORDER + 2];
 }

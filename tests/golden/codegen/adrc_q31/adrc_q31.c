@@ -5,43 +5,65 @@
 #include "adrc_q31.h"
 #include "qlcc_fixed.h"
 
-/* Coefficients, row-major; a table only when the step uses one of its
- * entries (an entry below the resolution is 0 and not used). */
-static const int32_t adrc_q31_ac[4] = {
-  1830182798, /* 0.213061 = 1830182798 * 2^-33 */
-  1374389535, /* 0.01 = 1374389535 * 2^-37 */
-  -2077933655, /* -15.4818 = -2077933655 * 2^-27 */
-  1073741824, /* 1 = 1073741824 * 2^-30 */
+/* The multiply-accumulate terms of every row, row after row in the order
+ * they are summed: coefficient raw, operand (an index into
+ * w = x[0..ADRC_Q31_ORDER-1], r, y, v) and the right shift of the product
+ * into the row's accumulator. */
+static const int32_t adrc_q31_coef[12] = {
+  -1342177280, /* row 0: cc[0] -10 = -1342177280 * 2^-27, times x[0] */
+  -1073741824, /* row 0: cc[1] -1 = -1073741824 * 2^-30, times x[1] */
+  1342177280, /* row 0: dr 10 = 1342177280 * 2^-27, times r */
+  1830182798, /* row 1: ac[0][0] 0.213061 = 1830182798 * 2^-33, times x[0] */
+  1374389535, /* row 1: ac[0][1] 0.01 = 1374389535 * 2^-37, times x[1] */
+  1689937949, /* row 1: by[0] 0.786939 = 1689937949 * 2^-31, times y */
+  1374389535, /* row 1: bv[0] 0.01 = 1374389535 * 2^-37, times v */
+  -2077933655, /* row 2: ac[1][0] -15.4818 = -2077933655 * 2^-27, times x[0] */
+  1073741824, /* row 2: ac[1][1] 1 = 1073741824 * 2^-30, times x[1] */
+  2077933655, /* row 2: by[1] 15.4818 = 2077933655 * 2^-27, times y */
+  1073741824, /* row 3: init_per_y[0] 1 = 1073741824 * 2^-30, times y */
+  -1073741824, /* row 4: init_per_y[1] -1 = -1073741824 * 2^-30, times y */
 };
-static const int32_t adrc_q31_by[2] = {
-  1689937949, /* 0.786939 = 1689937949 * 2^-31 */
-  2077933655, /* 15.4818 = 2077933655 * 2^-27 */
+static const uint8_t adrc_q31_operand[12] = {
+  0, 1, 2, 0, 1, 3, 4, 0, 1, 3, 3, 3, 
 };
-static const int32_t adrc_q31_bv[2] = {
-  1374389535, /* 0.01 = 1374389535 * 2^-37 */
-  0, /* 0: below the resolution, not used */
+static const uint8_t adrc_q31_shift[12] = {
+  1, 0, 4, 1, 1, 1, 8, 1, 0, 3, 0, 0, 
 };
-static const int32_t adrc_q31_cc[2] = {
-  -1342177280, /* -10 = -1342177280 * 2^-27 */
-  -1073741824, /* -1 = -1073741824 * 2^-30 */
+/* Row i sums terms row_begin[i] .. row_begin[i+1]-1 and stores the sum
+ * shifted by store_shift[i] (right with rounding, or left) and saturated. */
+static const uint8_t adrc_q31_row_begin[6] = {
+  0, 3, 7, 10, 11, 12, 
 };
-static const int32_t adrc_q31_dr[1] = {
-  1342177280, /* 10 = 1342177280 * 2^-27 */
+static const int8_t adrc_q31_store_shift[5] = {
+  23, /* row 0: u, accumulator 53 fraction bits, stored at 30 */
+  32, /* row 1: x[0] of the next sample, accumulator 59 fraction bits, stored at 27 */
+  30, /* row 2: x[1] of the next sample, accumulator 53 fraction bits, stored at 23 */
+  32, /* row 3: x[0] at init (from y0), accumulator 59 fraction bits, stored at 27 */
+  36, /* row 4: x[1] at init (from y0), accumulator 59 fraction bits, stored at 23 */
 };
-static const int32_t adrc_q31_init_per_y[2] = {
-  1073741824, /* 1 = 1073741824 * 2^-30 */
-  -1073741824, /* -1 = -1073741824 * 2^-30 */
-};
+/* Not multiplied (zero at the resolution of their row):
+ *   br[0] = 0
+ *   br[1] = 0
+ *   bv[1] = 0
+ *   dy = 0
+ */
+
+static int32_t adrc_q31_row(int row, const int32_t *w) {
+  int64_t acc = 0;
+  int k;
+  for (k = adrc_q31_row_begin[row]; k < adrc_q31_row_begin[row + 1]; ++k) {
+    acc += qlcc_mul_rshift_i32(adrc_q31_coef[k], w[adrc_q31_operand[k]], adrc_q31_shift[k]);
+  }
+  return qlcc_store_i32(acc, adrc_q31_store_shift[row]);
+}
 
 void adrc_q31_init(adrc_q31_state_t *s, int32_t y0) {
-  int64_t acc;
+  int32_t w[ADRC_Q31_ORDER + 3];
+  int i;
+  for (i = 0; i < ADRC_Q31_ORDER + 3; ++i) w[i] = 0;
+  w[ADRC_Q31_ORDER + 1] = y0;
+  for (i = 0; i < ADRC_Q31_ORDER; ++i) s->x[i] = adrc_q31_row(ADRC_Q31_ORDER + 1 + i, w);
 
-  acc = 0;
-  acc += qlcc_mul_rshift_i32(adrc_q31_init_per_y[0], y0, 0);
-  s->x[0] = qlcc_store_i32(acc, 32);
-  acc = 0;
-  acc += qlcc_mul_rshift_i32(adrc_q31_init_per_y[1], y0, 0);
-  s->x[1] = qlcc_store_i32(acc, 36);
 }
 
 void adrc_q31_reset(adrc_q31_state_t *s) {
@@ -51,34 +73,15 @@ void adrc_q31_reset(adrc_q31_state_t *s) {
 }
 
 int32_t adrc_q31_step(adrc_q31_state_t *s, int32_t r, int32_t y) {
-  int64_t acc;
-  int32_t u;
-  int32_t v;
-  int32_t x_next[2];
+  int32_t w[ADRC_Q31_ORDER + 3];
   int i;
-  (void)r;
-  (void)y;
-  /* u: accumulator 53 fraction bits, stored at 30 */
-  acc = 0;
-  acc += qlcc_mul_rshift_i32(adrc_q31_cc[0], s->x[0], 1);
-  acc += qlcc_mul_rshift_i32(adrc_q31_cc[1], s->x[1], 0);
-  acc += qlcc_mul_rshift_i32(adrc_q31_dr[0], r, 4);
-  u = qlcc_store_i32(acc, 23);
-  v = qlcc_clamp_i32(u, ADRC_Q31_U_MIN, ADRC_Q31_U_MAX);
-  /* x[0]: accumulator 59 fraction bits */
-  acc = 0;
-  acc += qlcc_mul_rshift_i32(adrc_q31_ac[0], s->x[0], 1);
-  acc += qlcc_mul_rshift_i32(adrc_q31_ac[1], s->x[1], 1);
-  acc += qlcc_mul_rshift_i32(adrc_q31_by[0], y, 1);
-  acc += qlcc_mul_rshift_i32(adrc_q31_bv[0], v, 8);
-  x_next[0] = qlcc_store_i32(acc, 32);
-  /* x[1]: accumulator 53 fraction bits */
-  acc = 0;
-  acc += qlcc_mul_rshift_i32(adrc_q31_ac[2], s->x[0], 1);
-  acc += qlcc_mul_rshift_i32(adrc_q31_ac[3], s->x[1], 0);
-  acc += qlcc_mul_rshift_i32(adrc_q31_by[1], y, 3);
-  x_next[1] = qlcc_store_i32(acc, 30);
-  for (i = 0; i < ADRC_Q31_ORDER; ++i) s->x[i] = x_next[i];
+  for (i = 0; i < ADRC_Q31_ORDER; ++i) w[i] = s->x[i];
 
-  return v;
+  w[ADRC_Q31_ORDER] = r;
+  w[ADRC_Q31_ORDER + 1] = y;
+  /* u (row 0) reads x, r and y; the saturated v is the last operand. */
+  w[ADRC_Q31_ORDER + 2] = qlcc_clamp_i32(adrc_q31_row(0, w), ADRC_Q31_U_MIN, ADRC_Q31_U_MAX);
+  /* x+ (rows 1..ADRC_Q31_ORDER) from the old x in w. */
+  for (i = 0; i < ADRC_Q31_ORDER; ++i) s->x[i] = adrc_q31_row(1 + i, w);
+  return w[ADRC_Q31_ORDER + 2];
 }

@@ -5,20 +5,43 @@
 #include "gain_q15.h"
 #include "qlcc_fixed.h"
 
-/* Coefficients, row-major; a table only when the step uses one of its
- * entries (an entry below the resolution is 0 and not used). */
-static const int16_t gain_q15_dr[1] = {
-  26214, /* 0.8 = 26214 * 2^-15 */
+/* The multiply-accumulate terms of every row, row after row in the order
+ * they are summed: coefficient raw, operand (an index into
+ * w = x[0..GAIN_Q15_ORDER-1], r, y, v) and the right shift of the product
+ * into the row's accumulator. */
+static const int16_t gain_q15_coef[2] = {
+  26214, /* row 0: dr 0.8 = 26214 * 2^-15, times r */
+  -26214, /* row 0: dy -0.8 = -26214 * 2^-15, times y */
 };
-static const int16_t gain_q15_dy[1] = {
-  -26214, /* -0.8 = -26214 * 2^-15 */
+static const uint8_t gain_q15_operand[2] = {
+  0, 1, 
 };
+static const uint8_t gain_q15_shift[2] = {
+  1, 0, 
+};
+/* Row i sums terms row_begin[i] .. row_begin[i+1]-1 and stores the sum
+ * shifted by store_shift[i] (right with rounding, or left) and saturated. */
+static const uint8_t gain_q15_row_begin[2] = {
+  0, 2, 
+};
+static const int8_t gain_q15_store_shift[1] = {
+  14, /* row 0: u, accumulator 28 fraction bits, stored at 14 */
+};
+
+
+static int16_t gain_q15_row(int row, const int16_t *w) {
+  int32_t acc = 0;
+  int k;
+  for (k = gain_q15_row_begin[row]; k < gain_q15_row_begin[row + 1]; ++k) {
+    acc += qlcc_mul_rshift_i16(gain_q15_coef[k], w[gain_q15_operand[k]], gain_q15_shift[k]);
+  }
+  return qlcc_store_i16(acc, gain_q15_store_shift[row]);
+}
 
 void gain_q15_init(gain_q15_state_t *s, int16_t y0) {
 
   (void)s;
   (void)y0;
-
 }
 
 void gain_q15_reset(gain_q15_state_t *s) {
@@ -27,20 +50,13 @@ void gain_q15_reset(gain_q15_state_t *s) {
 }
 
 int16_t gain_q15_step(gain_q15_state_t *s, int16_t r, int16_t y) {
-  int32_t acc;
-  int16_t u;
-  int16_t v;
-
-  (void)r;
-  (void)y;
-  /* u: accumulator 28 fraction bits, stored at 14 */
-  acc = 0;
-  acc += qlcc_mul_rshift_i16(gain_q15_dr[0], r, 1);
-  acc += qlcc_mul_rshift_i16(gain_q15_dy[0], y, 0);
-  u = qlcc_store_i16(acc, 14);
-  v = qlcc_clamp_i16(u, GAIN_Q15_U_MIN, GAIN_Q15_U_MAX);
-
+  int16_t w[GAIN_Q15_ORDER + 3];
 
   (void)s;
-  return v;
+  w[GAIN_Q15_ORDER] = r;
+  w[GAIN_Q15_ORDER + 1] = y;
+  /* u (row 0) reads x, r and y; the saturated v is the last operand. */
+  w[GAIN_Q15_ORDER + 2] = qlcc_clamp_i16(gain_q15_row(0, w), GAIN_Q15_U_MIN, GAIN_Q15_U_MAX);
+
+  return w[GAIN_Q15_ORDER + 2];
 }

@@ -5,20 +5,43 @@
 #include "gain_q31.h"
 #include "qlcc_fixed.h"
 
-/* Coefficients, row-major; a table only when the step uses one of its
- * entries (an entry below the resolution is 0 and not used). */
-static const int32_t gain_q31_dr[1] = {
-  1717986918, /* 0.8 = 1717986918 * 2^-31 */
+/* The multiply-accumulate terms of every row, row after row in the order
+ * they are summed: coefficient raw, operand (an index into
+ * w = x[0..GAIN_Q31_ORDER-1], r, y, v) and the right shift of the product
+ * into the row's accumulator. */
+static const int32_t gain_q31_coef[2] = {
+  1717986918, /* row 0: dr 0.8 = 1717986918 * 2^-31, times r */
+  -1717986918, /* row 0: dy -0.8 = -1717986918 * 2^-31, times y */
 };
-static const int32_t gain_q31_dy[1] = {
-  -1717986918, /* -0.8 = -1717986918 * 2^-31 */
+static const uint8_t gain_q31_operand[2] = {
+  0, 1, 
 };
+static const uint8_t gain_q31_shift[2] = {
+  1, 0, 
+};
+/* Row i sums terms row_begin[i] .. row_begin[i+1]-1 and stores the sum
+ * shifted by store_shift[i] (right with rounding, or left) and saturated. */
+static const uint8_t gain_q31_row_begin[2] = {
+  0, 2, 
+};
+static const int8_t gain_q31_store_shift[1] = {
+  30, /* row 0: u, accumulator 60 fraction bits, stored at 30 */
+};
+
+
+static int32_t gain_q31_row(int row, const int32_t *w) {
+  int64_t acc = 0;
+  int k;
+  for (k = gain_q31_row_begin[row]; k < gain_q31_row_begin[row + 1]; ++k) {
+    acc += qlcc_mul_rshift_i32(gain_q31_coef[k], w[gain_q31_operand[k]], gain_q31_shift[k]);
+  }
+  return qlcc_store_i32(acc, gain_q31_store_shift[row]);
+}
 
 void gain_q31_init(gain_q31_state_t *s, int32_t y0) {
 
   (void)s;
   (void)y0;
-
 }
 
 void gain_q31_reset(gain_q31_state_t *s) {
@@ -27,20 +50,13 @@ void gain_q31_reset(gain_q31_state_t *s) {
 }
 
 int32_t gain_q31_step(gain_q31_state_t *s, int32_t r, int32_t y) {
-  int64_t acc;
-  int32_t u;
-  int32_t v;
-
-  (void)r;
-  (void)y;
-  /* u: accumulator 60 fraction bits, stored at 30 */
-  acc = 0;
-  acc += qlcc_mul_rshift_i32(gain_q31_dr[0], r, 1);
-  acc += qlcc_mul_rshift_i32(gain_q31_dy[0], y, 0);
-  u = qlcc_store_i32(acc, 30);
-  v = qlcc_clamp_i32(u, GAIN_Q31_U_MIN, GAIN_Q31_U_MAX);
-
+  int32_t w[GAIN_Q31_ORDER + 3];
 
   (void)s;
-  return v;
+  w[GAIN_Q31_ORDER] = r;
+  w[GAIN_Q31_ORDER + 1] = y;
+  /* u (row 0) reads x, r and y; the saturated v is the last operand. */
+  w[GAIN_Q31_ORDER + 2] = qlcc_clamp_i32(gain_q31_row(0, w), GAIN_Q31_U_MIN, GAIN_Q31_U_MAX);
+
+  return w[GAIN_Q31_ORDER + 2];
 }

@@ -5,44 +5,65 @@
 #include "obs_q15.h"
 #include "qlcc_fixed.h"
 
-/* Coefficients, row-major; a table only when the step uses one of its
- * entries (an entry below the resolution is 0 and not used). */
-static const int16_t obs_q15_ac[4] = {
-  25888, /* 0.79005 = 25888 * 2^-15 */
-  0, /* 0: below the resolution, not used */
-  0, /* 0: below the resolution, not used */
-  16384, /* 1 = 16384 * 2^-14 */
+/* The multiply-accumulate terms of every row, row after row in the order
+ * they are summed: coefficient raw, operand (an index into
+ * w = x[0..OBS_Q15_ORDER-1], r, y, v) and the right shift of the product
+ * into the row's accumulator. */
+static const int16_t obs_q15_coef[10] = {
+  -16384, /* row 0: cc[0] -1 = -16384 * 2^-14, times x[0] */
+  20480, /* row 0: cc[1] 10 = 20480 * 2^-11, times x[1] */
+  25888, /* row 1: ac[0][0] 0.79005 = 25888 * 2^-15, times x[0] */
+  26214, /* row 1: by[0] 0.2 = 26214 * 2^-17, times y */
+  20867, /* row 1: bv[0] 0.00995017 = 20867 * 2^-21, times v */
+  16384, /* row 2: ac[1][1] 1 = 16384 * 2^-14, times x[1] */
+  20972, /* row 2: br[1] 0.01 = 20972 * 2^-21, times r */
+  -20972, /* row 2: by[1] -0.01 = -20972 * 2^-21, times y */
+  16384, /* row 3: init_per_y[0] 1 = 16384 * 2^-14, times y */
+  26214, /* row 4: init_per_y[1] 0.2 = 26214 * 2^-17, times y */
 };
-static const int16_t obs_q15_br[2] = {
-  0, /* 0: below the resolution, not used */
-  20972, /* 0.01 = 20972 * 2^-21 */
+static const uint8_t obs_q15_operand[10] = {
+  0, 1, 0, 3, 4, 1, 2, 3, 3, 3, 
 };
-static const int16_t obs_q15_by[2] = {
-  26214, /* 0.2 = 26214 * 2^-17 */
-  -20972, /* -0.01 = -20972 * 2^-21 */
+static const uint8_t obs_q15_shift[10] = {
+  1, 0, 0, 3, 8, 0, 7, 6, 0, 0, 
 };
-static const int16_t obs_q15_bv[2] = {
-  20867, /* 0.00995017 = 20867 * 2^-21 */
-  0, /* 0: below the resolution, not used */
+/* Row i sums terms row_begin[i] .. row_begin[i+1]-1 and stores the sum
+ * shifted by store_shift[i] (right with rounding, or left) and saturated. */
+static const uint8_t obs_q15_row_begin[6] = {
+  0, 2, 5, 8, 9, 10, 
 };
-static const int16_t obs_q15_cc[2] = {
-  -16384, /* -1 = -16384 * 2^-14 */
-  20480, /* 10 = 20480 * 2^-11 */
+static const int8_t obs_q15_store_shift[5] = {
+  11, /* row 0: u, accumulator 25 fraction bits, stored at 14 */
+  15, /* row 1: x[0] of the next sample, accumulator 27 fraction bits, stored at 12 */
+  14, /* row 2: x[1] of the next sample, accumulator 28 fraction bits, stored at 14 */
+  15, /* row 3: x[0] at init (from y0), accumulator 27 fraction bits, stored at 12 */
+  16, /* row 4: x[1] at init (from y0), accumulator 30 fraction bits, stored at 14 */
 };
-static const int16_t obs_q15_init_per_y[2] = {
-  16384, /* 1 = 16384 * 2^-14 */
-  26214, /* 0.2 = 26214 * 2^-17 */
-};
+/* Not multiplied (zero at the resolution of their row):
+ *   ac[0][1] = 0
+ *   br[0] = 0
+ *   ac[1][0] = 0
+ *   bv[1] = 0
+ *   dr = 0
+ *   dy = 0
+ */
+
+static int16_t obs_q15_row(int row, const int16_t *w) {
+  int32_t acc = 0;
+  int k;
+  for (k = obs_q15_row_begin[row]; k < obs_q15_row_begin[row + 1]; ++k) {
+    acc += qlcc_mul_rshift_i16(obs_q15_coef[k], w[obs_q15_operand[k]], obs_q15_shift[k]);
+  }
+  return qlcc_store_i16(acc, obs_q15_store_shift[row]);
+}
 
 void obs_q15_init(obs_q15_state_t *s, int16_t y0) {
-  int32_t acc;
+  int16_t w[OBS_Q15_ORDER + 3];
+  int i;
+  for (i = 0; i < OBS_Q15_ORDER + 3; ++i) w[i] = 0;
+  w[OBS_Q15_ORDER + 1] = y0;
+  for (i = 0; i < OBS_Q15_ORDER; ++i) s->x[i] = obs_q15_row(OBS_Q15_ORDER + 1 + i, w);
 
-  acc = 0;
-  acc += qlcc_mul_rshift_i16(obs_q15_init_per_y[0], y0, 0);
-  s->x[0] = qlcc_store_i16(acc, 15);
-  acc = 0;
-  acc += qlcc_mul_rshift_i16(obs_q15_init_per_y[1], y0, 0);
-  s->x[1] = qlcc_store_i16(acc, 16);
 }
 
 void obs_q15_reset(obs_q15_state_t *s) {
@@ -52,32 +73,15 @@ void obs_q15_reset(obs_q15_state_t *s) {
 }
 
 int16_t obs_q15_step(obs_q15_state_t *s, int16_t r, int16_t y) {
-  int32_t acc;
-  int16_t u;
-  int16_t v;
-  int16_t x_next[2];
+  int16_t w[OBS_Q15_ORDER + 3];
   int i;
-  (void)r;
-  (void)y;
-  /* u: accumulator 25 fraction bits, stored at 14 */
-  acc = 0;
-  acc += qlcc_mul_rshift_i16(obs_q15_cc[0], s->x[0], 1);
-  acc += qlcc_mul_rshift_i16(obs_q15_cc[1], s->x[1], 0);
-  u = qlcc_store_i16(acc, 11);
-  v = qlcc_clamp_i16(u, OBS_Q15_U_MIN, OBS_Q15_U_MAX);
-  /* x[0]: accumulator 27 fraction bits */
-  acc = 0;
-  acc += qlcc_mul_rshift_i16(obs_q15_ac[0], s->x[0], 0);
-  acc += qlcc_mul_rshift_i16(obs_q15_by[0], y, 3);
-  acc += qlcc_mul_rshift_i16(obs_q15_bv[0], v, 8);
-  x_next[0] = qlcc_store_i16(acc, 15);
-  /* x[1]: accumulator 28 fraction bits */
-  acc = 0;
-  acc += qlcc_mul_rshift_i16(obs_q15_ac[3], s->x[1], 0);
-  acc += qlcc_mul_rshift_i16(obs_q15_br[1], r, 7);
-  acc += qlcc_mul_rshift_i16(obs_q15_by[1], y, 6);
-  x_next[1] = qlcc_store_i16(acc, 14);
-  for (i = 0; i < OBS_Q15_ORDER; ++i) s->x[i] = x_next[i];
+  for (i = 0; i < OBS_Q15_ORDER; ++i) w[i] = s->x[i];
 
-  return v;
+  w[OBS_Q15_ORDER] = r;
+  w[OBS_Q15_ORDER + 1] = y;
+  /* u (row 0) reads x, r and y; the saturated v is the last operand. */
+  w[OBS_Q15_ORDER + 2] = qlcc_clamp_i16(obs_q15_row(0, w), OBS_Q15_U_MIN, OBS_Q15_U_MAX);
+  /* x+ (rows 1..OBS_Q15_ORDER) from the old x in w. */
+  for (i = 0; i < OBS_Q15_ORDER; ++i) s->x[i] = obs_q15_row(1 + i, w);
+  return w[OBS_Q15_ORDER + 2];
 }

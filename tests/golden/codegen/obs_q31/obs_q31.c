@@ -5,44 +5,65 @@
 #include "obs_q31.h"
 #include "qlcc_fixed.h"
 
-/* Coefficients, row-major; a table only when the step uses one of its
- * entries (an entry below the resolution is 0 and not used). */
-static const int32_t obs_q31_ac[4] = {
-  1696619099, /* 0.79005 = 1696619099 * 2^-31 */
-  0, /* 0: below the resolution, not used */
-  0, /* 0: below the resolution, not used */
-  1073741824, /* 1 = 1073741824 * 2^-30 */
+/* The multiply-accumulate terms of every row, row after row in the order
+ * they are summed: coefficient raw, operand (an index into
+ * w = x[0..OBS_Q31_ORDER-1], r, y, v) and the right shift of the product
+ * into the row's accumulator. */
+static const int32_t obs_q31_coef[10] = {
+  -1073741824, /* row 0: cc[0] -1 = -1073741824 * 2^-30, times x[0] */
+  1342177280, /* row 0: cc[1] 10 = 1342177280 * 2^-27, times x[1] */
+  1696619099, /* row 1: ac[0][0] 0.79005 = 1696619099 * 2^-31, times x[0] */
+  1717986918, /* row 1: by[0] 0.2 = 1717986918 * 2^-33, times y */
+  1367540436, /* row 1: bv[0] 0.00995017 = 1367540436 * 2^-37, times v */
+  1073741824, /* row 2: ac[1][1] 1 = 1073741824 * 2^-30, times x[1] */
+  1374389535, /* row 2: br[1] 0.01 = 1374389535 * 2^-37, times r */
+  -1374389535, /* row 2: by[1] -0.01 = -1374389535 * 2^-37, times y */
+  1073741824, /* row 3: init_per_y[0] 1 = 1073741824 * 2^-30, times y */
+  1717986918, /* row 4: init_per_y[1] 0.2 = 1717986918 * 2^-33, times y */
 };
-static const int32_t obs_q31_br[2] = {
-  0, /* 0: below the resolution, not used */
-  1374389535, /* 0.01 = 1374389535 * 2^-37 */
+static const uint8_t obs_q31_operand[10] = {
+  0, 1, 0, 3, 4, 1, 2, 3, 3, 3, 
 };
-static const int32_t obs_q31_by[2] = {
-  1717986918, /* 0.2 = 1717986918 * 2^-33 */
-  -1374389535, /* -0.01 = -1374389535 * 2^-37 */
+static const uint8_t obs_q31_shift[10] = {
+  1, 0, 0, 3, 8, 0, 7, 6, 0, 0, 
 };
-static const int32_t obs_q31_bv[2] = {
-  1367540436, /* 0.00995017 = 1367540436 * 2^-37 */
-  0, /* 0: below the resolution, not used */
+/* Row i sums terms row_begin[i] .. row_begin[i+1]-1 and stores the sum
+ * shifted by store_shift[i] (right with rounding, or left) and saturated. */
+static const uint8_t obs_q31_row_begin[6] = {
+  0, 2, 5, 8, 9, 10, 
 };
-static const int32_t obs_q31_cc[2] = {
-  -1073741824, /* -1 = -1073741824 * 2^-30 */
-  1342177280, /* 10 = 1342177280 * 2^-27 */
+static const int8_t obs_q31_store_shift[5] = {
+  27, /* row 0: u, accumulator 57 fraction bits, stored at 30 */
+  31, /* row 1: x[0] of the next sample, accumulator 59 fraction bits, stored at 28 */
+  30, /* row 2: x[1] of the next sample, accumulator 60 fraction bits, stored at 30 */
+  31, /* row 3: x[0] at init (from y0), accumulator 59 fraction bits, stored at 28 */
+  32, /* row 4: x[1] at init (from y0), accumulator 62 fraction bits, stored at 30 */
 };
-static const int32_t obs_q31_init_per_y[2] = {
-  1073741824, /* 1 = 1073741824 * 2^-30 */
-  1717986918, /* 0.2 = 1717986918 * 2^-33 */
-};
+/* Not multiplied (zero at the resolution of their row):
+ *   ac[0][1] = 0
+ *   br[0] = 0
+ *   ac[1][0] = 0
+ *   bv[1] = 0
+ *   dr = 0
+ *   dy = 0
+ */
+
+static int32_t obs_q31_row(int row, const int32_t *w) {
+  int64_t acc = 0;
+  int k;
+  for (k = obs_q31_row_begin[row]; k < obs_q31_row_begin[row + 1]; ++k) {
+    acc += qlcc_mul_rshift_i32(obs_q31_coef[k], w[obs_q31_operand[k]], obs_q31_shift[k]);
+  }
+  return qlcc_store_i32(acc, obs_q31_store_shift[row]);
+}
 
 void obs_q31_init(obs_q31_state_t *s, int32_t y0) {
-  int64_t acc;
+  int32_t w[OBS_Q31_ORDER + 3];
+  int i;
+  for (i = 0; i < OBS_Q31_ORDER + 3; ++i) w[i] = 0;
+  w[OBS_Q31_ORDER + 1] = y0;
+  for (i = 0; i < OBS_Q31_ORDER; ++i) s->x[i] = obs_q31_row(OBS_Q31_ORDER + 1 + i, w);
 
-  acc = 0;
-  acc += qlcc_mul_rshift_i32(obs_q31_init_per_y[0], y0, 0);
-  s->x[0] = qlcc_store_i32(acc, 31);
-  acc = 0;
-  acc += qlcc_mul_rshift_i32(obs_q31_init_per_y[1], y0, 0);
-  s->x[1] = qlcc_store_i32(acc, 32);
 }
 
 void obs_q31_reset(obs_q31_state_t *s) {
@@ -52,32 +73,15 @@ void obs_q31_reset(obs_q31_state_t *s) {
 }
 
 int32_t obs_q31_step(obs_q31_state_t *s, int32_t r, int32_t y) {
-  int64_t acc;
-  int32_t u;
-  int32_t v;
-  int32_t x_next[2];
+  int32_t w[OBS_Q31_ORDER + 3];
   int i;
-  (void)r;
-  (void)y;
-  /* u: accumulator 57 fraction bits, stored at 30 */
-  acc = 0;
-  acc += qlcc_mul_rshift_i32(obs_q31_cc[0], s->x[0], 1);
-  acc += qlcc_mul_rshift_i32(obs_q31_cc[1], s->x[1], 0);
-  u = qlcc_store_i32(acc, 27);
-  v = qlcc_clamp_i32(u, OBS_Q31_U_MIN, OBS_Q31_U_MAX);
-  /* x[0]: accumulator 59 fraction bits */
-  acc = 0;
-  acc += qlcc_mul_rshift_i32(obs_q31_ac[0], s->x[0], 0);
-  acc += qlcc_mul_rshift_i32(obs_q31_by[0], y, 3);
-  acc += qlcc_mul_rshift_i32(obs_q31_bv[0], v, 8);
-  x_next[0] = qlcc_store_i32(acc, 31);
-  /* x[1]: accumulator 60 fraction bits */
-  acc = 0;
-  acc += qlcc_mul_rshift_i32(obs_q31_ac[3], s->x[1], 0);
-  acc += qlcc_mul_rshift_i32(obs_q31_br[1], r, 7);
-  acc += qlcc_mul_rshift_i32(obs_q31_by[1], y, 6);
-  x_next[1] = qlcc_store_i32(acc, 30);
-  for (i = 0; i < OBS_Q31_ORDER; ++i) s->x[i] = x_next[i];
+  for (i = 0; i < OBS_Q31_ORDER; ++i) w[i] = s->x[i];
 
-  return v;
+  w[OBS_Q31_ORDER] = r;
+  w[OBS_Q31_ORDER + 1] = y;
+  /* u (row 0) reads x, r and y; the saturated v is the last operand. */
+  w[OBS_Q31_ORDER + 2] = qlcc_clamp_i32(obs_q31_row(0, w), OBS_Q31_U_MIN, OBS_Q31_U_MAX);
+  /* x+ (rows 1..OBS_Q31_ORDER) from the old x in w. */
+  for (i = 0; i < OBS_Q31_ORDER; ++i) s->x[i] = obs_q31_row(1 + i, w);
+  return w[OBS_Q31_ORDER + 2];
 }

@@ -5,39 +5,54 @@
 #include "pi_q15.h"
 #include "qlcc_fixed.h"
 
-/* Coefficients, row-major; a table only when the step uses one of its
- * entries (an entry below the resolution is 0 and not used). */
-static const int16_t pi_q15_ac[1] = {
-  19661, /* 0.6 = 19661 * 2^-15 */
+/* The multiply-accumulate terms of every row, row after row in the order
+ * they are summed: coefficient raw, operand (an index into
+ * w = x[0..PI_Q15_ORDER-1], r, y, v) and the right shift of the product
+ * into the row's accumulator. */
+static const int16_t pi_q15_coef[8] = {
+  20480, /* row 0: cc[0] 20 = 20480 * 2^-10, times x[0] */
+  16384, /* row 0: dr 2 = 16384 * 2^-13, times r */
+  -16384, /* row 0: dy -2 = -16384 * 2^-13, times y */
+  19661, /* row 1: ac[0][0] 0.6 = 19661 * 2^-15, times x[0] */
+  -31457, /* row 1: br[0] -0.03 = -31457 * 2^-20, times r */
+  31457, /* row 1: by[0] 0.03 = 31457 * 2^-20, times y */
+  20972, /* row 1: bv[0] 0.02 = 20972 * 2^-20, times v */
+  26214, /* row 2: init_per_y[0] 0.05 = 26214 * 2^-19, times y */
 };
-static const int16_t pi_q15_br[1] = {
-  -31457, /* -0.03 = -31457 * 2^-20 */
+static const uint8_t pi_q15_operand[8] = {
+  0, 1, 2, 0, 1, 2, 3, 2, 
 };
-static const int16_t pi_q15_by[1] = {
-  31457, /* 0.03 = 31457 * 2^-20 */
+static const uint8_t pi_q15_shift[8] = {
+  0, 2, 1, 0, 4, 3, 4, 0, 
 };
-static const int16_t pi_q15_bv[1] = {
-  20972, /* 0.02 = 20972 * 2^-20 */
+/* Row i sums terms row_begin[i] .. row_begin[i+1]-1 and stores the sum
+ * shifted by store_shift[i] (right with rounding, or left) and saturated. */
+static const uint8_t pi_q15_row_begin[4] = {
+  0, 3, 7, 8, 
 };
-static const int16_t pi_q15_cc[1] = {
-  20480, /* 20 = 20480 * 2^-10 */
+static const int8_t pi_q15_store_shift[3] = {
+  11, /* row 0: u, accumulator 25 fraction bits, stored at 14 */
+  15, /* row 1: x[0] of the next sample, accumulator 30 fraction bits, stored at 15 */
+  17, /* row 2: x[0] at init (from y0), accumulator 32 fraction bits, stored at 15 */
 };
-static const int16_t pi_q15_dr[1] = {
-  16384, /* 2 = 16384 * 2^-13 */
-};
-static const int16_t pi_q15_dy[1] = {
-  -16384, /* -2 = -16384 * 2^-13 */
-};
-static const int16_t pi_q15_init_per_y[1] = {
-  26214, /* 0.05 = 26214 * 2^-19 */
-};
+
+
+static int16_t pi_q15_row(int row, const int16_t *w) {
+  int32_t acc = 0;
+  int k;
+  for (k = pi_q15_row_begin[row]; k < pi_q15_row_begin[row + 1]; ++k) {
+    acc += qlcc_mul_rshift_i16(pi_q15_coef[k], w[pi_q15_operand[k]], pi_q15_shift[k]);
+  }
+  return qlcc_store_i16(acc, pi_q15_store_shift[row]);
+}
 
 void pi_q15_init(pi_q15_state_t *s, int16_t y0) {
-  int32_t acc;
+  int16_t w[PI_Q15_ORDER + 3];
+  int i;
+  for (i = 0; i < PI_Q15_ORDER + 3; ++i) w[i] = 0;
+  w[PI_Q15_ORDER + 1] = y0;
+  for (i = 0; i < PI_Q15_ORDER; ++i) s->x[i] = pi_q15_row(PI_Q15_ORDER + 1 + i, w);
 
-  acc = 0;
-  acc += qlcc_mul_rshift_i16(pi_q15_init_per_y[0], y0, 0);
-  s->x[0] = qlcc_store_i16(acc, 17);
 }
 
 void pi_q15_reset(pi_q15_state_t *s) {
@@ -47,28 +62,15 @@ void pi_q15_reset(pi_q15_state_t *s) {
 }
 
 int16_t pi_q15_step(pi_q15_state_t *s, int16_t r, int16_t y) {
-  int32_t acc;
-  int16_t u;
-  int16_t v;
-  int16_t x_next[1];
+  int16_t w[PI_Q15_ORDER + 3];
   int i;
-  (void)r;
-  (void)y;
-  /* u: accumulator 25 fraction bits, stored at 14 */
-  acc = 0;
-  acc += qlcc_mul_rshift_i16(pi_q15_cc[0], s->x[0], 0);
-  acc += qlcc_mul_rshift_i16(pi_q15_dr[0], r, 2);
-  acc += qlcc_mul_rshift_i16(pi_q15_dy[0], y, 1);
-  u = qlcc_store_i16(acc, 11);
-  v = qlcc_clamp_i16(u, PI_Q15_U_MIN, PI_Q15_U_MAX);
-  /* x[0]: accumulator 30 fraction bits */
-  acc = 0;
-  acc += qlcc_mul_rshift_i16(pi_q15_ac[0], s->x[0], 0);
-  acc += qlcc_mul_rshift_i16(pi_q15_br[0], r, 4);
-  acc += qlcc_mul_rshift_i16(pi_q15_by[0], y, 3);
-  acc += qlcc_mul_rshift_i16(pi_q15_bv[0], v, 4);
-  x_next[0] = qlcc_store_i16(acc, 15);
-  for (i = 0; i < PI_Q15_ORDER; ++i) s->x[i] = x_next[i];
+  for (i = 0; i < PI_Q15_ORDER; ++i) w[i] = s->x[i];
 
-  return v;
+  w[PI_Q15_ORDER] = r;
+  w[PI_Q15_ORDER + 1] = y;
+  /* u (row 0) reads x, r and y; the saturated v is the last operand. */
+  w[PI_Q15_ORDER + 2] = qlcc_clamp_i16(pi_q15_row(0, w), PI_Q15_U_MIN, PI_Q15_U_MAX);
+  /* x+ (rows 1..PI_Q15_ORDER) from the old x in w. */
+  for (i = 0; i < PI_Q15_ORDER; ++i) s->x[i] = pi_q15_row(1 + i, w);
+  return w[PI_Q15_ORDER + 2];
 }

@@ -5,39 +5,54 @@
 #include "pi_q31.h"
 #include "qlcc_fixed.h"
 
-/* Coefficients, row-major; a table only when the step uses one of its
- * entries (an entry below the resolution is 0 and not used). */
-static const int32_t pi_q31_ac[1] = {
-  1288490189, /* 0.6 = 1288490189 * 2^-31 */
+/* The multiply-accumulate terms of every row, row after row in the order
+ * they are summed: coefficient raw, operand (an index into
+ * w = x[0..PI_Q31_ORDER-1], r, y, v) and the right shift of the product
+ * into the row's accumulator. */
+static const int32_t pi_q31_coef[8] = {
+  1342177280, /* row 0: cc[0] 20 = 1342177280 * 2^-26, times x[0] */
+  1073741824, /* row 0: dr 2 = 1073741824 * 2^-29, times r */
+  -1073741824, /* row 0: dy -2 = -1073741824 * 2^-29, times y */
+  1288490189, /* row 1: ac[0][0] 0.6 = 1288490189 * 2^-31, times x[0] */
+  -2061584302, /* row 1: br[0] -0.03 = -2061584302 * 2^-36, times r */
+  2061584302, /* row 1: by[0] 0.03 = 2061584302 * 2^-36, times y */
+  1374389535, /* row 1: bv[0] 0.02 = 1374389535 * 2^-36, times v */
+  1717986918, /* row 2: init_per_y[0] 0.05 = 1717986918 * 2^-35, times y */
 };
-static const int32_t pi_q31_br[1] = {
-  -2061584302, /* -0.03 = -2061584302 * 2^-36 */
+static const uint8_t pi_q31_operand[8] = {
+  0, 1, 2, 0, 1, 2, 3, 2, 
 };
-static const int32_t pi_q31_by[1] = {
-  2061584302, /* 0.03 = 2061584302 * 2^-36 */
+static const uint8_t pi_q31_shift[8] = {
+  0, 2, 1, 0, 4, 3, 4, 0, 
 };
-static const int32_t pi_q31_bv[1] = {
-  1374389535, /* 0.02 = 1374389535 * 2^-36 */
+/* Row i sums terms row_begin[i] .. row_begin[i+1]-1 and stores the sum
+ * shifted by store_shift[i] (right with rounding, or left) and saturated. */
+static const uint8_t pi_q31_row_begin[4] = {
+  0, 3, 7, 8, 
 };
-static const int32_t pi_q31_cc[1] = {
-  1342177280, /* 20 = 1342177280 * 2^-26 */
+static const int8_t pi_q31_store_shift[3] = {
+  27, /* row 0: u, accumulator 57 fraction bits, stored at 30 */
+  31, /* row 1: x[0] of the next sample, accumulator 62 fraction bits, stored at 31 */
+  33, /* row 2: x[0] at init (from y0), accumulator 64 fraction bits, stored at 31 */
 };
-static const int32_t pi_q31_dr[1] = {
-  1073741824, /* 2 = 1073741824 * 2^-29 */
-};
-static const int32_t pi_q31_dy[1] = {
-  -1073741824, /* -2 = -1073741824 * 2^-29 */
-};
-static const int32_t pi_q31_init_per_y[1] = {
-  1717986918, /* 0.05 = 1717986918 * 2^-35 */
-};
+
+
+static int32_t pi_q31_row(int row, const int32_t *w) {
+  int64_t acc = 0;
+  int k;
+  for (k = pi_q31_row_begin[row]; k < pi_q31_row_begin[row + 1]; ++k) {
+    acc += qlcc_mul_rshift_i32(pi_q31_coef[k], w[pi_q31_operand[k]], pi_q31_shift[k]);
+  }
+  return qlcc_store_i32(acc, pi_q31_store_shift[row]);
+}
 
 void pi_q31_init(pi_q31_state_t *s, int32_t y0) {
-  int64_t acc;
+  int32_t w[PI_Q31_ORDER + 3];
+  int i;
+  for (i = 0; i < PI_Q31_ORDER + 3; ++i) w[i] = 0;
+  w[PI_Q31_ORDER + 1] = y0;
+  for (i = 0; i < PI_Q31_ORDER; ++i) s->x[i] = pi_q31_row(PI_Q31_ORDER + 1 + i, w);
 
-  acc = 0;
-  acc += qlcc_mul_rshift_i32(pi_q31_init_per_y[0], y0, 0);
-  s->x[0] = qlcc_store_i32(acc, 33);
 }
 
 void pi_q31_reset(pi_q31_state_t *s) {
@@ -47,28 +62,15 @@ void pi_q31_reset(pi_q31_state_t *s) {
 }
 
 int32_t pi_q31_step(pi_q31_state_t *s, int32_t r, int32_t y) {
-  int64_t acc;
-  int32_t u;
-  int32_t v;
-  int32_t x_next[1];
+  int32_t w[PI_Q31_ORDER + 3];
   int i;
-  (void)r;
-  (void)y;
-  /* u: accumulator 57 fraction bits, stored at 30 */
-  acc = 0;
-  acc += qlcc_mul_rshift_i32(pi_q31_cc[0], s->x[0], 0);
-  acc += qlcc_mul_rshift_i32(pi_q31_dr[0], r, 2);
-  acc += qlcc_mul_rshift_i32(pi_q31_dy[0], y, 1);
-  u = qlcc_store_i32(acc, 27);
-  v = qlcc_clamp_i32(u, PI_Q31_U_MIN, PI_Q31_U_MAX);
-  /* x[0]: accumulator 62 fraction bits */
-  acc = 0;
-  acc += qlcc_mul_rshift_i32(pi_q31_ac[0], s->x[0], 0);
-  acc += qlcc_mul_rshift_i32(pi_q31_br[0], r, 4);
-  acc += qlcc_mul_rshift_i32(pi_q31_by[0], y, 3);
-  acc += qlcc_mul_rshift_i32(pi_q31_bv[0], v, 4);
-  x_next[0] = qlcc_store_i32(acc, 31);
-  for (i = 0; i < PI_Q31_ORDER; ++i) s->x[i] = x_next[i];
+  for (i = 0; i < PI_Q31_ORDER; ++i) w[i] = s->x[i];
 
-  return v;
+  w[PI_Q31_ORDER] = r;
+  w[PI_Q31_ORDER + 1] = y;
+  /* u (row 0) reads x, r and y; the saturated v is the last operand. */
+  w[PI_Q31_ORDER + 2] = qlcc_clamp_i32(pi_q31_row(0, w), PI_Q31_U_MIN, PI_Q31_U_MAX);
+  /* x+ (rows 1..PI_Q31_ORDER) from the old x in w. */
+  for (i = 0; i < PI_Q31_ORDER; ++i) s->x[i] = pi_q31_row(1 + i, w);
+  return w[PI_Q31_ORDER + 2];
 }
