@@ -6,6 +6,7 @@
 //    built for the host (gcc) and for a Cortex-M4 (arm-none-eabi-gcc -Os,
 //    run under qemu-system-arm, semihosting); fixed-point commands equal bit
 //    for bit, floating-point commands within 1e-6.
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
@@ -14,6 +15,7 @@
 #include <fstream>
 #include <set>
 #include <sstream>
+#include <vector>
 
 #include <sys/wait.h>
 
@@ -124,6 +126,184 @@ TEST(MaglevExample, Q31ServoIsUnderOneKibibyteOfCortexM4Text) {
   EXPECT_EQ(s.data, 0) << "no mutable globals";
   EXPECT_EQ(s.bss, 0) << "no mutable globals";
 }
+
+// The recorded input sequence: 2000 samples (0.4 s at 0.2 ms) of a
+// reference stepping through its declared range and a measurement following
+// it through a first-order lag with deterministic noise (a 64-bit LCG, Knuth's
+// MMIX constants), held at both ends of its declared range for 100 samples
+// each (extreme inputs, saturated commands), with a second bumpless start at
+// sample 1000. Rows {first of a run, r, y} as real values.
+struct InputRow {
+  bool init = false;
+  double r = 0.0, y = 0.0;
+};
+
+std::vector<InputRow> RecordedInputs(double r_lo, double r_hi, double y_lo, double y_hi) {
+  const int kSamples = 2000;
+  const double levels[] = {0.0, 1.0, -1.0, 0.5, -0.25, 1.0, -1.0, 0.0};
+  const double r_max = std::max(std::abs(r_lo), std::abs(r_hi));
+  uint64_t lcg = 0x2545F4914F6CDD1DULL;
+  auto noise = [&lcg] {
+    lcg = lcg * 6364136223846793005ULL + 1442695040888963407ULL;
+    return static_cast<double>(lcg >> 11) * 0x1.0p-52 - 1.0;  // uniform in [-1, 1)
+  };
+  std::vector<InputRow> rows;
+  double y = 0.0;
+  for (int k = 0; k < kSamples; ++k) {
+    InputRow row;
+    row.init = k == 0 || k == kSamples / 2;
+    row.r = std::clamp(levels[k / 250] * r_max, r_lo, r_hi);
+    y += 0.05 * (row.r - y) + 0.01 * (y_hi - y_lo) * noise();
+    y = std::clamp(y, y_lo, y_hi);
+    row.y = y;
+    if (k >= 1250 && k < 1350) row.y = y_hi;
+    if (k >= 1350 && k < 1450) row.y = y_lo;
+    rows.push_back(row);
+  }
+  return rows;
+}
+
+bool IsFixed(const std::string& numeric) { return numeric == "q15" || numeric == "q31"; }
+
+// inputs.h and driver.c (tests/codegen/driver.c.in) in DIR/replay for the
+// emitted controller; the same two files build for the host and the target.
+void WriteReplay(const Emitted& e) {
+  const auto r_range = e.spec.at("implementation").at("r_range");
+  const auto y_range = e.spec.at("implementation").at("y_range");
+  const std::vector<InputRow> rows =
+      RecordedInputs(r_range[0].get<double>(), r_range[1].get<double>(), y_range[0].get<double>(), y_range[1].get<double>());
+  const bool fixed = IsFixed(e.numeric);
+  const std::string type = e.model.at("c_type").get<std::string>();
+  auto literal = [&](double v, const char* frac_key) {
+    if (!fixed) return e.numeric == "float32" ? FormatFloatLiteral(v) : FormatDoubleLiteral(v);
+    const int word = std::stoi(e.model.at("word_bits").get<std::string>());
+    const int frac = std::stoi(e.model.at(frac_key).get<std::string>());
+    return FormatIntLiteral(QuantizeSignal(v, frac, word), word);
+  };
+  std::string text;
+  for (const InputRow& row : rows) {
+    text += fmt::format("  {{{}, {}, {}}},\n", row.init ? 1 : 0, literal(row.r, "r_frac_bits"),
+                        literal(row.y, "y_frac_bits"));
+  }
+  Write(e.dir / "replay" / "inputs.h",
+        fmt::format("#include <stdint.h>\nstatic const int kCount = {};\nstatic const {} kInputs[{}][3] = {{\n{}}};\n",
+                    rows.size(), type, rows.size(), text));
+  std::string driver = Read(CODEGEN_DRIVER);
+  auto replace_all = [&driver](const std::string& from, const std::string& to) {
+    for (size_t at = driver.find(from); at != std::string::npos; at = driver.find(from, at + to.size())) {
+      driver.replace(at, from.size(), to);
+    }
+  };
+  replace_all("@PREFIX@", e.prefix);
+  replace_all("@TYPE@", type);
+  replace_all("@PRINT@", fixed ? "printf(\"%ld\\n\", (long)u)" : "print_value((double)u)");
+  Write(e.dir / "replay" / "driver.c", driver);
+}
+
+// The driver's lines up to "end" (raw integers, or IEEE bits in hex).
+std::vector<std::string> OutputLines(const std::string& out, bool* ended) {
+  std::vector<std::string> lines;
+  std::istringstream in(out);
+  std::string line;
+  *ended = false;
+  while (std::getline(in, line)) {
+    if (line == "end") {
+      *ended = true;
+      break;
+    }
+    lines.push_back(line);
+  }
+  return lines;
+}
+
+double FromBits(const std::string& hex) {
+  const uint64_t bits = std::stoull(hex, nullptr, 16);
+  double v;
+  std::memcpy(&v, &bits, sizeof v);
+  return v;
+}
+
+struct ExampleCase {
+  const char* name;
+  const char* spec;
+};
+
+void PrintTo(const ExampleCase& c, std::ostream* os) { *os << c.spec; }
+
+class MaglevOnCortexM4 : public ::testing::TestWithParam<ExampleCase> {};
+
+TEST_P(MaglevOnCortexM4, ReplayMatchesTheHostBuild) {
+  RequireTool(TOOL_GCC, "gcc");
+  RequireTool(TOOL_ARM_GCC, "gcc-arm-none-eabi");
+  RequireTool(TOOL_ARM_SIZE, "binutils-arm-none-eabi");
+  RequireTool(TOOL_QEMU_ARM, "qemu-system-arm");
+  const Emitted e = CompileSpec(GetParam().spec, std::string("qemu-") + GetParam().name);
+  ASSERT_FALSE(::testing::Test::HasFailure());
+  WriteReplay(e);
+  const fs::path replay = e.dir / "replay";
+  const std::string c_file = (e.dir / (e.prefix + ".c")).string();
+
+  // Host: strict gcc, no libm.
+  const fs::path host_exe = replay / "driver_host";
+  const RunResult host_build = RunCommand(fmt::format("{} {} -O2 -I{} -I{} {} {} -o {}", TOOL_GCC, kStrict, e.dir.string(),
+                                                      replay.string(), (replay / "driver.c").string(), c_file,
+                                                      host_exe.string()));
+  ASSERT_EQ(host_build.status, 0) << host_build.out;
+  const RunResult host = RunCommand(host_exe.string());
+  ASSERT_EQ(host.status, 0) << host.out.substr(0, 2000);
+
+  // Target: the Cortex-M4 build under QEMU (mps2-an386, semihosting).
+  const fs::path elf = replay / "test.elf";
+  const RunResult link = RunCommand(fmt::format(
+      "{} -std=c99 {} --specs=rdimon.specs -nostartfiles -T {}/mps2_an386.ld -I{} -I{} {}/startup.c {} {} -o {}",
+      TOOL_ARM_GCC, kArmFlags, CODEGEN_ARM_DIR, e.dir.string(), replay.string(), CODEGEN_ARM_DIR,
+      (replay / "driver.c").string(), c_file, elf.string()));
+  ASSERT_EQ(link.status, 0) << link.out;
+  const RunResult target = RunCommand(fmt::format("timeout 45 {} -M mps2-an386 -nographic -semihosting -kernel {}",
+                                                  TOOL_QEMU_ARM, elf.string()));
+  ASSERT_EQ(target.status, 0) << target.out.substr(0, 2000);
+
+  bool host_ended = false, target_ended = false;
+  const std::vector<std::string> h = OutputLines(host.out, &host_ended);
+  const std::vector<std::string> t = OutputLines(target.out, &target_ended);
+  ASSERT_TRUE(host_ended && target_ended);
+  ASSERT_EQ(h.size(), 2000u);
+  ASSERT_EQ(t.size(), h.size());
+  // The sequence exercises the controller: many distinct commands.
+  EXPECT_GT(std::set<std::string>(h.begin(), h.end()).size(), 100u) << e.prefix;
+  const bool fixed = IsFixed(e.numeric);
+  double worst = 0.0;
+  size_t differing = 0;
+  for (size_t k = 0; k < h.size(); ++k) {
+    if (h[k] != t[k]) ++differing;
+    if (!fixed) {
+      const double a = FromBits(h[k]), b = FromBits(t[k]);
+      ASSERT_TRUE(std::isfinite(a) && std::isfinite(b)) << e.prefix << " k=" << k;
+      worst = std::max(worst, std::abs(a - b) / std::max(1.0, std::abs(a)));
+    }
+  }
+  if (fixed) {
+    EXPECT_EQ(differing, 0u) << e.prefix << ": fixed point must be bit-identical on the target";
+  } else {
+    EXPECT_LE(worst, 1e-6) << e.prefix;  // relative to max(1, |u|)
+  }
+  const Sizes s = ArmSizes(e);
+  std::printf("[ qemu ] %-22s %zu samples, %zu differ from the host, worst relative |u_target - u_host| = %.3g; "
+              ".text %ld .data %ld .bss %ld\n",
+              e.prefix.c_str(), h.size(), differing, worst, s.text, s.data, s.bss);
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    ServoAndAdrc, MaglevOnCortexM4,
+    ::testing::Values(ExampleCase{"servo_float32", "tests/compile/cases/maglev-servo-float32.json"},
+                      ExampleCase{"servo_float64", "tests/compile/cases/maglev-servo-float64.json"},
+                      ExampleCase{"servo_q15", "tests/compile/cases/maglev-servo-q15.json"},
+                      ExampleCase{"servo_q31", "examples/maglev/maglev.json"},
+                      ExampleCase{"adrc_float32", "tests/compile/cases/maglev-adrc-float32.json"},
+                      ExampleCase{"adrc_float64", "tests/compile/cases/maglev-adrc-float64.json"},
+                      ExampleCase{"adrc_q15", "tests/compile/cases/maglev-adrc-q15.json"},
+                      ExampleCase{"adrc_q31", "tests/compile/cases/maglev-adrc-q31.json"}),
+    [](const ::testing::TestParamInfo<ExampleCase>& info) { return std::string(info.param.name); });
 
 }  // namespace
 }  // namespace qlcc::codegen
