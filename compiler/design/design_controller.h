@@ -1,10 +1,11 @@
 #pragma once
 // The design stage's entry (architecture.md, "design"; issue 4):
 //
-//   1. existence (qlc-theory.md section 3): every declared step r0 must keep
-//      the steady-state input r0 / P0 inside the limits (integral action:
-//      C0 = inf); the existence bound hi P0 / (1 - e_ss*) is reported too.
-//      An infeasible spec stops here with the largest trackable step.
+//   1. existence (qlc-theory.md section 3, qlc::CheckControllerExistence, the
+//      same function the analysis uses): every declared step must satisfy
+//      lo P0 / (1 - e_ss*) <= r0 <= hi P0 / (1 - e_ss*) (P0 > 0; e_ss* = 0
+//      without a steady-state spec). An infeasible spec stops here with the
+//      largest trackable steps.
 //   2. adjoint bandwidth Omega_a of the transient specs (qlc/adjoint_bandwidth.h):
 //      the reference class r ~ sigma_r F_Omega_a w, sigma_r = the largest |step|.
 //   3. the architecture: servo (servo_design.h) or ADRC (adrc_design.h), the
@@ -79,16 +80,20 @@ struct StepExistence {
   bool exists = true;
   std::vector<double> steps;               // declared steps (both signs)
   std::vector<double> steady_state_inputs; // r0 / P0 (0 with a free integrator)
+  // The exact-tracking domain (e_ss = 0, a controller with integral action):
   double largest_positive_step = 0.0;      // hi P0 (P0 > 0) or lo P0 (P0 < 0); inf with P0 = inf
   double largest_negative_step = 0.0;      // lo P0 (P0 > 0) ...; -inf with P0 = inf
-  std::optional<double> existence_bound;   // hi P0 / (1 - e_ss*) (section 3)
+  // With a steady-state error spec: hi P0 / (1 - e_ss*) (section 3), the
+  // largest step the verdict `exists` admits.
+  std::optional<double> existence_bound;
   double plant_dc_gain = 0.0;              // P0 (+-inf for a free integrator)
   std::string reason;
 };
 
 // Section 3 for the declared steps and limits, from qlc/trackable_domain.h:
-// the trackable domain of a controller with integral action, P0 [lo, hi],
-// and the existence bound max_step = hi P0 / (1 - e_ss*).
+// exists = qlc::CheckControllerExistence for the declared steps with e_ss* of
+// the spec (0 without one), i.e. r0 <= hi P0 / (1 - e_ss*) and the mirror for
+// negative steps; beside it the exact-tracking domain P0 [lo, hi].
 StepExistence CheckStepExistence(const Problem& problem);
 
 struct DesignResult {

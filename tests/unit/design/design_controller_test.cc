@@ -68,6 +68,48 @@ TEST(DesignController, SeedProblemIsInfeasibleWithLargestStep) {
   EXPECT_NE(r.reason.find("largest trackable"), std::string::npos);
 }
 
+// Section 3's existence condition with a steady-state error allowance, on
+// the seed's example 5.1.3: G_P = 116/((s^2+20s+116)(0.02s+1)), P0 = 1,
+// limits +-1.5, e_ss* = 0.025. Closed form: r0* <= hi P0 / (1 - e_ss*) =
+// 1.5 / 0.975 = 1.5384615...; the step 1.5 (= hi P0, outside the exact
+// domain's open interval) exists. Just inside and just outside the bound.
+TEST(CheckStepExistence, SteadyStateErrorAllowanceOnTheBoundary) {
+  const auto g = lti::MakeTransferFunction(Eigen::VectorXd::Constant(1, 116.0),
+                                           (Eigen::VectorXd(4) << 0.02, 1.4, 22.32, 116).finished());
+  Problem p = testing::MakeProblem(g, {-1.5, 1.5}, 1.5, 5.0, 1.0, 0.001, Architecture::kTf);
+  p.spec.specs.steady_state_error = 0.025;
+  const double bound = 1.5 * 1.0 / (1.0 - 0.025);
+  const StepExistence at_hi_p0 = CheckStepExistence(p);
+  EXPECT_TRUE(at_hi_p0.exists) << at_hi_p0.reason;
+  ASSERT_TRUE(at_hi_p0.existence_bound.has_value());
+  EXPECT_NEAR(*at_hi_p0.existence_bound, bound, 1e-12);
+  EXPECT_NEAR(*at_hi_p0.existence_bound, 1.538, 5e-4);  // qlc-theory.md section 3's value
+  // The exact-tracking domain is still reported as hi P0.
+  EXPECT_NEAR(at_hi_p0.largest_positive_step, 1.5, 1e-12);
+
+  p.spec.reference.step_max = bound * (1.0 - 1e-9);
+  EXPECT_TRUE(CheckStepExistence(p).exists);
+  p.spec.reference.step_max = bound * (1.0 + 1e-9);
+  const StepExistence beyond = CheckStepExistence(p);
+  EXPECT_FALSE(beyond.exists);
+  EXPECT_NE(beyond.reason.find("largest trackable steps are 1.53846"), std::string::npos) << beyond.reason;
+
+  // A negative step only beyond its mirror bound lo P0 / (1 - e_ss*).
+  p.spec.reference.step_max = 1.0;
+  p.spec.reference.step_min = -bound * (1.0 - 1e-9);
+  EXPECT_TRUE(CheckStepExistence(p).exists);
+  p.spec.reference.step_min = -bound * (1.0 + 1e-9);
+  EXPECT_FALSE(CheckStepExistence(p).exists);
+
+  // Without a steady-state spec the condition is e_ss* = 0: r0 <= hi P0.
+  p.spec.specs.steady_state_error.reset();
+  p.spec.reference.step_min.reset();
+  p.spec.reference.step_max = 1.5 * (1.0 - 1e-9);
+  EXPECT_TRUE(CheckStepExistence(p).exists);
+  p.spec.reference.step_max = 1.5 * (1.0 + 1e-9);
+  EXPECT_FALSE(CheckStepExistence(p).exists);
+}
+
 // A free integrator, G = 10/(s (s + 10)), symmetric limits.
 TEST(DesignController, FreeIntegratorServo) {
   const auto g = lti::MakeTransferFunction(Eigen::VectorXd::Constant(1, 10.0),
