@@ -93,8 +93,7 @@ bench: setup
 	cmake -S . -B build-bench -DCMAKE_BUILD_TYPE=Release -DQLCC_BENCHMARKS=ON -DQLCC_TESTS=OFF
 	cmake --build build-bench -j $(JOBS) --target qlcc_bench qlcc
 	build-bench/bench/qlcc_bench
-	build-bench/compiler/qlcc compile examples/maglev/maglev.json -o build-bench/maglev --quiet
-	bench/step_instructions.sh build-bench/maglev
+	bench/maglev_steps.sh build-bench/compiler/qlcc build-bench/maglev-steps
 
 clean:
 	rm -rf $(BUILD) out

@@ -19,9 +19,8 @@ int64_t FixedPointStep::EvalRow(const FixedRow& row, const std::vector<int64_t>&
   if (fx_.word_bits == 16) {
     int32_t acc = 0;
     for (const auto& t : row.terms) {
-      acc = acc + qlcc_mul_rshift_i16(static_cast<int16_t>(t.raw),
-                                      static_cast<int16_t>(operands[static_cast<size_t>(t.operand)]),
-                                      t.shift);
+      acc = qlcc_mac_i16(acc, static_cast<int16_t>(t.raw),
+                         static_cast<int16_t>(operands[static_cast<size_t>(t.operand)]), t.shift);
     }
     const double exact = std::round(std::ldexp(static_cast<double>(acc), -row.store_shift));
     *saturated = exact > word_max - 1.0 || exact < -word_max;
@@ -29,9 +28,8 @@ int64_t FixedPointStep::EvalRow(const FixedRow& row, const std::vector<int64_t>&
   }
   int64_t acc = 0;
   for (const auto& t : row.terms) {
-    acc = acc + qlcc_mul_rshift_i32(static_cast<int32_t>(t.raw),
-                                    static_cast<int32_t>(operands[static_cast<size_t>(t.operand)]),
-                                    t.shift);
+    acc = qlcc_mac_i32(acc, static_cast<int32_t>(t.raw),
+                       static_cast<int32_t>(operands[static_cast<size_t>(t.operand)]), t.shift);
   }
   const double exact = std::round(std::ldexp(static_cast<double>(acc), -row.store_shift));
   *saturated = exact > word_max - 1.0 || exact < -word_max;

@@ -140,7 +140,7 @@ void AddFixedModel(const ViewModelInput& in, json& m) {
   const TypeNames types = FixedTypes(in.numeric);
   m["signal_t"] = types.signal;
   m["acc_t"] = types.acc;
-  m["mul_fn"] = "qlcc_mul_rshift_" + types.suffix;
+  m["mac_fn"] = "qlcc_mac_" + types.suffix;
   m["store_fn"] = "qlcc_store_" + types.suffix;
   m["clamp_fn"] = "qlcc_clamp_" + types.suffix;
   m["word_bits"] = std::to_string(fx.word_bits);

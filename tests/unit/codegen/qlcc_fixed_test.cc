@@ -72,6 +72,43 @@ TEST(QlccFixed, MultiplyShiftMatchesExactArithmetic) {
   EXPECT_EQ(qlcc_mul_rshift_i32(INT32_MIN, INT32_MIN, 0), static_cast<int64_t>(1) << 62);
 }
 
+// The branch-free multiply-accumulate of the emitted step equals the
+// accumulator plus the rounded product of qlcc_mul_rshift (and the exact
+// value), over the shifts the compiler emits (<= 30 for q15, <= 62 for q31),
+// including the extreme products.
+TEST(QlccFixed, MultiplyAccumulateEqualsTheRoundedProduct) {
+  std::mt19937_64 rng(20261212);
+  const int16_t e16[] = {INT16_MIN, INT16_MAX, -1, 0, 1};
+  const int32_t e32[] = {INT32_MIN, INT32_MAX, -1, 0, 1};
+  for (int trial = 0; trial < 200000; ++trial) {
+    auto c16 = static_cast<int16_t>(rng());
+    auto s16 = static_cast<int16_t>(rng());
+    auto c32 = static_cast<int32_t>(rng());
+    auto s32 = static_cast<int32_t>(rng());
+    if (trial < 25) {
+      c16 = e16[trial % 5];
+      s16 = e16[trial / 5];
+      c32 = e32[trial % 5];
+      s32 = e32[trial / 5];
+    }
+    const auto acc16 = static_cast<int32_t>(static_cast<int16_t>(rng()));
+    const auto acc32 = static_cast<int64_t>(static_cast<int32_t>(rng()));
+    const int sh16 = static_cast<int>(rng() % 31);
+    const int sh32 = static_cast<int>(rng() % 63);
+    ASSERT_EQ(qlcc_mac_i16(acc16, c16, s16, sh16), acc16 + qlcc_mul_rshift_i16(c16, s16, sh16))
+        << c16 << " " << s16 << " " << sh16;
+    ASSERT_EQ(qlcc_mac_i32(acc32, c32, s32, sh32), acc32 + qlcc_mul_rshift_i32(c32, s32, sh32))
+        << c32 << " " << s32 << " " << sh32;
+    ASSERT_EQ(qlcc_mac_i32(0, c32, s32, sh32),
+              static_cast<int64_t>(RoundShiftExact(static_cast<__int128>(c32) * s32, sh32)));
+  }
+  EXPECT_EQ(qlcc_mac_i16(0, INT16_MIN, INT16_MIN, 30), 1);          // 2^30 / 2^30
+  EXPECT_EQ(qlcc_mac_i32(0, INT32_MIN, INT32_MIN, 62), 1);          // 2^62 / 2^62
+  EXPECT_EQ(qlcc_mac_i32(0, INT32_MIN, INT32_MAX, 62), -1);         // -0.99999... -> -1
+  EXPECT_EQ(qlcc_mac_i32(0, 3, 1, 1), 2);                           // 1.5 -> 2 (ties up)
+  EXPECT_EQ(qlcc_mac_i32(0, -3, 1, 1), -1);                         // -1.5 -> -1
+}
+
 TEST(QlccFixed, StoreShiftsBothWaysAndSaturates) {
   std::mt19937_64 rng(7);
   for (int trial = 0; trial < 100000; ++trial) {

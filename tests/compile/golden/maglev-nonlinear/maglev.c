@@ -78,7 +78,7 @@ static int32_t maglev_row(int row, const int32_t *w) {
   int64_t acc = 0;
   int k;
   for (k = maglev_row_begin[row]; k < maglev_row_begin[row + 1]; ++k) {
-    acc += qlcc_mul_rshift_i32(maglev_coef[k], w[maglev_operand[k]], maglev_shift[k]);
+    acc = qlcc_mac_i32(acc, maglev_coef[k], w[maglev_operand[k]], maglev_shift[k]);
   }
   return qlcc_store_i32(acc, maglev_store_shift[row]);
 }

@@ -11,6 +11,7 @@
  *   product   p = c * s, exact in the accumulator type (16x16 -> 32 bits,
  *             32x32 -> 64 bits), then shifted right by sh >= 0 with rounding
  *             to nearest, ties towards +infinity: (p + 2^(sh-1)) >> sh;
+ *             (qlcc_mac_i16/i32 add such a product to the accumulator);
  *   sum       of shifted products in the accumulator; the compiler chooses
  *             the accumulator format so that the sum cannot overflow for any
  *             input and state (no saturation needed there);
@@ -76,6 +77,24 @@ static inline int32_t qlcc_mul_rshift_i16(int16_t c, int16_t s, int sh) {
 /* c * s exactly in 64 bits, then shifted right by sh with rounding. */
 static inline int64_t qlcc_mul_rshift_i32(int32_t c, int32_t s, int sh) {
   return qlcc_rshift_round_i64((int64_t)c * (int64_t)s, sh);
+}
+
+/* ---- multiply-accumulate (the step's inner loop) ------------------------ */
+
+/* acc + c * s shifted right by sh with rounding: the same value as
+ * acc + qlcc_mul_rshift_i16(c, s, sh), written without a branch. The
+ * rounding bit 2^(sh-1) is added before the shift ((1 << sh) >> 1 is 0 for
+ * sh = 0); |c * s| <= 2^30 and sh <= 30 (qlcc drops a term shifted by 31 or
+ * more) keep the sum below 2^31. */
+static inline int32_t qlcc_mac_i16(int32_t acc, int16_t c, int16_t s, int sh) {
+  const int32_t p = (int32_t)c * (int32_t)s;
+  return acc + ((p + (((int32_t)1 << sh) >> 1)) >> sh);
+}
+
+/* The same in 64 bits: |c * s| <= 2^62 and sh <= 62. */
+static inline int64_t qlcc_mac_i32(int64_t acc, int32_t c, int32_t s, int sh) {
+  const int64_t p = (int64_t)c * (int64_t)s;
+  return acc + ((p + (((int64_t)1 << sh) >> 1)) >> sh);
 }
 
 /* ---- accumulator to signal: shift by k (either sign), saturate ---------- */

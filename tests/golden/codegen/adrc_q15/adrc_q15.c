@@ -52,7 +52,7 @@ static int16_t adrc_q15_row(int row, const int16_t *w) {
   int32_t acc = 0;
   int k;
   for (k = adrc_q15_row_begin[row]; k < adrc_q15_row_begin[row + 1]; ++k) {
-    acc += qlcc_mul_rshift_i16(adrc_q15_coef[k], w[adrc_q15_operand[k]], adrc_q15_shift[k]);
+    acc = qlcc_mac_i16(acc, adrc_q15_coef[k], w[adrc_q15_operand[k]], adrc_q15_shift[k]);
   }
   return qlcc_store_i16(acc, adrc_q15_store_shift[row]);
 }

@@ -52,7 +52,7 @@ static int32_t adrc_q31_row(int row, const int32_t *w) {
   int64_t acc = 0;
   int k;
   for (k = adrc_q31_row_begin[row]; k < adrc_q31_row_begin[row + 1]; ++k) {
-    acc += qlcc_mul_rshift_i32(adrc_q31_coef[k], w[adrc_q31_operand[k]], adrc_q31_shift[k]);
+    acc = qlcc_mac_i32(acc, adrc_q31_coef[k], w[adrc_q31_operand[k]], adrc_q31_shift[k]);
   }
   return qlcc_store_i32(acc, adrc_q31_store_shift[row]);
 }

@@ -33,7 +33,7 @@ static int32_t gain_q31_row(int row, const int32_t *w) {
   int64_t acc = 0;
   int k;
   for (k = gain_q31_row_begin[row]; k < gain_q31_row_begin[row + 1]; ++k) {
-    acc += qlcc_mul_rshift_i32(gain_q31_coef[k], w[gain_q31_operand[k]], gain_q31_shift[k]);
+    acc = qlcc_mac_i32(acc, gain_q31_coef[k], w[gain_q31_operand[k]], gain_q31_shift[k]);
   }
   return qlcc_store_i32(acc, gain_q31_store_shift[row]);
 }

@@ -41,7 +41,7 @@ static int16_t pi_q15_row(int row, const int16_t *w) {
   int32_t acc = 0;
   int k;
   for (k = pi_q15_row_begin[row]; k < pi_q15_row_begin[row + 1]; ++k) {
-    acc += qlcc_mul_rshift_i16(pi_q15_coef[k], w[pi_q15_operand[k]], pi_q15_shift[k]);
+    acc = qlcc_mac_i16(acc, pi_q15_coef[k], w[pi_q15_operand[k]], pi_q15_shift[k]);
   }
   return qlcc_store_i16(acc, pi_q15_store_shift[row]);
 }

@@ -41,7 +41,7 @@ static int32_t pi_q31_row(int row, const int32_t *w) {
   int64_t acc = 0;
   int k;
   for (k = pi_q31_row_begin[row]; k < pi_q31_row_begin[row + 1]; ++k) {
-    acc += qlcc_mul_rshift_i32(pi_q31_coef[k], w[pi_q31_operand[k]], pi_q31_shift[k]);
+    acc = qlcc_mac_i32(acc, pi_q31_coef[k], w[pi_q31_operand[k]], pi_q31_shift[k]);
   }
   return qlcc_store_i32(acc, pi_q31_store_shift[row]);
 }
