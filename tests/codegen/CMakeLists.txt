@@ -43,3 +43,19 @@ if(TARGET qlcc)
   # Each case compiles one spec (~3 s) and runs one QEMU replay: 60 s each.
   gtest_discover_tests(codegen_example_target_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 60)
 endif()
+
+# make bench's step bound as a test too: instructions per step of the maglev
+# servo/ADRC in q31 and float32 (callgrind) within 2 (w M + s R + F), see
+# bench/step_instructions.sh.
+find_program(QLCC_VALGRIND valgrind)
+if(TARGET qlcc)
+  if(QLCC_VALGRIND)
+    add_test(NAME codegen.step_instructions_bound
+             COMMAND ${PROJECT_SOURCE_DIR}/bench/maglev_steps.sh $<TARGET_FILE:qlcc> ${CMAKE_CURRENT_BINARY_DIR}/work/bench)
+    set_tests_properties(codegen.step_instructions_bound PROPERTIES TIMEOUT 120)
+  else()
+    add_test(NAME codegen.step_instructions_bound
+             COMMAND ${CMAKE_COMMAND} -E echo "valgrind not found: install the Debian package 'valgrind' (make setup)")
+    set_tests_properties(codegen.step_instructions_bound PROPERTIES WILL_FAIL TRUE)
+  endif()
+endif()
