@@ -22,9 +22,16 @@ set(work ${CMAKE_CURRENT_BINARY_DIR}/work)
 set(qlcc $<TARGET_FILE:qlcc>)
 set(src ${PROJECT_SOURCE_DIR})
 
+# The sanitizer build runs each compile 10-30x slower than Release (a maglev
+# compile: 1.7 s Release, 40-50 s under ASan+UBSan on a loaded 2-core
+# machine), and killed_mid_write runs 14 of them.
+set(compile_timeout 600)
+if(QLCC_SANITIZE)
+  set(compile_timeout 1800)
+endif()
 function(qlcc_compile_test name)
   add_test(NAME compile.${name} COMMAND ${QLCC_COMPILE_PYTHON} ${script} ${ARGN} WORKING_DIRECTORY ${src})
-  set_tests_properties(compile.${name} PROPERTIES TIMEOUT 600 ENVIRONMENT "QLCC_SOURCE_DIR=${src}")
+  set_tests_properties(compile.${name} PROPERTIES TIMEOUT ${compile_timeout} ENVIRONMENT "QLCC_SOURCE_DIR=${src}")
 endfunction()
 
 # Golden cases: <case> -> spec (relative to the source folder).
@@ -35,6 +42,14 @@ set(golden_cases
   "seed-fixed-e52-alpha25=examples/seed/fixed-e52-alpha25.json"
   "seed-tf-e513-pi=examples/seed/tf-e513-pi.json"
   "seed-tf-e52-alpha25=examples/seed/tf-e52-alpha25.json"
+  # The seed's chapter-5 examples with no admissible K (exit 1, no C): the
+  # S-root locus terminates before the admissible region (alpha 10, 5; the
+  # 0.1 s lead at 25), or stability ends before the 2.5 % static error
+  # (e513); DIR.failed reports the closest gain and its simulated figures.
+  "seed-tf-e52-alpha10=examples/seed/tf-e52-alpha10.json"
+  "seed-tf-e52-alpha5=examples/seed/tf-e52-alpha5.json"
+  "seed-tf-e512-alpha25=examples/seed/tf-e512-alpha25.json"
+  "seed-tf-e513=examples/seed/tf-e513.json"
   # The ADRC in q15 with the default y range [-5, 5]: one bit short, the
   # quantized loop deviates beyond 5 % of the actuator range and codegen
   # refuses it (cases/maglev-adrc-q15.json declares [-2.5, 2.5] and passes).
