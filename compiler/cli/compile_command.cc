@@ -75,7 +75,8 @@ DIR receives, on success:
   report.json, report.md    every number the design relied on, predicted
                             against simulated (schema dsl-spec/report.schema.json)
   qlc-theory.md             the theory page report.md's formula links point to
-  *.svg                     step response, control effort, histogram of u
+  *.svg                     step response, control effort, histogram of u;
+                            for a tf design the S-root and tracking-error loci
 
 DIR is replaced as a whole, atomically, and only on success. When the design
 fails (no controller exists, a spec is missed in simulation, the quantized
@@ -504,8 +505,11 @@ int RunCompile(const std::vector<std::string>& args, CommandIo& io) {
     }
   }
 
-  // The report.
+  // The report. A `tf` design (also a failed one) gets its S-root and
+  // tracking-error loci drawn.
   clock.Start("report");
+  if (run.design && run.design->tf && run.design->tf->gain_designed && spec.controller.tf)
+    run.tf_loci = BuildTfLocusPlots(problem, *spec.controller.tf, *run.design->tf);
   report::ReportOptions ro;
   // The page report.md's formula links point to, beside it in DIR (and in
   // DIR.failed): embedded in the binary, never read from the source tree.

@@ -158,6 +158,31 @@ json MonteCarloJson(const CompileRun& run, const char* loop) {
           {"loop", loop}};
 }
 
+json TfRootLocusJson(const CompileRun& run) {
+  const design::TfGainDesign& tf = *run.design->tf;
+  json rl = {{"termination_gain", JsonNumber(tf.termination_gain)}};
+  if (!run.tf_loci) return rl;
+  const TfLocusPlots& loci = *run.tf_loci;
+  rl["termination_points"] = ComplexList(loci.root_locus.termination_points);
+  if (loci.truncation_gain) rl["truncation_gain"] = JsonNumber(*loci.truncation_gain);
+  else if (!loci.truncation_note.empty()) rl["truncation_note"] = loci.truncation_note;
+  rl["truncation_points"] = ComplexList(loci.root_locus.truncation_points);
+  if (loci.root_locus.admissible_region)
+    rl["admissible_region"] = {{"max_real_part", JsonNumber(loci.root_locus.admissible_region->max_real_part)},
+                               {"min_damping", JsonNumber(loci.root_locus.admissible_region->min_damping)}};
+  if (loci.tracking_error) {
+    const report::TrackingErrorLocusPlotData& te = *loci.tracking_error;
+    json t = {{"reference_mean", JsonNumber(te.reference_mean.value_or(0.0))},
+              {"reference_sigma", JsonNumber(te.reference_sigma.value_or(0.0))},
+              {"points", te.gain.size()}};
+    if (te.permissible_error) t["permissible_error"] = JsonNumber(*te.permissible_error);
+    rl["tracking_error_locus"] = t;
+  } else if (!loci.tracking_error_note.empty()) {
+    rl["tracking_error_locus_note"] = loci.tracking_error_note;
+  }
+  return rl;
+}
+
 // tf and fixed: the continuous quasilinear analysis of u = K G_C (r - y) at
 // the chosen gain (design/tf_gain_design.h), against qlc's Monte Carlo.
 json TfQuasilinearJson(const CompileRun& run) {
@@ -178,7 +203,7 @@ json TfQuasilinearJson(const CompileRun& run) {
             {"solutions", sols},
             {"K", JsonNumber(tf.K)},
             {"truncation_indicator", JsonNumber(tf.truncation_indicator)},
-            {"root_locus", {{"termination_gain", JsonNumber(tf.termination_gain)}}}};
+            {"root_locus", TfRootLocusJson(run)}};
   if (!tf.solutions.empty()) {
     j["selected"] = 0;  // the largest-N solution, the one the design uses
     j["srs"] = JsonNumber(tf.solutions.front().srs);
@@ -470,6 +495,12 @@ report::PlotData AssemblePlotData(const CompileRun& run) {
     for (const verify::StepRun& r : v->runs)
       if (r.trajectory) step.steps.push_back(PlotTrajectory(*r.trajectory, r.step, 2000));
     if (!step.steps.empty()) plots.step = step;
+  }
+  if (run.tf_loci) {
+    const TfLocusPlots& loci = *run.tf_loci;
+    if (!loci.root_locus.s_branches.empty() || !loci.root_locus.classical_branches.empty())
+      plots.root_locus = loci.root_locus;
+    if (loci.tracking_error) plots.tracking_error_locus = *loci.tracking_error;
   }
   if (run.monte_carlo && (d.quasilinear || d.tf) && !run.monte_carlo->u_histogram_counts.empty()) {
     report::HistogramPlotData h;

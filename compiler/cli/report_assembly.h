@@ -23,6 +23,10 @@
 //                 of the nonlinear model, with the linear model's run and the
 //                 largest passing steps beside it), plus the peak use of the
 //                 limits against the required effort margin
+//   quasilinear.root_locus (tf)
+//                 the design's termination gain, with the termination and
+//                 truncation points and K0 of tf_locus_plots.h, and the
+//                 reference class of the tracking-error locus
 //   baselines     design::CompareWithSeed, for the seed's maglev plant only
 //   codegen       codegen::CodegenResult::ReportJson, files with their sizes
 //   failure       the stage that stopped the pipeline and why, when it did
@@ -32,6 +36,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "compiler/cli/tf_locus_plots.h"
 #include "compiler/codegen/generate_code.h"
 #include "compiler/design/design_controller.h"
 #include "compiler/design/seed_comparison.h"
@@ -65,6 +70,10 @@ struct CompileRun {
   std::optional<qlc::MonteCarloResult> monte_carlo;
   std::string monte_carlo_note;  // why there is none
   std::optional<std::vector<design::ComparisonRow>> baselines;
+  // The S-root and tracking-error loci of a `tf` design (tf_locus_plots.h),
+  // for the plots and quasilinear.root_locus; also for a failed design, whose
+  // locus says why no K works.
+  std::optional<TfLocusPlots> tf_loci;
   std::optional<codegen::CodegenResult> codegen;
   bool code_emitted = false;
   bool forced = false;

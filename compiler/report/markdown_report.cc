@@ -362,6 +362,24 @@ class Writer {
       Row({"termination points", ComplexList(Get(rl, "termination_points"))});
       Row({"truncation gain K0", Num(rl, "truncation_gain")});
       Row({"truncation points", ComplexList(Get(rl, "truncation_points"))});
+      if (Get(rl, "truncation_note").is_string()) Row({"why no truncation point", Text(Get(rl, "truncation_note"))});
+      const json& region = Get(rl, "admissible_region");
+      if (region.is_object())
+        Row({"admissible region of the S-poles", "Re s <= " + Num(region, "max_real_part") + ", damping >= " +
+                                                     Num(region, "min_damping") + " (from the transient specs, " +
+                                                     Theory(4) + ")"});
+    }
+    const json& te = Get(rl, "tracking_error_locus");
+    if (te.is_object()) {
+      out_ << "\nThe tracking-error locus mu_e(K) = mu_u(K) / (K C0) (" << Theory(5)
+           << ") is drawn for the reference class with the largest step as its mean, mu_r = "
+           << Num(te, "reference_mean") << ", sigma_r = " << Num(te, "reference_sigma")
+           << " (the design's class is zero-mean, where mu_e = 0 for every K)";
+      if (te.contains("permissible_error"))
+        out_ << ", against the steady-state spec |mu_e| <= " << Num(te, "permissible_error");
+      out_ << ".\n";
+    } else if (Get(rl, "tracking_error_locus_note").is_string()) {
+      out_ << "\nNo tracking-error locus: " << Text(Get(rl, "tracking_error_locus_note")) << ".\n";
     }
     Plot("s_root_locus.svg");
     Plot("tracking_error_locus.svg");

@@ -25,6 +25,14 @@ struct StepPlotData {
   double u_max = 0.0;
 };
 
+// Admissible region of the S-poles (design/tf_gain_design.h, from the
+// analysis prototype of the transient specs): Re s <= max_real_part < 0 and
+// damping -Re s / |s| >= min_damping in (0, 1).
+struct AdmissibleRegionData {
+  double max_real_part = 0.0;  // -zeta wn
+  double min_damping = 0.0;    // zeta
+};
+
 // S-root locus (qlc-theory.md section 5): branches of the roots of
 // 1 + K_e G_C G_P = 0 for K_e in [0, K_e*], drawn on top of the classical
 // root locus (K_e in [0, inf)).
@@ -36,6 +44,7 @@ struct RootLocusPlotData {
   std::vector<std::complex<double>> termination_points;  // S-poles at K_e*
   std::vector<std::complex<double>> truncation_points;   // S-poles at K0
   std::vector<std::complex<double>> design_points;       // closed-loop poles of the design
+  std::optional<AdmissibleRegionData> admissible_region; // its boundary drawn when given
 };
 
 // Tracking-error locus mu_e(K) (qlc-theory.md section 5), K > 0.
@@ -45,6 +54,12 @@ struct TrackingErrorLocusPlotData {
   std::optional<double> design_gain;        // marked when given
   std::optional<double> truncation_gain;    // K0
   std::optional<double> termination_gain;   // K at K_e* when finite
+  // The reference class the locus is computed for (shown in the legend).
+  std::optional<double> reference_mean;     // mu_r
+  std::optional<double> reference_sigma;    // sigma_r
+  // The steady-state spec's band |mu_e| <= permissible_error, drawn as two
+  // dashed lines when given.
+  std::optional<double> permissible_error;
 };
 
 // Monte Carlo histogram of u (qlc/monte_carlo.h) against the Gaussian of the

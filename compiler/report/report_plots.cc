@@ -138,6 +138,54 @@ Figure SRootLocusFigure(const RootLocusPlotData& d) {
     f.series.push_back(Points("truncation (I#d0#u = 0.4)", d.truncation_points, Marker::kTriangle, 2));
   if (!d.design_points.empty())
     f.series.push_back(Points("design poles", d.design_points, Marker::kDiamond, 3));
+  // The view: what the locus is about (S-branches, poles, zeros, marked
+  // points, the region's corner and the imaginary axis); the classical
+  // branches run on to infinity and are clipped.
+  std::vector<std::complex<double>> key;
+  for (const auto& b : d.s_branches) key.insert(key.end(), b.begin(), b.end());
+  for (const auto* v : {&d.open_loop_poles, &d.open_loop_zeros, &d.termination_points, &d.truncation_points,
+                        &d.design_points})
+    key.insert(key.end(), v->begin(), v->end());
+  std::optional<std::complex<double>> corner;
+  if (d.admissible_region) {
+    const AdmissibleRegionData& a = *d.admissible_region;
+    if (!(a.max_real_part < 0 && a.min_damping > 0 && a.min_damping < 1 && std::isfinite(a.max_real_part)))
+      throw PlotError(fmt::format("admissible region Re s <= {}, damping >= {}: needs Re < 0, damping in (0, 1)",
+                                  a.max_real_part, a.min_damping));
+    const double slope = std::sqrt(1 - a.min_damping * a.min_damping) / a.min_damping;  // |Im| / |Re| on the cone
+    corner = std::complex<double>(a.max_real_part, -a.max_real_part * slope);
+    key.push_back(*corner);
+    key.push_back(std::conj(*corner));
+  }
+  double x0 = 0.0, x1 = 0.0, y0 = 0.0, y1 = 0.0;  // the imaginary axis is always in view
+  for (const auto& z : key) {
+    if (!std::isfinite(z.real()) || !std::isfinite(z.imag())) continue;
+    x0 = std::min(x0, z.real());
+    x1 = std::max(x1, z.real());
+    y0 = std::min(y0, z.imag());
+    y1 = std::max(y1, z.imag());
+  }
+  const double pad = 0.08 * std::max({x1 - x0, y1 - y0, 1e-6});
+  f.x_range = std::pair{x0 - pad, x1 + pad};
+  f.y_range = std::pair{y0 - pad, y1 + pad};
+  if (corner) {
+    // The boundary: the damping cone's upper ray from far left to the corner,
+    // down the line Re s = -zeta wn, the lower ray back out. Far enough left
+    // to leave any view (the window only grows for the equal aspect, by at
+    // most the other span).
+    const AdmissibleRegionData& a = *d.admissible_region;
+    const double far = std::min(x0 - pad, a.max_real_part) - 4.0 * std::max(x1 - x0, y1 - y0) - 4.0 * pad;
+    const double slope = corner->imag() / -corner->real();
+    PlotSeries b;
+    b.label = fmt::format("admissible region (Re s #[0x2264] {}, #gz #[0x2265] {})", FormatNumber(a.max_real_part),
+                          FormatNumber(a.min_damping));
+    b.x = {far, corner->real(), corner->real(), far};
+    b.y = {-far * slope, corner->imag(), -corner->imag(), far * slope};
+    b.style = LineStyle::kDashed;
+    b.width = 1.5;
+    b.color = 5;
+    f.series.push_back(std::move(b));
+  }
   return f;
 }
 
@@ -172,6 +220,18 @@ Figure TrackingErrorLocusFigure(const TrackingErrorLocusPlotData& d, const std::
   vline(d.design_gain, "K (design)");
   vline(d.truncation_gain, "K#d0#u");
   vline(d.termination_gain, "K*");
+  if (d.permissible_error && std::isfinite(*d.permissible_error) && *d.permissible_error > 0) {
+    const std::string e = FormatNumber(*d.permissible_error);
+    f.reference_lines.push_back({ReferenceLine::Orientation::kHorizontal, *d.permissible_error,
+                                 "|#gm#de#u| = " + e + " (steady-state spec)"});
+    f.reference_lines.push_back({ReferenceLine::Orientation::kHorizontal, -*d.permissible_error, ""});
+  }
+  if (d.reference_mean || d.reference_sigma) {
+    std::string cls;
+    if (d.reference_mean) cls += "#gm#dr#u = " + FormatNumber(*d.reference_mean);
+    if (d.reference_sigma) cls += std::string(cls.empty() ? "" : ", ") + "#gs#dr#u = " + FormatNumber(*d.reference_sigma);
+    f.series.front().label += " at " + cls;
+  }
   return f;
 }
 

@@ -125,9 +125,69 @@ def svg_labels(report):
         "control_effort.svg": ["time t (s)", "actuator input (input units)",
                                "umax = " + fmt(hi), "umin = " + fmt(lo)],
         "u_histogram.svg": ["controller output u (input units)", "probability density (1/input units)"],
-        "s_root_locus.svg": ["Re(s) (rad/s)", "Im(s) (rad/s)"],
-        "tracking_error_locus.svg": [],
+        "s_root_locus.svg": locus_labels(report, fmt),
+        "tracking_error_locus.svg": tracking_error_labels(report, fmt),
     }
+
+
+def root_locus_of(report):
+    return ((report.get("quasilinear") or {}).get("root_locus")) or {}
+
+
+def locus_labels(report, fmt):
+    """The S-root locus of a tf design (compiler/cli/tf_locus_plots.h): the
+    series in the legend, by what report.json says is on the plot."""
+    rl = root_locus_of(report)
+    labels = ["Re(s) (rad/s)", "Im(s) (rad/s)", "classical root locus", "S-root locus", "open-loop poles"]
+    region = rl.get("admissible_region")
+    if region:
+        labels.append("admissible region (Re s \u2264 %s, \u03b6 \u2265 %s)"
+                      % (fmt(region["max_real_part"]), fmt(region["min_damping"])))
+    if rl.get("termination_points"):
+        labels.append("termination (Ke*)")
+    if rl.get("truncation_points"):
+        labels.append("truncation (I0 = 0.4)")
+    return labels
+
+
+def tracking_error_labels(report, fmt):
+    te = root_locus_of(report).get("tracking_error_locus")
+    labels = ["controller gain K on GC (dimensionless)", "mean tracking error \u03bce (output units)"]
+    if te:
+        labels.append("\u03bce(K) at \u03bcr = %s, \u03c3r = %s" % (fmt(te["reference_mean"]), fmt(te["reference_sigma"])))
+        if "permissible_error" in te:
+            labels.append("|\u03bce| = %s (steady-state spec)" % fmt(te["permissible_error"]))
+    return labels
+
+
+# Series colours (compiler/report/svg_plot.cc, used by report_plots.cc).
+S_LOCUS, CLASSICAL, REGION = "#1F77B4", "#7F7F7F", "#17BECF"
+
+
+def check_loci(folder, rsvg):
+    """A tf design's loci: the S-locus, the classical locus and the
+    admissible region drawn (by their colours), both rendered to PNG."""
+    report = report_of(folder)
+    plots = [p["file"] for p in report["plots"]]
+    # Every tf design that got as far as the S-root locus (also a failed one:
+    # the locus is what explains it) draws both loci.
+    if report["spec"]["controller"].get("architecture") == "tf" and "admissible_region" in root_locus_of(report):
+        for name in ("s_root_locus.svg", "tracking_error_locus.svg"):
+            if name not in plots:
+                fail("a tf design without %s (plots %s)" % (name, plots))
+    if "s_root_locus.svg" not in plots:
+        return
+    strokes = check_report.stroke_colors(os.path.join(folder, "s_root_locus.svg"))
+    for color, what in ((S_LOCUS, "S-root locus"), (CLASSICAL, "classical root locus"), (REGION, "admissible region")):
+        if color not in strokes:
+            fail("s_root_locus.svg: no %s polyline (colour %s) among %s" % (what, color, sorted(strokes)))
+    ok("s_root_locus.svg draws the S-locus, the classical locus and the admissible region")
+    if "tracking_error_locus.svg" in plots and S_LOCUS not in check_report.stroke_colors(
+            os.path.join(folder, "tracking_error_locus.svg")):
+        fail("tracking_error_locus.svg: no mu_e(K) polyline")
+    if rsvg:
+        n = check_report.check_png(rsvg, folder, [p for p in plots if p.endswith("locus.svg")])
+        ok("%d loci rendered to PNG by rsvg-convert" % n)
 
 
 def check_svgs(folder):
@@ -185,6 +245,7 @@ def golden(qlcc, src, case, spec, work):
     ok("%s: exit %d and %d files equal the golden ones" % (case, code, len(expected_names)))
     check_schema(written)
     check_svgs(written)
+    check_loci(written, shutil.which("rsvg-convert"))
     check_theory_page(written)
     # The report must not carry a machine path or the output folder's name.
     text = actual["report.json"] + actual["report.md"]

@@ -29,3 +29,11 @@ add_test(NAME report_links_resolve COMMAND ${QLCC_SYSTEM_PYTHON} ${check} links 
 set_tests_properties(report_json_schema report_svg_well_formed report_svg_to_png report_deterministic
   report_links_resolve
   PROPERTIES FIXTURES_REQUIRED report_sample)
+
+# The loci of a tf design (compiler/cli/tf_locus_plots.cc: the cli sources
+# are compiled into the executable, not a library, so the one file is
+# compiled here, as tests/compile does for output_folder.cc).
+add_executable(report_tf_locus_tests tf_locus_plots_test.cc ${PROJECT_SOURCE_DIR}/compiler/cli/tf_locus_plots.cc)
+target_include_directories(report_tf_locus_tests PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(report_tf_locus_tests PRIVATE qlcc_report GTest::gtest_main)
+gtest_discover_tests(report_tf_locus_tests DISCOVERY_TIMEOUT 60)

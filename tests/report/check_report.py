@@ -97,6 +97,13 @@ def check_svg(folder):
     print("%d passed, 0 failed" % len(plots))
 
 
+def stroke_colors(path):
+    """The stroke colours of the polylines of an SVG (a series is found by its
+    colour, compiler/report/svg_plot.h SeriesColors())."""
+    root = ET.parse(path).getroot()
+    return {p.get("stroke") for p in root.iter(SVG + "polyline")}
+
+
 def png_size(path):
     with open(path, "rb") as f:
         head = f.read(24)
@@ -105,10 +112,12 @@ def png_size(path):
     return struct.unpack(">II", head[16:24])
 
 
-def check_png(rsvg, folder):
+def check_png(rsvg, folder, names=None):
     report = load(folder)
+    files = [p["file"] for p in report["plots"]] if names is None else names
     with tempfile.TemporaryDirectory() as tmp:
-        for p in report["plots"]:
+        for name in files:
+            p = {"file": name}
             png = os.path.join(tmp, p["file"] + ".png")
             subprocess.run([rsvg, os.path.join(folder, p["file"]), "-o", png], check=True)
             width, height = png_size(png)
@@ -117,7 +126,8 @@ def check_png(rsvg, folder):
             # to a few kB, a plot with curves and text to tens of kB.
             if width < 1000 or height < 500 or size < 15000:
                 fail("%s: %dx%d px, %d bytes" % (p["file"], width, height, size))
-    print("%d passed, 0 failed" % len(report["plots"]))
+    print("%d passed, 0 failed" % len(files))
+    return len(files)
 
 
 def check_same(first, second):

@@ -91,6 +91,58 @@ TEST(SRootLocusFigure, MarksTerminationTruncationPolesAndZeros) {
   EXPECT_EQ(branches, 3);
 }
 
+TEST(SRootLocusFigure, DrawsTheAdmissibleRegionBoundary) {
+  auto sample = testing::MakeSampleReport();
+  RootLocusPlotData locus = *sample.plots.root_locus;
+  // The seed's prototype 34/(s^2 + 8 s + 34): Re s <= -zeta wn = -4, zeta = 4 / sqrt(34).
+  const double zeta = 4.0 / std::sqrt(34.0);
+  locus.admissible_region = AdmissibleRegionData{-4.0, zeta};
+  const Figure f = SRootLocusFigure(locus);
+  const PlotSeries& b = f.series.back();
+  ASSERT_EQ(b.x.size(), 4u);
+  // The corner: on Re s = -4 and on the damping cone |Im| = |Re| sqrt(1 - zeta^2) / zeta,
+  // i.e. the prototype's own poles -4 +- j sqrt(34 - 16) (wd = wn sqrt(1 - zeta^2)).
+  EXPECT_DOUBLE_EQ(b.x[1], -4.0);
+  EXPECT_NEAR(b.y[1], std::sqrt(18.0), 1e-12);
+  EXPECT_NEAR(b.y[2], -std::sqrt(18.0), 1e-12);
+  // The far ends stay on the cone (damping exactly zeta) and leave the view.
+  for (int i : {0, 3}) {
+    EXPECT_NEAR(-b.x[i] / std::hypot(b.x[i], b.y[i]), zeta, 1e-12);
+    EXPECT_LT(b.x[i], f.x_range->first);
+  }
+  // The view holds the corner, the imaginary axis and every S-branch point.
+  EXPECT_LT(f.x_range->first, -4.0);
+  EXPECT_GT(f.x_range->second, 0.0);
+  EXPECT_GT(f.y_range->second, 3.0);
+  for (const auto& branch : locus.s_branches)
+    for (const auto& z : branch) {
+      EXPECT_GE(z.real(), f.x_range->first);
+      EXPECT_LE(z.imag(), f.y_range->second);
+    }
+  auto root = ParseXml(RenderSvg(f));
+  EXPECT_TRUE(HasText(*root, "admissible region (Re s \xE2\x89\xA4 -4, \xCE\xB6 \xE2\x89\xA5 0.68599)"));
+  EXPECT_FALSE(PolylinesOfColor(*root, SeriesColors()[5]).empty());
+  // A region that is not one (Re s <= +1) is refused before PLplot sees it.
+  locus.admissible_region = AdmissibleRegionData{1.0, zeta};
+  EXPECT_THROW(SRootLocusFigure(locus), PlotError);
+}
+
+TEST(TrackingErrorLocusFigure, PermissibleBandAndReferenceClass) {
+  auto sample = testing::MakeSampleReport();
+  TrackingErrorLocusPlotData d = *sample.plots.tracking_error_locus;
+  d.permissible_error = 0.05;
+  d.reference_mean = 1.0;
+  d.reference_sigma = 0.5;
+  const Figure f = TrackingErrorLocusFigure(d, "V", "m");
+  int band = 0;
+  for (const ReferenceLine& l : f.reference_lines)
+    band += l.orientation == ReferenceLine::Orientation::kHorizontal && std::abs(std::abs(l.value) - 0.05) < 1e-15;
+  EXPECT_EQ(band, 2);
+  auto root = ParseXml(RenderSvg(f));
+  EXPECT_TRUE(HasText(*root, "|\xCE\xBC" "e| = 0.05 (steady-state spec)"));
+  EXPECT_TRUE(HasText(*root, "\xCE\xBC" "e(K) at \xCE\xBC" "r = 1, \xCF\x83" "r = 0.5"));
+}
+
 TEST(UHistogramFigure, DensityIntegratesToOneAndLimitsDrawn) {
   const auto sample = testing::MakeSampleReport();
   const HistogramPlotData& h = *sample.plots.u_histogram;
