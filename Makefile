@@ -1,8 +1,9 @@
 # The two commands of the README: `make run` and `make test`. Each installs what
 # is missing (Debian packages), configures, builds, then runs.
 #   make run    compile the maglev example into C and a report in out/maglev
-#   make test   build and run every test with ctest
-#   make test-sanitize  the whole suite again under ASan+UBSan (build-asan)
+#   make test   build and run every test with ctest, then the whole suite
+#               again under ASan+UBSan (build-asan)
+#   make test-release / make test-sanitize  one of the two alone
 #   make bench  build and run the benchmarks (Google Benchmark, callgrind)
 #   make fuzz   run the libFuzzer target for FUZZ_SECONDS (default 600)
 
@@ -17,7 +18,7 @@ BUILD ?= build
 JOBS ?= $(shell nproc)
 CMAKE_FLAGS ?=
 
-.PHONY: setup configure build run test test-sanitize bench fuzz clean
+.PHONY: setup configure build run test test-release test-sanitize bench fuzz clean
 
 setup:
 	@missing=$$(for p in $(PACKAGES); do \
@@ -43,10 +44,12 @@ run: configure
 	cmake --build $(BUILD) -j $(JOBS) --target qlcc
 	$(BUILD)/compiler/qlcc compile examples/maglev/maglev.json -o out/maglev
 
-# `make test` runs the Release suite. `make test-sanitize` runs the whole suite
-# again built with AddressSanitizer + UndefinedBehaviorSanitizer (LeakSanitizer
-# included) in $(ASAN_BUILD); it is not yet part of `make test` because its
-# full run has not been measured clean inside CI's time (issue 8). Third-party frames only (Ipopt, GiNaC/CLN,
+# `make test` runs the Release suite (build/), then the whole suite again built
+# with AddressSanitizer + UndefinedBehaviorSanitizer (LeakSanitizer included)
+# in $(ASAN_BUILD): both must pass. Measured on this project's 2-core machine
+# while other builds ran: the sanitizer tests took 22 min of user CPU (49 min
+# wall at load 5-10); on CI's 2 quiet cores expect about 15 min for them and
+# 12 for the sanitizer build. Third-party frames only (Ipopt, GiNaC/CLN,
 # SLICOT, LAPACK) are suppressed: tests/sanitizers/*.supp says which and why.
 ASAN_BUILD ?= build-asan
 SANITIZER_ENV := \
@@ -54,7 +57,11 @@ SANITIZER_ENV := \
   UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1:suppressions=$(CURDIR)/tests/sanitizers/ubsan.supp \
   LSAN_OPTIONS=suppressions=$(CURDIR)/tests/sanitizers/lsan.supp:print_suppressions=0
 
-test: build
+# One after the other even under `make -j`: each build uses every core.
+test: test-release
+	$(MAKE) --no-print-directory test-sanitize
+
+test-release: build
 	cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
 
 test-sanitize: setup
