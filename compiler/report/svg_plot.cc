@@ -235,8 +235,10 @@ void DrawLegend(const Figure& f, const std::vector<int>& colors) {
     text.push_back(s.label.c_str());
     text_colors.push_back(kAxis);
     line_colors.push_back(colors[i]);
-    // Legend line styles are PLplot's predefined ones: 1 solid, 2 dashed, 3 dotted-ish.
-    line_styles.push_back(s.style == LineStyle::kSolid ? 1 : s.style == LineStyle::kDashed ? 2 : 3);
+    // Legend line styles are PLplot's predefined ones (pllsty), the nearest
+    // to SetLineStyle's at the legend's size: 1 solid, 3 long dashes (dashed),
+    // 2 short dashes (reads as dotted in a short legend sample).
+    line_styles.push_back(s.style == LineStyle::kSolid ? 1 : s.style == LineStyle::kDashed ? 3 : 2);
     line_widths.push_back(s.width);
     symbol_colors.push_back(colors[i]);
     symbol_numbers.push_back(1);
