@@ -40,8 +40,13 @@ if(TARGET qlcc)
     CODEGEN_DRIVER="${CMAKE_CURRENT_SOURCE_DIR}/driver.c.in"
     TOOL_GCC="${QLCC_GCC}" TOOL_ARM_GCC="${QLCC_ARM_GCC}" TOOL_ARM_SIZE="${QLCC_ARM_SIZE}"
     TOOL_QEMU_ARM="${QLCC_QEMU_ARM}")
-  # Each case compiles one spec (~3 s) and runs one QEMU replay: 60 s each.
-  gtest_discover_tests(codegen_example_target_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 60)
+  # Each case compiles one spec (~3 s; 40-60 s in the sanitizer build, where
+  # qlcc runs 10-30x slower) and runs one QEMU replay.
+  set(example_target_timeout 60)
+  if(QLCC_SANITIZE)
+    set(example_target_timeout 600)
+  endif()
+  gtest_discover_tests(codegen_example_target_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT ${example_target_timeout})
 endif()
 
 # make bench's step bound as a test too: instructions per step of the maglev
@@ -52,7 +57,12 @@ if(TARGET qlcc)
   if(QLCC_VALGRIND)
     add_test(NAME codegen.step_instructions_bound
              COMMAND ${PROJECT_SOURCE_DIR}/bench/maglev_steps.sh $<TARGET_FILE:qlcc> ${CMAKE_CURRENT_BINARY_DIR}/work/bench)
-    set_tests_properties(codegen.step_instructions_bound PROPERTIES TIMEOUT 120)
+    # Four qlcc compiles: ~25 s in Release, minutes in the sanitizer build.
+    set(step_bound_timeout 120)
+    if(QLCC_SANITIZE)
+      set(step_bound_timeout 1200)
+    endif()
+    set_tests_properties(codegen.step_instructions_bound PROPERTIES TIMEOUT ${step_bound_timeout})
   else()
     add_test(NAME codegen.step_instructions_bound
              COMMAND ${CMAKE_COMMAND} -E echo "valgrind not found: install the Debian package 'valgrind' (make setup)")
