@@ -167,6 +167,10 @@ json TfRootLocusJson(const CompileRun& run) {
   if (loci.truncation_gain) rl["truncation_gain"] = JsonNumber(*loci.truncation_gain);
   else if (!loci.truncation_note.empty()) rl["truncation_note"] = loci.truncation_note;
   rl["truncation_points"] = ComplexList(loci.root_locus.truncation_points);
+  json in_region = json::array();
+  for (const auto& [lo, hi] : loci.region_effective_gains) in_region.push_back({JsonNumber(lo), JsonNumber(hi)});
+  rl["region_effective_gains"] = in_region;
+  rl["max_effective_gain"] = JsonNumber(loci.max_effective_gain);
   if (loci.root_locus.admissible_region)
     rl["admissible_region"] = {{"max_real_part", JsonNumber(loci.root_locus.admissible_region->max_real_part)},
                                {"min_damping", JsonNumber(loci.root_locus.admissible_region->min_damping)}};

@@ -120,6 +120,17 @@ TfLocusPlots BuildTfLocusPlots(const Problem& problem, const lti::TransferFuncti
       if (g >= r.first && g <= r.second) return true;
     return false;
   };
+  // Where on the S-locus every S-pole is in the admissible region.
+  for (std::size_t i = 0; i < grid.size(); ++i) {
+    if (!is_reached(grid[i])) continue;
+    out.max_effective_gain = std::max(out.max_effective_gain, grid[i]);
+    bool inside = roots[i].size() == branches;
+    for (const auto& z : roots[i]) inside = inside && design.region.contains(z);
+    if (!inside) continue;
+    auto& r = out.region_effective_gains;
+    if (!r.empty() && i > 0 && r.back().second == grid[i - 1]) r.back().second = grid[i];
+    else r.emplace_back(grid[i], grid[i]);
+  }
   for (std::size_t b = 0; b < branches; ++b) {
     std::vector<std::complex<double>> classical, s_run;
     for (std::size_t i = 0; i < grid.size(); ++i) {

@@ -24,6 +24,8 @@
 //    The permissible band |mu_e| <= e_ss* r0 of the steady-state spec is drawn.
 #include <optional>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "compiler/design/tf_gain_design.h"
 #include "compiler/report/plot_data.h"
@@ -45,6 +47,12 @@ struct TfLocusPlots {
   // For report.json's quasilinear.root_locus.
   std::optional<double> truncation_gain;  // K0
   std::string truncation_note;            // why there is no K0
+  // The effective gains K_e of the S-locus (on the grid) at which every
+  // S-pole lies in the admissible region, as merged intervals [lower, upper]
+  // of grid values; empty: the S-locus never enters it (a failed design's
+  // reason, seen on the locus).
+  std::vector<std::pair<double, double>> region_effective_gains;
+  double max_effective_gain = 0.0;  // the largest K_e the S-locus reaches
 };
 
 // `structure` is the spec's controller tf (the design's K multiplies it).

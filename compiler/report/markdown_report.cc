@@ -369,6 +369,23 @@ class Writer {
                                                      Num(region, "min_damping") + " (from the transient specs, " +
                                                      Theory(4) + ")"});
     }
+    const json& in_region = Get(rl, "region_effective_gains");
+    if (in_region.is_array() && Get(rl, "admissible_region").is_object()) {
+      if (in_region.empty()) {
+        out_ << "\nNo point of the S-locus has all its S-poles in the admissible region: up to the largest "
+                "effective gain it reaches, K_e = "
+             << Num(rl, "max_effective_gain")
+             << ", some S-pole stays outside, so no K can meet the transient specs with this controller "
+                "structure and these limits.\n";
+      } else {
+        std::string intervals;
+        for (const json& iv : in_region)
+          if (iv.is_array() && iv.size() == 2)
+            intervals += (intervals.empty() ? "" : ", ") + std::string("[") + Num(iv[0]) + ", " + Num(iv[1]) + "]";
+        out_ << "\nEvery S-pole lies in the admissible region for the effective gains K_e in " << intervals
+             << " (of the S-locus up to K_e = " << Num(rl, "max_effective_gain") << ").\n";
+      }
+    }
     const json& te = Get(rl, "tracking_error_locus");
     if (te.is_object()) {
       out_ << "\nThe tracking-error locus mu_e(K) = mu_u(K) / (K C0) (" << Theory(5)

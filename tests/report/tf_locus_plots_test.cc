@@ -103,6 +103,33 @@ TEST(TfLocusPlots, ClassicalBranchesAreTheRootLocus) {
   EXPECT_EQ(loci.root_locus.admissible_region->max_real_part, -4.0);
 }
 
+TEST(TfLocusPlots, WhereTheSLocusIsInTheAdmissibleRegion) {
+  // alpha = 25: the seed's feasible case, the locus enters the region; every
+  // S-pole at the interval's ends lies in it.
+  const Problem wide = MakeProblem(25, "[22, 200]", "[0.01, 1]");
+  const design::TfGainDesign d = MakeDesign(wide, 1e-3, 1e2);
+  const TfLocusPlots in = BuildTfLocusPlots(wide, *wide.spec.controller.tf, d);
+  ASSERT_FALSE(in.region_effective_gains.empty());
+  const lti::Polynomial den = lti::PolyMultiply(wide.spec.controller.tf->den, wide.plant_tf.den);
+  const lti::Polynomial num = lti::PolyMultiply(wide.spec.controller.tf->num, wide.plant_tf.num);
+  for (const auto& [lo, hi] : in.region_effective_gains) {
+    EXPECT_LE(lo, hi);
+    EXPECT_LE(hi, in.max_effective_gain);
+    for (double g : {lo, hi}) {
+      const Eigen::VectorXcd s = lti::PolyRoots(lti::PolyAdd(den, lti::PolyScale(num, g)));
+      for (Eigen::Index i = 0; i < s.size(); ++i) EXPECT_TRUE(d.region.contains(s(i))) << g << ": " << s(i);
+    }
+  }
+  // alpha = 10: N(K) shrinks as fast as K grows (the termination gain of the
+  // seed's alpha = 10 case is 0.029), the dominant pair never reaches
+  // Re s <= -4, and the locus says so.
+  const Problem narrow = MakeProblem(10, "[22, 200]", "[0.01, 1]");
+  const TfLocusPlots out = BuildTfLocusPlots(narrow, *narrow.spec.controller.tf, MakeDesign(narrow, 1e-3, 1e2));
+  EXPECT_TRUE(out.region_effective_gains.empty());
+  EXPECT_GT(out.max_effective_gain, 0.0);
+  EXPECT_LT(out.max_effective_gain, 0.03);
+}
+
 TEST(TfLocusPlots, TruncationPointSolvesI0EqualsTheLevel) {
   // alpha = 2, sigma_r = 1: |1/(K0 C0) + P0| = 1/(0.4 * 2) gives K0 = 1/(200 * 0.25) = 0.02.
   const Problem p = MakeProblem(2, "[22, 200]", "[0.01, 1]");
