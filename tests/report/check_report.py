@@ -28,7 +28,8 @@ SVG = "{http://www.w3.org/2000/svg}"
 LABELS = {
     "step_response.svg": ["time t (s)", "output y (m)"],
     "control_effort.svg": ["time t (s)", "actuator input (V)", "umax = 5", "umin = -5"],
-    "s_root_locus.svg": ["Re(s) (rad/s)", "Im(s) (rad/s)"],
+    "s_root_locus.svg": ["Re(s) (rad/s)", "Im(s) (rad/s)", "classical root locus", "S-root locus",
+                         "termination (Ke*)", "design poles", "admissible region (Re s \u2264 -0.5, \u03b6 \u2265 0.5)"],
     "tracking_error_locus.svg": ["controller gain K on GC (dimensionless)"],
     "u_histogram.svg": ["controller output u (V)", "probability density (1/V)"],
 }

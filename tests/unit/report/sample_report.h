@@ -228,6 +228,8 @@ inline SampleReport MakeSampleReport() {
   locus.open_loop_poles = {{0, 0}, plant_poles[0], plant_poles[1]};
   locus.open_loop_zeros = {{-0.5, 0}};
   for (const auto& b : PiLocusBranches(2.0, 2)) locus.design_points.push_back(b.back());  // K_e = 2
+  // A prototype with zeta = 0.5, zeta wn = 0.5 (wn = 1): the region's corner -0.5 +- 0.866j.
+  locus.admissible_region = AdmissibleRegionData{-0.5, 0.5};
   quasilinear["root_locus"]["termination_points"] = Complexes(locus.termination_points);
   quasilinear["root_locus"]["truncation_points"] = json::array();
   out.plots.root_locus = locus;
