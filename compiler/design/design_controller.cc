@@ -601,7 +601,13 @@ nlohmann::json ToJson(const DesignResult& r) {
                  {"closed_loop_poles_s", Complex(a.closed_loop_poles_s)},
                  {"closed_loop_poles_z", Complex(a.closed_loop_poles_z)}};
   }
-  if (r.tf) d["tf"] = ToJson(*r.tf);
+  if (r.tf) {
+    d["tf"] = ToJson(*r.tf);
+    // The chosen gain in the report's gain table (report.schema.json
+    // design.gains); the closest gain of a failed design under its own name.
+    if (r.tf->gain_designed && std::isfinite(r.tf->K) && r.tf->K > 0.0)
+      d["gains"] = {{r.tf->closest ? "K_closest" : "K", r.tf->K}};
+  }
   if (r.quasilinear) {
     const SampledQuasilinearResult& q = *r.quasilinear;
     nlohmann::json sols = nlohmann::json::array();

@@ -6,6 +6,7 @@
 #include <functional>
 #include <limits>
 #include <numbers>
+#include <optional>
 
 #include <fmt/format.h>
 
@@ -143,6 +144,7 @@ bool SteadyStateHolds(const Context& ctx, double K) {
 struct Simulated {
   bool effort = false;
   bool specs = false;
+  verify::SpecMiss miss = verify::UnsimulatedSpecMiss("unstable");
 };
 
 Simulated Simulate(const Context& ctx, double K) {
@@ -162,6 +164,7 @@ Simulated Simulate(const Context& ctx, double K) {
       }
     }
     s.specs = v.meets_specs;
+    s.miss = verify::MeasureSpecMiss(v);
   } catch (const NumericalError&) {
     // A diverging simulation meets nothing.
   }
@@ -235,6 +238,7 @@ void AnalyzeGrid(const Context& ctx, TfGainDesign* d) {
     const Simulated s = stable[i] ? Simulate(ctx, K) : Simulated{};
     effort[i] = s.effort;
     specs[i] = s.specs;
+    if (stable[i]) d->locus.back().spec_miss = s.miss.worst;
   }
   auto stable_pred = [&](double K) { return Stable(ctx, K); };
   auto region_pred = [&](double K) { return Stable(ctx, K) && RegionHolds(ctx, K); };
@@ -402,6 +406,126 @@ void Finish(const Context& ctx, double K, TfGainDesign* d) {
   }
 }
 
+// The names of the constraints that do not hold at K.
+std::vector<std::string> ViolatedAt(const Context& ctx, double K) {
+  std::vector<std::string> v;
+  const bool stable = Stable(ctx, K);
+  if (!stable) v.push_back("stability");
+  if (!(stable && RegionHolds(ctx, K))) v.push_back("admissible_region");
+  if (!TruncationHolds(ctx, K)) v.push_back("truncation");
+  if (!SteadyStateHolds(ctx, K)) v.push_back("steady_state_error");
+  if (!Simulate(ctx, K).effort) v.push_back("effort");
+  return v;
+}
+
+std::string FormatMiss(const verify::SpecMiss& m) {
+  if (m.worst == 0.0) return "meets every spec";
+  if (!std::isfinite(m.worst)) return fmt::format("{} undefined (infinite miss)", m.metric);
+  return fmt::format("worst miss {} ({:.3g} % beyond its spec, step {:g}; {} check(s) failed)", m.metric,
+                     100.0 * m.worst, m.step, m.failed_checks);
+}
+
+// Step 6: the stable K whose simulated loop misses the specs least, kept off
+// the stability boundary by the choice margin (as the design's own choice:
+// next to it the sampled loop is barely damped and the figures fragile).
+// Returns false when no K is stable (nothing to simulate).
+bool ChooseClosest(const Context& ctx, TfGainDesign* d) {
+  const double m = ctx.options.choice_margin;
+  // The stability set shrunk by the margin at each end that is a real
+  // boundary (not the end of the searched range); an interval narrower than
+  // the margins shrinks to its geometric middle.
+  std::vector<KInterval> allowed;
+  for (const KInterval& iv : d->constraints.front().intervals) {
+    KInterval a{iv.lower > d->k_min ? iv.lower * m : iv.lower, iv.upper < d->k_max ? iv.upper / m : iv.upper};
+    if (a.lower > a.upper) a.lower = a.upper = std::sqrt(iv.lower * iv.upper);
+    allowed.push_back(a);
+  }
+  if (allowed.empty()) return false;
+  const auto within = [&](double k) -> const KInterval* {
+    for (const KInterval& a : allowed)
+      if (a.contains(k)) return &a;
+    return nullptr;
+  };
+  // Candidates: the simulated grid points inside, and every allowed end.
+  std::vector<double> candidates;
+  for (const SLocusPoint& p : d->locus)
+    if (!std::isnan(p.spec_miss) && within(p.K)) candidates.push_back(p.K);
+  for (const KInterval& a : allowed) {
+    candidates.push_back(a.lower);
+    candidates.push_back(a.upper);
+  }
+  std::sort(candidates.begin(), candidates.end());
+  candidates.erase(std::unique(candidates.begin(), candidates.end()), candidates.end());
+  double best_k = 0.0;
+  verify::SpecMiss best_miss = verify::UnsimulatedSpecMiss("none");
+  size_t best_i = 0;
+  for (size_t i = 0; i < candidates.size(); ++i) {
+    const verify::SpecMiss miss = Simulate(ctx, candidates[i]).miss;
+    if (best_k == 0.0 || verify::Less(miss, best_miss)) {
+      best_k = candidates[i];
+      best_miss = miss;
+      best_i = i;
+    }
+  }
+  // Golden-section search in log K between the best candidate's neighbours
+  // (inside its allowed interval); the best evaluated point is kept (the
+  // miss need not be unimodal: the settling time jumps where a peak leaves
+  // the 2 % band).
+  const KInterval& home = *within(best_k);
+  const double lo_k = std::max(home.lower, best_i > 0 ? candidates[best_i - 1] : best_k);
+  const double hi_k = std::min(home.upper, best_i + 1 < candidates.size() ? candidates[best_i + 1] : best_k);
+  double a = std::log(lo_k), b = std::log(hi_k);
+  const double g = (std::sqrt(5.0) - 1.0) / 2.0;
+  auto eval = [&](double log_k) {
+    const double k = std::exp(log_k);
+    const verify::SpecMiss miss = Simulate(ctx, k).miss;
+    if (verify::Less(miss, best_miss)) {
+      best_miss = miss;
+      best_k = k;
+    }
+    return miss;
+  };
+  if (b > a) {
+    double x1 = b - g * (b - a), x2 = a + g * (b - a);
+    verify::SpecMiss f1 = eval(x1), f2 = eval(x2);
+    for (int it = 2; it < ctx.options.closest_refine_evaluations; ++it) {
+      if (verify::Less(f1, f2)) {
+        b = x2;
+        x2 = x1;
+        f2 = f1;
+        x1 = b - g * (b - a);
+        f1 = eval(x1);
+      } else {
+        a = x1;
+        x1 = x2;
+        f1 = f2;
+        x2 = a + g * (b - a);
+        f2 = eval(x2);
+      }
+    }
+  }
+  std::string allowed_text = FormatIntervals(allowed);
+  std::string rule = fmt::format(
+      "no K is admissible, so the closest gain is reported: the stable K whose simulated saturated "
+      "sampled loop misses the specs least (the smallest worst relative miss (value - spec) / spec over "
+      "every check of every step, ties by the sum), among K in {} (the stability set {} kept off its "
+      "boundaries by the choice margin {:.6g}), from the simulated grid points and those ends, refined "
+      "by golden-section search in log K on [{}, {}]",
+      allowed_text, FormatIntervals(d->constraints.front().intervals), m, FormatK(lo_k), FormatK(hi_k));
+  Finish(ctx, best_k, d);
+  TfClosestGain c;
+  c.K = best_k;
+  c.miss = d->verification ? verify::MeasureSpecMiss(*d->verification)
+                           : verify::UnsimulatedSpecMiss("simulation failed");
+  c.simulation_meets_specs = d->verification && d->verification->meets_specs;
+  c.search_miss = best_miss;
+  c.violated = ViolatedAt(ctx, best_k);
+  c.rule = std::move(rule);
+  d->choice = c.rule;
+  d->closest = std::move(c);
+  return true;
+}
+
 }  // namespace
 
 bool SPoleRegion::contains(std::complex<double> s) const {
@@ -457,6 +581,25 @@ TfGainDesign DesignTfGain(const lti::TransferFunction& plant, const lti::Transfe
           FormatK(d.termination_gain), FormatPoles(d.termination_poles), ctx.region.max_real_part,
           ctx.region.min_damping);
     }
+    const std::string no_admissible = d.reason;
+    if (ChooseClosest(ctx, &d)) {
+      const TfClosestGain& c = *d.closest;
+      std::string violated;
+      for (const std::string& v : c.violated) violated += (violated.empty() ? "" : ", ") + v;
+      d.reason = fmt::format(
+          "{}. The closest gain K = {} (violating {}) was simulated in the saturated sampled loop: {}{}",
+          no_admissible, FormatK(c.K), violated.empty() ? "none" : violated,
+          FormatMiss(c.miss),
+          c.simulation_meets_specs
+              ? " in this simulation, but it is not admissible, so no design is claimed"
+              : "");
+      if (d.verification && !d.verification->failures.empty()) {
+        std::string f;
+        for (const std::string& line : d.verification->failures) f += (f.empty() ? "" : "; ") + line;
+        d.reason += " (" + f + ")";
+      }
+    }
+    d.feasible = false;
     return d;
   }
   // Prefer admissible gains where the simulation meets every spec.
@@ -628,6 +771,7 @@ nlohmann::json ToJson(const TfGainDesign& d) {
   nlohmann::json locus = nlohmann::json::array();
   for (const SLocusPoint& p : d.locus) {
     locus.push_back({{"K", Num(p.K)},
+                     {"spec_miss", Num(p.spec_miss)},
                      {"N", p.N},
                      {"effective_gain", Num(p.effective_gain)},
                      {"s_poles", ComplexList(p.s_poles)},
@@ -636,6 +780,20 @@ nlohmann::json ToJson(const TfGainDesign& d) {
                      {"static_error", Num(p.static_error)}});
   }
   j["locus"] = locus;
+  if (d.closest) {
+    const TfClosestGain& c = *d.closest;
+    j["closest"] = {{"K", Num(c.K)},
+                    {"rule", c.rule},
+                    {"violated", c.violated},
+                    {"simulation_meets_specs", c.simulation_meets_specs},
+                    {"worst_miss", Num(c.miss.worst)},
+                    {"worst_metric", c.miss.metric},
+                    {"worst_step", Num(c.miss.step)},
+                    {"total_miss", Num(c.miss.total)},
+                    {"failed_checks", c.miss.failed_checks}};
+  } else {
+    j["closest"] = nullptr;
+  }
   return j;
 }
 

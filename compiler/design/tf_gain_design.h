@@ -57,11 +57,24 @@
 //     saturated loop (every spec, every step). feasible = admissible is not
 //     empty AND that verification meets every spec; a failed simulation is
 //     reported as failing, never as met.
+//  6. No admissible K (e.g. the S-root locus terminates before the admissible
+//     region, seed 5.2): the design fails, and says how close the structure
+//     gets. The closest gain is the stable K whose SIMULATED saturated sampled
+//     loop misses the specs least (verify/spec_miss.h: the smallest worst
+//     relative miss max_c (value_c - limit_c) / limit_c over every check of
+//     every step, ties by the sum), among the stable K kept off the stability
+//     boundaries by choice_margin (as in step 4): the best of the simulated
+//     grid points and those ends, refined by a golden-section search in log K
+//     between its neighbours. It is realized
+//     and verified like a design (step 5), its figures reported against the
+//     specs, but feasible stays false whatever the simulation says: the K
+//     violates the constraints listed in `closest.violated`.
 //
 // `fixed` (AnalyzeFixedController): K = 1 and the given controller; the
 // constraint intervals are still computed (they say how far the gain could
 // move), the verdict is the simulation's, and the constraints violated at
 // K = 1 are listed in `notes`.
+#include <limits>
 #include <optional>
 #include <string>
 #include <vector>
@@ -75,6 +88,7 @@
 #include "compiler/qlc/adjoint_bandwidth.h"
 #include "compiler/qlc/quasilinear_gain.h"
 #include "compiler/spec/spec.h"
+#include "compiler/verify/spec_miss.h"
 #include "compiler/verify/verify_design.h"
 
 namespace qlcc::design {
@@ -114,6 +128,20 @@ struct SLocusPoint {
   double truncation_indicator = 0.0;
   double static_error = 0.0;
   bool in_region = false;
+  // Worst relative miss of the specs in the simulated loop at K
+  // (verify/spec_miss.h, search options); NaN where not simulated (unstable),
+  // +inf where a figure is undefined (e.g. never settles).
+  double spec_miss = std::numeric_limits<double>::quiet_NaN();
+};
+
+// The gain reported when no K is admissible (step 6).
+struct TfClosestGain {
+  double K = 0.0;
+  std::string rule;                   // how it was chosen, for the report
+  verify::SpecMiss miss;              // at K, full verification options
+  verify::SpecMiss search_miss;       // at K, the search's options (compared with SLocusPoint::spec_miss)
+  std::vector<std::string> violated;  // constraint names that do not hold at K
+  bool simulation_meets_specs = false;
 };
 
 struct TfGainDesignOptions {
@@ -127,6 +155,7 @@ struct TfGainDesignOptions {
   PrefilterOptions prefilter;
   double max_truncation_indicator = 0.4;
   double choice_margin = 1.25;        // K = upper / choice_margin (>= lower)
+  int closest_refine_evaluations = 12;  // golden-section steps of the closest gain (step 6)
   // Verification of the final design (require_unsaturated, effort_margin).
   verify::VerifyOptions verify;
   qlc::QuasilinearGainOptions quasilinear;
@@ -168,6 +197,9 @@ struct TfGainDesign {
   Eigen::VectorXcd closed_loop_poles_z;  // sampled linear loop
   double max_pole_modulus = 0.0;
   std::optional<verify::Verification> verification;
+  // Set when no K is admissible: K, realization and verification above are
+  // then those of this closest gain (feasible false).
+  std::optional<TfClosestGain> closest;
 };
 
 // plant strictly proper, structure proper; steps non-empty and non-zero;

@@ -163,7 +163,12 @@ TEST(DesignTfGain, SeedExample1UnsaturatedIsInfeasible) {
       DesignTfGain(kPlant1, kLead1, {-25, 25}, {1.0, -1.0}, Specs(0.01), 0.001, Options(false));
   EXPECT_FALSE(d.feasible);
   EXPECT_TRUE(d.admissible.empty());
-  EXPECT_FALSE(d.verification.has_value());
+  // The closest gain is simulated and reported, never claimed: it violates
+  // a constraint and its simulation is not a met design.
+  ASSERT_TRUE(d.closest.has_value());
+  ASSERT_TRUE(d.verification.has_value());
+  EXPECT_FALSE(d.closest->violated.empty());
+  EXPECT_NE(d.reason.find("closest gain K ="), std::string::npos) << d.reason;
   const TfGainConstraint& effort = Constraint(d, "effort");
   ASSERT_FALSE(effort.intervals.empty());
   EXPECT_LT(effort.intervals.back().upper, 99.0 / 200.0);
@@ -189,6 +194,48 @@ TEST(DesignTfGain, SeedExample1SmallLimitsTerminateTheLocus) {
     EXPECT_NE(d.reason.find("terminates"), std::string::npos) << d.reason;
     EXPECT_NE(d.reason.find("admissible_region"), std::string::npos) << d.reason;
   }
+}
+
+// Step 6 of tf_gain_design.h at alpha = 10: no K is admissible, the closest
+// gain is the stable one whose simulated loop misses the specs least.
+TEST(DesignTfGain, ClosestGainWhenNothingIsAdmissible) {
+  const TfGainDesignOptions o = Options(true);
+  const TfGainDesign d =
+      DesignTfGain(kPlant1, kLead1, {-10, 10}, {1.0, -1.0}, Specs(0.01), 0.001, o);
+  EXPECT_FALSE(d.feasible);
+  ASSERT_TRUE(d.admissible.empty());
+  ASSERT_TRUE(d.closest.has_value());
+  const TfClosestGain& c = *d.closest;
+  EXPECT_EQ(d.K, c.K);
+  // Off the stability boundary by the choice margin (the range's lower end
+  // is the searched range's, not a boundary).
+  const KInterval st = Constraint(d, "stability").intervals.front();
+  ASSERT_LT(st.upper, d.k_max);
+  EXPECT_LE(c.K, st.upper / o.choice_margin * (1.0 + 1e-12));
+  EXPECT_TRUE(Constraint(d, "stability").holds_at(c.K));
+  EXPECT_FALSE(Constraint(d, "admissible_region").holds_at(c.K));
+  // The selection property: no simulated grid point inside the allowed set
+  // misses less (the same simulation options, deterministic).
+  int compared = 0;
+  for (const SLocusPoint& p : d.locus) {
+    if (std::isnan(p.spec_miss) || p.K > st.upper / o.choice_margin) continue;
+    EXPECT_LE(c.search_miss.worst, p.spec_miss) << "K = " << p.K;
+    ++compared;
+  }
+  EXPECT_GT(compared, 10);
+  // The reported figures are the verification's own, and it fails.
+  ASSERT_TRUE(d.verification.has_value());
+  ASSERT_TRUE(d.realization.has_value());
+  EXPECT_FALSE(d.verification->meets_specs);
+  const verify::SpecMiss again = verify::MeasureSpecMiss(*d.verification);
+  EXPECT_EQ(again.worst, c.miss.worst);
+  EXPECT_GT(c.miss.worst, 0.0);
+  EXPECT_FALSE(c.simulation_meets_specs);
+  const nlohmann::json j = ToJson(d);
+  EXPECT_EQ(j["closest"]["K"].get<double>(), c.K);
+  EXPECT_EQ(j["closest"]["violated"].size(), c.violated.size());
+  EXPECT_NE(d.reason.find("closest gain K ="), std::string::npos) << d.reason;
+  EXPECT_NE(d.choice.find("misses the specs least"), std::string::npos) << d.choice;
 }
 
 TEST(DesignTfGain, TranscribedStructure512HasNoAdmissibleGain) {
@@ -222,6 +269,18 @@ TEST(DesignTfGain, SeedExample2IsInconsistent) {
       lti::PolyScale(lti::PolyMultiply(kPlant2.num, kLead2.num), K));
   EXPECT_GT(lti::PolyRoots(p).real().maxCoeff(), 0.0);
   EXPECT_NE(d.reason.find("steady_state_error"), std::string::npos) << d.reason;
+  // The closest gain stays below stable_upper / 1.25, so its static error
+  // 1/(1 + 30 K) (closed form; u_ss = 1.5 / (1/(30 K) + 1) < 1.5 leaves the
+  // saturation inactive in steady state) exceeds 2.5 %, and the simulation
+  // measures that error.
+  ASSERT_TRUE(d.closest.has_value());
+  EXPECT_LE(d.closest->K, stable_upper / 1.25 * (1.0 + 1e-12));
+  const double static_error = 1.0 / (1.0 + 30.0 * d.closest->K);
+  EXPECT_GT(static_error, 0.025);
+  ASSERT_TRUE(d.verification.has_value());
+  for (const verify::StepRun& run : d.verification->runs) {
+    EXPECT_NEAR(run.response.steady_state_error, static_error, 1e-3 * static_error);
+  }
 }
 
 TEST(DesignTfGain, Example2WithPiCancellation) {

@@ -1,0 +1,56 @@
+#include "compiler/verify/spec_miss.h"
+
+#include <cmath>
+#include <limits>
+
+namespace qlcc::verify {
+
+namespace {
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+double CheckMiss(const SpecCheck& c) {
+  if (c.pass) return 0.0;
+  if (!std::isfinite(c.value)) return kInf;  // never settled, NaN, diverged
+  return c.limit > 0.0 ? (c.value - c.limit) / c.limit : c.value - c.limit;
+}
+}  // namespace
+
+SpecMiss MeasureSpecMiss(const Verification& v) {
+  SpecMiss m;
+  if (!v.sampled_loop.stable) {
+    m.worst = kInf;
+    m.total = kInf;
+    m.metric = "sampled_loop";
+    m.failed_checks = 1;
+  }
+  for (const StepRun& run : v.runs) {
+    for (const SpecCheck& c : run.checks) {
+      if (c.pass) continue;
+      const double miss = CheckMiss(c);
+      ++m.failed_checks;
+      m.total += miss;
+      if (m.metric.empty() || miss > m.worst) {
+        m.worst = miss;
+        m.metric = c.metric;
+        m.step = run.step;
+      }
+    }
+  }
+  return m;
+}
+
+SpecMiss UnsimulatedSpecMiss(const std::string& why) {
+  SpecMiss m;
+  m.worst = kInf;
+  m.total = kInf;
+  m.metric = why;
+  m.failed_checks = 1;
+  return m;
+}
+
+bool Less(const SpecMiss& a, const SpecMiss& b) {
+  if (a.worst != b.worst) return a.worst < b.worst;
+  return a.total < b.total;
+}
+
+}  // namespace qlcc::verify

@@ -1,0 +1,36 @@
+#pragma once
+// How far a verification misses its specs (issue 4: "the closest achievable
+// figure" of a design that cannot meet them). For each check c of each run
+// (verify_design.h), in units of the spec:
+//
+//     miss_c = 0                                   when c passes
+//            = (value_c - limit_c) / limit_c       when limit_c > 0
+//            = value_c - limit_c                   when limit_c <= 0 (e.g. saturated fraction <= 0)
+//            = +inf                                for an infinite or undefined value
+//
+// worst = max_c miss_c (+inf when the sampled loop is unstable), total =
+// sum_c miss_c; worst = 0 iff every check passes (and the loop is stable).
+// Comparing designs: smaller worst first, then smaller total (Less).
+#include <string>
+
+#include "compiler/verify/verify_design.h"
+
+namespace qlcc::verify {
+
+struct SpecMiss {
+  double worst = 0.0;
+  double total = 0.0;
+  std::string metric;  // the check of the worst miss ("" when none misses)
+  double step = 0.0;   // its run's step (0 for the sampled-loop stability)
+  int failed_checks = 0;
+};
+
+SpecMiss MeasureSpecMiss(const Verification& verification);
+
+// The miss of a design whose simulation could not be run: worst = total = +inf.
+SpecMiss UnsimulatedSpecMiss(const std::string& why);
+
+// Lexicographic on (worst, total).
+bool Less(const SpecMiss& a, const SpecMiss& b);
+
+}  // namespace qlcc::verify
