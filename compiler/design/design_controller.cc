@@ -178,6 +178,112 @@ std::optional<double> SlowerSpeedMeetingSpecs(
   return std::nullopt;
 }
 
+// The gain boost b = 1/N(b) of the servo at pole scale `scale`: the fixed
+// point of "boost the gains by 1/N, re-solve N for the boosted loop"
+// (qlc-theory.md section 6: K_lin / N keeps the poles at N). Throws when the
+// boosted loop has no quasilinear solution.
+double BoostFixedPoint(ServoFamily& family, double scale, const lti::DiscreteStateSpace& plant_zoh,
+                       const RandomSignal& reference_class, const lti::DcGain& plant_dc) {
+  // h(b) = b - 1/N(b) = 0 by the secant method from the plain iteration's
+  // first two points (the plain iteration b <- 1/N(b) converges linearly,
+  // slowly when N is small); a secant step that leaves b > 0 falls back to
+  // the plain step.
+  const auto inverse_n = [&](double b) {
+    family.gain_boost = b;
+    const ServoDesign d = family.Build(scale);
+    const SampledQuasilinearResult ql =
+        SolveSampledQuasilinearGain(plant_zoh, d.controller, reference_class, plant_dc);
+    if (!(ql.principal.N > 0.0)) {
+      throw NumericalError("intent boost: the boosted servo loop has no quasilinear solution",
+                           "use intent \"inactive\" or slower specs");
+    }
+    return 1.0 / ql.principal.N;
+  };
+  double b_prev = 1.0;
+  double h_prev = b_prev - inverse_n(b_prev);
+  double boost = b_prev - h_prev;  // the plain step
+  for (int it = 0; it < 60; ++it) {
+    const double g = inverse_n(boost);
+    const double h = boost - g;
+    if (std::abs(h) < 1e-10 * boost) break;
+    double next = h != h_prev ? boost - h * (boost - b_prev) / (h - h_prev) : g;
+    if (!(next > 0.0) || !std::isfinite(next)) next = g;
+    b_prev = boost;
+    h_prev = h;
+    boost = next;
+  }
+  return boost;
+}
+
+// Intent "boost" (saturation accepted, qlc-theory.md section 6): for each
+// pole scale the gains are boosted by 1/N (BoostFixedPoint), and the scale is
+// searched (speed_search.h) for the fastest whose SIMULATED saturated sampled
+// loop meets every spec; a miss of the overshoot, an unstable or diverging
+// loop means too fast, a miss of settling, rise or steady-state error too
+// slow. Without such a scale the specs' own poles (scale 1) are reported as
+// failing.
+void DesignBoostedServo(const Problem& problem, ServoFamily& family,
+                        const lti::DiscreteStateSpace& plant_zoh, double max_scale,
+                        const std::vector<double>& steps, DesignResult* r) {
+  const ControllerSpec& cs = problem.spec.controller;
+  const auto evaluate = [&](double scale) -> SpeedCandidate {
+    try {
+      const double boost = BoostFixedPoint(family, scale, plant_zoh, r->reference_class, problem.plant_dc);
+      family.gain_boost = boost;
+      const ServoDesign d = family.Build(scale);
+      if (!lti::IsSchur(SampledClosedLoop(plant_zoh, d.controller, 1.0).A)) {
+        return SpeedCandidate{false, true, "stability"};
+      }
+      const verify::Verification v =
+          verify::VerifyDesign(problem.plant_ss, d.controller, steps, problem.spec.specs, SearchVerifyOptions(cs));
+      if (v.meets_specs) return SpeedCandidate{true, true, ""};
+      if (!v.sampled_loop.stable) return SpeedCandidate{false, true, "stability"};
+      for (const verify::StepRun& run : v.runs) {
+        for (const verify::SpecCheck& c : run.checks) {
+          if (!c.pass && (c.metric == "overshoot_pct" || !std::isfinite(c.value))) {
+            return SpeedCandidate{false, true, "simulated " + c.metric};
+          }
+        }
+      }
+      std::string slow;
+      for (const verify::StepRun& run : v.runs)
+        for (const verify::SpecCheck& c : run.checks)
+          if (!c.pass && slow.find(c.metric) == std::string::npos) slow += (slow.empty() ? "" : ", ") + c.metric;
+      return SpeedCandidate{false, false, "simulated " + slow + " (too slow)"};
+    } catch (const NumericalError& e) {
+      return SpeedCandidate{false, true, std::string("numerical: ") + e.what()};
+    }
+  };
+  SpeedSearchOptions so;
+  so.initial = std::min(1.0, max_scale);
+  so.max = max_scale;
+  so.min = std::min(so.initial, 1.0 / 64.0);
+  so.rel_tol = 1e-2;  // each evaluation is a boost fixed point and a simulation
+  const SpeedSearchResult found = SearchFastestSpeed(evaluate, so);
+  r->evaluations = found.evaluations;
+  const double scale = found.found ? found.speed : so.initial;
+  r->speed = scale;
+  r->limiting_constraint =
+      found.found ? found.limiting + " (intent boost: saturation accepted, gains boosted by 1/N)"
+                  : "none met the specs (intent boost): " + found.limiting;
+  const double boost = BoostFixedPoint(family, scale, plant_zoh, r->reference_class, problem.plant_dc);
+  family.gain_boost = boost;
+  r->gain_boost = boost;
+  r->servo = family.Build(scale);
+  Finish(problem, r->servo->controller, plant_zoh, steps, r);
+  if (found.found && !r->feasible) {
+    r->reason = fmt::format(
+        "intent boost: the fastest pole scale {:.4g} met every spec in the search's simulation but the full "
+        "verification misses: {}",
+        scale, Failures(*r->verification));
+  } else if (!r->feasible) {
+    r->reason = fmt::format(
+        "intent boost: no pole scale in [{:.4g}, {:.4g}] gives a boosted servo whose simulated saturated loop "
+        "meets every spec (last violation: {}); at the specs' own poles (scale {:.4g}): {}",
+        so.min, so.max, found.limiting, scale, Failures(*r->verification));
+  }
+}
+
 void DesignServoArchitecture(const Problem& problem, const DesignOptions& options,
                              const std::vector<double>& steps, DesignResult* r) {
   const double T = problem.spec.implementation->sample_time_s;
@@ -187,28 +293,7 @@ void DesignServoArchitecture(const Problem& problem, const DesignOptions& option
   const double max_scale = options.max_pole_times_sample / (T * family.FastestPoleAtUnitScale());
 
   if (problem.spec.controller.intent == "boost") {
-    // Poles from the specs alone (scale 1), gains boosted by 1/N at the
-    // quasilinear solution of the boosted loop (fixed point b = 1/N(b)).
-    r->speed = 1.0;
-    r->limiting_constraint = "none (intent boost: saturation accepted)";
-    double boost = 1.0;
-    for (int it = 0; it < 50; ++it) {
-      family.gain_boost = boost;
-      const ServoDesign d = family.Build(1.0);
-      const SampledQuasilinearResult ql =
-          SolveSampledQuasilinearGain(plant_zoh, d.controller, r->reference_class, problem.plant_dc);
-      if (!(ql.principal.N > 0.0)) {
-        throw NumericalError("intent boost: the boosted servo loop has no quasilinear solution",
-                             "use intent \"inactive\" or slower specs");
-      }
-      const double next = 1.0 / ql.principal.N;
-      if (std::abs(next - boost) < 1e-9 * next) break;
-      boost = next;
-    }
-    family.gain_boost = boost;
-    r->gain_boost = boost;
-    r->servo = family.Build(1.0);
-    Finish(problem, r->servo->controller, plant_zoh, steps, r);
+    DesignBoostedServo(problem, family, plant_zoh, max_scale, steps, r);
     return;
   }
 

@@ -15,8 +15,12 @@
 //        (b) inside the limits in the SIMULATED saturated sampled loop for steps
 //            of both signs, with margin effort_margin (verify/verify_design.h),
 //      and then (c) checked against every spec in that simulation. Intent
-//      "boost" instead accepts saturation: the poles from the specs alone
-//      (speed 1) with the gains boosted by 1/N at the quasilinear solution.
+//      "boost" (servo) instead accepts saturation: at each pole scale the
+//      gains are boosted by 1/N at the quasilinear solution of the boosted
+//      loop (fixed point b = 1/N(b), section 6), and the scale searched is
+//      the fastest whose simulated saturated loop meets every spec (an
+//      overshoot miss or instability: too fast; settling, rise or e_ss: too
+//      slow); none: the specs' own poles (scale 1), reported as failing.
 //      `tf` and `fixed`: DesignTfGain / AnalyzeFixedController (tf_gain_design.h).
 //   4. the verification of the chosen design (compiler/verify).
 //

@@ -121,6 +121,34 @@ TEST(DesignController, FreeIntegratorServo) {
   for (const auto& run : r.verification->runs) EXPECT_LE(run.effort.limit_usage, 0.9 + 1e-12);
 }
 
+// Intent "boost" (qlc-theory.md section 6): saturation accepted, gains
+// boosted by 1/N, the pole scale searched for the fastest servo whose
+// simulated saturated loop meets every spec. G = 10/(s (s + 10)), limits +-1,
+// unit steps: far beyond what the inactive intent allows (0.3 above).
+TEST(DesignController, BoostIntentSearchesTheFastestSimulatedServo) {
+  const auto g = lti::MakeTransferFunction(Eigen::VectorXd::Constant(1, 10.0),
+                                           (Eigen::VectorXd(3) << 1, 10, 0).finished());
+  Problem p = testing::MakeProblem(g, {-1, 1}, 1.0, 5.0, 3.0, 0.01, Architecture::kServo);
+  p.spec.controller.intent = "boost";
+  const DesignResult r = DesignController(p);
+  ASSERT_TRUE(r.feasible) << r.reason;
+  ASSERT_TRUE(r.verification.has_value());
+  EXPECT_TRUE(r.verification->meets_specs);
+  EXPECT_FALSE(r.verification->require_unsaturated);
+  // Saturation is really accepted: the actuator saturates in the runs.
+  double saturated = 0.0;
+  for (const auto& run : r.verification->runs) saturated = std::max(saturated, run.effort.saturated_fraction);
+  EXPECT_GT(saturated, 0.0);
+  // The boost is the fixed point b = 1/N of the boosted loop's quasilinear solution.
+  ASSERT_TRUE(r.quasilinear.has_value());
+  EXPECT_GT(r.gain_boost, 1.0);
+  EXPECT_NEAR(r.gain_boost * r.quasilinear->principal.N, 1.0, 1e-6);
+  // A search ran (several simulated evaluations) and says what stopped it.
+  EXPECT_GT(r.evaluations, 2);
+  EXPECT_FALSE(r.limiting_constraint.empty());
+  EXPECT_NE(r.limiting_constraint.find("boost"), std::string::npos) << r.limiting_constraint;
+}
+
 // Non-minimum phase, G = (2 - s)/((s + 1)(s + 3)), asymmetric limits [-1.5, 3].
 // (With [-0.5, 1.5] the quasilinear criterion N >= 0.99 fails at every speed:
 // sigma_u >= sigma_r / P0 = 0.3 at low frequency while N >= 0.99 needs
