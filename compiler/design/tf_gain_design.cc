@@ -284,7 +284,7 @@ void AnalyzeGrid(const Context& ctx, TfGainDesign* d) {
 }
 
 // The failing reason: each constraint's set and where the intersection empties.
-std::string NoAdmissibleReason(const TfGainDesign& d) {
+std::string NoAdmissibleReason(const TfGainDesign& d, std::string* emptied_at) {
   std::string s = fmt::format("no K in [{}, {}] satisfies every constraint (", FormatK(d.k_min),
                               FormatK(d.k_max));
   std::vector<KInterval> acc = d.constraints.front().intervals;
@@ -302,6 +302,7 @@ std::string NoAdmissibleReason(const TfGainDesign& d) {
   if (!emptied.empty()) {
     s += fmt::format("; the intersection becomes empty at the {} constraint", emptied);
   }
+  *emptied_at = emptied;
   return s;
 }
 
@@ -572,7 +573,8 @@ TfGainDesign DesignTfGain(const lti::TransferFunction& plant, const lti::Transfe
   Terminate(ctx, &d);
   if (d.admissible.empty()) {
     d.feasible = false;
-    d.reason = NoAdmissibleReason(d);
+    std::string emptied;
+    d.reason = NoAdmissibleReason(d, &emptied);
     if (std::isfinite(d.termination_gain) && d.termination_poles.size() > 0 &&
         !InRegion(ctx, d.termination_poles)) {
       d.reason += fmt::format(
@@ -598,6 +600,14 @@ TfGainDesign DesignTfGain(const lti::TransferFunction& plant, const lti::Transfe
         for (const std::string& line : d.verification->failures) f += (f.empty() ? "" : "; ") + line;
         d.reason += " (" + f + ")";
       }
+    }
+    // What to change, by the constraint that emptied the intersection.
+    if (emptied == "steady_state_error") {
+      d.reason += ". The structure's gains that meet the static error are not stable: give G_C more "
+                  "low-frequency gain or integral action";
+    } else if (emptied == "admissible_region") {
+      d.reason += ". The S-poles never enter the region of the transient specs with this structure: relax "
+                  "those specs, widen the limits, or change G_C's zeros and poles";
     }
     d.feasible = false;
     return d;
