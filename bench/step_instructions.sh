@@ -12,33 +12,13 @@
 #
 #   instructions <= 2 (w M + s R + F)
 #
-# M  multiply-accumulates of one step, from DIR/codegen-model.json: the
-#    nonzero coefficients the step multiplies by (fixed point: the terms of
-#    rows 0..n of the term table, row_begin[n+1]; floating point: the nonzero
-#    entries of Cc, Dr, Dy, Ac, Br, By, Bv);
-# R  rows the step stores: u and the n states (n + 1);
-# w  instructions of one multiply-accumulate as the emitted C writes it;
-# s  instructions of one row's store; F the fixed overhead of a step.
-#
-# Fixed point (the step loops over static const term tables, qlcc_mac_*):
-#   w = 13: 4 loads (coefficient, operand index, shift, operand), 1 multiply,
-#           2 for the rounding constant (1 << sh) >> 1, 1 add, 1 shift,
-#           1 accumulate, 3 of loop control (advance, compare, branch);
-#   s = 24: the call of the row function and its return (2), its register
-#           saves and restores (8), its loop set-up from row_begin (4), the
-#           store's rounding shift (4) and saturation (2 compares and
-#           branches, 4), the state's copy into w and back (2);
-#   F = 12: the step's call and return (2), r and y into w (2), clamping u to
-#           the actuator limits (2 compares, 2 selects), return value (2),
-#           frame set-up (2).
-# Floating point (unrolled, coefficients as memory operands):
-#   w = 2:  multiply and add;
-#   s = 1:  the state's store;
-#   F = 12: call and return (2), clamping (2 compares, 2 selects), loading
-#           the states (counted here, not per row, as n <= 6 here: 6).
-# The factor 2 is the margin for the compiler's choices (register pressure,
-# spills); a step beyond it has lost its structure (a call per term, a
-# library call for a 64-bit shift, unrolled code that was not folded).
+# M multiply-accumulates of one step, R rows it stores, w instructions of one
+# multiply-accumulate, s of one row's store, F the fixed overhead: defined,
+# with the reasons for w, s and F per arithmetic, in one place,
+# compiler/codegen/step_cost.h, and read here from DIR/report.json
+# (codegen.step_cost), the figures the report states. A codegen test
+# (StepBound.ScriptAgreesWithTheReport) runs this script and checks its M, R
+# and bound against the report's.
 set -euo pipefail
 [ $# -ge 1 ] || { echo "usage: bench/step_instructions.sh DIR..." >&2; exit 2; }
 calls=${CALLS:-10000}
@@ -74,24 +54,16 @@ C
     --toggle-collect="${prefix}_step" "$work/driver" > /dev/null 2> "$work/cg.log"
   ir=$(sed -n 's/^summary: \([0-9]*\).*/\1/p' "$work/cg.out")
   per_step=$((ir / calls))
-  # M, R and the constants from the model (Debian's python3).
-  read -r macs rows w s f < <(python3 - "$dir/codegen-model.json" <<'PY'
+  # M, R, w, s, F and the bound from the report (Debian's python3).
+  read -r macs rows w s f bound < <(python3 - "$dir/report.json" <<'PY'
 import json, sys
-m = json.load(open(sys.argv[1]))
-n = int(m["order"])
-if m["is_fixed"]:
-    macs = int(m["row_begin"][n + 1]["value"])
-    w, s, f = 13, 24, 12
-else:
-    values = [e["value"] for e in m["cc"] + m["br"] + m["by"] + m["bv"]]
-    values += [e["value"] for row in m["ac"] for e in row["row"]]
-    values += [m["dr"], m["dy"]]
-    macs = sum(1 for v in values if float(v.rstrip("f")) != 0.0)
-    w, s, f = 2, 1, 12
-print(macs, n + 1, w, s, f)
+c = json.load(open(sys.argv[1]))["codegen"]["step_cost"]
+print(c["macs"], c["stored_rows"], c["instructions_per_mac"], c["instructions_per_row"],
+      c["fixed_overhead"], c["instruction_bound"])
 PY
 )
-  bound=$((2 * (w * macs + s * rows + f)))
+  [ "$bound" -eq $((2 * (w * macs + s * rows + f))) ] ||
+    { echo "step_instructions: $dir/report.json: bound $bound is not 2 ($w M + $s R + $f)" >&2; exit 2; }
   verdict=ok
   if [ "$per_step" -gt "$bound" ]; then verdict=EXCEEDED; status=1; fi
   sizes="(arm-none-eabi-gcc not installed)"

@@ -501,6 +501,10 @@ int RunCompile(const std::vector<std::string>& args, CommandIo& io) {
         run.forced = false;
       } else {
         run.code_emitted = true;
+        // The report's Cortex-M4 sizes: the emitted C compiled by
+        // arm-none-eabi-gcc when it is on PATH ("not measured" otherwise).
+        clock.Start("target size");
+        run.codegen->target_size = codegen::MeasureCortexM4Size(run.codegen->files, spec.implementation->prefix);
       }
     }
   }

@@ -104,7 +104,12 @@ nlohmann::json CodegenResult::ReportJson() const {
   for (const auto& [name, text] : files) j["files"].push_back(name);
   j["numeric"] = view_model.value("numeric", "");
   j["state_bytes"] = state_bytes;
-  j["macs_per_step"] = view_model.value("macs", "");
+  if (view_model.is_object() && view_model.contains("macs")) {
+    j["macs_per_step"] = step_cost.macs;
+    j["stored_rows"] = step_cost.stored_rows;
+    j["step_cost"] = step_cost.ToJson();
+  }
+  if (target_size) j["target_size"] = target_size->ToJson();
   if (loop) {
     j["quantized_loop"] = {{"passed", loop->passed},
                            {"worst_u_deviation", loop->worst_u_deviation},
@@ -226,6 +231,7 @@ CodegenResult GenerateCode(const CodegenInput& input, const CodegenOptions& opti
   vm.loop = result.loop ? &*result.loop : nullptr;
   result.view_model = BuildStateSpaceViewModel(vm);
   result.state_bytes = StateBytes(numeric, c.order());
+  result.step_cost = EstimateStepCost(numeric, c.order(), vm.fixed);
 
   for (const ManifestEntry& entry : ManifestEntriesFor(RealizationFor(c.architecture), numeric)) {
     const std::optional<std::string> source = LoadCodegenFile(entry.source, options.template_dir);

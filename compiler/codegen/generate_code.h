@@ -23,6 +23,8 @@
 #include "compiler/codegen/fixed_point_format.h"
 #include "compiler/codegen/quantized_loop_check.h"
 #include "compiler/codegen/signal_ranges.h"
+#include "compiler/codegen/step_cost.h"
+#include "compiler/codegen/target_size.h"
 #include "compiler/design/discrete_controller.h"
 #include "compiler/spec/diagnostic.h"
 #include "compiler/spec/spec.h"
@@ -66,7 +68,14 @@ struct CodegenResult {
   std::optional<FixedPointRealization> fixed_point;
   std::optional<QuantizedLoopReport> loop;
   int state_bytes = 0;
-  nlohmann::json ReportJson() const;  // numeric, files, state_bytes, loop figures
+  // Multiply-accumulates, stored rows and the instruction bound of one step.
+  StepCost step_cost;
+  // Cortex-M4 sizes: set by the command line (MeasureCortexM4Size), which
+  // compiles the emitted C; GenerateCode itself runs no tool.
+  std::optional<TargetSize> target_size;
+  // numeric, files, state_bytes, macs_per_step, stored_rows, step_cost,
+  // target_size, loop and fixed-point figures
+  nlohmann::json ReportJson() const;
 };
 
 CodegenResult GenerateCode(const CodegenInput& input, const CodegenOptions& options = {});

@@ -9,6 +9,7 @@
 
 #include "compiler/codegen/manifest.h"
 #include "compiler/codegen/number_format.h"
+#include "compiler/codegen/step_cost.h"
 
 namespace qlcc::codegen {
 namespace {
@@ -203,9 +204,6 @@ void AddFixedModel(const ViewModelInput& in, json& m) {
   m["row_index_t"] = IndexType(count);
   m["u_store_shift"] = std::to_string(fx.u_row.store_shift);
   m["u_acc_frac_bits"] = std::to_string(fx.u_row.acc_frac_bits);
-  int macs = static_cast<int>(fx.u_row.terms.size());
-  for (const auto& r : fx.state_rows) macs += static_cast<int>(r.terms.size());
-  m["macs"] = std::to_string(macs);
 
   // Coefficients of the matrices that no row multiplies by.
   json dropped = json::array();
@@ -270,7 +268,8 @@ nlohmann::json BuildStateSpaceViewModel(const ViewModelInput& in) {
   m["state_bytes"] = std::to_string(StateBytes(in.numeric, n));
   m["u_min_text"] = Readable(c.limits.min);
   m["u_max_text"] = Readable(c.limits.max);
-  m["macs"] = std::to_string((n + 2) + n * (n + 3));
+  // The README's count; step_cost.h holds the one definition (and the bound).
+  m["macs"] = std::to_string(StepMultiplyAccumulates(in.numeric, n, fixed ? in.fixed : nullptr));
   const std::string c_type = fixed ? FixedTypes(in.numeric).signal
                                    : (in.numeric == Numeric::kFloat32 ? "float" : "double");
   m["c_type"] = c_type;

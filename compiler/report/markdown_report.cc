@@ -549,7 +549,32 @@ class Writer {
     if (c.contains("coefficient_bytes")) Row({"coefficients (bytes)", Num(c, "coefficient_bytes")});
     if (c.contains("instructions_per_step")) Row({"instructions per step", Num(c, "instructions_per_step")});
     if (c.contains("multiply_accumulates_per_step"))
-      Row({"multiply-accumulates per step", Num(c, "multiply_accumulates_per_step")});
+      Row({"multiply-accumulates per step (M)", Num(c, "multiply_accumulates_per_step")});
+    if (c.contains("stored_rows")) Row({"rows stored per step (R: u and the states)", Num(c, "stored_rows")});
+    if (const json& b = Get(c, "step_cost"); b.is_object()) {
+      // The bound of compiler/codegen/step_cost.h; make bench measures against it.
+      Row({"instruction bound per step",
+           fmt::format("2 (w M + s R + F) = 2 ({} x {} + {} x {} + {}) = {}; w, s, F: instructions of one "
+                       "multiply-accumulate, of one row's store, fixed overhead ({}); the callgrind count is "
+                       "measured by `make bench` (`bench/step_instructions.sh`)",
+                       Num(b, "instructions_per_mac"), Num(b, "macs"), Num(b, "instructions_per_row"),
+                       Num(b, "stored_rows"), Num(b, "fixed_overhead"), Num(b, "instruction_bound"),
+                       Text(Get(c, "numeric")))});
+    }
+    if (const json& t = Get(c, "target_size"); t.is_object()) {
+      const std::string target = Text(Get(t, "target"));
+      if (Get(t, "measured") == true) {
+        std::string flags;
+        for (const json& f : Get(t, "flags")) flags += (flags.empty() ? "" : " ") + Text(f);
+        Row({target + " `.text` / `.data` / `.bss` (bytes)",
+             fmt::format("{} / {} / {}", Num(t, "text_bytes"), Num(t, "data_bytes"), Num(t, "bss_bytes"))});
+        Row({target + " compiler", fmt::format("{}, `{}`, sizes by `arm-none-eabi-size` (`.text` includes "
+                                                 "the `static const` tables)",
+                                                 Text(Get(t, "compiler")), flags)});
+      } else {
+        Row({target + " `.text` / `.data` / `.bss`", Text(Get(t, "reason"))});
+      }
+    }
     const json& files = Get(c, "files");
     if (files.is_array() && !files.empty()) {
       out_ << "\n";

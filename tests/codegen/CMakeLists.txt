@@ -9,7 +9,8 @@ find_program(QLCC_NM nm)
 find_program(QLCC_ARM_GCC arm-none-eabi-gcc)
 find_program(QLCC_ARM_SIZE arm-none-eabi-size)
 find_program(QLCC_QEMU_ARM qemu-system-arm)
-foreach(tool QLCC_GCC QLCC_CLANG QLCC_NM QLCC_ARM_GCC QLCC_ARM_SIZE QLCC_QEMU_ARM)
+find_program(QLCC_VALGRIND valgrind)
+foreach(tool QLCC_GCC QLCC_CLANG QLCC_NM QLCC_ARM_GCC QLCC_ARM_SIZE QLCC_QEMU_ARM QLCC_VALGRIND)
   if(NOT ${tool})
     set(${tool} "")
   endif()
@@ -39,7 +40,7 @@ if(TARGET qlcc)
     CODEGEN_ARM_DIR="${CMAKE_CURRENT_SOURCE_DIR}/arm"
     CODEGEN_DRIVER="${CMAKE_CURRENT_SOURCE_DIR}/driver.c.in"
     TOOL_GCC="${QLCC_GCC}" TOOL_ARM_GCC="${QLCC_ARM_GCC}" TOOL_ARM_SIZE="${QLCC_ARM_SIZE}"
-    TOOL_QEMU_ARM="${QLCC_QEMU_ARM}")
+    TOOL_QEMU_ARM="${QLCC_QEMU_ARM}" TOOL_VALGRIND="${QLCC_VALGRIND}")
   # Each case compiles one spec (~3 s; 40-60 s in the sanitizer build, where
   # qlcc runs 10-30x slower) and runs one QEMU replay.
   set(example_target_timeout 60)
@@ -52,7 +53,6 @@ endif()
 # make bench's step bound as a test too: instructions per step of the maglev
 # servo/ADRC in q31 and float32 (callgrind) within 2 (w M + s R + F), see
 # bench/step_instructions.sh.
-find_program(QLCC_VALGRIND valgrind)
 if(TARGET qlcc)
   if(QLCC_VALGRIND)
     add_test(NAME codegen.step_instructions_bound

@@ -5,7 +5,12 @@
 //  - QEMU bit-identity: one recorded input sequence replayed through the C
 //    built for the host (gcc) and for a Cortex-M4 (arm-none-eabi-gcc -Os,
 //    run under qemu-system-arm, semihosting); fixed-point commands equal bit
-//    for bit, floating-point commands within 1e-6.
+//    for bit, floating-point commands within 1e-6;
+//  - the figures of the report's Code section: the Cortex-M4 sizes qlcc
+//    measured against this test's own build of the object, the step's
+//    multiply-accumulates and stored rows against a count of the emitted C's
+//    terms, and bench/step_instructions.sh's M, R and bound against the
+//    report's (one definition: compiler/codegen/step_cost.h).
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -14,6 +19,7 @@
 #include <filesystem>
 #include <fstream>
 #include <set>
+#include <regex>
 #include <sstream>
 #include <vector>
 
@@ -304,6 +310,135 @@ INSTANTIATE_TEST_SUITE_P(
                       ExampleCase{"adrc_q15", "tests/compile/cases/maglev-adrc-q15.json"},
                       ExampleCase{"adrc_q31", "tests/compile/cases/maglev-adrc-q31.json"}),
     [](const ::testing::TestParamInfo<ExampleCase>& info) { return std::string(info.param.name); });
+
+// The multiply-accumulates and rows one step of the emitted C performs,
+// counted from the C text itself: fixed point, the term table's rows of u and
+// x+ (row_begin[n + 1], with 2n + 1 rows in the table); floating point, the
+// unrolled "u += " and "x_next[i] += " lines, and the "x_next[i] = 0;" rows.
+struct CountedWork {
+  int macs = -1, rows = -1;
+};
+
+CountedWork CountStepWork(const Emitted& e) {
+  const std::string c = Read(e.dir / (e.prefix + ".c"));
+  CountedWork w;
+  if (IsFixed(e.numeric)) {
+    const std::regex table(e.prefix + "_row_begin\\[(\\d+)\\] = \\{([^}]*)\\}");
+    std::smatch m;
+    if (!std::regex_search(c, m, table)) return w;
+    std::vector<int> begin;
+    std::istringstream values(std::regex_replace(m[2].str(), std::regex(","), " "));
+    for (int v; values >> v;) begin.push_back(v);
+    const int table_rows = static_cast<int>(begin.size()) - 1;  // 2n + 1
+    const int n = (table_rows - 1) / 2;
+    w.macs = begin.at(static_cast<size_t>(n + 1));
+    w.rows = n + 1;
+    return w;
+  }
+  std::istringstream lines(c);
+  w.macs = 0;
+  int states = 0;
+  const std::regex mac("^  (u|x_next\\[\\d+\\]) \\+= .* \\* .*;$"), row("^  x_next\\[\\d+\\] = 0;$");
+  for (std::string line; std::getline(lines, line);) {
+    if (std::regex_match(line, mac)) ++w.macs;
+    if (std::regex_match(line, row)) ++states;
+  }
+  w.rows = states + 1;
+  return w;
+}
+
+class MaglevReportFigures : public ::testing::TestWithParam<ExampleCase> {};
+
+TEST_P(MaglevReportFigures, EqualWhatThisTestMeasures) {
+  RequireTool(TOOL_ARM_GCC, "gcc-arm-none-eabi");
+  RequireTool(TOOL_ARM_SIZE, "binutils-arm-none-eabi");
+  RequireTool(TOOL_VALGRIND, "valgrind");
+  const Emitted e = CompileSpec(GetParam().spec, std::string("figures-") + GetParam().name);
+  ASSERT_FALSE(::testing::Test::HasFailure());
+  const nlohmann::json report = nlohmann::json::parse(Read(e.dir / "report.json"));
+  const nlohmann::json& c = report.at("codegen");
+  const std::string md = Read(e.dir / "report.md");
+
+  // Sizes: this test's own object (strict flags on top of the size flags,
+  // via the shell) against the figures qlcc measured in its temporary folder.
+  const Sizes s = ArmSizes(e);
+  const nlohmann::json& t = c.at("target_size");
+  ASSERT_EQ(t.at("measured"), true) << t.dump();
+  EXPECT_EQ(t.at("text_bytes").get<long>(), s.text);
+  EXPECT_EQ(t.at("data_bytes").get<long>(), s.data);
+  EXPECT_EQ(t.at("bss_bytes").get<long>(), s.bss);
+  const RunResult version = RunCommand(fmt::format("{} --version", TOOL_ARM_GCC));
+  EXPECT_EQ(t.at("compiler").get<std::string>(), version.out.substr(0, version.out.find('\n')));
+  std::string flags;
+  for (const auto& f : t.at("flags")) flags += (flags.empty() ? "" : " ") + f.get<std::string>();
+  EXPECT_EQ(flags, std::string("-std=c99 ") + kArmFlags + " -c");
+  EXPECT_NE(md.find(fmt::format("| Cortex-M4 `.text` / `.data` / `.bss` (bytes) | {} / {} / {} |", s.text, s.data,
+                                s.bss)),
+            std::string::npos);
+  // Nothing of the temporary folder reaches the report.
+  EXPECT_EQ(report.dump().find("qlcc-size-"), std::string::npos);
+
+  // M and R against the emitted C's terms.
+  const CountedWork counted = CountStepWork(e);
+  const nlohmann::json& b = c.at("step_cost");
+  EXPECT_EQ(c.at("macs_per_step").get<int>(), counted.macs);
+  EXPECT_EQ(b.at("macs").get<int>(), counted.macs);
+  EXPECT_EQ(c.at("stored_rows").get<int>(), counted.rows);
+  EXPECT_EQ(b.at("stored_rows").get<int>(), counted.rows);
+  EXPECT_EQ(e.model.at("macs").get<std::string>(), std::to_string(counted.macs)) << "the emitted README's count";
+  const long bound = 2L * (b.at("instructions_per_mac").get<long>() * counted.macs +
+                           b.at("instructions_per_row").get<long>() * counted.rows + b.at("fixed_overhead").get<long>());
+  EXPECT_EQ(b.at("instruction_bound").get<long>(), bound);
+  EXPECT_NE(md.find(fmt::format("= {}; w, s, F", bound)), std::string::npos);
+
+  // make bench's script on the same folder: its M, R, bound and sizes are
+  // the report's, and the measured step is within the bound.
+  const RunResult bench =
+      RunCommand(fmt::format("CALLS=2000 {}/bench/step_instructions.sh {}", QLCC_SOURCE_DIR, e.dir.string()));
+  ASSERT_EQ(bench.status, 0) << bench.out;
+  std::smatch m;
+  const std::regex line("(\\d+) instructions per .*M = (\\d+) multiply-accumulates, R = (\\d+) rows, "
+                        "bound 2 \\((\\d+) M \\+ (\\d+) R \\+ (\\d+)\\) = (\\d+): ok;"
+                        " Cortex-M4 -Os \\.text (\\d+) \\.data (\\d+) \\.bss (\\d+)");
+  ASSERT_TRUE(std::regex_search(bench.out, m, line)) << bench.out;
+  EXPECT_EQ(std::stoi(m[2]), counted.macs);
+  EXPECT_EQ(std::stoi(m[3]), counted.rows);
+  EXPECT_EQ(std::stoi(m[4]), b.at("instructions_per_mac").get<int>());
+  EXPECT_EQ(std::stoi(m[5]), b.at("instructions_per_row").get<int>());
+  EXPECT_EQ(std::stoi(m[6]), b.at("fixed_overhead").get<int>());
+  EXPECT_EQ(std::stol(m[7]), bound);
+  EXPECT_LE(std::stol(m[1]), bound);
+  EXPECT_EQ(std::stol(m[8]), s.text);
+  EXPECT_EQ(std::stol(m[9]), s.data);
+  EXPECT_EQ(std::stol(m[10]), s.bss);
+  std::printf("[ figures ] %s: M %d, R %d, bound %ld, measured %s instructions; .text %ld .data %ld .bss %ld\n",
+              e.prefix.c_str(), counted.macs, counted.rows, bound, m[1].str().c_str(), s.text, s.data, s.bss);
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    ServoAndAdrc, MaglevReportFigures,
+    ::testing::Values(ExampleCase{"servo_q31", "examples/maglev/maglev.json"},
+                      ExampleCase{"servo_float32", "tests/compile/cases/maglev-servo-float32.json"},
+                      ExampleCase{"adrc_q15", "tests/compile/cases/maglev-adrc-q15.json"},
+                      ExampleCase{"adrc_float64", "tests/compile/cases/maglev-adrc-float64.json"}),
+    [](const ::testing::TestParamInfo<ExampleCase>& info) { return std::string(info.param.name); });
+
+// Without the cross compiler on PATH the report says so, and the compile
+// still succeeds.
+TEST(MaglevExample, ReportSaysWhenTheSizesAreNotMeasured) {
+  const fs::path dir = fs::path(CODEGEN_WORK_DIR) / "example" / "size-not-measured";
+  fs::remove_all(dir);
+  fs::create_directories(dir.parent_path());
+  const RunResult r = RunCommand(fmt::format("env PATH=/nonexistent {} compile {}/examples/maglev/maglev.json -o {} --quiet",
+                                             QLCC_BINARY, QLCC_SOURCE_DIR, dir.string()));
+  ASSERT_EQ(r.status, 0) << r.out;
+  const nlohmann::json t = nlohmann::json::parse(Read(dir / "report.json")).at("codegen").at("target_size");
+  EXPECT_EQ(t, (nlohmann::json{{"measured", false}, {"target", "Cortex-M4"},
+                               {"reason", "not measured: arm-none-eabi-gcc not found"}}));
+  EXPECT_NE(Read(dir / "report.md").find("| Cortex-M4 `.text` / `.data` / `.bss` | not measured: arm-none-eabi-gcc not found |"),
+            std::string::npos);
+  EXPECT_TRUE(fs::exists(dir / "maglev.c"));
+}
 
 }  // namespace
 }  // namespace qlcc::codegen

@@ -16,18 +16,25 @@ set(check ${CMAKE_CURRENT_SOURCE_DIR}/check_report.py)
 add_test(NAME report_sample_write COMMAND report_sample_writer ${out}/first)
 add_test(NAME report_sample_write_again COMMAND report_sample_writer ${out}/second)
 add_test(NAME report_infeasible_write COMMAND report_sample_writer ${out}/infeasible infeasible)
-set_tests_properties(report_sample_write report_sample_write_again report_infeasible_write
+add_test(NAME report_unmeasured_write COMMAND report_sample_writer ${out}/unmeasured unmeasured)
+set_tests_properties(report_sample_write report_sample_write_again report_infeasible_write report_unmeasured_write
   PROPERTIES FIXTURES_SETUP report_sample)
 
 add_test(NAME report_json_schema
   COMMAND ${QLCC_SYSTEM_PYTHON} ${check} schema ${PROJECT_SOURCE_DIR}/dsl-spec/report.schema.json
-          ${out}/first ${out}/infeasible)
+          ${out}/first ${out}/infeasible ${out}/unmeasured)
 add_test(NAME report_svg_well_formed COMMAND ${QLCC_SYSTEM_PYTHON} ${check} svg ${out}/first)
 add_test(NAME report_svg_to_png COMMAND ${QLCC_SYSTEM_PYTHON} ${check} png ${QLCC_RSVG_CONVERT} ${out}/first)
 add_test(NAME report_deterministic COMMAND ${QLCC_SYSTEM_PYTHON} ${check} same ${out}/first ${out}/second)
 add_test(NAME report_links_resolve COMMAND ${QLCC_SYSTEM_PYTHON} ${check} links ${out}/first ${out}/infeasible)
+# The Code section without a cross compiler: the sizes say why they are
+# missing, and the bound reads 2 (13 x 20 + 24 x 4 + 12) = 736 (the q15
+# constants of compiler/codegen/step_cost.h on the sample's M = 20, R = 4).
+add_test(NAME report_code_unmeasured COMMAND ${CMAKE_COMMAND} -E cat ${out}/unmeasured/report.md)
+set_tests_properties(report_code_unmeasured PROPERTIES PASS_REGULAR_EXPRESSION
+  "\\| multiply-accumulates per step \\(M\\) \\| 20 \\|[^\n]*\n\\| rows stored per step \\(R: u and the states\\) \\| 4 \\|[^\n]*\n\\| instruction bound per step \\| 2 \\(w M \\+ s R \\+ F\\) = 2 \\(13 x 20 \\+ 24 x 4 \\+ 12\\) = 736;[^\n]*\n\\| Cortex-M4 `.text` / `.data` / `.bss` \\| not measured: arm-none-eabi-gcc not found \\|")
 set_tests_properties(report_json_schema report_svg_well_formed report_svg_to_png report_deterministic
-  report_links_resolve
+  report_links_resolve report_code_unmeasured
   PROPERTIES FIXTURES_REQUIRED report_sample)
 
 # The loci of a tf design (compiler/cli/tf_locus_plots.cc: the cli sources
