@@ -69,3 +69,20 @@ if(TARGET qlcc)
     set_tests_properties(codegen.step_instructions_bound PROPERTIES WILL_FAIL TRUE)
   endif()
 endif()
+
+# Back-to-back on the maglev example's designs (example_back_to_back_test.cc):
+# the pipeline of `qlcc compile` in process, the emitted C built by gcc and
+# clang and replayed against the compiler's own loop; one case per spec.
+add_executable(codegen_example_back_to_back_tests example_back_to_back_test.cc)
+target_link_libraries(codegen_example_back_to_back_tests PRIVATE qlcc_codegen qlcc_design qlcc_spec GTest::gtest_main)
+target_compile_definitions(codegen_example_back_to_back_tests PRIVATE
+  QLCC_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  CODEGEN_WORK_DIR="${CMAKE_CURRENT_BINARY_DIR}/work"
+  CODEGEN_DRIVER="${CMAKE_CURRENT_SOURCE_DIR}/driver.c.in"
+  TOOL_GCC="${QLCC_GCC}" TOOL_CLANG="${QLCC_CLANG}")
+# One design (~2 s in Release, about a minute in the sanitizer build) each.
+set(example_b2b_timeout 120)
+if(QLCC_SANITIZE)
+  set(example_b2b_timeout 900)
+endif()
+gtest_discover_tests(codegen_example_back_to_back_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT ${example_b2b_timeout})

@@ -24,6 +24,7 @@
 #include "compiler/codegen/generate_code.h"
 #include "compiler/codegen/manifest.h"
 #include "compiler/codegen/number_format.h"
+#include "tests/codegen/codegen_harness.h"
 #include "tests/unit/codegen/test_controllers.h"
 
 namespace qlcc::codegen {
@@ -32,124 +33,9 @@ namespace {
 using namespace qlcc::codegen::testing;
 namespace fs = std::filesystem;
 
-struct RunResult {
-  int status = -1;
-  std::string out;
-};
-
-RunResult RunCommand(const std::string& command) {
-  RunResult r;
-  FILE* pipe = popen((command + " 2>&1").c_str(), "r");
-  if (!pipe) return r;
-  char buf[4096];
-  size_t n;
-  while ((n = fread(buf, 1, sizeof buf, pipe)) > 0) r.out.append(buf, n);
-  const int status = pclose(pipe);
-  r.status = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
-}
-
-void Write(const fs::path& p, const std::string& text) {
-  fs::create_directories(p.parent_path());
-  std::ofstream(p, std::ios::binary) << text;
-}
-
-std::string Read(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-const char* kStrict = "-std=c99 -Wall -Wextra -Wconversion -Wshadow -pedantic -Werror";
-
-bool IsFixed(Numeric n) { return n == Numeric::kQ15 || n == Numeric::kQ31; }
-
-// A generated case on disk, with its recorded inputs and expected commands.
-struct Case {
-  std::string prefix;
-  Numeric numeric;
-  fs::path dir;
-  CodegenResult generated;
-  std::vector<double> expected;   // the model's commands (real units; raw for fixed)
-  std::vector<double> reference;  // the float64 loop's commands (real units)
-  std::vector<double> model_real; // the model's commands in real units
-  double u_lsb = 0.0;             // fixed: resolution of u
-};
-
 Case MakeCase(const NamedController& tc, Numeric numeric, const std::string& area) {
-  Case c;
-  c.numeric = numeric;
-  c.prefix = tc.name + "_" + NumericName(numeric);
-  c.dir = fs::path(CODEGEN_WORK_DIR) / area / c.prefix;
-  const CodegenInput input = TestInput(tc.make(), c.prefix, numeric);
-  c.generated = GenerateCode(input);
-  if (c.generated.diagnostics.HasErrors()) return c;
-  fs::remove_all(c.dir);
-  for (const auto& [name, text] : c.generated.files) Write(c.dir / name, text);
-
-  const design::DiscreteController& ctl = input.controller;
-  const ClosedLoopRunner runner = MakeDiscretePlantRunner(*input.plant, DefaultLoopScenarios(input.spec.reference, 2000));
-  // Float64 reference: the design stage's update.
-  design::ControllerState ref_state;
-  const ControllerCallable reference{[&](double y0) { ref_state = design::InitControllerState(ctl, y0); },
-                                     [&](double r, double y) { return design::ControllerUpdate(ctl, &ref_state, r, y).v; }};
-  const std::vector<LoopTrace> ref_traces = runner(reference);
-
-  std::vector<LoopTrace> traces;
-  std::optional<FixedPointStep> fixed_model;
-  std::optional<FloatStateSpaceStep<float>> float_model;
-  if (IsFixed(numeric)) {
-    fixed_model.emplace(*c.generated.fixed_point);
-    traces = runner({[&](double y0) { fixed_model->Reset(); fixed_model->InitReal(y0); },
-                     [&](double r, double y) { return fixed_model->StepReal(r, y); }});
-    c.u_lsb = std::ldexp(1.0, -c.generated.fixed_point->u.frac_bits);
-  } else if (numeric == Numeric::kFloat32) {
-    float_model.emplace(ctl);
-    traces = runner({[&](double y0) { float_model->Reset(); float_model->Init(static_cast<float>(y0)); },
-                     [&](double r, double y) {
-                       return static_cast<double>(float_model->Step(static_cast<float>(r), static_cast<float>(y)));
-                     }});
-  } else {
-    traces = ref_traces;
-  }
-
-  // inputs.h: rows {first-of-run flag, r, y} in the controller's type.
-  const auto& fx = c.generated.fixed_point;
-  const std::string type = numeric == Numeric::kFloat32 ? "float"
-                           : numeric == Numeric::kFloat64 ? "double"
-                           : numeric == Numeric::kQ15     ? "int16_t" : "int32_t";
-  auto literal = [&](double v, int frac) {
-    if (IsFixed(numeric)) return FormatIntLiteral(QuantizeSignal(v, frac, fx->word_bits), fx->word_bits);
-    return numeric == Numeric::kFloat32 ? FormatFloatLiteral(v) : FormatDoubleLiteral(v);
-  };
-  std::string rows;
-  int count = 0;
-  for (size_t run = 0; run < traces.size(); ++run) {
-    const LoopTrace& t = traces[run];
-    for (size_t k = 0; k < t.u.size(); ++k, ++count) {
-      rows += fmt::format("  {{{}, {}, {}}},\n", k == 0 ? 1 : 0, literal(t.r[k], fx ? fx->r.frac_bits : 0),
-                          literal(t.y[k], fx ? fx->y.frac_bits : 0));
-      c.model_real.push_back(t.u[k]);
-      c.expected.push_back(IsFixed(numeric) ? static_cast<double>(QuantizeSignal(t.u[k], fx->u.frac_bits, fx->word_bits))
-                                            : t.u[k]);
-      c.reference.push_back(ref_traces[run].u[k]);
-    }
-  }
-  Write(c.dir / "inputs.h",
-        fmt::format("#include <stdint.h>\nstatic const int kCount = {};\nstatic const {} kInputs[{}][3] = {{\n{}}};\n",
-                    count, type, count, rows));
-  std::string driver = Read(CODEGEN_DRIVER);
-  auto replace_all = [&driver](const std::string& from, const std::string& to) {
-    for (size_t at = driver.find(from); at != std::string::npos; at = driver.find(from, at + to.size())) {
-      driver.replace(at, from.size(), to);
-    }
-  };
-  replace_all("@PREFIX@", c.prefix);
-  replace_all("@TYPE@", type);
-  replace_all("@PRINT@", IsFixed(numeric) ? "printf(\"%ld\\n\", (long)u)" : "print_value((double)u)");
-  Write(c.dir / "driver.c", driver);
-  return c;
+  const std::string prefix = tc.name + "_" + NumericName(numeric);
+  return MakeCaseFromInput(TestInput(tc.make(), prefix, numeric), prefix, fs::path(CODEGEN_WORK_DIR) / area / prefix);
 }
 
 // Each test writes its own folder (ctest may run the tests in parallel).
@@ -159,32 +45,6 @@ std::vector<Case> AllCases(const std::string& area) {
     for (Numeric n : {Numeric::kFloat32, Numeric::kFloat64, Numeric::kQ15, Numeric::kQ31}) v.push_back(MakeCase(tc, n, area));
   }
   return v;
-}
-
-std::vector<double> ParseOutputs(const std::string& out, bool fixed, std::string* tail) {
-  std::vector<double> values;
-  std::istringstream in(out);
-  std::string line;
-  while (std::getline(in, line)) {
-    if (line == "end") {
-      *tail = "end";
-      break;
-    }
-    if (fixed) {
-      values.push_back(static_cast<double>(std::stoll(line)));
-    } else {
-      const uint64_t bits = std::stoull(line, nullptr, 16);
-      double v;
-      std::memcpy(&v, &bits, sizeof v);
-      values.push_back(v);
-    }
-  }
-  return values;
-}
-
-void RequireTool(const char* path, const char* package) {
-  ASSERT_TRUE(path[0] != '\0') << "tool not found at configure time: install the Debian package '"
-                               << package << "' (make setup)";
 }
 
 TEST(EmittedC, CompilesStrictWithGccAndClangAndNeedsNoLibrary) {

@@ -1,0 +1,132 @@
+// Back-to-back on the maglev example's own designs (issue 5, "Done when" 1):
+// examples/maglev/maglev.json (servo, q31) and its variants
+// tests/compile/cases/maglev-*.json (servo and ADRC in float32, float64,
+// q15, q31). Each case runs the pipeline `qlcc compile` runs (ParseSpec,
+// Lower, DesignController, GenerateCode on the plant discretized exactly by
+// zero-order hold), compiles the emitted C strictly with gcc and clang, and
+// replays the compiler's own closed-loop runs through it:
+//   float64  equals the design stage's update to 1e-9 relative, per sample;
+//   float32  within 1e-4 of the actuator range of the float64 loop;
+//   q15/q31  bit-identical to the C++ fixed-point model, and within the
+//            worst deviation from float64 the codegen report states.
+#include <algorithm>
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include <fmt/format.h>
+#include <gtest/gtest.h>
+
+#include "compiler/design/design_controller.h"
+#include "compiler/lti/discretize.h"
+#include "compiler/spec/parse_spec.h"
+#include "compiler/spec/problem.h"
+#include "tests/codegen/codegen_harness.h"
+
+namespace qlcc::codegen {
+namespace {
+
+using namespace qlcc::codegen::testing;
+
+struct ExampleCase {
+  Case c;
+  double actuator_range = 0.0;
+};
+
+ExampleCase MakeExampleCase(const std::string& spec_path) {
+  ExampleCase e;
+  const std::string text = Read(fs::path(QLCC_SOURCE_DIR) / spec_path);
+  const ParseResult parsed = ParseSpec(text);
+  EXPECT_TRUE(parsed.spec.has_value()) << spec_path;
+  if (!parsed.spec) return e;
+  const LowerResult lowered = Lower(*parsed.spec);
+  EXPECT_TRUE(lowered.problem.has_value()) << spec_path;
+  if (!lowered.problem) return e;
+  const Problem& problem = *lowered.problem;
+  const design::DesignResult d = design::DesignController(problem);
+  EXPECT_TRUE(d.feasible && d.controller.has_value()) << spec_path << ": " << d.reason;
+  if (!d.controller) return e;
+
+  CodegenInput input;
+  input.controller = *d.controller;
+  input.spec = *parsed.spec;
+  input.spec_text = text;
+  const lti::DiscreteStateSpace zoh = lti::DiscretizeZoh(problem.plant_ss, d.controller->sample_time);
+  input.plant = DiscretePlant{zoh.A, zoh.B.col(0), zoh.C.row(0)};
+  const std::string prefix = parsed.spec->implementation->prefix;
+  const std::string name = fs::path(spec_path).stem().string();
+  e.c = MakeCaseFromInput(input, prefix, fs::path(CODEGEN_WORK_DIR) / "examples" / name);
+  e.actuator_range = parsed.spec->saturation.max - parsed.spec->saturation.min;
+  return e;
+}
+
+class MaglevBackToBack : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(MaglevBackToBack, EmittedCReproducesTheCompilersLoop) {
+  RequireTool(TOOL_GCC, "gcc");
+  RequireTool(TOOL_CLANG, "clang");
+  const ExampleCase e = MakeExampleCase(GetParam());
+  const Case& c = e.c;
+  ASSERT_FALSE(c.prefix.empty());
+  ASSERT_FALSE(c.generated.diagnostics.HasErrors()) << GetParam();
+  ASSERT_FALSE(c.expected.empty());
+
+  for (const char* cc : {TOOL_GCC, TOOL_CLANG}) {
+    const fs::path exe = c.dir / ("driver_" + fs::path(cc).filename().string());
+    // Strict, warnings as errors, and linked without -lm.
+    const RunResult build = RunCommand(fmt::format("{} {} -O2 -I{} {} {} -o {}", cc, kStrict, c.dir.string(),
+                                                   (c.dir / "driver.c").string(), (c.dir / (c.prefix + ".c")).string(),
+                                                   exe.string()));
+    ASSERT_EQ(build.status, 0) << GetParam() << " with " << cc << ":\n" << build.out;
+    const RunResult run = RunCommand(exe.string());
+    ASSERT_EQ(run.status, 0) << run.out.substr(0, 2000);
+    std::string tail;
+    const std::vector<double> got = ParseOutputs(run.out, IsFixed(c.numeric), &tail);
+    ASSERT_EQ(tail, "end");
+    ASSERT_EQ(got.size(), c.expected.size());
+    double worst_model = 0.0, worst_reference = 0.0;
+    for (size_t k = 0; k < got.size(); ++k) {
+      const double real = IsFixed(c.numeric) ? got[k] * c.u_lsb : got[k];
+      worst_model = std::max(worst_model, std::abs(got[k] - c.expected[k]));
+      worst_reference = std::max(worst_reference, std::abs(real - c.reference[k]));
+      if (c.numeric == Numeric::kFloat64) {
+        ASSERT_LE(std::abs(got[k] - c.reference[k]), 1e-9 * std::max(1.0, std::abs(c.reference[k])))
+            << GetParam() << " with " << cc << " k=" << k;
+      }
+    }
+    switch (c.numeric) {
+      case Numeric::kFloat64:
+        break;  // per sample above
+      case Numeric::kFloat32:
+        EXPECT_LE(worst_reference, 1e-4 * e.actuator_range) << GetParam() << " with " << cc;
+        break;
+      case Numeric::kQ15:
+      case Numeric::kQ31:
+        EXPECT_EQ(worst_model, 0.0) << GetParam() << " with " << cc << ": not bit-identical to the C++ model";
+        ASSERT_TRUE(c.generated.loop.has_value());
+        EXPECT_LE(worst_reference, c.generated.loop->worst_u_deviation) << GetParam() << " with " << cc;
+        break;
+    }
+    // The loop must move: a controller stuck at one command proves nothing.
+    std::vector<double> distinct = got;
+    std::sort(distinct.begin(), distinct.end());
+    EXPECT_GT(std::unique(distinct.begin(), distinct.end()) - distinct.begin(), 100) << GetParam();
+    std::printf("[ b2b  ] %-40s %-5s %zu samples, worst |u - u_float64| = %.3g\n", GetParam(),
+                fs::path(cc).filename().c_str(), got.size(), worst_reference);
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Examples, MaglevBackToBack,
+    ::testing::Values("examples/maglev/maglev.json", "tests/compile/cases/maglev-servo-float32.json",
+                      "tests/compile/cases/maglev-servo-float64.json", "tests/compile/cases/maglev-servo-q15.json",
+                      "tests/compile/cases/maglev-adrc-float32.json", "tests/compile/cases/maglev-adrc-float64.json",
+                      "tests/compile/cases/maglev-adrc-q15.json", "tests/compile/cases/maglev-adrc-q31.json"),
+    [](const ::testing::TestParamInfo<const char*>& info) {
+      std::string name = fs::path(info.param).stem().string();
+      std::replace(name.begin(), name.end(), '-', '_');
+      return name;
+    });
+
+}  // namespace
+}  // namespace qlcc::codegen
