@@ -12,6 +12,9 @@
 //    terms, and bench/step_instructions.sh's M, R and bound against the
 //    report's (one definition: compiler/codegen/step_cost.h).
 #include <algorithm>
+#include <chrono>
+#include <cstdlib>
+#include <map>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
@@ -31,6 +34,7 @@
 
 #include "compiler/codegen/fixed_point_format.h"
 #include "compiler/codegen/number_format.h"
+#include "compiler/codegen/target_size.h"
 
 namespace qlcc::codegen {
 namespace {
@@ -438,6 +442,49 @@ TEST(MaglevExample, ReportSaysWhenTheSizesAreNotMeasured) {
   EXPECT_NE(Read(dir / "report.md").find("| Cortex-M4 `.text` / `.data` / `.bss` | not measured: arm-none-eabi-gcc not found |"),
             std::string::npos);
   EXPECT_TRUE(fs::exists(dir / "maglev.c"));
+}
+
+// The time limit and the clean-up of MeasureCortexM4Size, with stand-in
+// tools: a compiler that hangs is killed after the limit, one that fails is
+// reported, and neither leaves a folder behind in the temporary directory.
+TEST(CortexM4Size, ToolsThatHangOrFailAreReportedAndCleanedUp) {
+  const fs::path work = fs::path(CODEGEN_WORK_DIR) / "size-tools";
+  fs::remove_all(work);
+  fs::create_directories(work / "tmp");
+  auto tool = [&](const char* name, const char* body) {
+    const fs::path p = work / name;
+    Write(p, std::string("#!/bin/sh\n") + body + "\n");
+    fs::permissions(p, fs::perms::owner_all);
+    return p.string();
+  };
+  const char* old_tmp = std::getenv("TMPDIR");
+  const std::string saved = old_tmp ? old_tmp : "";
+  setenv("TMPDIR", (work / "tmp").c_str(), 1);
+  const std::map<std::string, std::string> files{{"ctl.c", "int ctl_step(void) { return 0; }\n"}};
+
+  TargetSizeOptions hang;
+  hang.compiler = tool("hang-gcc", "sleep 30");
+  hang.size_tool = tool("any-size", "exit 0");
+  hang.timeout_seconds = 0.5;
+  const auto start = std::chrono::steady_clock::now();
+  const TargetSize hung = MeasureCortexM4Size(files, "ctl", hang);
+  const double took = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  EXPECT_FALSE(hung.measured);
+  EXPECT_EQ(hung.reason, fmt::format("not measured: {} did not finish within 0.5 s", hang.compiler));
+  EXPECT_LT(took, 10.0) << "the hanging tool was not killed at the limit";
+
+  TargetSizeOptions fail = hang;
+  fail.compiler = tool("fail-gcc", "exit 3");
+  const TargetSize failed = MeasureCortexM4Size(files, "ctl", fail);
+  EXPECT_FALSE(failed.measured);
+  EXPECT_EQ(failed.reason, fmt::format("not measured: {} failed (exit status 3)", fail.compiler));
+
+  TargetSizeOptions missing;
+  missing.compiler = "qlcc-no-such-compiler";
+  EXPECT_EQ(MeasureCortexM4Size(files, "ctl", missing).reason, "not measured: qlcc-no-such-compiler not found");
+
+  if (old_tmp) setenv("TMPDIR", saved.c_str(), 1); else unsetenv("TMPDIR");
+  EXPECT_TRUE(fs::is_empty(work / "tmp")) << "a temporary folder was left behind";
 }
 
 }  // namespace
