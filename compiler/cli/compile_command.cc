@@ -411,6 +411,12 @@ int RunCompile(const std::vector<std::string>& args, CommandIo& io) {
                              "negative {} (qlc-theory.md section 3)",
                              Human(d.existence.largest_positive_step), Human(spec.saturation.max),
                              Human(d.existence.plant_dc_gain), Human(d.existence.largest_negative_step));
+    // With a steady-state error allowance the verdict's bound is wider than
+    // the exact-tracking step: say both, so the figure is not understated.
+    if (d.existence.existence_bound && spec.specs.steady_state_error)
+      dg.message += fmt::format("; with the steady-state error allowance e_ss* = {} a controller exists up to "
+                                "r0* <= hi P0 / (1 - e_ss*) = {}",
+                                Human(*spec.specs.steady_state_error), Human(*d.existence.existence_bound));
     dg.hint = run.failure->hint;
     diagnostics.Add(dg);
   } else if (!d.controller) {
