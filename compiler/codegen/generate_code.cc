@@ -121,14 +121,20 @@ nlohmann::json CodegenResult::ReportJson() const {
                            {"spectral_radius_reference", loop->spectral_radius_reference}};
   }
   if (fixed_point) {
+    auto signal_json = [](const FixedSignal& s) {
+      return nlohmann::json{{"name", s.name}, {"bound", s.bound}, {"headroom", s.headroom},
+                            {"frac_bits", s.frac_bits}, {"bound_source", s.bound_source}};
+    };
     nlohmann::json states = nlohmann::json::array();
-    for (const auto& s : fixed_point->states) {
-      states.push_back({{"name", s.name}, {"bound", s.bound}, {"headroom", s.headroom},
-                        {"frac_bits", s.frac_bits}, {"bound_source", s.bound_source}});
-    }
+    for (const auto& s : fixed_point->states) states.push_back(signal_json(s));
+    // The inputs and the output with their bounds too, so the report lists
+    // every signal's format with the bound it was derived from.
+    const nlohmann::json signals = {signal_json(fixed_point->r), signal_json(fixed_point->y),
+                                    signal_json(fixed_point->u)};
     j["fixed_point"] = {{"r_frac_bits", fixed_point->r.frac_bits},
                         {"y_frac_bits", fixed_point->y.frac_bits},
                         {"u_frac_bits", fixed_point->u.frac_bits},
+                        {"signals", signals},
                         {"states", states},
                         {"max_coefficient_error", fixed_point->max_coefficient_error}};
   }

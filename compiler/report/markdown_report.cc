@@ -588,9 +588,33 @@ class Writer {
     }
     const json& q = Get(c, "q_formats");
     if (q.is_object() && !q.empty()) {
+      // With the fixed-point plan: each signal's format beside the bound it
+      // was derived from (raw = round(a 2^f), the largest f with
+      // headroom * bound * 2^f inside the word; codegen/fixed_point_format.h).
+      std::map<std::string, const json*> bounds;
+      const json& fx = Get(c, "fixed_point");
+      for (const char* list : {"signals", "states"}) {
+        const json& items = Get(fx, list);
+        if (!items.is_array()) continue;
+        for (const json& item : items)
+          if (Get(item, "name").is_string()) bounds[Get(item, "name").get<std::string>()] = &item;
+      }
       out_ << "\n";
-      Header({"quantity", "Q format"});
-      for (const auto& [k, v] : q.items()) Row({"`" + Text(k) + "`", Text(v)});
+      if (bounds.empty()) {
+        Header({"quantity", "Q format"});
+        for (const auto& [k, v] : q.items()) Row({"`" + Text(k) + "`", Text(v)});
+      } else {
+        Header({"quantity", "Q format", "bound", "headroom", "where the bound comes from"});
+        for (const auto& [k, v] : q.items()) {
+          const auto at = bounds.find(k);
+          if (at == bounds.end()) {
+            Row({"`" + Text(k) + "`", Text(v), "", "", ""});
+          } else {
+            const json& b = *at->second;
+            Row({"`" + Text(k) + "`", Text(v), Num(b, "bound"), Num(b, "headroom"), Text(Get(b, "bound_source"))});
+          }
+        }
+      }
     }
   }
 

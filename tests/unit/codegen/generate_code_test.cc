@@ -1,3 +1,4 @@
+#include <cmath>
 #include "compiler/codegen/generate_code.h"
 
 #include <regex>
@@ -155,6 +156,31 @@ TEST(GenerateCode, ReportFiguresForTheLoop) {
   const auto j = r.ReportJson();
   EXPECT_EQ(j["numeric"], "q31");
   EXPECT_EQ(j["state_bytes"], 8);
+}
+
+// Every signal's format with its bound in the report: r, y and u from the
+// declared ranges (TestSpec: a step of 1, no implementation ranges) and the
+// actuator limits [-1.5, 1.5]; each format the largest f with bound 2^f
+// inside the word (FracBitsForBound), as the q_formats say.
+TEST(GenerateCode, ReportListsEverySignalsBound) {
+  const auto r = GenerateCode(TestInput(AdrcFirstOrder(), "adrc", Numeric::kQ31));
+  ASSERT_TRUE(r.fixed_point);
+  const auto j = r.ReportJson();
+  const auto& signals = j["fixed_point"]["signals"];
+  ASSERT_EQ(signals.size(), 3u);
+  const SignalRanges ranges =
+      ResolveSignalRanges(TestSpec("adrc", Numeric::kQ31).implementation, TestSpec("adrc", Numeric::kQ31).reference, Limits());
+  const double expected[3] = {ranges.r.max_abs(), ranges.y.max_abs(), 1.5};
+  const char* names[3] = {"r", "y", "u"};
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_EQ(signals[i]["name"], names[i]);
+    EXPECT_DOUBLE_EQ(signals[i]["bound"].get<double>(), expected[i]) << names[i];
+    const int f = signals[i]["frac_bits"].get<int>();
+    EXPECT_EQ(f, FracBitsForBound(expected[i], 1.0, 32)) << names[i];
+    EXPECT_LE(expected[i] * std::ldexp(1.0, f), 2147483647.0) << names[i];
+    EXPECT_GT(expected[i] * std::ldexp(1.0, f + 1), 2147483647.0) << names[i];
+  }
+  EXPECT_EQ(j["fixed_point"]["states"].size(), r.fixed_point->states.size());
 }
 
 }  // namespace
