@@ -35,49 +35,21 @@
 #include "compiler/codegen/fixed_point_format.h"
 #include "compiler/codegen/number_format.h"
 #include "compiler/codegen/target_size.h"
+#include "tests/codegen/codegen_harness.h"
 
 namespace qlcc::codegen {
 namespace {
 
 namespace fs = std::filesystem;
+using testing::Read;
+using testing::RequireTool;
+using testing::RunCommand;
+using testing::RunResult;
+using testing::Write;
+using testing::kStrict;
 
-struct RunResult {
-  int status = -1;
-  std::string out;
-};
-
-RunResult RunCommand(const std::string& command) {
-  RunResult r;
-  FILE* pipe = popen((command + " 2>&1").c_str(), "r");
-  if (!pipe) return r;
-  char buf[4096];
-  size_t n;
-  while ((n = fread(buf, 1, sizeof buf, pipe)) > 0) r.out.append(buf, n);
-  const int status = pclose(pipe);
-  r.status = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
-}
-
-std::string Read(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-void Write(const fs::path& p, const std::string& text) {
-  fs::create_directories(p.parent_path());
-  std::ofstream(p, std::ios::binary) << text;
-}
-
-const char* kStrict = "-std=c99 -Wall -Wextra -Wconversion -Wshadow -pedantic -Werror";
 // The flags of the measurement (and of target_test.cc's QEMU runs).
 const char* kArmFlags = "-Os -mthumb -mcpu=cortex-m4 -mfloat-abi=hard -mfpu=fpv4-sp-d16 -ffunction-sections";
-
-void RequireTool(const char* path, const char* package) {
-  ASSERT_TRUE(path[0] != '\0') << "tool not found at configure time: install the Debian package '" << package
-                               << "' (make setup)";
-}
 
 // A spec compiled by the real binary into work/<name>.
 struct Emitted {
