@@ -3,6 +3,7 @@
 // controllers, example_back_to_back_test.cc on the maglev example's designs):
 // generate a controller, record the compiler's own closed-loop runs as (r, y)
 // inputs with the commands its C++ model of the C gives, and run tools.
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -174,6 +175,30 @@ inline std::vector<double> ParseOutputs(const std::string& out, bool fixed, std:
 inline void RequireTool(const char* path, const char* package) {
   ASSERT_TRUE(path[0] != '\0') << "tool not found at configure time: install the Debian package '"
                                << package << "' (make setup)";
+}
+
+
+// The replayed commands against the case: the worst |got - model| (raw units
+// for fixed point) and the worst |got - float64 loop| in real units, and, for
+// float64, the first sample beyond 1e-9 relative of the design stage's update
+// (-1 when none).
+struct ReplayDeviation {
+  double worst_model = 0.0;
+  double worst_reference = 0.0;
+  long first_float64_miss = -1;
+};
+
+inline ReplayDeviation CompareReplay(const Case& c, const std::vector<double>& got) {
+  ReplayDeviation d;
+  for (size_t k = 0; k < got.size() && k < c.expected.size(); ++k) {
+    const double real = IsFixed(c.numeric) ? got[k] * c.u_lsb : got[k];
+    d.worst_model = std::max(d.worst_model, std::abs(got[k] - c.expected[k]));
+    d.worst_reference = std::max(d.worst_reference, std::abs(real - c.reference[k]));
+    if (c.numeric == Numeric::kFloat64 && d.first_float64_miss < 0 &&
+        std::abs(got[k] - c.reference[k]) > 1e-9 * std::max(1.0, std::abs(c.reference[k])))
+      d.first_float64_miss = static_cast<long>(k);
+  }
+  return d;
 }
 
 }  // namespace qlcc::codegen::testing

@@ -87,15 +87,10 @@ TEST(EmittedC, BackToBackOnTheHost) {
     const std::vector<double> got = ParseOutputs(run.out, IsFixed(c.numeric), &tail);
     ASSERT_EQ(tail, "end");
     ASSERT_EQ(got.size(), c.expected.size());
-    double worst_model = 0.0, worst_reference = 0.0;
-    for (size_t k = 0; k < got.size(); ++k) {
-      const double real = IsFixed(c.numeric) ? got[k] * c.u_lsb : got[k];
-      worst_model = std::max(worst_model, std::abs(got[k] - c.expected[k]));
-      worst_reference = std::max(worst_reference, std::abs(real - c.reference[k]));
-      if (c.numeric == Numeric::kFloat64) {
-        ASSERT_LE(std::abs(got[k] - c.reference[k]), 1e-9 * std::max(1.0, std::abs(c.reference[k]))) << c.prefix << " k=" << k;
-      }
-    }
+    const ReplayDeviation dev = CompareReplay(c, got);
+    const double worst_model = dev.worst_model, worst_reference = dev.worst_reference;
+    // float64: every sample within 1e-9 relative of the design stage's update.
+    EXPECT_EQ(dev.first_float64_miss, -1) << c.prefix << ": first sample beyond 1e-9 relative";
     switch (c.numeric) {
       case Numeric::kFloat64:
         break;  // checked per sample above, against the design stage's update
