@@ -8,9 +8,11 @@
 //   float64  equals the design stage's update to 1e-9 relative, per sample;
 //   float32  within 1e-4 of the actuator range of the float64 loop;
 //   q15/q31  bit-identical to the C++ fixed-point model, and within the
-//            worst deviation from float64 the codegen report states.
+//            worst deviation from float64 the codegen report states;
+// and the fixed-point states at the extreme declared inputs (below).
 #include <algorithm>
 #include <cmath>
+#include <random>
 #include <string>
 #include <vector>
 
@@ -109,6 +111,73 @@ TEST_P(MaglevBackToBack, EmittedCReproducesTheCompilersLoop) {
                 fs::path(cc).filename().c_str(), got.size(), worst_reference);
   }
 }
+
+// Issue 5, "Done when" 3: the extreme declared inputs cause no overflow. The
+// fixed-point model of the emitted C (bit-identical to it: the test above)
+// is driven by r and y at the corners of their declared ranges (+-max|r|,
+// +-max|y|), held, alternated at several periods and switched at random
+// (fixed seed), after bumpless starts at both ends of y. Every state whose
+// bound is a peak-to-peak (l1) gain must stay inside that bound (before the
+// headroom), and no state store may saturate.
+class MaglevFixedPointExtremes : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(MaglevFixedPointExtremes, StatesStayInsideTheirBounds) {
+  const ExampleCase e = MakeExampleCase(GetParam());
+  ASSERT_TRUE(e.c.generated.fixed_point.has_value()) << GetParam();
+  const FixedPointRealization& fx = *e.c.generated.fixed_point;
+  const double r_max = fx.r.bound, y_max = fx.y.bound;
+  FixedPointStep model(fx);
+  std::vector<double> peak(fx.states.size(), 0.0);
+  long steps = 0;
+  auto step = [&](double r, double y) {
+    model.StepReal(r, y);
+    ++steps;
+    for (size_t i = 0; i < fx.states.size(); ++i)
+      peak[i] = std::max(peak[i], std::abs(DequantizeSignal(model.state()[i], fx.states[i].frac_bits)));
+  };
+  const double corners[4][2] = {{r_max, y_max}, {r_max, -y_max}, {-r_max, y_max}, {-r_max, -y_max}};
+  std::mt19937_64 rng(20261212);
+  for (double y0 : {y_max, -y_max}) {
+    for (const auto& corner : corners) {
+      model.Reset();
+      model.InitReal(y0);
+      for (int k = 0; k < 3000; ++k) step(corner[0], corner[1]);
+    }
+    for (int period : {1, 2, 5, 17, 50, 400}) {
+      model.Reset();
+      model.InitReal(y0);
+      for (int k = 0; k < 6000; ++k) {
+        const auto& corner = corners[(k / period) % 4];
+        step(corner[0], corner[1]);
+      }
+    }
+    model.Reset();
+    model.InitReal(y0);
+    for (int k = 0; k < 20000; ++k) {
+      const auto& corner = corners[rng() % 4];
+      step(corner[0], corner[1]);
+    }
+  }
+  EXPECT_EQ(model.state_saturations(), 0) << GetParam();
+  for (size_t i = 0; i < fx.states.size(); ++i) {
+    const FixedSignal& st = fx.states[i];
+    if (st.bound_source.rfind("peak-to-peak gain", 0) != 0) continue;  // marginal: bounded by anti-windup
+    // Quantization adds at most a few LSBs per step over the real bound.
+    EXPECT_LE(peak[i], st.bound + 64 * std::ldexp(1.0, -st.frac_bits)) << GetParam() << " " << st.name;
+    std::printf("[ ext  ] %-44s %-6s peak %-10.4g bound %-10.4g (%ld steps)\n", GetParam(), st.name.c_str(), peak[i],
+                st.bound, steps);
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Examples, MaglevFixedPointExtremes,
+                         ::testing::Values("examples/maglev/maglev.json", "tests/compile/cases/maglev-servo-q15.json",
+                                           "tests/compile/cases/maglev-adrc-q15.json",
+                                           "tests/compile/cases/maglev-adrc-q31.json"),
+                         [](const ::testing::TestParamInfo<const char*>& info) {
+                           std::string name = fs::path(info.param).stem().string();
+                           std::replace(name.begin(), name.end(), '-', '_');
+                           return name;
+                         });
 
 INSTANTIATE_TEST_SUITE_P(
     Examples, MaglevBackToBack,
