@@ -1,5 +1,7 @@
 #include "compiler/qlc/monte_carlo.h"
 
+#include "compiler/qlc/gaussian_generator.h"
+
 // How the loop is simulated (the contract is in monte_carlo.h).
 //
 // All linear dynamics -- the reference and disturbance coloring filters, the
@@ -56,37 +58,6 @@
 namespace qlcc::qlc {
 
 namespace {
-
-// Standard normal deviates from Marsaglia's polar method on mt19937_64, so
-// that the sequence is fixed by the seed on every platform (the output of
-// std::normal_distribution is implementation-defined).
-class GaussianGenerator {
- public:
-  explicit GaussianGenerator(std::uint64_t seed) : engine_(seed) {}
-  double Next() {
-    if (has_spare_) {
-      has_spare_ = false;
-      return spare_;
-    }
-    double a, b, s;
-    do {
-      a = 2.0 * Uniform() - 1.0;
-      b = 2.0 * Uniform() - 1.0;
-      s = a * a + b * b;
-    } while (s >= 1.0 || s == 0.0);
-    const double factor = std::sqrt(-2.0 * std::log(s) / s);
-    spare_ = b * factor;
-    has_spare_ = true;
-    return a * factor;
-  }
-
- private:
-  // Uniform on [0, 1) from the top 53 bits (exact in a double).
-  double Uniform() { return static_cast<double>(engine_() >> 11) * 0x1.0p-53; }
-  std::mt19937_64 engine_;
-  double spare_ = 0.0;
-  bool has_spare_ = false;
-};
 
 bool HasNoise(const std::optional<RandomSignal>& s) { return s && s->sigma != 0.0; }
 

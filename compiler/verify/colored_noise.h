@@ -12,20 +12,12 @@
 
 #include <Eigen/Dense>
 
+#include "compiler/qlc/gaussian_generator.h"
 #include "compiler/spec/spec.h"
 
 namespace qlcc::verify {
 
-class GaussianGenerator {
- public:
-  explicit GaussianGenerator(std::uint64_t seed) : engine_(seed) {}
-  double Next();  // a standard normal deviate
-
- private:
-  std::mt19937_64 engine_;
-  double spare_ = 0.0;
-  bool has_spare_ = false;
-};
+using qlc::GaussianGenerator;  // qlc/gaussian_generator.h
 
 class ColoredNoise {
  public:
