@@ -150,16 +150,6 @@ void AddDesignedLoop(const AnalyzedLoop& loop, OutputJson& j) {
 
 }  // namespace
 
-std::string ArchitectureKeyword(Architecture a) {
-  switch (a) {
-    case Architecture::kFixed: return "fixed";
-    case Architecture::kTf: return "tf";
-    case Architecture::kServo: return "servo";
-    case Architecture::kAdrc: return "adrc";
-  }
-  return "servo";
-}
-
 OutputJson DiagnosticListJson(const Diagnostics& ds) {
   OutputJson list = OutputJson::array();
   for (const Diagnostic& d : ds.items()) {

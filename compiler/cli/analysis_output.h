@@ -63,7 +63,4 @@ OutputJson DiagnosticListJson(const Diagnostics& diagnostics);
 void PrintAnalysisText(const std::string& path, const AnalyzedLoop& loop, bool verbose,
                        std::ostream& out);
 
-// "fixed", "tf", "servo", "adrc".
-std::string ArchitectureKeyword(Architecture a);
-
 }  // namespace qlcc::cli

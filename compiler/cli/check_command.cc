@@ -7,6 +7,7 @@
 
 #include <fmt/format.h>
 
+#include "compiler/cli/analysis_output.h"
 #include "compiler/cli/command.h"
 #include "compiler/cli/json_output.h"
 #include "compiler/cli/spec_loading.h"
@@ -58,16 +59,6 @@ std::string PlantForm(PlantSpec::Kind k) {
     case PlantSpec::Kind::kNonlinear: return "nonlinear";
   }
   return "tf";
-}
-
-std::string ArchitectureName(Architecture a) {
-  switch (a) {
-    case Architecture::kFixed: return "fixed";
-    case Architecture::kTf: return "tf";
-    case Architecture::kServo: return "servo";
-    case Architecture::kAdrc: return "adrc";
-  }
-  return "servo";
 }
 
 // Six significant digits for people; JSON gets the round-trip form.
@@ -141,21 +132,6 @@ Verdict ComputeVerdict(const Problem& problem) {
   return v;
 }
 
-OutputJson DiagnosticsJson(const Diagnostics& ds) {
-  OutputJson list = OutputJson::array();
-  for (const Diagnostic& d : ds.items()) {
-    OutputJson o = {{"severity", SeverityName(d.severity)}, {"code", d.code},
-                    {"pointer", d.pointer}, {"message", d.message}};
-    if (!d.hint.empty()) o["hint"] = d.hint;
-    if (d.line > 0) {
-      o["line"] = d.line;
-      o["column"] = d.column;
-    }
-    list.push_back(std::move(o));
-  }
-  return list;
-}
-
 OutputJson CheckJson(const Problem& problem, const PlantFacts& f, const Verdict& v,
                      const Diagnostics& ds) {
   const Spec& spec = problem.spec;
@@ -199,12 +175,12 @@ OutputJson CheckJson(const Problem& problem, const PlantFacts& f, const Verdict&
   existence["condition"] = "r0* <= hi P0 / (1 - e_ss*) (qlc-theory.md section 3)";
   return {{"valid", true},
           {"name", spec.name},
-          {"architecture", ArchitectureName(spec.controller.architecture)},
+          {"architecture", ArchitectureKeyword(spec.controller.architecture)},
           {"plant", plant},
           {"saturation", {{"min", spec.saturation.min}, {"max", spec.saturation.max}}},
           {"trackable_domain", domain},
           {"existence", existence},
-          {"diagnostics", DiagnosticsJson(ds)}};
+          {"diagnostics", DiagnosticListJson(ds)}};
 }
 
 void PrintText(const std::string& path, const Problem& problem, const PlantFacts& f,
@@ -212,7 +188,7 @@ void PrintText(const std::string& path, const Problem& problem, const PlantFacts
   const Spec& spec = problem.spec;
   out << fmt::format("{}: valid spec \"{}\" (plant {}, order {}; architecture {})\n", path,
                      spec.name, PlantForm(spec.plant.kind), problem.plant_tf.den.size() - 1,
-                     ArchitectureName(spec.controller.architecture));
+                     ArchitectureKeyword(spec.controller.architecture));
   out << "plant:            G_P(s) = " << lti::ToString(problem.plant_tf) << "\n";
   std::string poles;
   for (const auto& p : f.poles) poles += (poles.empty() ? "" : ", ") + HumanComplex(p);
@@ -305,7 +281,7 @@ int RunCheck(const std::vector<std::string>& args, CommandIo& io) {
     loaded = LoadProblem(path);
     if (!loaded.problem) {
       PrintDiagnostics(path, loaded.diagnostics, io.err);
-      if (json) io.out << WriteJson({{"valid", false}, {"diagnostics", DiagnosticsJson(loaded.diagnostics)}});
+      if (json) io.out << WriteJson({{"valid", false}, {"diagnostics", DiagnosticListJson(loaded.diagnostics)}});
       return loaded.exit_code;
     }
     const Problem& problem = *loaded.problem;

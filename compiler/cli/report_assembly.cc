@@ -17,16 +17,6 @@ using nlohmann::json;
 using report::JsonComplex;
 using report::JsonNumber;
 
-const char* ArchitectureName(Architecture a) {
-  switch (a) {
-    case Architecture::kFixed: return "fixed";
-    case Architecture::kTf: return "tf";
-    case Architecture::kServo: return "servo";
-    case Architecture::kAdrc: return "adrc";
-  }
-  return "servo";
-}
-
 const char* NumericName(Numeric n) {
   switch (n) {
     case Numeric::kFloat32: return "float32";
@@ -399,7 +389,7 @@ json SpecEcho(const Spec& spec, const std::string& spec_file) {
   if (spec.specs.rise_time_s) specs["rise_time_s"] = *spec.specs.rise_time_s;
   if (spec.specs.steady_state_error) specs["steady_state_error"] = *spec.specs.steady_state_error;
   const ControllerSpec& c = spec.controller;
-  json controller = {{"architecture", ArchitectureName(c.architecture)},
+  json controller = {{"architecture", ArchitectureKeyword(c.architecture)},
                      {"intent", c.intent},
                      {"n_min", c.n_min},
                      {"effort_margin", c.effort_margin}};

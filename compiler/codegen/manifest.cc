@@ -47,14 +47,4 @@ const char* NumericName(Numeric numeric) {
   return "?";
 }
 
-const char* ArchitectureName(Architecture architecture) {
-  switch (architecture) {
-    case Architecture::kFixed: return "fixed";
-    case Architecture::kTf: return "tf";
-    case Architecture::kServo: return "servo";
-    case Architecture::kAdrc: return "adrc";
-  }
-  return "?";
-}
-
 }  // namespace qlcc::codegen

@@ -30,6 +30,5 @@ Realization RealizationFor(Architecture architecture);
 std::vector<ManifestEntry> ManifestEntriesFor(Realization realization, Numeric numeric);
 
 const char* NumericName(Numeric numeric);  // "float32", "float64", "q15", "q31"
-const char* ArchitectureName(Architecture architecture);  // "servo", ...
 
 }  // namespace qlcc::codegen

@@ -258,7 +258,7 @@ nlohmann::json BuildStateSpaceViewModel(const ViewModelInput& in) {
   m["prefix"] = in.prefix;
   m["PREFIX"] = Upper(in.prefix);
   m["numeric"] = NumericName(in.numeric);
-  m["architecture"] = ArchitectureName(c.architecture);
+  m["architecture"] = ArchitectureKeyword(c.architecture);
   m["realization"] = "state space (u = Cc x + Dr r + Dy y; v = sat(u); x+ = Ac x + Br r + By y + Bv v)";
   m["is_fixed"] = fixed;
   m["sample_time"] = FormatDoubleLiteral(c.sample_time);

@@ -612,21 +612,11 @@ nlohmann::json Mat(const Eigen::MatrixXd& m) {
   return a;
 }
 
-const char* ArchitectureName(Architecture a) {
-  switch (a) {
-    case Architecture::kServo: return "servo";
-    case Architecture::kAdrc: return "adrc";
-    case Architecture::kTf: return "tf";
-    case Architecture::kFixed: return "fixed";
-  }
-  return "?";
-}
-
 }  // namespace
 
 nlohmann::json ToJson(const DesignResult& r) {
   nlohmann::json d;
-  d["architecture"] = ArchitectureName(r.architecture);
+  d["architecture"] = ArchitectureKeyword(r.architecture);
   d["intent"] = r.intent;
   d["feasible"] = r.feasible;
   d["reason"] = r.reason;

@@ -82,6 +82,9 @@ struct PerformanceSpecs {
 };
 
 enum class Architecture { kFixed, kTf, kServo, kAdrc };
+// The spec language's keyword of an architecture ("fixed", "tf", "servo",
+// "adrc"), as controller.architecture spells it (architecture_keyword.cc).
+const char* ArchitectureKeyword(Architecture architecture);
 
 struct ControllerSpec {
   Architecture architecture = Architecture::kServo;
