@@ -6,6 +6,7 @@
 #include <Eigen/Eigenvalues>
 #include <fmt/format.h>
 
+#include "compiler/lti/dense_decompositions.h"
 #include "compiler/lti/numerical_error.h"
 
 namespace qlcc::codegen {
@@ -20,7 +21,7 @@ struct Horizon {
 Horizon AnalyzeModes(const Eigen::MatrixXd& A, double margin) {
   Horizon h;
   if (A.rows() == 0) return h;
-  Eigen::VectorXcd lambda = A.eigenvalues();
+  Eigen::VectorXcd lambda = lti::SchurEigenvalues(A);
   for (Eigen::Index i = 0; i < lambda.size(); ++i) {
     const double modulus = std::abs(lambda(i));
     h.spectral_radius = std::max(h.spectral_radius, modulus);

@@ -5,6 +5,7 @@
 #include <Eigen/Eigenvalues>
 #include <fmt/format.h>
 
+#include "compiler/lti/dense_decompositions.h"
 #include "compiler/lti/numerical_error.h"
 
 namespace qlcc::codegen {
@@ -66,7 +67,7 @@ double ClosedLoopSpectralRadius(const DiscretePlant& p, const design::DiscreteCo
   A.bottomLeftCorner(nc, np) = (c.By + c.Bv * c.Dy) * p.C;
   A.bottomRightCorner(nc, nc) = c.Ac + c.Bv * c.Cc;
   if (A.rows() == 0) return 0.0;
-  return A.eigenvalues().cwiseAbs().maxCoeff();
+  return lti::SchurEigenvalues(A).cwiseAbs().maxCoeff();
 }
 
 QuantizedLoopReport CheckQuantizedLoop(const ClosedLoopRunner& runner,

@@ -5,6 +5,7 @@
 
 #include "compiler/design/adrc_design.h"
 #include "compiler/design/design_controller.h"
+#include "compiler/lti/dense_decompositions.h"
 #include "compiler/lti/discretize.h"
 #include "compiler/lti/numerical_error.h"
 #include "compiler/verify/verify_design.h"
@@ -60,8 +61,7 @@ DiscreteController UnityFeedbackController(const lti::TransferFunction& gc, doub
   c.Dy = -d.D(0, 0);
   // Rest: e = 0, x = Ad x, Cc x = u0: x along the null vector of I - Ad.
   const Eigen::MatrixXd I_A = Eigen::MatrixXd::Identity(d.order(), d.order()) - d.A;
-  Eigen::FullPivLU<Eigen::MatrixXd> lu(I_A);
-  const Eigen::MatrixXd null = lu.kernel();
+  const Eigen::MatrixXd null = lti::FullPivLuKernel(I_A);
   c.init_per_y = Eigen::VectorXd::Zero(d.order());
   if (null.cols() >= 1 && std::abs((c.Cc * null.col(0))(0)) > 0.0) {
     c.init_per_y = null.col(0) * (rest_u_per_y / (c.Cc * null.col(0))(0));

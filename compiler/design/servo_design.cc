@@ -4,6 +4,7 @@
 #include <cmath>
 #include <complex>
 
+#include "compiler/lti/dense_decompositions.h"
 #include "compiler/lti/eigenvalues.h"
 #include "compiler/lti/numerical_error.h"
 #include "compiler/lti/pole_placement.h"
@@ -19,13 +20,12 @@ RestPoint SampledRestPointPerUnitOutput(const lti::DiscreteStateSpace& plant) {
   M.bottomLeftCorner(1, n) = plant.C.row(0);
   Eigen::VectorXd rhs = Eigen::VectorXd::Zero(n + 1);
   rhs(n) = 1.0;
-  Eigen::FullPivLU<Eigen::MatrixXd> lu(M);
-  if (!lu.isInvertible()) {
+  if (!lti::FullPivLuInvertible(M)) {
     throw NumericalError("the plant has a zero at s = 0: no constant input holds a constant "
                          "non-zero output",
                          "a step reference cannot be tracked by this plant");
   }
-  const Eigen::VectorXd sol = lu.solve(rhs);
+  const Eigen::VectorXd sol = lti::FullPivLuSolve(M, rhs);
   RestPoint rest;
   rest.x = sol.head(n);
   rest.u = sol(n);

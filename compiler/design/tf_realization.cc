@@ -9,6 +9,7 @@
 
 #include <fmt/format.h>
 
+#include "compiler/lti/dense_decompositions.h"
 #include "compiler/lti/eigenvalues.h"
 #include "compiler/lti/numerical_error.h"
 #include "compiler/lti/pole_placement.h"
@@ -147,12 +148,12 @@ lti::DiscreteStateSpace DiscretizeTustinPrewarped(const lti::StateSpace& sys, do
     return d;
   }
   const Eigen::MatrixXd I = Eigen::MatrixXd::Identity(n, n);
-  const Eigen::PartialPivLU<Eigen::MatrixXd> lu(c * I - sys.A);
-  if (!(std::abs(lu.determinant()) > 0.0)) {
+  const Eigen::MatrixXd shifted = c * I - sys.A;
+  if (!(std::abs(lti::LuDeterminant(shifted)) > 0.0)) {
     throw NumericalError(fmt::format("Tustin: the model has an eigenvalue at s = {} (cI - A singular)", c),
                          "change the sample time slightly");
   }
-  const Eigen::MatrixXd R = lu.inverse();
+  const Eigen::MatrixXd R = lti::LuInverse(shifted);
   const double root = std::sqrt(2.0 * c);
   d.A = R * (c * I + sys.A);
   d.B = root * R * sys.B;
@@ -275,7 +276,7 @@ TfRealization RealizeTfController(const lti::TransferFunction& controller,
   c.init_per_y = Eigen::VectorXd::Zero(n);
   if (nf > 0) {
     c.init_per_y.head(nf) =
-        (Eigen::MatrixXd::Identity(nf, nf) - f.A).partialPivLu().solve(f.B.col(0));
+        lti::LuSolve(Eigen::MatrixXd(Eigen::MatrixXd::Identity(nf, nf) - f.A), Eigen::VectorXd(f.B.col(0)));
   }
   for (int i = 0; i < nf; ++i) c.state_names.push_back(fmt::format("prefilter_{}", i));
   for (int i = 0; i < nk; ++i) c.state_names.push_back(fmt::format("controller_{}", i));

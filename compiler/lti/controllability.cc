@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <vector>
 
+#include "compiler/lti/dense_decompositions.h"
 #include "compiler/lti/eigenvalues.h"
 
 namespace qlcc::lti {
@@ -27,7 +28,7 @@ Eigen::VectorXcd UncontrollableEigenvalues(const Eigen::Ref<const Eigen::MatrixX
       if (lambda(i).imag() < 0.0) continue;
       pbh.leftCols(n) = A.cast<std::complex<double>>();
       pbh.leftCols(n).diagonal().array() -= lambda(i);
-      const Eigen::VectorXd sigma = Eigen::JacobiSVD<Eigen::MatrixXcd>(pbh).singularValues();
+      const Eigen::VectorXd sigma = SingularValues(Eigen::MatrixXcd(pbh));
       if (sigma(n - 1) <= options.relative_tolerance * reference) bad.push_back(lambda(i));
     }
   }

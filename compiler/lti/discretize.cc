@@ -4,8 +4,8 @@
 #include <stdexcept>
 
 #include <fmt/format.h>
-#include <unsupported/Eigen/MatrixFunctions>
 
+#include "compiler/lti/dense_decompositions.h"
 #include "compiler/lti/numerical_error.h"
 
 namespace qlcc::lti {
@@ -26,7 +26,7 @@ DiscreteStateSpace DiscretizeZoh(const StateSpace& sys, double sample_time) {
   Eigen::MatrixXd augmented = Eigen::MatrixXd::Zero(n + m, n + m);
   augmented.topLeftCorner(n, n) = sys.A * sample_time;
   augmented.topRightCorner(n, m) = sys.B * sample_time;
-  const Eigen::MatrixXd e = augmented.exp();
+  const Eigen::MatrixXd e = MatrixExponential(augmented);
   if (!e.allFinite()) {
     throw NumericalError(
         fmt::format("zero-order-hold discretization overflowed (||A|| T = {:.3g})",
@@ -49,10 +49,8 @@ DiscreteStateSpace DiscretizeTustin(const StateSpace& sys, double sample_time) {
   // Ad = M (I + A T/2), Bd = M B T, Cd = C M, Dd = D + C M B T/2.
   const Eigen::MatrixXd identity = Eigen::MatrixXd::Identity(n, n);
   const Eigen::MatrixXd left = identity - 0.5 * sample_time * sys.A;
-  Eigen::PartialPivLU<Eigen::MatrixXd> lu;
   if (n > 0) {
-    lu.compute(left);
-    const Eigen::VectorXd sigma = Eigen::JacobiSVD<Eigen::MatrixXd>(left).singularValues();
+    const Eigen::VectorXd sigma = SingularValues(left);
     if (sigma(n - 1) <= 1e-13 * sigma(0)) {
       throw NumericalError(
           fmt::format("Tustin discretization is singular: A has an eigenvalue at 2/T = {:.6g}",
@@ -60,7 +58,7 @@ DiscreteStateSpace DiscretizeTustin(const StateSpace& sys, double sample_time) {
           "change the sample time");
     }
   }
-  const Eigen::MatrixXd m = n > 0 ? Eigen::MatrixXd(lu.inverse()) : Eigen::MatrixXd(0, 0);
+  const Eigen::MatrixXd m = n > 0 ? LuInverse(left) : Eigen::MatrixXd(0, 0);
   DiscreteStateSpace d;
   d.A = m * (identity + 0.5 * sample_time * sys.A);
   d.B = m * sys.B * sample_time;
@@ -81,7 +79,7 @@ StochasticDiscretization DiscretizeWhiteNoise(const Eigen::Ref<const Eigen::Matr
   m.topLeftCorner(n, n) = -A * sample_time;
   m.topRightCorner(n, n) = B * B.transpose() * sample_time;
   m.bottomRightCorner(n, n) = A.transpose() * sample_time;
-  const Eigen::MatrixXd e = m.exp();
+  const Eigen::MatrixXd e = MatrixExponential(m);
   if (!e.allFinite()) {
     throw NumericalError("white-noise discretization overflowed", "use a shorter sample time");
   }

@@ -8,6 +8,7 @@
 #include <fmt/format.h>
 
 #include "compiler/lti/controllability.h"
+#include "compiler/lti/dense_decompositions.h"
 #include "compiler/lti/eigenvalues.h"
 #include "compiler/lti/numerical_error.h"
 #include "compiler/lti/slicot.h"
@@ -33,7 +34,7 @@ LqrResult SolveLqr(const Eigen::Ref<const Eigen::MatrixXd>& A,
                          "give every input a positive weight");
   const Eigen::MatrixXd q = 0.5 * (Q + Q.transpose());
   if (n > 0) {
-    const double q_min = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(q).eigenvalues()(0);
+    const double q_min = SymmetricEigenvalues(q)(0);
     if (q_min < -1e-12 * std::max(1.0, q.norm()))
       throw NumericalError(
           fmt::format("LQR: the state weight Q is not positive semidefinite (eigenvalue {:.6g})",

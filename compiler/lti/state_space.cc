@@ -9,6 +9,7 @@
 
 #include "compiler/lti/balance_realization.h"
 #include "compiler/lti/controllability.h"
+#include "compiler/lti/dense_decompositions.h"
 #include "compiler/lti/eigenvalues.h"
 #include "compiler/lti/numerical_error.h"
 
@@ -126,12 +127,12 @@ StateSpace Feedback(const StateSpace& g, const StateSpace& h) {
   const Eigen::Index p = g.C.rows();
   // y = F (Cg xg - Dg Ch xh + Dg u) with F = (I + Dg Dh)^-1.
   const Eigen::MatrixXd loop = Eigen::MatrixXd::Identity(p, p) + g.D * h.D;
-  const Eigen::VectorXd sigma = Eigen::JacobiSVD<Eigen::MatrixXd>(loop).singularValues();
+  const Eigen::VectorXd sigma = SingularValues(loop);
   if (p > 0 && sigma(p - 1) <= 1e-12 * std::max(1.0, sigma(0))) {
     throw NumericalError("the feedback loop is ill-posed: I + D_g D_h is singular (an algebraic loop)",
                          "make the plant or the feedback path strictly proper");
   }
-  const Eigen::MatrixXd F = loop.inverse();
+  const Eigen::MatrixXd F = LuInverse(loop);
   Eigen::MatrixXd y_x(p, ng + nh);
   y_x.leftCols(ng) = F * g.C;
   y_x.rightCols(nh) = -F * g.D * h.C;
@@ -161,7 +162,7 @@ std::complex<double> Evaluate(const StateSpace& sys, std::complex<double> s) {
   Eigen::MatrixXcd resolvent = -sys.A.cast<std::complex<double>>();
   resolvent.diagonal().array() += s;
   const Eigen::VectorXcd x =
-      resolvent.fullPivLu().solve(sys.B.col(0).cast<std::complex<double>>());
+      FullPivLuSolve(resolvent, Eigen::VectorXcd(sys.B.col(0).cast<std::complex<double>>()));
   return value + (sys.C.row(0).cast<std::complex<double>>() * x)(0);
 }
 

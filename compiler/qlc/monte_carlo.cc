@@ -50,6 +50,7 @@
 #include <Eigen/Eigenvalues>
 #include <fmt/format.h>
 
+#include "compiler/lti/dense_decompositions.h"
 #include "compiler/lti/discretize.h"
 #include "compiler/lti/numerical_error.h"
 #include "compiler/lti/state_space.h"
@@ -189,10 +190,10 @@ MonteCarloResult SimulateSaturatedLoop(const lti::TransferFunction& plant,
   const double u1 = dc * mu_r, e1 = mu_r;
 
   // Time scales.
-  const Eigen::VectorXcd open_poles = Eigen::EigenSolver<Eigen::MatrixXd>(A, false).eigenvalues();
+  const Eigen::VectorXcd open_poles = lti::SchurEigenvalues(A);
   const Eigen::MatrixXd A_closed = A + Bg.col(0) * cu;
   const Eigen::VectorXcd closed_poles =
-      Eigen::EigenSolver<Eigen::MatrixXd>(A_closed, false).eigenvalues();
+      lti::SchurEigenvalues(A_closed);
   double fastest = 0.0, slowest_decay = std::numeric_limits<double>::infinity();
   for (const auto& l : open_poles) fastest = std::max(fastest, std::abs(l));
   for (const auto& l : closed_poles) {
@@ -236,8 +237,8 @@ MonteCarloResult SimulateSaturatedLoop(const lti::TransferFunction& plant,
   if (nw > 0) {
     const lti::StochasticDiscretization sd = lti::DiscretizeWhiteNoise(A, Bw, h);
     const Eigen::MatrixXd Qd = 0.5 * (sd.Qd + sd.Qd.transpose());
-    Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(Qd);
-    const Eigen::VectorXd lambda = eig.eigenvalues();
+    const lti::SymmetricEigenPairs eig = lti::SymmetricEigenDecomposition(Qd);
+    const Eigen::VectorXd& lambda = eig.values;
     const double lambda_max = lambda.maxCoeff();
     std::vector<int> keep;
     for (int i = 0; i < n; ++i)
@@ -245,7 +246,7 @@ MonteCarloResult SimulateSaturatedLoop(const lti::TransferFunction& plant,
     G.resize(n, static_cast<Eigen::Index>(keep.size()));
     for (std::size_t j = 0; j < keep.size(); ++j)
       G.col(static_cast<Eigen::Index>(j)) =
-          eig.eigenvectors().col(keep[j]) * std::sqrt(lambda[keep[j]]);
+          eig.vectors.col(keep[j]) * std::sqrt(lambda[keep[j]]);
   }
   const Eigen::Index ng = G.cols();
 

@@ -9,6 +9,7 @@
 
 #include <fmt/format.h>
 
+#include "compiler/lti/dense_decompositions.h"
 #include "compiler/lti/numerical_error.h"
 #include "compiler/spec/compiled_expression.h"
 #include "compiler/spec/parse_expression.h"
@@ -365,8 +366,8 @@ std::optional<OperatingPoint> SolveOperatingPoint(const NonlinearPlant& plant,
         failure = Failure::kNotFinite;
         break;
       }
-      Eigen::JacobiSVD<Eigen::MatrixXd> svd(J, Eigen::ComputeThinU | Eigen::ComputeThinV);
-      const Eigen::VectorXd sigma = svd.singularValues();
+      const lti::SvdSolution svd = lti::SvdSolve(J, -f);
+      const Eigen::VectorXd& sigma = svd.singular_values;
       const bool singular = sigma(0) == 0.0 || sigma(n - 1) < options.singular_tolerance * sigma(0);
       if (done) {
         if (singular) {
@@ -379,7 +380,7 @@ std::optional<OperatingPoint> SolveOperatingPoint(const NonlinearPlant& plant,
         failure = Failure::kSingular;
         break;
       }
-      const Eigen::VectorXd step = svd.solve(-f);
+      const Eigen::VectorXd& step = svd.x;
       // Backtracking on |f|: full Newton steps near the solution, damped far
       // from it (the maglev's i^2 term overshoots from a poor start).
       double lambda = 1.0;

@@ -7,6 +7,7 @@
 #include <fmt/format.h>
 
 #include "compiler/lti/controllability.h"
+#include "compiler/lti/dense_decompositions.h"
 #include "compiler/lti/polynomial.h"
 #include "compiler/spec/nonlinear_plant.h"
 
@@ -50,7 +51,7 @@ bool CheckHiddenModes(Problem& problem, Diagnostics& diagnostics) {
   if (plant.kind == PlantSpec::Kind::kSs) {
     const Eigen::MatrixXd& A = problem.plant_ss.A;
     double scale = 1.0;
-    const Eigen::VectorXcd eig = A.eigenvalues();
+    const Eigen::VectorXcd eig = lti::SchurEigenvalues(A);
     for (Eigen::Index i = 0; i < eig.size(); ++i) scale = std::max(scale, std::abs(eig(i)));
     bool ok = true;
     const Eigen::VectorXcd uncontrollable = lti::UncontrollableEigenvalues(A, problem.plant_ss.B);

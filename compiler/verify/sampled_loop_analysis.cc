@@ -8,6 +8,7 @@
 #include <Eigen/Eigenvalues>
 #include <fmt/format.h>
 
+#include "compiler/lti/dense_decompositions.h"
 #include "compiler/lti/discretize.h"
 #include "compiler/lti/numerical_error.h"
 
@@ -33,7 +34,7 @@ struct DiscreteLoop {
       if (A.rows() == 0) return std::complex<double>(D, 0.0);
       const Eigen::MatrixXcd M =
           z * Eigen::MatrixXcd::Identity(A.rows(), A.cols()) - A.cast<std::complex<double>>();
-      const Eigen::VectorXcd x = M.partialPivLu().solve(B.cast<std::complex<double>>());
+      const Eigen::VectorXcd x = lti::LuSolve(M, Eigen::VectorXcd(B.cast<std::complex<double>>()));
       return (C.cast<std::complex<double>>() * x)(0, 0) + D;
     };
     return -eval(Ak, Bk, Ck, Dk) * eval(Ap, Bp, Cp, 0.0);
@@ -109,7 +110,7 @@ SampledLoopAnalysis AnalyzeSampledLoop(const lti::StateSpace& plant,
   Acl.topRightCorner(np, nc) = loop.Bp * c.Cc;
   Acl.bottomLeftCorner(nc, np) = (c.By + c.Bv * c.Dy) * loop.Cp;
   Acl.bottomRightCorner(nc, nc) = c.Ac + c.Bv * c.Cc;
-  a.closed_loop_poles = Eigen::EigenSolver<Eigen::MatrixXd>(Acl, false).eigenvalues();
+  a.closed_loop_poles = lti::SchurEigenvalues(Acl);
   a.max_pole_modulus = a.closed_loop_poles.size() ? a.closed_loop_poles.cwiseAbs().maxCoeff() : 0.0;
   a.stable = a.max_pole_modulus < 1.0 - options.stability_tolerance;
 

@@ -7,6 +7,7 @@
 
 #include <gtest/gtest.h>
 
+#include "compiler/lti/dense_decompositions.h"
 #include "compiler/lti/discretize.h"
 #include "compiler/lti/numerical_error.h"
 #include "compiler/lti/state_space.h"
@@ -26,7 +27,7 @@ Complex EvaluateZ(const lti::DiscreteStateSpace& d, Complex z) {
   const int n = d.order();
   if (n == 0) return d.D(0, 0);
   const Eigen::MatrixXcd M = z * Eigen::MatrixXcd::Identity(n, n) - d.A.cast<Complex>();
-  return (d.C.cast<Complex>() * M.partialPivLu().solve(d.B.cast<Complex>()))(0, 0) + d.D(0, 0);
+  return (d.C.cast<Complex>() * lti::LuSolve(M, Eigen::VectorXcd(d.B.col(0).cast<Complex>())))(0, 0) + d.D(0, 0);
 }
 
 // Output of a discrete state-space model for the input sequence w (x0 = 0).
@@ -79,7 +80,7 @@ TEST(DiscretizeTustinPrewarped, ExactAtThePrewarpingFrequency) {
   }
   // The integrator goes to z = 1 exactly (bilinear map of s = 0).
   bool at_one = false;
-  const Eigen::VectorXcd ev = Eigen::EigenSolver<Eigen::MatrixXd>(d.A).eigenvalues();
+  const Eigen::VectorXcd ev = lti::SchurEigenvalues(d.A);
   for (Eigen::Index i = 0; i < ev.size(); ++i) at_one |= std::abs(ev(i) - 1.0) < 1e-12;
   EXPECT_TRUE(at_one);
   EXPECT_THROW(DiscretizeTustinPrewarped(ss, T, std::numbers::pi / T), NumericalError);

@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include "compiler/lti/dense_decompositions.h"
 #include "compiler/lti/lyapunov.h"
 #include "compiler/lti/numerical_error.h"
 #include "tests/unit/lti/maglev_fixture.h"
@@ -56,13 +57,12 @@ TEST(DiscretizeTest, ZohOfMaglevMatchesEigenDecomposition) {
   // is invertible (det = -208362.7 * ... != 0).
   const StateSpace sys = testing::MaglevPhysical();
   const double T = 1e-3;
-  const Eigen::EigenSolver<Eigen::MatrixXd> eig(sys.A);
-  const Eigen::MatrixXcd V = eig.eigenvectors();
-  const Eigen::MatrixXcd expm =
-      V * (eig.eigenvalues() * T).array().exp().matrix().asDiagonal() * V.inverse();
+  const EigenPairs eig = EigenDecomposition(sys.A);
+  const Eigen::MatrixXcd& V = eig.vectors;
+  const Eigen::MatrixXcd expm = V * (eig.values * T).array().exp().matrix().asDiagonal() * LuInverse(V);
   const Eigen::MatrixXd ad = expm.real();
   const Eigen::MatrixXd bd =
-      sys.A.fullPivLu().solve((ad - Eigen::MatrixXd::Identity(3, 3)) * sys.B);
+      FullPivLuSolve(sys.A, Eigen::MatrixXd((ad - Eigen::MatrixXd::Identity(3, 3)) * sys.B));
   const DiscreteStateSpace d = DiscretizeZoh(sys, T);
   EXPECT_LT((d.A - ad).norm(), 1e-12 * ad.norm());
   EXPECT_LT((d.B - bd).norm(), 1e-9 * bd.norm());
@@ -81,7 +81,7 @@ TEST(DiscretizeTest, TustinPreservesFrequencyResponseAtWarpedPoints) {
     resolvent.diagonal().array() += z;
     const std::complex<double> gd =
         (d.C.cast<std::complex<double>>() *
-         resolvent.fullPivLu().solve(d.B.cast<std::complex<double>>()))(0, 0) +
+         FullPivLuSolve(resolvent, Eigen::VectorXcd(d.B.col(0).cast<std::complex<double>>())))(0, 0) +
         d.D(0, 0);
     const std::complex<double> g = Evaluate(sys, s);
     EXPECT_LT(std::abs(gd - g), 1e-12 * std::abs(g)) << "w = " << w;

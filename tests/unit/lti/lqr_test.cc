@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include "compiler/lti/dense_decompositions.h"
 #include "compiler/lti/numerical_error.h"
 #include "compiler/lti/state_space.h"
 #include "tests/unit/lti/maglev_fixture.h"
@@ -50,13 +51,13 @@ TEST(LqrTest, MaglevResidualAndStability) {
     const LqrResult lqr = SolveLqr(A, B, Q, R);
     // Property: small Riccati residual, reported and recomputed here.
     const Eigen::MatrixXd residual = A.transpose() * lqr.P + lqr.P * A -
-                                     lqr.P * B * R.inverse() * B.transpose() * lqr.P + Q;
+                                     lqr.P * B * LuInverse(R) * B.transpose() * lqr.P + Q;
     EXPECT_LT(residual.norm() / Q.norm(), 1e-9);
     EXPECT_NEAR(lqr.riccati_residual, residual.norm() / Q.norm(), 1e-9);
     EXPECT_LT(lqr.riccati_residual, 1e-9);
     // Property: closed loop stable, P symmetric positive definite.
     EXPECT_TRUE(IsHurwitz(A - B * lqr.K));
-    EXPECT_GT(Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(lqr.P).eigenvalues().minCoeff(), 0.0);
+    EXPECT_GT(SymmetricEigenvalues(lqr.P).minCoeff(), 0.0);
     EXPECT_LT((lqr.P - lqr.P.transpose()).norm(), 1e-14 * lqr.P.norm());
   }
 }

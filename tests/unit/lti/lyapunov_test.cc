@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include "compiler/lti/dense_decompositions.h"
 #include "compiler/lti/numerical_error.h"
 #include "tests/unit/lti/maglev_fixture.h"
 
@@ -34,7 +35,7 @@ TEST(LyapunovTest, ContinuousResidualOnSeededStableMatrices) {
     const int n = 6;
     // Shift a random matrix left of its spectral abscissa to make it Hurwitz.
     Eigen::MatrixXd A = SeededMatrix(n, n, seed);
-    A -= (Eigen::EigenSolver<Eigen::MatrixXd>(A).eigenvalues().real().maxCoeff() + 0.5) *
+    A -= (SchurEigenvalues(A).real().maxCoeff() + 0.5) *
          Eigen::MatrixXd::Identity(n, n);
     const Eigen::MatrixXd b = SeededMatrix(n, 2, seed + 100);
     const Eigen::MatrixXd Q = b * b.transpose();
@@ -43,7 +44,7 @@ TEST(LyapunovTest, ContinuousResidualOnSeededStableMatrices) {
     EXPECT_LT(residual, 1e-13 * (2.0 * A.norm() * X.norm() + Q.norm()));
     EXPECT_LT((X - X.transpose()).norm(), 1e-15 * X.norm());
     // Gramian of a stable system is positive semidefinite.
-    EXPECT_GT(Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(X).eigenvalues().minCoeff(),
+    EXPECT_GT(SymmetricEigenvalues(X).minCoeff(),
               -1e-12 * X.norm());
   }
 }
@@ -51,7 +52,7 @@ TEST(LyapunovTest, ContinuousResidualOnSeededStableMatrices) {
 TEST(LyapunovTest, DiscreteResidual) {
   const int n = 5;
   Eigen::MatrixXd A = SeededMatrix(n, n, 7);
-  A *= 0.9 / Eigen::EigenSolver<Eigen::MatrixXd>(A).eigenvalues().cwiseAbs().maxCoeff();
+  A *= 0.9 / SchurEigenvalues(A).cwiseAbs().maxCoeff();
   const Eigen::MatrixXd Q = Eigen::MatrixXd::Identity(n, n);
   const Eigen::MatrixXd X = SolveDiscreteLyapunov(A, Q);
   EXPECT_LT((A * X * A.transpose() - X + Q).norm(), 1e-13 * (A.squaredNorm() * X.norm() + X.norm()));

@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include "compiler/lti/dense_decompositions.h"
 #include "compiler/lti/discretize.h"
 #include "compiler/lti/numerical_error.h"
 #include "compiler/lti/state_space.h"
@@ -17,7 +18,7 @@ using testing::AugmentWithIntegrator;
 using testing::SpectrumMismatch;
 
 Eigen::VectorXcd Eig(const Eigen::MatrixXd& A) {
-  return Eigen::EigenSolver<Eigen::MatrixXd>(A).eigenvalues();
+  return SchurEigenvalues(A);
 }
 
 TEST(PolePlacementTest, MaglevServoWithIntegratorPhysicalStates) {

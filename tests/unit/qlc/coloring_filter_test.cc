@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include "compiler/lti/dense_decompositions.h"
 #include "compiler/lti/numerical_error.h"
 
 namespace qlcc::qlc {
@@ -19,7 +20,7 @@ std::complex<double> EvalPoly(const Eigen::VectorXd& p, std::complex<double> s) 
 
 std::complex<double> EvalSs(const lti::StateSpace& g, std::complex<double> s) {
   const Eigen::MatrixXcd M = s * Eigen::MatrixXcd::Identity(g.order(), g.order()) - g.A.cast<std::complex<double>>();
-  const Eigen::VectorXcd x = M.partialPivLu().solve(g.B.cast<std::complex<double>>());
+  const Eigen::VectorXcd x = lti::LuSolve(M, Eigen::VectorXcd(g.B.col(0).cast<std::complex<double>>()));
   return (g.C.cast<std::complex<double>>() * x)(0, 0) + g.D(0, 0);
 }
 

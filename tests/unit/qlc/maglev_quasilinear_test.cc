@@ -9,6 +9,7 @@
 
 #include <gtest/gtest.h>
 
+#include "compiler/lti/dense_decompositions.h"
 #include "compiler/lti/h2_norm.h"
 #include "compiler/lti/numerical_error.h"
 #include "compiler/qlc/coloring_filter.h"
@@ -47,7 +48,7 @@ double MaxRealRoot(double N) {
   Eigen::MatrixXd comp = Eigen::MatrixXd::Zero(n, n);
   for (int j = 0; j < n; ++j) comp(0, j) = -p(j + 1) / p(0);
   for (int i = 1; i < n; ++i) comp(i, i - 1) = 1.0;
-  return Eigen::EigenSolver<Eigen::MatrixXd>(comp, false).eigenvalues().real().maxCoeff();
+  return lti::SchurEigenvalues(comp).real().maxCoeff();
 }
 
 Saturation Limits(double a) {

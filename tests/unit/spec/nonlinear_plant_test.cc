@@ -10,6 +10,7 @@
 
 #include <gtest/gtest.h>
 
+#include "compiler/lti/dense_decompositions.h"
 #include "compiler/lti/numerical_error.h"
 #include "compiler/lti/state_space.h"
 #include "compiler/lti/transfer_function.h"
@@ -36,7 +37,7 @@ NonlinearPlantSpec Maglev() {
 
 // Coefficients (descending) of prod (s - p) for real/complex-pair roots.
 std::vector<double> CharacteristicPolynomial(const Eigen::MatrixXd& A) {
-  const Eigen::VectorXcd roots = A.eigenvalues();
+  const Eigen::VectorXcd roots = lti::SchurEigenvalues(A);
   std::vector<std::complex<double>> c = {1.0};
   for (int k = 0; k < roots.size(); ++k) {
     c.push_back(0.0);
@@ -128,7 +129,7 @@ TEST(NonlinearPlant, MaglevOperatingPointAndLinearization) {
   EXPECT_NEAR(den[2] / -980.0, 1.0, 5e-5);
   EXPECT_NEAR(den[3] / -208362.7, 1.0, 5e-5);
   // Poles -R/L and +-sqrt(2 g / h0) = +-31.305.
-  Eigen::VectorXcd poles = A.eigenvalues();
+  Eigen::VectorXcd poles = lti::SchurEigenvalues(A);
   std::vector<double> re;
   for (int k = 0; k < 3; ++k) {
     EXPECT_NEAR(poles(k).imag(), 0.0, 1e-9);

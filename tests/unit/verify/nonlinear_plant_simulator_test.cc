@@ -9,6 +9,7 @@
 
 #include <gtest/gtest.h>
 
+#include "compiler/lti/dense_decompositions.h"
 #include "compiler/lti/numerical_error.h"
 #include "compiler/verify/largest_passing_step.h"
 #include "compiler/verify/plant_simulator.h"
@@ -48,7 +49,7 @@ Eigen::RowVectorXd Ackermann(const lti::StateSpace& sys, const std::vector<doubl
   for (double p : poles) phi = phi * (sys.A - p * Eigen::MatrixXd::Identity(n, n));
   Eigen::RowVectorXd last = Eigen::RowVectorXd::Zero(n);
   last(n - 1) = 1.0;
-  return last * ctrb.inverse() * phi;
+  return last * lti::LuInverse(ctrb) * phi;
 }
 
 TEST(NonlinearPlantSimulator, RestsAtTheOperatingPoint) {
@@ -99,7 +100,7 @@ TEST(NonlinearPlantSimulator, ClosedLoopSecondTracksWithFewSteps) {
   const Linearization lin = Linearize(1000.0);
   const Eigen::RowVectorXd K = Ackermann(lin.model, {-60.0, -70.0, -250.0});
   const Eigen::MatrixXd Acl = lin.model.A - lin.model.B * K;
-  const double dc = (-lin.model.C * Acl.inverse() * lin.model.B)(0, 0);
+  const double dc = (-lin.model.C * lti::LuInverse(Acl) * lin.model.B)(0, 0);
   const double kr = 1.0 / dc;
   const double T = 2e-4, step_mm = 1.0;
   NonlinearPlantSimulator plant(lin);
@@ -145,7 +146,7 @@ TEST(LargestPassingStep, NonlinearMaglevLoop) {
   const Linearization lin = Linearize(1000.0);
   const Eigen::RowVectorXd K = Ackermann(lin.model, {-60.0, -70.0, -250.0});
   const Eigen::MatrixXd Acl = lin.model.A - lin.model.B * K;
-  const double kr = 1.0 / (-lin.model.C * Acl.inverse() * lin.model.B)(0, 0);
+  const double kr = 1.0 / (-lin.model.C * lti::LuInverse(Acl) * lin.model.B)(0, 0);
   const int samples = 1000;  // 0.2 s at 5 kHz
   // The linear loop's response to a 1 mm step (it scales with the step).
   std::vector<double> linear_mm;
