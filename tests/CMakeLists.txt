@@ -12,8 +12,16 @@ foreach(dir IN LISTS unit_dirs)
       target_link_libraries(${stage}_unit_tests PRIVATE qlcc_${stage} GTest::gtest_main)
       target_compile_definitions(${stage}_unit_tests PRIVATE
         QLCC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-      gtest_discover_tests(${stage}_unit_tests DISCOVERY_TIMEOUT 60
-        PROPERTIES ENVIRONMENT "QLCC_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+      if(stage STREQUAL "report")
+        # The report tests read the sample compile (sample_report.h), made by
+        # the driver once per process: one ctest runs them all.
+        target_link_libraries(${stage}_unit_tests PRIVATE qlcc::driver)
+        add_test(NAME report.unit COMMAND ${stage}_unit_tests)
+        set_tests_properties(report.unit PROPERTIES ENVIRONMENT "QLCC_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+      else()
+        gtest_discover_tests(${stage}_unit_tests DISCOVERY_TIMEOUT 60
+          PROPERTIES ENVIRONMENT "QLCC_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+      endif()
     endif()
   endif()
 endforeach()

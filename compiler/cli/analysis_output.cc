@@ -9,6 +9,8 @@
 
 #include "compiler/lti/transfer_function.h"
 #include "compiler/qlc/stochastic_linearization.h"
+#include "compiler/report/report_document.h"
+#include "compiler/report/report_json.h"
 
 namespace qlcc::cli {
 
@@ -141,11 +143,14 @@ void AddDesignedLoop(const AnalyzedLoop& loop, OutputJson& j) {
   j["monte_carlo"] = nullptr;
   j["notes"] = OutputJson::array(
       {"the designed loop is sampled: its Monte Carlo counterpart is the simulation of the saturated "
-       "sampled loop for steps of both signs, under design.simulated and in qlcc compile's report "
-       "(verification)"});
-  // design::ToJson wraps its layout in {"design": ...} (design_controller.h).
-  const nlohmann::json dj = design::ToJson(d);
-  j["design"] = OutputJson(dj.contains("design") ? dj["design"] : dj);
+       "sampled loop for steps of both signs, under verification as in qlcc compile's report"});
+  // The design and its verification as the compile report writes them.
+  report::CompileResults results;
+  results.problem = &problem;
+  results.design = d;
+  const nlohmann::json doc = report::BuildReportDocument(results);
+  j["design"] = OutputJson(report::ReplaceNonFinite(doc["design"]));
+  j["verification"] = OutputJson(report::ReplaceNonFinite(doc["verification"]));
 }
 
 }  // namespace

@@ -80,7 +80,7 @@ FixedRow PlanRow(std::vector<FixedTerm> candidates, int out_frac, const FixedPoi
 
 // Equilibrium map x = M (r, y, v) of x = Ac x + Br r + By y + Bv v with
 // Cc x + Dr r + Dy y = v (least squares: the closed loop at rest, u = v).
-Eigen::MatrixXd EquilibriumMap(const design::DiscreteController& c) {
+Eigen::MatrixXd EquilibriumMap(const DiscreteController& c) {
   const int n = c.order();
   Eigen::MatrixXd lhs(n + 1, n);
   lhs.topRows(n) = Eigen::MatrixXd::Identity(n, n) - c.Ac;
@@ -124,7 +124,7 @@ double DequantizeSignal(int64_t raw, int frac_bits) {
   return std::ldexp(static_cast<double>(raw), -frac_bits);
 }
 
-FixedPointRealization DesignFixedPoint(const design::DiscreteController& c,
+FixedPointRealization DesignFixedPoint(const DiscreteController& c,
                                        const SignalRanges& ranges, Numeric numeric,
                                        const std::optional<Eigen::VectorXd>& observed_state_peaks,
                                        const FixedPointOptions& options) {
@@ -228,9 +228,9 @@ FixedPointRealization DesignFixedPoint(const design::DiscreteController& c,
 
 namespace qlcc::codegen {
 
-design::DiscreteController QuantizedCoefficients(const FixedPointRealization& fx,
-                                                 const design::DiscreteController& original) {
-  design::DiscreteController q = original;
+DiscreteController QuantizedCoefficients(const FixedPointRealization& fx,
+                                                 const DiscreteController& original) {
+  DiscreteController q = original;
   q.Ac.setZero();
   q.Br.setZero();
   q.By.setZero();
@@ -258,8 +258,8 @@ design::DiscreteController QuantizedCoefficients(const FixedPointRealization& fx
   return q;
 }
 
-design::DiscreteController Float32Coefficients(const design::DiscreteController& original) {
-  design::DiscreteController f = original;
+DiscreteController Float32Coefficients(const DiscreteController& original) {
+  DiscreteController f = original;
   auto round = [](double v) { return static_cast<double>(static_cast<float>(v)); };
   f.Ac = f.Ac.unaryExpr(round);
   f.Br = f.Br.unaryExpr(round);

@@ -47,7 +47,7 @@
 #include <Eigen/Dense>
 
 #include "compiler/codegen/signal_ranges.h"
-#include "compiler/design/discrete_controller.h"
+#include "compiler/controller/discrete_controller.h"
 #include "compiler/spec/spec.h"
 
 namespace qlcc::codegen {
@@ -102,7 +102,7 @@ struct FixedPointRealization {
 
 // Throws NumericalError when a state has no finite bound (a marginal mode and
 // no observed peaks), or when a bound is not finite.
-FixedPointRealization DesignFixedPoint(const design::DiscreteController& controller,
+FixedPointRealization DesignFixedPoint(const DiscreteController& controller,
                                        const SignalRanges& ranges, Numeric numeric,
                                        const std::optional<Eigen::VectorXd>& observed_state_peaks,
                                        const FixedPointOptions& options = {});
@@ -120,9 +120,9 @@ namespace qlcc::codegen {
 
 // The controller whose coefficients are those the fixed-point C multiplies
 // by (raw 2^-f; dropped terms 0), for the closed-loop poles.
-design::DiscreteController QuantizedCoefficients(const FixedPointRealization& fx,
-                                                 const design::DiscreteController& original);
+DiscreteController QuantizedCoefficients(const FixedPointRealization& fx,
+                                                 const DiscreteController& original);
 // The same controller with every coefficient rounded to float (float32 C).
-design::DiscreteController Float32Coefficients(const design::DiscreteController& original);
+DiscreteController Float32Coefficients(const DiscreteController& original);
 
 }  // namespace qlcc::codegen

@@ -1,6 +1,6 @@
 #pragma once
 // The floating-point step of the emitted C, in C++, in the arithmetic order
-// of design::ControllerUpdate (discrete_controller.h), which is the contract:
+// of ControllerUpdate (discrete_controller.h), which is the contract:
 //
 //   u  = ((0 + Cc[0] x[0] + ... + Cc[n-1] x[n-1]) + Dr r) + Dy y   (left to right)
 //   v  = min(max(u, u_min), u_max)
@@ -10,17 +10,17 @@
 // in the type T: float32 rounds every coefficient to float and computes in
 // float, as the emitted float C does (C99 with FLT_EVAL_METHOD 0, no
 // contraction under -std=c99). For T = double it is bit-identical to
-// design::ControllerUpdate (tested).
+// ControllerUpdate (tested).
 #include <vector>
 
-#include "compiler/design/discrete_controller.h"
+#include "compiler/controller/discrete_controller.h"
 
 namespace qlcc::codegen {
 
 template <typename T>
 class FloatStateSpaceStep {
  public:
-  explicit FloatStateSpaceStep(const design::DiscreteController& c)
+  explicit FloatStateSpaceStep(const DiscreteController& c)
       : n_(c.order()), u_min_(static_cast<T>(c.limits.min)), u_max_(static_cast<T>(c.limits.max)) {
     const auto n = static_cast<size_t>(n_);
     ac_.resize(n * n);

@@ -67,7 +67,7 @@ void CheckRangesFit(const Spec& spec, const SignalRanges& ranges, Numeric numeri
   check("r", ranges.r, std::string(kImpl) + (spec.implementation && spec.implementation->r_range ? "/r_range" : "/numeric"));
 }
 
-void CheckController(const design::DiscreteController& c, Diagnostics& diags) {
+void CheckController(const DiscreteController& c, Diagnostics& diags) {
   const int n = c.order();
   const bool shapes = c.Ac.cols() == n && c.Br.size() == n && c.By.size() == n && c.Bv.size() == n &&
                       c.Cc.size() == n && c.init_per_y.size() == n;
@@ -98,53 +98,10 @@ std::string CheckPrefix(const std::string& name) {
   return "";
 }
 
-nlohmann::json CodegenResult::ReportJson() const {
-  nlohmann::json j;
-  j["files"] = nlohmann::json::array();
-  for (const auto& [name, text] : files) j["files"].push_back(name);
-  j["numeric"] = view_model.value("numeric", "");
-  j["state_bytes"] = state_bytes;
-  if (view_model.is_object() && view_model.contains("macs")) {
-    j["macs_per_step"] = step_cost.macs;
-    j["stored_rows"] = step_cost.stored_rows;
-    j["step_cost"] = step_cost.ToJson();
-  }
-  if (target_size) j["target_size"] = target_size->ToJson();
-  if (loop) {
-    j["quantized_loop"] = {{"passed", loop->passed},
-                           {"worst_u_deviation", loop->worst_u_deviation},
-                           {"u_deviation_limit", loop->u_deviation_limit},
-                           {"worst_run", loop->worst_run},
-                           {"state_saturations", loop->state_saturations},
-                           {"poles_checked", loop->poles_checked},
-                           {"spectral_radius_quantized", loop->spectral_radius_quantized},
-                           {"spectral_radius_reference", loop->spectral_radius_reference}};
-  }
-  if (fixed_point) {
-    auto signal_json = [](const FixedSignal& s) {
-      return nlohmann::json{{"name", s.name}, {"bound", s.bound}, {"headroom", s.headroom},
-                            {"frac_bits", s.frac_bits}, {"bound_source", s.bound_source}};
-    };
-    nlohmann::json states = nlohmann::json::array();
-    for (const auto& s : fixed_point->states) states.push_back(signal_json(s));
-    // The inputs and the output with their bounds too, so the report lists
-    // every signal's format with the bound it was derived from.
-    const nlohmann::json signals = {signal_json(fixed_point->r), signal_json(fixed_point->y),
-                                    signal_json(fixed_point->u)};
-    j["fixed_point"] = {{"r_frac_bits", fixed_point->r.frac_bits},
-                        {"y_frac_bits", fixed_point->y.frac_bits},
-                        {"u_frac_bits", fixed_point->u.frac_bits},
-                        {"signals", signals},
-                        {"states", states},
-                        {"max_coefficient_error", fixed_point->max_coefficient_error}};
-  }
-  return j;
-}
-
 CodegenResult GenerateCode(const CodegenInput& input, const CodegenOptions& options) {
   CodegenResult result;
   Diagnostics& diags = result.diagnostics;
-  const design::DiscreteController& c = input.controller;
+  const DiscreteController& c = input.controller;
   if (!input.spec.implementation) {
     diags.Error("", "codegen-no-implementation", "the spec has no implementation block",
                 "add \"implementation\": {\"prefix\": ..., \"numeric\": ..., \"sample_time_s\": ...}");
@@ -174,15 +131,15 @@ CodegenResult GenerateCode(const CodegenInput& input, const CodegenOptions& opti
   // Re-verification and fixed-point design.
   try {
     // The float64 reference is the compiler's own update (design stage).
-    design::ControllerState reference;
+    ControllerState reference;
     Eigen::VectorXd peaks = Eigen::VectorXd::Zero(c.order());
     ControllerCallable reference_callable{
         [&](double y0) {
-          reference = design::InitControllerState(c, y0);
+          reference = InitControllerState(c, y0);
           peaks = peaks.cwiseMax(reference.x.cwiseAbs());
         },
         [&](double r, double y) {
-          const double v = design::ControllerUpdate(c, &reference, r, y).v;
+          const double v = ControllerUpdate(c, &reference, r, y).v;
           peaks = peaks.cwiseMax(reference.x.cwiseAbs());
           return v;
         }};

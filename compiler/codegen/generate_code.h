@@ -25,14 +25,14 @@
 #include "compiler/codegen/signal_ranges.h"
 #include "compiler/codegen/step_cost.h"
 #include "compiler/codegen/target_size.h"
-#include "compiler/design/discrete_controller.h"
+#include "compiler/controller/discrete_controller.h"
 #include "compiler/spec/diagnostic.h"
 #include "compiler/spec/spec.h"
 
 namespace qlcc::codegen {
 
 struct CodegenInput {
-  design::DiscreteController controller;
+  DiscreteController controller;
   // The spec: implementation (prefix, numeric, ranges), reference, specs.
   Spec spec;
   // The canonical spec text (e.g. the parsed JSON dumped with sorted keys);
@@ -73,9 +73,6 @@ struct CodegenResult {
   // Cortex-M4 sizes: set by the command line (MeasureCortexM4Size), which
   // compiles the emitted C; GenerateCode itself runs no tool.
   std::optional<TargetSize> target_size;
-  // numeric, files, state_bytes, macs_per_step, stored_rows, step_cost,
-  // target_size, loop and fixed-point figures
-  nlohmann::json ReportJson() const;
 };
 
 CodegenResult GenerateCode(const CodegenInput& input, const CodegenOptions& options = {});

@@ -1,7 +1,7 @@
 #pragma once
 // The declarative manifest of code generation: which template makes which
 // file, per realization and numeric type. Every architecture is lowered to
-// the state-space realization of design::DiscreteController today; a
+// the state-space realization of DiscreteController today; a
 // cascaded second-order-section realization for the tf architecture adds
 // rows with realization "sos" (and a view model builder), nothing else.
 #include <string>

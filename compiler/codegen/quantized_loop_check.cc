@@ -57,7 +57,7 @@ std::vector<LoopScenario> DefaultLoopScenarios(const Reference& reference, int s
           {"step of 1 % of the largest reference", 0.0, 0.01 * hi, steps}};
 }
 
-double ClosedLoopSpectralRadius(const DiscretePlant& p, const design::DiscreteController& c) {
+double ClosedLoopSpectralRadius(const DiscretePlant& p, const DiscreteController& c) {
   const Eigen::Index np = p.A.rows();
   const Eigen::Index nc = c.order();
   Eigen::MatrixXd A(np + nc, np + nc);
@@ -74,8 +74,8 @@ QuantizedLoopReport CheckQuantizedLoop(const ClosedLoopRunner& runner,
                                        const ControllerCallable& reference,
                                        const ControllerCallable& candidate,
                                        const std::function<int()>& state_saturations,
-                                       const design::DiscreteController& reference_coefficients,
-                                       const design::DiscreteController& quantized_coefficients,
+                                       const DiscreteController& reference_coefficients,
+                                       const DiscreteController& quantized_coefficients,
                                        const std::optional<DiscretePlant>& plant,
                                        const QuantizedLoopOptions& options) {
   QuantizedLoopReport report;

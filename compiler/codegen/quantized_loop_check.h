@@ -16,7 +16,7 @@
 #include <Eigen/Dense>
 
 #include "compiler/codegen/signal_ranges.h"
-#include "compiler/design/discrete_controller.h"
+#include "compiler/controller/discrete_controller.h"
 #include "compiler/spec/spec.h"
 
 namespace qlcc::codegen {
@@ -76,7 +76,7 @@ struct QuantizedLoopReport {
 };
 
 // Spectral radius of the unsaturated closed loop (v = u) of plant and controller.
-double ClosedLoopSpectralRadius(const DiscretePlant& plant, const design::DiscreteController& c);
+double ClosedLoopSpectralRadius(const DiscretePlant& plant, const DiscreteController& c);
 
 // Runs `reference` and `candidate` through the runner and compares their u;
 // checks the poles when a plant is given. `state_saturations` is read after
@@ -85,8 +85,8 @@ QuantizedLoopReport CheckQuantizedLoop(const ClosedLoopRunner& runner,
                                        const ControllerCallable& reference,
                                        const ControllerCallable& candidate,
                                        const std::function<int()>& state_saturations,
-                                       const design::DiscreteController& reference_coefficients,
-                                       const design::DiscreteController& quantized_coefficients,
+                                       const DiscreteController& reference_coefficients,
+                                       const DiscreteController& quantized_coefficients,
                                        const std::optional<DiscretePlant>& plant,
                                        const QuantizedLoopOptions& options = {});
 

@@ -85,7 +85,7 @@ void AddFloatModel(const ViewModelInput& in, json& m) {
   m["dy"] = FormatReal(c.Dy, in.numeric);
   m["u_min"] = FormatReal(c.limits.min, in.numeric);
   m["u_max"] = FormatReal(c.limits.max, in.numeric);
-  // The order of the terms is the arithmetic order of design::ControllerUpdate.
+  // The order of the terms is the arithmetic order of ControllerUpdate.
   json u_terms = json::array();
   for (int j = 0; j < n; ++j) {
     u_terms.push_back({{"coef", CoefficientExpression(in.prefix, "cc", 0, j)},

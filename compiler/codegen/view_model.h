@@ -12,13 +12,13 @@
 #include "compiler/codegen/fixed_point_format.h"
 #include "compiler/codegen/quantized_loop_check.h"
 #include "compiler/codegen/signal_ranges.h"
-#include "compiler/design/discrete_controller.h"
+#include "compiler/controller/discrete_controller.h"
 #include "compiler/spec/spec.h"
 
 namespace qlcc::codegen {
 
 struct ViewModelInput {
-  const design::DiscreteController* controller = nullptr;
+  const DiscreteController* controller = nullptr;
   std::string prefix;
   Numeric numeric = Numeric::kFloat64;
   std::string spec_name;

@@ -412,6 +412,7 @@ void DesignTfArchitecture(const Problem& problem, const std::vector<double>& ste
   const Spec& spec = problem.spec;
   if (!spec.controller.tf) {
     r->diagnostics.Error("/controller/tf", "missing", "the tf and fixed architectures need a controller tf");
+    r->failure = DesignFailureCode::kNoControllerTf;
     r->reason = "no controller tf";
     return;
   }
@@ -444,14 +445,14 @@ StepExistence CheckStepExistence(const Problem& problem) {
   ex.steps = DeclaredSteps(problem.spec.reference);
   ex.plant_dc_gain = qlc::DcGainValue(dc);
   // The exact-tracking domain (e_ss = 0, integral action, C0 = inf): P0 [lo, hi]
-  // (qlc/trackable_domain.h), reported as the largest steps tracked exactly.
+  // (qlc/trackable_domain.h).
   lti::DcGain integral_action;
   integral_action.infinite = true;
   integral_action.value = 1.0;
   integral_action.integrators = 1;
   const qlc::TrackableDomain domain = qlc::ComputeTrackableDomain(dc, integral_action, sat);
-  ex.largest_positive_step = domain.max;
-  ex.largest_negative_step = domain.min;
+  ex.exact_tracking_max = domain.max;
+  ex.exact_tracking_min = domain.min;
   for (double r0 : ex.steps) {
     ex.steady_state_inputs.push_back(dc.infinite ? 0.0 : (dc.value == 0.0 ? r0 * kInf : r0 / dc.value));
   }
@@ -460,7 +461,7 @@ StepExistence CheckStepExistence(const Problem& problem) {
   // the analysis uses too (qlc::CheckControllerExistence): with the allowed
   // steady-state error e_ss* a controller without integral action may leave
   // the error e_ss* r0, so steps up to hi P0 / (1 - e_ss*) exist, beyond the
-  // exact-tracking domain hi P0 (issue 4: tf-e513, 1.5 <= 1.538, was refused).
+  // exact-tracking domain hi P0.
   const std::optional<double>& spec_error = problem.spec.specs.steady_state_error;
   const bool error_given = spec_error && *spec_error >= 0.0 && *spec_error < 1.0;
   qlc::ExistenceOptions eo;
@@ -469,7 +470,9 @@ StepExistence CheckStepExistence(const Problem& problem) {
   const double step_min = *std::min_element(ex.steps.begin(), ex.steps.end());
   const qlc::Existence e = qlc::CheckControllerExistence(dc, sat, std::max(step_max, 0.0),
                                                          std::min(step_min, 0.0), eo);
-  if (error_given) ex.existence_bound = e.max_step;
+  ex.steady_state_error = eo.steady_state_error;
+  ex.largest_positive_step = e.max_step;
+  ex.largest_negative_step = e.min_step;
   ex.exists = e.exists;
   if (!ex.exists) {
     const bool max_fails = e.violated != "min";
@@ -510,10 +513,12 @@ DesignResult DesignController(const Problem& problem, const DesignOptions& optio
     r.diagnostics.Error("/reference", "design-needs-steps",
                         "the servo and ADRC designs are specified by step references",
                         "declare a step reference");
+    r.failure = DesignFailureCode::kNoStepReference;
     r.reason = "no step reference";
     return r;
   }
   if (!r.existence.exists) {
+    r.failure = DesignFailureCode::kInfeasible;
     r.reason = r.existence.reason;
     r.diagnostics.Error("/reference", "infeasible", r.existence.reason,
                         "reduce the step or widen the limits");
@@ -522,12 +527,14 @@ DesignResult DesignController(const Problem& problem, const DesignOptions& optio
   if (!spec.implementation || !(spec.implementation->sample_time_s > 0.0)) {
     r.diagnostics.Error("/implementation/sample_time_s", "missing",
                         "the design is made in discrete time and needs a sample time");
+    r.failure = DesignFailureCode::kNoSampleTime;
     r.reason = "no sample time";
     return r;
   }
   if (!spec.specs.settling_time_s && !spec.specs.rise_time_s) {
     r.diagnostics.Error("/specs", "missing",
                         "a settling or rise time is needed to choose the closed-loop speed");
+    r.failure = DesignFailureCode::kNoTimeSpec;
     r.reason = "no time spec";
     return r;
   }
@@ -541,6 +548,7 @@ DesignResult DesignController(const Problem& problem, const DesignOptions& optio
                         "plant of order 1 or more",
                         "model the actuator or sensor lag (e.g. den [tau, 1]), or use the \"tf\" "
                         "or \"fixed\" architecture");
+    r.failure = DesignFailureCode::kStaticPlant;
     r.reason = "static plant";
     return r;
   }
@@ -575,171 +583,28 @@ DesignResult DesignController(const Problem& problem, const DesignOptions& optio
     }
   } catch (const NumericalError& e) {
     r.diagnostics.Error("/controller", "numerical", e.what(), e.hint());
+    r.failure = DesignFailureCode::kNumerical;
     r.reason = e.what();
     r.feasible = false;
   }
+  if (!r.feasible && r.failure == DesignFailureCode::kNone)
+    r.failure = r.controller ? DesignFailureCode::kMissesSpecs : DesignFailureCode::kNoAdmissibleDesign;
   if (!r.feasible && !r.reason.empty()) {
     r.diagnostics.Error("/specs", "design-failed", r.reason);
   }
   return r;
 }
 
-// ---------------------------------------------------------------------------
-// JSON.
-
-namespace {
-
-nlohmann::json Num(double x) {
-  if (!std::isfinite(x)) return nullptr;
-  return x;
-}
-
-nlohmann::json Vec(const Eigen::Ref<const Eigen::VectorXd>& v) {
-  nlohmann::json a = nlohmann::json::array();
-  for (Eigen::Index i = 0; i < v.size(); ++i) a.push_back(Num(v(i)));
-  return a;
-}
-
-nlohmann::json Complex(const Eigen::VectorXcd& v) {
-  nlohmann::json a = nlohmann::json::array();
-  for (Eigen::Index i = 0; i < v.size(); ++i) a.push_back({Num(v(i).real()), Num(v(i).imag())});
-  return a;
-}
-
-nlohmann::json Mat(const Eigen::MatrixXd& m) {
-  nlohmann::json a = nlohmann::json::array();
-  for (Eigen::Index i = 0; i < m.rows(); ++i) a.push_back(Vec(m.row(i).transpose()));
-  return a;
-}
-
-}  // namespace
-
-nlohmann::json ToJson(const DesignResult& r) {
-  nlohmann::json d;
-  d["architecture"] = ArchitectureKeyword(r.architecture);
-  d["intent"] = r.intent;
-  d["feasible"] = r.feasible;
-  d["reason"] = r.reason;
-  const StepExistence& ex = r.existence;
-  d["existence"] = {{"exists", ex.exists},
-                    {"steps", ex.steps},
-                    {"steady_state_inputs", ex.steady_state_inputs},
-                    {"largest_trackable_step",
-                     {{"positive", Num(ex.largest_positive_step)},
-                      {"negative", Num(ex.largest_negative_step)}}},
-                    {"existence_bound", ex.existence_bound ? Num(*ex.existence_bound) : nullptr},
-                    {"plant_dc_gain", Num(ex.plant_dc_gain)}};
-  if (r.adjoint_bandwidth) {
-    d["adjoint_bandwidth"] = {{"omega_a", r.adjoint_bandwidth->omega_a},
-                              {"zeta", r.adjoint_bandwidth->zeta},
-                              {"wn", r.adjoint_bandwidth->wn},
-                              {"binding", r.adjoint_bandwidth->binding}};
-    d["reference_class"] = {{"sigma_r", r.reference_class.sigma},
-                            {"bandwidth", r.reference_class.bandwidth}};
-    d["pole_selection"] = {{"zeta", r.pair.zeta},
-                           {"wn", r.pair.wn},
-                           {"wn_from", r.pair.wn_from},
-                           {"far_pole_ratio", r.far_pole_ratio},
-                           {"observer_ratio", r.observer_ratio}};
+bool IsSpecFailure(DesignFailureCode code) {
+  switch (code) {
+    case DesignFailureCode::kNoStepReference:
+    case DesignFailureCode::kNoSampleTime:
+    case DesignFailureCode::kNoTimeSpec:
+    case DesignFailureCode::kNoControllerTf:
+      return true;
+    default:
+      return false;
   }
-  d["search"] = {{"speed", Num(r.speed)},
-                 {"speed_meaning", r.speed_meaning},
-                 {"limiting_constraint", r.limiting_constraint},
-                 {"evaluations", r.evaluations},
-                 {"effort_margin", r.effort_margin},
-                 {"n_min", r.n_min}};
-  if (r.servo) {
-    const ServoDesign& s = *r.servo;
-    d["servo"] = {{"K", Vec(s.K.transpose())},
-                  {"k_i", s.k_i},
-                  {"L", Vec(s.L)},
-                  {"k_aw", s.k_aw},
-                  {"observer_form", "current"},
-                  {"poles_s", Complex(s.poles_s)},
-                  {"poles_z", Complex(s.poles_z)},
-                  {"achieved_poles_z", Complex(s.achieved_poles_z)},
-                  {"observer_poles_s", Complex(s.observer_poles_s)},
-                  {"observer_poles_z", Complex(s.observer_poles_z)},
-                  {"achieved_observer_poles_z", Complex(s.achieved_observer_poles_z)},
-                  {"gain_boost", r.gain_boost}};
-  }
-  if (r.adrc) {
-    const AdrcDesign& a = *r.adrc;
-    d["adrc"] = {{"b0", a.b0},
-                 {"wc", a.wc},
-                 {"wo", a.wo},
-                 {"observer_bandwidth_ratio", a.observer_bandwidth_ratio},
-                 {"k", Vec(a.k)},
-                 {"l_continuous", Vec(a.l_continuous)},
-                 {"L", Vec(a.L)},
-                 {"observer_form", "current"},
-                 {"closed_loop_poles_s", Complex(a.closed_loop_poles_s)},
-                 {"closed_loop_poles_z", Complex(a.closed_loop_poles_z)}};
-  }
-  if (r.tf) {
-    d["tf"] = ToJson(*r.tf);
-    // The chosen gain in the report's gain table (report.schema.json
-    // design.gains); the closest gain of a failed design under its own name.
-    if (r.tf->gain_designed && std::isfinite(r.tf->K) && r.tf->K > 0.0)
-      d["gains"] = {{r.tf->closest ? "K_closest" : "K", r.tf->K}};
-  }
-  if (r.quasilinear) {
-    const SampledQuasilinearResult& q = *r.quasilinear;
-    nlohmann::json sols = nlohmann::json::array();
-    for (const auto& s : q.solutions) {
-      sols.push_back({{"N", s.N}, {"mu_u", Num(s.mu_u)}, {"sigma_u", Num(s.sigma_u)},
-                      {"sigma_e", Num(s.sigma_e)}});
-    }
-    d["quasilinear"] = {{"N", q.principal.N},
-                        {"mu_u", Num(q.principal.mu_u)},
-                        {"sigma_u", Num(q.principal.sigma_u)},
-                        {"sigma_e", Num(q.principal.sigma_e)},
-                        {"sigma_u_linear", Num(q.sigma_u_linear)},
-                        {"sigma_u_bound", Num(q.sigma_u_bound)},
-                        {"solutions", sols}};
-  }
-  if (r.controller) {
-    const DiscreteController& c = *r.controller;
-    d["controller"] = {{"order", c.order()},
-                       {"sample_time", c.sample_time},
-                       {"Ac", Mat(c.Ac)},
-                       {"Br", Vec(c.Br)},
-                       {"By", Vec(c.By)},
-                       {"Bv", Vec(c.Bv)},
-                       {"Cc", Vec(c.Cc.transpose())},
-                       {"Dr", c.Dr},
-                       {"Dy", c.Dy},
-                       {"init_per_y", Vec(c.init_per_y)},
-                       {"state_names", c.state_names},
-                       {"limits", {c.limits.min, c.limits.max}}};
-  }
-  if (r.verification) {
-    const verify::Verification& v = *r.verification;
-    d["margins"] = {{"phase_margin_deg", Num(v.sampled_loop.phase_margin_deg)},
-                    {"gain_margin_db", Num(v.sampled_loop.gain_margin_db)},
-                    {"lower_gain_margin_db", Num(v.sampled_loop.lower_gain_margin_db)},
-                    {"modulus_margin", Num(v.sampled_loop.modulus_margin)},
-                    {"max_pole_modulus", Num(v.sampled_loop.max_pole_modulus)}};
-    double max_abs_u = 0, min_u = kInf, max_u = -kInf, usage = 0, sat = 0, os = 0, ts = 0, tr = 0,
-           ess = 0;
-    for (const auto& run : v.runs) {
-      max_abs_u = std::max(max_abs_u, run.effort.max_abs_u);
-      min_u = std::min(min_u, run.effort.min_u);
-      max_u = std::max(max_u, run.effort.max_u);
-      usage = std::max(usage, run.effort.limit_usage);
-      sat = std::max(sat, run.effort.saturated_fraction);
-      os = std::max(os, run.response.overshoot_pct);
-      ts = std::max(ts, run.response.settling_time_s);
-      tr = std::max(tr, run.response.rise_time_s);
-      ess = std::max(ess, run.response.steady_state_error);
-    }
-    d["simulated"] = {{"max_abs_u", Num(max_abs_u)}, {"min_u", Num(min_u)},
-                      {"max_u", Num(max_u)},         {"limit_usage", Num(usage)},
-                      {"saturated_fraction", sat},   {"overshoot_pct", Num(os)},
-                      {"settling_time_s", Num(ts)},  {"rise_time_s", Num(tr)},
-                      {"steady_state_error", Num(ess)}, {"meets_specs", v.meets_specs}};
-  }
-  return nlohmann::json{{"design", d}};
 }
 
 }  // namespace qlcc::design

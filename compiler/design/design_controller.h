@@ -23,43 +23,13 @@
 //      slow); none: the specs' own poles (scale 1), reported as failing.
 //      `tf` and `fixed`: DesignTfGain / AnalyzeFixedController (tf_gain_design.h).
 //   4. the verification of the chosen design (compiler/verify).
-//
-// ToJson layout, under the key "design" (numbers as doubles, complex numbers
-// as [re, im], null for undefined):
-//   { "architecture": "servo" | "adrc", "intent": "inactive" | "boost",
-//     "feasible": bool, "reason": string,
-//     "existence": { "exists", "steps": [..], "steady_state_inputs": [..],
-//                    "largest_trackable_step": {"positive", "negative"},
-//                    "existence_bound": number|null, "plant_dc_gain" },
-//     "adjoint_bandwidth": { "omega_a", "zeta", "wn", "binding" },
-//     "reference_class": { "sigma_r", "bandwidth" },
-//     "pole_selection": { "zeta", "wn", "wn_from", "far_pole_ratio",
-//                         "observer_ratio" },
-//     "search": { "speed", "speed_meaning", "limiting_constraint", "evaluations",
-//                 "effort_margin", "n_min" },
-//     "servo": { "K": [..], "k_i", "L": [..], "k_aw", "observer_form": "current",
-//                "poles_s", "poles_z", "achieved_poles_z", "observer_poles_s",
-//                "observer_poles_z", "achieved_observer_poles_z", "gain_boost" },   (servo only)
-//     "adrc": { "b0", "wc", "wo", "observer_bandwidth_ratio", "k": [..],
-//               "l_continuous": [..], "L": [..], "observer_form": "current",
-//               "closed_loop_poles_s", "closed_loop_poles_z" },                      (adrc only)
-//     "quasilinear": { "N", "mu_u", "sigma_u", "sigma_e", "sigma_u_linear",
-//                      "sigma_u_bound", "solutions": [{"N","mu_u","sigma_u","sigma_e"}] },
-//     "controller": { "order", "sample_time", "Ac", "Br", "By", "Bv", "Cc", "Dr", "Dy",
-//                     "init_per_y", "state_names", "limits": [lo, hi] },
-//     "margins": { "phase_margin_deg", "gain_margin_db", "lower_gain_margin_db",
-//                  "modulus_margin", "max_pole_modulus" },
-//     "simulated": { "max_abs_u", "min_u", "max_u", "limit_usage", "saturated_fraction",
-//                    "overshoot_pct", "settling_time_s", "rise_time_s",
-//                    "steady_state_error", "meets_specs" } }
+
 #include <optional>
 #include <string>
 #include <vector>
 
-#include <nlohmann/json.hpp>
-
 #include "compiler/design/adrc_design.h"
-#include "compiler/design/discrete_controller.h"
+#include "compiler/controller/discrete_controller.h"
 #include "compiler/design/pole_selection.h"
 #include "compiler/design/sampled_quasilinear_gain.h"
 #include "compiler/design/servo_design.h"
@@ -84,12 +54,18 @@ struct StepExistence {
   bool exists = true;
   std::vector<double> steps;               // declared steps (both signs)
   std::vector<double> steady_state_inputs; // r0 / P0 (0 with a free integrator)
-  // The exact-tracking domain (e_ss = 0, a controller with integral action):
-  double largest_positive_step = 0.0;      // hi P0 (P0 > 0) or lo P0 (P0 < 0); inf with P0 = inf
-  double largest_negative_step = 0.0;      // lo P0 (P0 > 0) ...; -inf with P0 = inf
-  // With a steady-state error spec: hi P0 / (1 - e_ss*) (section 3), the
-  // largest step the verdict `exists` admits.
-  std::optional<double> existence_bound;
+  // The exact-tracking domain (e_ss = 0, a controller with integral action,
+  // C0 = inf): P0 [lo, hi] for P0 > 0 (P0 [hi, lo] for P0 < 0), unbounded
+  // with P0 = inf.
+  double exact_tracking_max = 0.0;
+  double exact_tracking_min = 0.0;
+  // Section 3's bound with the spec's allowed steady-state error e_ss* (0
+  // without a steady-state spec): the largest steps of each sign for which a
+  // controller exists, hi P0 / (1 - e_ss*) and lo P0 / (1 - e_ss*) for P0 > 0.
+  // The same figure `qlcc check` reports as the largest trackable step.
+  double largest_positive_step = 0.0;
+  double largest_negative_step = 0.0;
+  double steady_state_error = 0.0;         // the e_ss* of the bound
   double plant_dc_gain = 0.0;              // P0 (+-inf for a free integrator)
   std::string reason;
 };
@@ -100,8 +76,26 @@ struct StepExistence {
 // negative steps; beside it the exact-tracking domain P0 [lo, hi].
 StepExistence CheckStepExistence(const Problem& problem);
 
+// Why the design stage gave no design, or one that misses a spec.
+enum class DesignFailureCode {
+  kNone,
+  kNoStepReference,     // the servo, ADRC and tf designs are specified by steps
+  kNoSampleTime,        // the design is made in discrete time
+  kNoTimeSpec,          // a settling or rise time sets the closed-loop speed
+  kNoControllerTf,      // tf and fixed need the controller's transfer function
+  kStaticPlant,         // no dynamics to place poles of
+  kInfeasible,          // no controller exists (qlc-theory.md section 3)
+  kNoAdmissibleDesign,  // the search found no design inside its constraints
+  kMissesSpecs,         // the chosen design misses a spec in simulation
+  kNumerical,           // a numerical failure of a part the design calls
+};
+// True for the codes that say the spec cannot be designed as written (the
+// command line's usage error), not that the problem is infeasible.
+bool IsSpecFailure(DesignFailureCode code);
+
 struct DesignResult {
   bool feasible = false;     // a design was produced and meets every spec in simulation
+  DesignFailureCode failure = DesignFailureCode::kNone;
   std::string reason;        // why not, or "" when feasible
   Diagnostics diagnostics;
   Architecture architecture = Architecture::kServo;
@@ -129,7 +123,5 @@ struct DesignResult {
 };
 
 DesignResult DesignController(const Problem& problem, const DesignOptions& options = {});
-
-nlohmann::json ToJson(const DesignResult& result);
 
 }  // namespace qlcc::design

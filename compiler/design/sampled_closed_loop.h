@@ -12,7 +12,7 @@
 //
 // Sampled: the plant enters as its exact ZOH sampling (A_p = Ad, B_p = Bd), so
 // the model is exact at the sampling instants for a piecewise-constant r.
-#include "compiler/design/discrete_controller.h"
+#include "compiler/controller/discrete_controller.h"
 #include "compiler/lti/discretize.h"
 #include "compiler/lti/state_space.h"
 

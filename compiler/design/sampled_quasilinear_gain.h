@@ -19,7 +19,7 @@
 // there (N = F_N -> 0).
 #include <vector>
 
-#include "compiler/design/discrete_controller.h"
+#include "compiler/controller/discrete_controller.h"
 #include "compiler/lti/discretize.h"
 #include "compiler/lti/transfer_function.h"
 #include "compiler/spec/spec.h"

@@ -39,7 +39,7 @@
 
 #include <Eigen/Dense>
 
-#include "compiler/design/discrete_controller.h"
+#include "compiler/controller/discrete_controller.h"
 #include "compiler/lti/discretize.h"
 #include "compiler/lti/state_space.h"
 #include "compiler/spec/spec.h"

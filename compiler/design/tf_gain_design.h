@@ -31,7 +31,7 @@
 //                          S-poles lie in the region of the prototype:
 //                          Re s <= -zeta wn and damping >= zeta;
 //       truncation         I0(K) = sigma_r / (|1/(K C0) + P0| alpha) < max_truncation_indicator
-//                          (0.4: amplitude truncation small);
+//                          (qlc::kTruncationLevel: amplitude truncation small);
 //       steady_state_error the static error |1 / (1 + K C0 P0)| <= e_ss*
 //                          (the tracking-error locus of a step; 0 with an
 //                          integrator) and every step's steady-state input
@@ -80,13 +80,13 @@
 #include <vector>
 
 #include <Eigen/Dense>
-#include <nlohmann/json.hpp>
 
 #include "compiler/design/prefilter.h"
 #include "compiler/design/tf_realization.h"
 #include "compiler/lti/transfer_function.h"
 #include "compiler/qlc/adjoint_bandwidth.h"
 #include "compiler/qlc/quasilinear_gain.h"
+#include "compiler/qlc/root_locus.h"
 #include "compiler/spec/spec.h"
 #include "compiler/verify/spec_miss.h"
 #include "compiler/verify/verify_design.h"
@@ -153,7 +153,7 @@ struct TfGainDesignOptions {
   int refine_iterations = 40;         // bisection steps of the cheap constraints
   int refine_iterations_simulated = 14;  // of the simulated ones
   PrefilterOptions prefilter;
-  double max_truncation_indicator = 0.4;
+  double max_truncation_indicator = qlc::kTruncationLevel;
   double choice_margin = 1.25;        // K = upper / choice_margin (>= lower)
   int closest_refine_evaluations = 12;  // golden-section steps of the closest gain (step 6)
   // Verification of the final design (require_unsaturated, effort_margin).
@@ -217,11 +217,6 @@ TfGainDesign AnalyzeFixedController(const lti::TransferFunction& plant,
                                     const Saturation& saturation, const std::vector<double>& steps,
                                     const PerformanceSpecs& specs, double sample_time,
                                     const TfGainDesignOptions& options = {});
-
-// The report's view (under design.tf): every field above; complex numbers as
-// [re, im], intervals as [lower, upper], infinite or NaN numbers as null; the
-// controller's and the pre-filter's second-order sections under "sos".
-nlohmann::json ToJson(const TfGainDesign& design);
 
 // Intersection of two sorted lists of disjoint intervals.
 std::vector<KInterval> IntersectIntervals(const std::vector<KInterval>& a,

@@ -45,7 +45,7 @@
 
 #include <Eigen/Dense>
 
-#include "compiler/design/discrete_controller.h"
+#include "compiler/controller/discrete_controller.h"
 #include "compiler/lti/discretize.h"
 #include "compiler/lti/state_space.h"
 #include "compiler/lti/transfer_function.h"

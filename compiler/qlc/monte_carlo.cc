@@ -96,9 +96,11 @@ struct Moments {
   }
 };
 
-MonteCarloEstimate BatchEstimate(const std::vector<double>& per_batch, double pooled) {
+}  // namespace
+
+MonteCarloEstimate BatchMeansEstimate(const std::vector<double>& per_batch, double overall) {
   MonteCarloEstimate est;
-  est.mean = pooled;
+  est.mean = overall;
   const int b = static_cast<int>(per_batch.size());
   if (b < 2) {
     est.half_width_95 = std::numeric_limits<double>::infinity();
@@ -113,8 +115,6 @@ MonteCarloEstimate BatchEstimate(const std::vector<double>& per_batch, double po
   est.half_width_95 = StudentT975(b - 1) * std::sqrt(var / b);
   return est;
 }
-
-}  // namespace
 
 MonteCarloResult SimulateSaturatedLoop(const lti::TransferFunction& plant,
                                        const lti::TransferFunction& controller,
@@ -328,10 +328,10 @@ MonteCarloResult SimulateSaturatedLoop(const lti::TransferFunction& plant,
   auto pooled_sd = [ms](const Moments& s) {
     return std::sqrt(std::max(0.0, (s.sum_sq - s.sum * s.sum / ms) / (ms - 1.0)));
   };
-  result.sigma_u = BatchEstimate(batch_sigma_u, pooled_sd(total_u));
-  result.sigma_e = BatchEstimate(batch_sigma_e, pooled_sd(total_e));
-  result.mu_u = BatchEstimate(batch_mu_u, shift_u + total_u.sum / ms);
-  result.mu_e = BatchEstimate(batch_mu_e, shift_e + total_e.sum / ms);
+  result.sigma_u = BatchMeansEstimate(batch_sigma_u, pooled_sd(total_u));
+  result.sigma_e = BatchMeansEstimate(batch_sigma_e, pooled_sd(total_e));
+  result.mu_u = BatchMeansEstimate(batch_mu_u, shift_u + total_u.sum / ms);
+  result.mu_e = BatchMeansEstimate(batch_mu_e, shift_e + total_e.sum / ms);
   result.saturated_fraction = static_cast<double>(saturated) / ms;
   result.N_effective = 1.0 - result.saturated_fraction;
   result.samples = samples;

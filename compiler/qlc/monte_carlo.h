@@ -34,6 +34,13 @@ struct MonteCarloEstimate {
   double half_width_95 = 0.0;  // 95 % confidence half-width from batch means
 };
 
+// The estimate of a statistic from batches of one run: `overall` over the
+// whole run, and the 95 % half-width from the spread of the per-batch values
+// (batch means: the batches are long against the correlation time, so they
+// are close to independent; Student's t with batches - 1 degrees of freedom).
+// Fewer than two batches give an infinite half-width.
+MonteCarloEstimate BatchMeansEstimate(const std::vector<double>& per_batch, double overall);
+
 struct MonteCarloResult {
   MonteCarloEstimate sigma_u, mu_u, sigma_e, mu_e;
   double saturated_fraction = 0.0;  // fraction of samples with u outside [lo, hi]

@@ -26,11 +26,16 @@
 
 namespace qlcc::qlc {
 
+// The amplitude truncation indicator I0 below which truncation is small
+// (qlc-theory.md section 5): the level of the truncation point K0, of the
+// tf design's truncation constraint and of the reports' reading of I0.
+inline constexpr double kTruncationLevel = 0.4;
+
 struct RootLocusOptions {
   int gains = 200;          // log-spaced K
   double gain_min = 0.0;    // 0: 1e-3 times the gain where the locus is stable first (or 1e-3)
   double gain_max = 0.0;    // 0: 1e3 times gain_min's decade span (gain_min * 1e6)
-  double truncation_level = 0.4;
+  double truncation_level = kTruncationLevel;
   // Termination search over effective gains up to this factor times gain_max.
   double effective_gain_span = 1e3;
   QuasilinearGainOptions gain = {.grid_points = 24};

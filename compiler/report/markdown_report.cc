@@ -7,6 +7,7 @@
 
 #include <fmt/format.h>
 
+#include "compiler/qlc/root_locus.h"
 #include "compiler/report/format_number.h"
 #include "compiler/report/report_json.h"
 
@@ -129,6 +130,37 @@ class Writer {
     for (std::size_t i = 0; i < cells.size(); ++i) out_ << " --- |";
     out_ << "\n";
   }
+  // Every spec check of every run, named with its step.
+  struct Check {
+    std::string name;
+    const json* check;
+    json value;  // the run's figure of the check's metric
+  };
+  static std::vector<Check> Checks(const json& verification) {
+    std::vector<Check> out;
+    const json& runs = Get(verification, "runs");
+    if (!runs.is_array()) return out;
+    for (const json& r : runs) {
+      const json& cs = Get(r, "checks");
+      if (!cs.is_array()) continue;
+      const std::string step = r.contains("step") ? " (r0 = " + r["step"].dump() + ")" : "";
+      for (const json& c : cs) {
+        const json& metric = Get(c, "metric");
+        out.push_back({Text(metric) + step, &c, metric.is_string() ? Get(r, metric.get<std::string>().c_str()) : json()});
+      }
+    }
+    return out;
+  }
+  // The quasilinear solution the design uses, or null.
+  const json& SelectedSolution() const {
+    static const json null_value;
+    const json& q = Get(r_, "quasilinear");
+    const json& sols = Get(q, "solutions");
+    auto s = ReadNumber(q, "selected");
+    if (!sols.is_array() || !s || *s < 0 || *s >= static_cast<double>(sols.size())) return null_value;
+    return sols[static_cast<std::size_t>(*s)];
+  }
+
   void Plot(const std::string& file) {
     const json& plots = Get(r_, "plots");
     if (!plots.is_array()) return;
@@ -154,21 +186,19 @@ class Writer {
       out_ << "\n";
       return;
     }
-    const json& existence = Get(r_, "existence");
     if (Get(v, "exists") == false) {
-      out_ << "\n> **No controller exists**: the largest step r0* = " << Num(existence, "r0_max")
-           << " exceeds hi P0 / (1 - e_ss*) = " << Num(existence, "bound") << " (" << Theory(3) << ").\n";
+      out_ << "\n> **No controller exists**: the largest step r0* = " << Num(At(r_, "/spec/reference/step_max"))
+           << " exceeds hi P0 / (1 - e_ss*) = " << Num(At(r_, "/existence/largest_trackable_step/positive")) << " ("
+           << Theory(3) << ").\n";
       return;
     }
     if (Get(v, "meets_specs") == false) {
       out_ << "\n> **The design does not meet the specs** in simulation of the saturated loop:";
-      const json& checks = At(r_, "/verification/checks");
       std::string failed;
-      if (checks.is_array())
-        for (const json& c : checks)
-          if (Get(c, "met") == false)
-            failed += fmt::format("{}{} = {} (required {})", failed.empty() ? " " : "; ",
-                                  Text(Get(c, "name")), Num(c, "value"), Num(c, "required"));
+      for (const Check& c : Checks(Get(r_, "verification")))
+        if (Get(*c.check, "met") == false)
+          failed += fmt::format("{}{} = {} (required {})", failed.empty() ? " " : "; ", c.name, Num(c.value),
+                                Num(*c.check, "limit"));
       const json& failures = At(r_, "/verification/failures");
       if (failed.empty() && failures.is_array())
         for (const json& f : failures) failed += (failed.empty() ? " " : "; ") + Text(f);
@@ -269,17 +299,20 @@ class Writer {
          << "    (1/C0 + P0) lo < r0 < (1/C0 + P0) hi\n\n"
          << "Existence: a controller meeting r0 <= r0* and e_ss <= e_ss* exists iff\n\n"
          << "    r0* <= hi P0 / (1 - e_ss*)\n\n";
+    const json& sat = At(r_, "/spec/saturation");
+    const json& ref = At(r_, "/spec/reference");
+    const json& largest = Get(e, "largest_trackable_step");
     Header({"quantity", "value"});
-    Row({"P0 (plant DC gain)", Num(e, "P0")});
-    if (e.contains("C0")) Row({"C0 (controller DC gain)", Num(e, "C0")});
-    Row({"limits [lo, hi]", fmt::format("[{}, {}]", Num(e, "lo"), Num(e, "hi"))});
+    Row({"P0 (plant DC gain)", Num(At(r_, "/plant/dc_gain"))});
+    Row({"C0 (controller DC gain)", Num(e, "C0")});
+    Row({"limits [lo, hi]", fmt::format("[{}, {}]", Num(sat, "min"), Num(sat, "max"))});
     const json& dom = Get(e, "trackable_domain");
     if (dom.is_object()) Row({"trackable domain", fmt::format("({}, {})", Num(dom, "lo"), Num(dom, "hi"))});
-    Row({"r0* (largest step)", Num(e, "r0_max")});
-    if (e.contains("r0_min")) Row({"most negative step", Num(e, "r0_min")});
-    Row({"e_ss* (relative)", Num(e, "e_ss_max")});
-    Row({"hi P0 / (1 - e_ss*)", Num(e, "bound")});
-    if (e.contains("bound_negative")) Row({"lo P0 / (1 - e_ss*)", Num(e, "bound_negative")});
+    Row({"r0* (largest step)", Num(ref, "step_max")});
+    Row({"most negative step", Num(ref, "step_min")});
+    Row({"e_ss* (relative)", Num(e, "steady_state_error")});
+    Row({"hi P0 / (1 - e_ss*)", Num(largest, "positive")});
+    Row({"lo P0 / (1 - e_ss*)", Num(largest, "negative")});
     Row({"controller exists", YesNo(Get(e, "exists"))});
     if (Get(e, "reason").is_string()) out_ << "\n" << Text(Get(e, "reason")) << "\n";
   }
@@ -326,7 +359,10 @@ class Writer {
       if (q.contains("srs")) out_ << "SRS = sigma_e / sigma_r = " << Num(q, "srs") << "; ";
       if (q.contains("truncation_indicator")) {
         auto i0 = ReadNumber(q, "truncation_indicator");
-        out_ << "I0 = " << Num(i0) << (i0 && *i0 < 0.4 ? " (< 0.4: small truncation)" : " (>= 0.4: truncation not small)");
+        const std::string level = FormatNumber(qlc::kTruncationLevel);
+        out_ << "I0 = " << Num(i0)
+             << (i0 && *i0 < qlc::kTruncationLevel ? " (< " + level + ": small truncation)"
+                                                   : " (>= " + level + ": truncation not small)");
       }
       out_ << ".\n";
     }
@@ -354,7 +390,8 @@ class Writer {
         for (const json& x : p) plots = plots || Get(x, "file") == f;
     if (!rl.is_object() && !plots) return NotApplicable("the loop has no gain parameter K to sweep");
     out_ << "S-poles: roots of 1 + K_e G_C G_P = 0 with K_e = K N(K); the locus ends at the termination gain K_e*\n"
-         << "(infinite: it reaches the zeros), and amplitude truncation sets in at K0 = min{K : I0(K) = 0.4} ("
+         << "(infinite: it reaches the zeros), and amplitude truncation sets in at K0 = min{K : I0(K) = "
+         << FormatNumber(qlc::kTruncationLevel) << "} ("
          << Theory(5) << ").\n\n";
     if (rl.is_object()) {
       Header({"quantity", "value"});
@@ -411,8 +448,8 @@ class Writer {
     out_ << "Architecture **" << arch << "**";
     if (Get(d, "intent").is_string()) out_ << ", intent **" << Text(Get(d, "intent")) << "**";
     out_ << " (" << Theory(section) << ").";
-    if (d.contains("N")) out_ << " Quasilinear gain used: N = " << Num(d, "N") << ".";
-    if (d.contains("sample_time_s")) out_ << " Sample time " << Num(d, "sample_time_s") << " s.";
+    if (const json& used = SelectedSolution(); used.is_object()) out_ << " Quasilinear gain used: N = " << Num(used, "N") << ".";
+    if (const json& ts = At(d, "/controller/sample_time"); !ts.is_null()) out_ << " Sample time " << Num(ts) << " s.";
     out_ << "\n";
     const json& gains = Get(d, "gains");
     if (gains.is_object() && !gains.empty()) {
@@ -438,11 +475,10 @@ class Writer {
         }
       }
     }
-    const json& m = Get(d, "margins");
+    const json& m = At(r_, "/verification/sampled_loop");
     if (m.is_object()) {
       out_ << "\nStability margins of the loop at N = 1: gain " << Num(m, "gain_margin_db") << " dB, phase "
            << Num(m, "phase_margin_deg") << " deg";
-      if (m.contains("delay_margin_s")) out_ << ", delay " << Num(m, "delay_margin_s") << " s";
       out_ << ".\n";
     }
   }
@@ -454,16 +490,29 @@ class Writer {
     out_ << "Every figure below is from simulation of the saturated loop; relative difference = "
             "(simulated - predicted) / |predicted| (stochastic linearization is an approximation, "
          << Theory(9) << ").\n\n";
-    const json& cmp = Get(r_, "comparison");
-    if (cmp.is_array() && !cmp.empty()) {
-      Header({"quantity", "source", "predicted", "simulated", "relative difference"});
-      for (const json& c : cmp) {
-        auto p = ReadNumber(c, "predicted"), s = ReadNumber(c, "simulated");
-        Row({Text(Get(c, "quantity")), Get(c, "source") == "monte_carlo" ? "random reference" : "step",
-             Num(p), Num(s), p && s ? FormatRelativeDifference(*p, *s) : "n/a"});
-      }
-      out_ << "\n";
+    // The step figures of the design's prediction against the simulated
+    // saturated loop, then the used quasilinear solution against the Monte
+    // Carlo estimate of the random reference class (qlc-theory.md section 9).
+    bool comparison = false;
+    auto compare = [&](const std::string& quantity, const char* source, std::optional<double> p,
+                       std::optional<double> s) {
+      if (!p || !s) return;
+      if (!comparison) Header({"quantity", "source", "predicted", "simulated", "relative difference"});
+      comparison = true;
+      Row({quantity, source, Num(p), Num(s), FormatRelativeDifference(*p, *s)});
+    };
+    const json& predicted = At(r_, "/design/predicted");
+    for (const char* key : {"overshoot_pct", "settling_time_s", "rise_time_s", "steady_state_error", "max_abs_u",
+                            "saturated_fraction"})
+      compare(key, "step", ReadNumber(predicted, key), ReadNumber(v, key));
+    const json& used = SelectedSolution();
+    const json& mc = At(r_, "/quasilinear/monte_carlo");
+    if (used.is_object() && mc.is_object()) {
+      for (const char* key : {"sigma_u", "mu_u", "sigma_e", "mu_e"})
+        compare(key, "random reference", ReadNumber(used, key), ReadNumber(Get(mc, key), "mean"));
+      compare("N", "random reference", ReadNumber(used, "N"), ReadNumber(mc, "N_effective"));
     }
+    if (comparison) out_ << "\n";
     Header({"figure", "simulated"});
     Row({"overshoot (%)", Num(v, "overshoot_pct")});
     Row({"settling time 2 % (s)", Num(v, "settling_time_s")});
@@ -472,19 +521,19 @@ class Writer {
     Row({"max abs u", Num(v, "max_abs_u")});
     Row({"saturated fraction", Num(v, "saturated_fraction")});
     Row({"meets specs", YesNo(Get(v, "meets_specs"))});
-    const json& checks = Get(v, "checks");
-    if (checks.is_array() && !checks.empty()) {
+    const std::vector<Check> checks = Checks(v);
+    if (!checks.empty()) {
       out_ << "\n";
       Header({"spec", "required", "simulated", "met"});
-      for (const json& c : checks)
-        Row({Text(Get(c, "name")), Num(c, "required"), Num(c, "value"), YesNo(Get(c, "met"))});
+      for (const Check& c : checks)
+        Row({c.name, Num(*c.check, "limit"), Num(c.value), YesNo(Get(*c.check, "met"))});
     }
-    const json& steps = Get(v, "steps");
+    const json& steps = Get(v, "runs");
     if (steps.is_array() && !steps.empty()) {
       out_ << "\nPer simulated step:\n\n";
       Header({"r0", "overshoot (%)", "settling (s)", "rise (s)", "e_ss", "max abs u", "saturated fraction"});
       for (const json& s : steps)
-        Row({Num(s, "r0"), Num(s, "overshoot_pct"), Num(s, "settling_time_s"), Num(s, "rise_time_s"),
+        Row({Num(s, "step"), Num(s, "overshoot_pct"), Num(s, "settling_time_s"), Num(s, "rise_time_s"),
              Num(s, "steady_state_error"), Num(s, "max_abs_u"), Num(s, "saturated_fraction")});
     }
     NonlinearModel(v);
@@ -546,12 +595,9 @@ class Writer {
     Header({"item", "value"});
     Row({"numeric type", "`" + Text(Get(c, "numeric")) + "`"});
     Row({"controller state (bytes)", Num(c, "state_bytes")});
-    if (c.contains("coefficient_bytes")) Row({"coefficients (bytes)", Num(c, "coefficient_bytes")});
-    if (c.contains("instructions_per_step")) Row({"instructions per step", Num(c, "instructions_per_step")});
-    if (c.contains("multiply_accumulates_per_step"))
-      Row({"multiply-accumulates per step (M)", Num(c, "multiply_accumulates_per_step")});
-    if (c.contains("stored_rows")) Row({"rows stored per step (R: u and the states)", Num(c, "stored_rows")});
     if (const json& b = Get(c, "step_cost"); b.is_object()) {
+      Row({"multiply-accumulates per step (M)", Num(b, "macs")});
+      Row({"rows stored per step (R: u and the states)", Num(b, "stored_rows")});
       // The bound of compiler/codegen/step_cost.h; make bench measures against it.
       Row({"instruction bound per step",
            fmt::format("2 (w M + s R + F) = 2 ({} x {} + {} x {} + {}) = {}; w, s, F: instructions of one "
@@ -586,35 +632,23 @@ class Writer {
           Row({"`" + Text(Get(f, "name")) + "`", Num(f, "bytes")});
       }
     }
-    const json& q = Get(c, "q_formats");
-    if (q.is_object() && !q.empty()) {
-      // With the fixed-point plan: each signal's format beside the bound it
-      // was derived from (raw = round(a 2^f), the largest f with
-      // headroom * bound * 2^f inside the word; codegen/fixed_point_format.h).
-      std::map<std::string, const json*> bounds;
-      const json& fx = Get(c, "fixed_point");
-      for (const char* list : {"signals", "states"}) {
-        const json& items = Get(fx, list);
-        if (!items.is_array()) continue;
-        for (const json& item : items)
-          if (Get(item, "name").is_string()) bounds[Get(item, "name").get<std::string>()] = &item;
-      }
+    // Each fixed-point signal's format beside the bound it was derived from
+    // (raw = round(a 2^f), the largest f with headroom * bound * 2^f inside
+    // the word; codegen/fixed_point_format.h), in the order of their names.
+    std::map<std::string, const json*> signals;
+    const json& fx = Get(c, "fixed_point");
+    for (const char* list : {"signals", "states"}) {
+      const json& items = Get(fx, list);
+      if (!items.is_array()) continue;
+      for (const json& item : items)
+        if (Get(item, "name").is_string()) signals[Get(item, "name").get<std::string>()] = &item;
+    }
+    if (!signals.empty()) {
       out_ << "\n";
-      if (bounds.empty()) {
-        Header({"quantity", "Q format"});
-        for (const auto& [k, v] : q.items()) Row({"`" + Text(k) + "`", Text(v)});
-      } else {
-        Header({"quantity", "Q format", "bound", "headroom", "where the bound comes from"});
-        for (const auto& [k, v] : q.items()) {
-          const auto at = bounds.find(k);
-          if (at == bounds.end()) {
-            Row({"`" + Text(k) + "`", Text(v), "", "", ""});
-          } else {
-            const json& b = *at->second;
-            Row({"`" + Text(k) + "`", Text(v), Num(b, "bound"), Num(b, "headroom"), Text(Get(b, "bound_source"))});
-          }
-        }
-      }
+      Header({"quantity", "Q format", "bound", "headroom", "where the bound comes from"});
+      for (const auto& [name, item] : signals)
+        Row({"`" + Text(name) + "`", Text(Get(*item, "q_format")), Num(*item, "bound"), Num(*item, "headroom"),
+             Text(Get(*item, "bound_source"))});
     }
   }
 

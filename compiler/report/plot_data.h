@@ -1,13 +1,14 @@
 #pragma once
-// The arrays behind the report's plots, filled by the driver from the
-// verification trajectories and the analysis' loci. Plain data so that the
-// report does not depend on the other stages' C++ types. Every part is
+// The arrays behind the report's plots, taken from the verification's
+// trajectories, the tf design's loci and the Monte Carlo run. Every part is
 // optional: an empty part means "no such plot".
 #include <complex>
 #include <cstdint>
 #include <optional>
 #include <string>
 #include <vector>
+
+#include "compiler/design/tf_loci.h"
 
 namespace qlcc::report {
 
@@ -25,42 +26,10 @@ struct StepPlotData {
   double u_max = 0.0;
 };
 
-// Admissible region of the S-poles (design/tf_gain_design.h, from the
-// analysis prototype of the transient specs): Re s <= max_real_part < 0 and
-// damping -Re s / |s| >= min_damping in (0, 1).
-struct AdmissibleRegionData {
-  double max_real_part = 0.0;  // -zeta wn
-  double min_damping = 0.0;    // zeta
-};
-
-// S-root locus (qlc-theory.md section 5): branches of the roots of
-// 1 + K_e G_C G_P = 0 for K_e in [0, K_e*], drawn on top of the classical
-// root locus (K_e in [0, inf)).
-struct RootLocusPlotData {
-  std::vector<std::vector<std::complex<double>>> classical_branches;
-  std::vector<std::vector<std::complex<double>>> s_branches;
-  std::vector<std::complex<double>> open_loop_poles;
-  std::vector<std::complex<double>> open_loop_zeros;
-  std::vector<std::complex<double>> termination_points;  // S-poles at K_e*
-  std::vector<std::complex<double>> truncation_points;   // S-poles at K0
-  std::vector<std::complex<double>> design_points;       // closed-loop poles of the design
-  std::optional<AdmissibleRegionData> admissible_region; // its boundary drawn when given
-};
-
-// Tracking-error locus mu_e(K) (qlc-theory.md section 5), K > 0.
-struct TrackingErrorLocusPlotData {
-  std::vector<double> gain;  // K
-  std::vector<double> mu_e;
-  std::optional<double> design_gain;        // marked when given
-  std::optional<double> truncation_gain;    // K0
-  std::optional<double> termination_gain;   // K at K_e* when finite
-  // The reference class the locus is computed for (shown in the legend).
-  std::optional<double> reference_mean;     // mu_r
-  std::optional<double> reference_sigma;    // sigma_r
-  // The steady-state spec's band |mu_e| <= permissible_error, drawn as two
-  // dashed lines when given.
-  std::optional<double> permissible_error;
-};
+// The loci of a tf design (design/tf_loci.h), drawn as computed there.
+using AdmissibleRegionData = design::SPoleRegion;
+using RootLocusPlotData = design::SRootLocus;
+using TrackingErrorLocusPlotData = design::TrackingErrorLocus;
 
 // Monte Carlo histogram of u (qlc/monte_carlo.h) against the Gaussian of the
 // quasilinear prediction N(mu_u, sigma_u^2).

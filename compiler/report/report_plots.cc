@@ -135,7 +135,7 @@ Figure SRootLocusFigure(const RootLocusPlotData& d) {
   if (!d.termination_points.empty())
     f.series.push_back(Points("termination (K#de#u#u*)", d.termination_points, Marker::kSquare, 1));
   if (!d.truncation_points.empty())
-    f.series.push_back(Points("truncation (I#d0#u = 0.4)", d.truncation_points, Marker::kTriangle, 2));
+    f.series.push_back(Points("truncation (I#d0#u = " + FormatNumber(qlc::kTruncationLevel) + ")", d.truncation_points, Marker::kTriangle, 2));
   if (!d.design_points.empty())
     f.series.push_back(Points("design poles", d.design_points, Marker::kDiamond, 3));
   // The view: what the locus is about (S-branches, poles, zeros, marked

@@ -1,11 +1,10 @@
 #pragma once
 // The audit report: report.json, report.md and the SVG plots, as strings.
 //
-// Input is one JSON document assembled by the driver from each stage's
-// ToJson (layout: dsl-spec/report.schema.json; any stage may be null) plus
-// the arrays for the plots. The writer does not depend on the other stages'
-// C++ types, and touches no file: the command-line layer writes the returned
-// map into the output folder.
+// Input is the report document of report_document.h (layout:
+// dsl-spec/report.schema.json; any stage may be null) and the arrays behind
+// the plots. The writer touches no file: the command line writes the
+// returned map into the output folder.
 //
 //   ReportFiles files = WriteReport(document, plots);
 //   files["report.json"], files["report.md"], files["step_response.svg"], ...
@@ -34,10 +33,8 @@ struct ReportOptions {
   ReportPlotOptions plot_options;
 };
 
-// The document as written to report.json: the input plus report_version,
-// generator, the verdict (fields the driver left out are derived from the
-// sections), the predicted-against-simulated comparison and the plot list.
-// Pure: no PLplot.
+// The document as written to report.json: the input plus the generator and
+// the plot list, non-finite numbers as "inf", "-inf", "nan". Pure: no PLplot.
 nlohmann::json CompleteReport(const nlohmann::json& document,
                               const std::vector<NamedPlot>& plots);
 

@@ -162,6 +162,23 @@ std::optional<PerformanceSpecs> ParsePerformance(SpecFieldReader& r, const SpecJ
   return specs;
 }
 
+// The spec keywords of the architectures, in the order of the messages.
+const std::vector<std::string>& ArchitectureNames() {
+  static const std::vector<std::string> names = {"fixed", "tf", "servo", "adrc"};
+  return names;
+}
+
+std::optional<Architecture> ArchitectureFromName(SpecFieldReader& r, const std::string& name,
+                                                 const std::string& pointer) {
+  for (Architecture a : {Architecture::kFixed, Architecture::kTf, Architecture::kServo, Architecture::kAdrc})
+    if (name == ArchitectureKeyword(a)) return a;
+  const std::string close = ClosestMatch(name, ArchitectureNames());
+  r.Error(pointer, "enum", fmt::format("unknown architecture \"{}\"", name),
+          close.empty() ? fmt::format("use one of {}", QuotedList(ArchitectureNames()))
+                        : fmt::format("did you mean \"{}\"?", close));
+  return std::nullopt;
+}
+
 std::optional<ControllerSpec> ParseController(SpecFieldReader& r, const SpecJson& j) {
   const std::string p = "/controller";
   if (!r.Object(j, p,
@@ -176,22 +193,9 @@ std::optional<ControllerSpec> ParseController(SpecFieldReader& r, const SpecJson
   std::optional<std::string> name;
   if (arch != nullptr) name = r.String(*arch, p + "/architecture");
   if (!name) return std::nullopt;
-  const std::vector<std::string> architectures = {"fixed", "tf", "servo", "adrc"};
-  if (*name == "fixed") {
-    c.architecture = Architecture::kFixed;
-  } else if (*name == "tf") {
-    c.architecture = Architecture::kTf;
-  } else if (*name == "servo") {
-    c.architecture = Architecture::kServo;
-  } else if (*name == "adrc") {
-    c.architecture = Architecture::kAdrc;
-  } else {
-    const std::string close = ClosestMatch(*name, architectures);
-    r.Error(p + "/architecture", "enum", fmt::format("unknown architecture \"{}\"", *name),
-            close.empty() ? fmt::format("use one of {}", QuotedList(architectures))
-                          : fmt::format("did you mean \"{}\"?", close));
-    return std::nullopt;
-  }
+  const std::optional<Architecture> architecture = ArchitectureFromName(r, *name, p + "/architecture");
+  if (!architecture) return std::nullopt;
+  c.architecture = *architecture;
   const bool needs_tf = c.architecture == Architecture::kFixed || c.architecture == Architecture::kTf;
   if (const SpecJson* tf = r.Optional(j, "tf")) {
     if (!needs_tf) {
@@ -282,6 +286,90 @@ std::optional<ControllerSpec> ParseController(SpecFieldReader& r, const SpecJson
   return c;
 }
 
+std::optional<BaselineSpec> ParseBaseline(SpecFieldReader& r, const SpecJson& j, const std::string& p) {
+  if (!r.Object(j, p, {"name", "note", "tf", "adrc", "architecture"}, "baseline")) return std::nullopt;
+  BaselineSpec b;
+  bool ok = true;
+  if (const SpecJson* name = r.Required(j, p, "name", "the row's name in the report")) {
+    auto s = r.String(*name, p + "/name");
+    ok = s.has_value();
+    if (s) b.name = *s;
+  } else {
+    ok = false;
+  }
+  if (const SpecJson* note = r.Optional(j, "note")) {
+    auto s = r.String(*note, p + "/note");
+    ok = ok && s.has_value();
+    if (s) b.note = *s;
+  }
+  const std::string form = OneOf(r, j, p, {"tf", "adrc", "architecture"}, "baseline");
+  if (form.empty()) return std::nullopt;
+  if (form == "tf") {
+    b.kind = BaselineSpec::Kind::kTransferFunction;
+    b.tf = ParseTransferFunctionSpec(r, j.at("tf"), p + "/tf", "baseline controller");
+    ok = ok && b.tf.has_value();
+  } else if (form == "adrc") {
+    b.kind = BaselineSpec::Kind::kAdrc;
+    const std::string pa = p + "/adrc";
+    const SpecJson& a = j.at("adrc");
+    if (!r.Object(a, pa, {"b0", "wc", "observer_bandwidth_ratio"}, "baseline adrc")) return std::nullopt;
+    auto b0 = r.RequiredNumber(a, pa, "b0");
+    ok = b0 && r.CheckNonZero(*b0, pa + "/b0", "b0") && ok;
+    if (b0) b.b0 = *b0;
+    if (auto wc = r.OptionalNumber(a, pa, "wc")) {
+      ok = r.CheckPositive(*wc, pa + "/wc", "wc") && ok;
+      b.wc = wc;
+    } else if (a.contains("wc")) {
+      ok = false;
+    }
+    if (auto ratio = r.OptionalNumber(a, pa, "observer_bandwidth_ratio")) {
+      ok = r.CheckPositive(*ratio, pa + "/observer_bandwidth_ratio", "observer_bandwidth_ratio") && ok;
+      b.observer_bandwidth_ratio = *ratio;
+    } else if (a.contains("observer_bandwidth_ratio")) {
+      ok = false;
+    }
+  } else {
+    b.kind = BaselineSpec::Kind::kArchitecture;
+    auto s = r.String(j.at("architecture"), p + "/architecture");
+    std::optional<Architecture> arch = s ? ArchitectureFromName(r, *s, p + "/architecture") : std::nullopt;
+    if (arch && *arch != Architecture::kServo && *arch != Architecture::kAdrc) {
+      r.Error(p + "/architecture", "enum",
+              fmt::format("a baseline architecture is \"servo\" or \"adrc\", not \"{}\"", *s),
+              "compare a given controller with \"tf\": {\"num\": [...], \"den\": [...]}");
+      arch.reset();
+    }
+    ok = ok && arch.has_value();
+    if (arch) b.architecture = *arch;
+  }
+  if (!ok) return std::nullopt;
+  return b;
+}
+
+// At most kMaxBaselines rows: each one is a simulation (or a design) more.
+constexpr std::size_t kMaxBaselines = 16;
+
+std::optional<std::vector<BaselineSpec>> ParseBaselines(SpecFieldReader& r, const SpecJson& j) {
+  const std::string p = "/baselines";
+  if (!j.is_array()) {
+    r.Error(p, "type", fmt::format("baselines must be an array, got {}", JsonTypeName(j)),
+            "a list of {\"name\", and one of \"tf\", \"adrc\", \"architecture\"}");
+    return std::nullopt;
+  }
+  if (j.size() > kMaxBaselines) {
+    r.Error(p, "range", fmt::format("{} baselines given, at most {} are simulated", j.size(), kMaxBaselines));
+    return std::nullopt;
+  }
+  std::vector<BaselineSpec> out;
+  bool ok = true;
+  for (std::size_t i = 0; i < j.size(); ++i) {
+    auto b = ParseBaseline(r, j[i], p + "/" + std::to_string(i));
+    ok = ok && b.has_value();
+    if (b) out.push_back(std::move(*b));
+  }
+  if (!ok) return std::nullopt;
+  return out;
+}
+
 std::optional<ImplementationSpec> ParseImplementation(SpecFieldReader& r, const SpecJson& j) {
   const std::string p = "/implementation";
   if (!r.Object(j, p, {"sample_time_s", "numeric", "prefix", "y_range", "r_range", "force"},
@@ -361,7 +449,7 @@ ParseResult ParseSpec(const std::string& json_text) {
   SpecFieldReader r(result.diagnostics);
   if (!r.Object(j, "",
                 {"qlcc", "name", "plant", "actuator", "reference", "disturbance", "specs",
-                 "controller", "implementation"},
+                 "controller", "implementation", "baselines"},
                 "the spec")) {
     return result;
   }
@@ -435,6 +523,7 @@ ParseResult ParseSpec(const std::string& json_text) {
     ImplementationSpec impl;
     if (section("implementation", false, ParseImplementation, impl)) spec.implementation = impl;
   }
+  if (j.contains("baselines")) section("baselines", false, ParseBaselines, spec.baselines);
   if (ok && !result.diagnostics.HasErrors()) result.spec = std::move(spec);
   return result;
 }

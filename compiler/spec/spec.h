@@ -111,6 +111,26 @@ struct ImplementationSpec {
   bool force = false;  // emit C even when verification fails (header says so)
 };
 
+// A controller the report compares the design with (spec "baselines"), each
+// simulated on the same saturated sampled loop as the design, judged by the
+// same specs. Exactly one kind:
+//   kTransferFunction  u = G_C (r - y), discretized by Tustin, no anti-windup;
+//   kAdrc              linear ADRC with the given b0, wc = the specs' wn (or
+//                      the given wc), wo = ratio wc, chosen without looking
+//                      at the effort (a saturation-unaware design);
+//   kArchitecture      qlcc's own design with another architecture.
+struct BaselineSpec {
+  enum class Kind { kTransferFunction, kAdrc, kArchitecture };
+  Kind kind = Kind::kArchitecture;
+  std::string name;  // the row's name in the report
+  std::string note;  // shown beside it (the row's own note is appended)
+  std::optional<lti::TransferFunction> tf;  // kTransferFunction
+  double b0 = 0.0;                          // kAdrc
+  std::optional<double> wc;                 // kAdrc; default the specs' wn
+  double observer_bandwidth_ratio = 5.0;    // kAdrc
+  Architecture architecture = Architecture::kServo;  // kArchitecture
+};
+
 struct Spec {
   int version = 1;
   std::string name;
@@ -121,6 +141,7 @@ struct Spec {
   PerformanceSpecs specs;
   ControllerSpec controller;
   std::optional<ImplementationSpec> implementation;
+  std::vector<BaselineSpec> baselines;
 };
 
 }  // namespace qlcc

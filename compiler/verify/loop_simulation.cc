@@ -11,7 +11,7 @@
 namespace qlcc::verify {
 
 LoopTrajectory SimulateSampledLoop(PlantSimulator& plant,
-                                   const design::DiscreteController& controller,
+                                   const DiscreteController& controller,
                                    const LoopScenario& scenario,
                                    const LoopSimulationOptions& options) {
   const double T = controller.sample_time;
@@ -33,7 +33,7 @@ LoopTrajectory SimulateSampledLoop(PlantSimulator& plant,
   plant.Reset();
   tr.y0 = plant.Output();
   const double r = tr.y0 + scenario.reference_step;
-  design::ControllerState state = design::InitControllerState(controller, tr.y0);
+  ControllerState state = InitControllerState(controller, tr.y0);
 
   tr.t.reserve(samples);
   tr.t_fine.reserve(samples * sub + 1);
@@ -41,7 +41,7 @@ LoopTrajectory SimulateSampledLoop(PlantSimulator& plant,
   tr.y_fine.push_back(tr.y0);
   for (long k = 0; k < samples; ++k) {
     const double y = plant.Output();
-    const design::ControllerStep step = design::ControllerUpdate(controller, &state, r, y);
+    const ControllerStep step = ControllerUpdate(controller, &state, r, y);
     tr.t.push_back(k * T);
     tr.r.push_back(r);
     tr.y.push_back(y);

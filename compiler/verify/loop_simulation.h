@@ -14,7 +14,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "compiler/design/discrete_controller.h"
+#include "compiler/controller/discrete_controller.h"
 #include "compiler/spec/spec.h"
 #include "compiler/verify/plant_simulator.h"
 
@@ -54,7 +54,7 @@ struct LoopTrajectory {
 // Throws NumericalError when the sample time is not positive, and when the
 // simulated output becomes non-finite (a diverging loop).
 LoopTrajectory SimulateSampledLoop(PlantSimulator& plant,
-                                   const design::DiscreteController& controller,
+                                   const DiscreteController& controller,
                                    const LoopScenario& scenario,
                                    const LoopSimulationOptions& options = {});
 

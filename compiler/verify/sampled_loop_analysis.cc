@@ -41,7 +41,7 @@ struct DiscreteLoop {
   }
 };
 
-DiscreteLoop BuildLoop(const lti::StateSpace& plant, const design::DiscreteController& c) {
+DiscreteLoop BuildLoop(const lti::StateSpace& plant, const DiscreteController& c) {
   if (plant.B.cols() != 1 || plant.C.rows() != 1) {
     throw NumericalError("sampled-loop check: the plant must be SISO",
                          "select one input and one measured output");
@@ -94,12 +94,12 @@ double Bisect(F f, double a, double b) {
 }  // namespace
 
 std::complex<double> SampledLoopGain(const lti::StateSpace& plant,
-                                     const design::DiscreteController& controller, double w) {
+                                     const DiscreteController& controller, double w) {
   return BuildLoop(plant, controller).Gain(w);
 }
 
 SampledLoopAnalysis AnalyzeSampledLoop(const lti::StateSpace& plant,
-                                       const design::DiscreteController& c,
+                                       const DiscreteController& c,
                                        const SampledLoopOptions& options) {
   const DiscreteLoop loop = BuildLoop(plant, c);
   SampledLoopAnalysis a;

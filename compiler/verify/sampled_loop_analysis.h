@@ -25,7 +25,7 @@
 
 #include <Eigen/Dense>
 
-#include "compiler/design/discrete_controller.h"
+#include "compiler/controller/discrete_controller.h"
 #include "compiler/lti/state_space.h"
 
 namespace qlcc::verify {
@@ -52,11 +52,11 @@ struct SampledLoopAnalysis {
 // Throws NumericalError if the plant is not SISO or not strictly proper, or
 // the controller's sample time is not positive.
 SampledLoopAnalysis AnalyzeSampledLoop(const lti::StateSpace& plant,
-                                       const design::DiscreteController& controller,
+                                       const DiscreteController& controller,
                                        const SampledLoopOptions& options = {});
 
 // L(e^{j w T}) of the loop above (for plots and tests).
 std::complex<double> SampledLoopGain(const lti::StateSpace& plant,
-                                     const design::DiscreteController& controller, double w);
+                                     const DiscreteController& controller, double w);
 
 }  // namespace qlcc::verify

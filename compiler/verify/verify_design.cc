@@ -32,19 +32,6 @@ double AutomaticDuration(const SampledLoopAnalysis& loop, double T, const Perfor
   return std::min(duration, static_cast<double>(max_samples) * T);
 }
 
-nlohmann::json Number(double x) {
-  if (!std::isfinite(x)) return nullptr;
-  return x;
-}
-
-nlohmann::json EffortJson(const EffortMetrics& e) {
-  return {{"max_abs_u", Number(e.max_abs_u)},
-          {"min_u", Number(e.min_u)},
-          {"max_u", Number(e.max_u)},
-          {"saturated_fraction", Number(e.saturated_fraction)},
-          {"limit_usage", Number(e.limit_usage)}};
-}
-
 }  // namespace
 
 VerifyOptions VerifyOptionsForController(const ControllerSpec& controller) {
@@ -59,7 +46,7 @@ std::vector<double> StepsToVerify(const Reference& reference) {
 }
 
 Verification VerifyDesign(PlantSimulator& plant, const lti::StateSpace& plant_model,
-                          const design::DiscreteController& controller,
+                          const DiscreteController& controller,
                           const std::vector<double>& steps, const PerformanceSpecs& specs,
                           const VerifyOptions& options) {
   assert(!steps.empty());
@@ -151,94 +138,11 @@ Verification VerifyDesign(PlantSimulator& plant, const lti::StateSpace& plant_mo
 }
 
 Verification VerifyDesign(const lti::StateSpace& plant,
-                          const design::DiscreteController& controller,
+                          const DiscreteController& controller,
                           const std::vector<double>& steps, const PerformanceSpecs& specs,
                           const VerifyOptions& options) {
   LinearPlantSimulator sim(plant);
   return VerifyDesign(sim, plant, controller, steps, specs, options);
-}
-
-nlohmann::json ToJson(const Verification& v) {
-  double os = 0.0, ts = 0.0, tr = 0.0, ess = 0.0, umax = 0.0, sat = 0.0;
-  nlohmann::json runs = nlohmann::json::array();
-  for (const StepRun& r : v.runs) {
-    os = std::max(os, r.response.overshoot_pct);
-    ts = std::max(ts, r.response.settling_time_s);
-    tr = std::max(tr, r.response.rise_time_s);
-    ess = std::max(ess, r.response.steady_state_error);
-    umax = std::max(umax, r.effort.max_abs_u);
-    sat = std::max(sat, r.effort.saturated_fraction);
-    nlohmann::json checks = nlohmann::json::array();
-    for (const SpecCheck& c : r.checks) {
-      checks.push_back({{"metric", c.metric},
-                        {"value", Number(c.value)},
-                        {"limit", Number(c.limit)},
-                        {"pass", c.pass},
-                        {"margin", Number(c.margin)}});
-    }
-    nlohmann::json run = {{"step", r.step},
-                          {"overshoot_pct", Number(r.response.overshoot_pct)},
-                          {"settling_time_s", Number(r.response.settling_time_s)},
-                          {"settled", r.response.settled},
-                          {"rise_time_s", Number(r.response.rise_time_s)},
-                          {"steady_state_error", Number(r.response.steady_state_error)},
-                          {"final_value", Number(r.response.final_value)},
-                          {"peak_time_s", Number(r.response.peak_time_s)},
-                          {"checks", checks},
-                          {"meets_specs", r.meets_specs}};
-    run.update(EffortJson(r.effort));
-    runs.push_back(std::move(run));
-  }
-  const SampledLoopAnalysis& s = v.sampled_loop;
-  nlohmann::json poles = nlohmann::json::array();
-  for (const auto& p : s.closed_loop_poles) poles.push_back({p.real(), p.imag()});
-  nlohmann::json j = {
-      {"overshoot_pct", Number(os)},
-      {"settling_time_s", Number(ts)},
-      {"rise_time_s", Number(tr)},
-      {"steady_state_error", Number(ess)},
-      {"max_abs_u", Number(umax)},
-      {"saturated_fraction", Number(sat)},
-      {"meets_specs", v.meets_specs},
-      {"require_unsaturated", v.require_unsaturated},
-      {"runs", runs},
-      {"sampled_loop",
-       {{"stable", s.stable},
-        {"max_pole_modulus", Number(s.max_pole_modulus)},
-        {"closed_loop_poles_z", poles},
-        {"phase_margin_deg", Number(s.phase_margin_deg)},
-        {"gain_crossover_rad_s", Number(s.gain_crossover_rad_s)},
-        {"gain_margin_db", Number(s.gain_margin_db)},
-        {"phase_crossover_rad_s", Number(s.phase_crossover_rad_s)},
-        {"lower_gain_margin_db", Number(s.lower_gain_margin_db)},
-        {"modulus_margin", Number(s.modulus_margin)},
-        {"nyquist_rad_s", Number(s.nyquist_rad_s)},
-        {"loop_break", "plant input (L = -K P, ZOH plant, controller sees its own v = u)"}}},
-      {"simulation",
-       {{"sample_time_s", v.sample_time},
-        {"duration_s", v.duration_s},
-        {"sub_steps", v.sub_steps},
-        {"plant_integration", "exact zero-order hold between samples"}}},
-      {"failures", v.failures}};
-  if (v.disturbance) {
-    const DisturbanceRun& d = *v.disturbance;
-    nlohmann::json dj = {{"kind", d.disturbance.kind == LoadDisturbance::Kind::kStep ? "step" : "random"},
-                         {"peak_deviation", Number(d.peak_deviation)},
-                         {"peak_time_s", Number(d.peak_time_s)},
-                         {"rms_deviation", Number(d.rms_deviation)},
-                         {"final_deviation", Number(d.final_deviation)}};
-    if (d.disturbance.kind == LoadDisturbance::Kind::kStep) {
-      dj["step"] = d.disturbance.step;
-    } else {
-      dj["sigma"] = d.disturbance.random.sigma;
-      dj["mean"] = d.disturbance.random.mean;
-      dj["bandwidth"] = d.disturbance.random.bandwidth;
-      dj["seed"] = d.disturbance.seed;
-    }
-    dj.update(EffortJson(d.effort));
-    j["disturbance"] = std::move(dj);
-  }
-  return j;
 }
 
 }  // namespace qlcc::verify

@@ -16,9 +16,7 @@
 #include <string>
 #include <vector>
 
-#include <nlohmann/json.hpp>
-
-#include "compiler/design/discrete_controller.h"
+#include "compiler/controller/discrete_controller.h"
 #include "compiler/lti/state_space.h"
 #include "compiler/spec/spec.h"
 #include "compiler/verify/loop_simulation.h"
@@ -96,19 +94,13 @@ struct Verification {
 // plant, the plant itself). Throws NumericalError as the parts it calls do;
 // `steps` must be non-empty and non-zero (asserted).
 Verification VerifyDesign(PlantSimulator& plant, const lti::StateSpace& plant_model,
-                          const design::DiscreteController& controller,
+                          const DiscreteController& controller,
                           const std::vector<double>& steps, const PerformanceSpecs& specs,
                           const VerifyOptions& options = {});
 // A linear plant, simulated exactly (LinearPlantSimulator).
 Verification VerifyDesign(const lti::StateSpace& plant,
-                          const design::DiscreteController& controller,
+                          const DiscreteController& controller,
                           const std::vector<double>& steps, const PerformanceSpecs& specs,
                           const VerifyOptions& options = {});
-
-// Top level: the worst case over the runs (largest overshoot, settling time,
-// rise time, steady-state error, max |u|, saturated fraction) and
-// meets_specs; per-run figures under "runs"; "sampled_loop", "disturbance",
-// "failures", "simulation". Infinite or undefined numbers are null.
-nlohmann::json ToJson(const Verification& verification);
 
 }  // namespace qlcc::verify

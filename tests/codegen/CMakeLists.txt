@@ -74,7 +74,7 @@ endif()
 # the pipeline of `qlcc compile` in process, the emitted C built by gcc and
 # clang and replayed against the compiler's own loop; one case per spec.
 add_executable(codegen_example_back_to_back_tests example_back_to_back_test.cc)
-target_link_libraries(codegen_example_back_to_back_tests PRIVATE qlcc_codegen qlcc_design qlcc_spec GTest::gtest_main)
+target_link_libraries(codegen_example_back_to_back_tests PRIVATE qlcc::driver GTest::gtest_main)
 target_compile_definitions(codegen_example_back_to_back_tests PRIVATE
   QLCC_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   CODEGEN_WORK_DIR="${CMAKE_CURRENT_BINARY_DIR}/work"

@@ -72,26 +72,27 @@ struct Case {
   double u_lsb = 0.0;             // fixed: resolution of u
 };
 
-// Generates `input` into `dir`, replays GenerateCode's own loop scenarios on
-// input.plant through the C++ model of what the C computes, and writes the
-// recorded (r, y) rows as inputs.h with the driver (CODEGEN_DRIVER).
-inline Case MakeCaseFromInput(const CodegenInput& input, const std::string& prefix, const fs::path& dir) {
+// Writes the generated C of `controller` into `dir`, replays the code
+// generator's loop scenarios for `reference` on `plant` through the C++ model
+// of what the C computes, and writes the recorded (r, y) rows as inputs.h
+// with the driver (CODEGEN_DRIVER).
+inline Case MakeCaseFromGenerated(const CodegenResult& generated, const DiscreteController& ctl,
+                                  const Reference& spec_reference, Numeric numeric, const DiscretePlant& plant,
+                                  const std::string& prefix, const fs::path& dir) {
   Case c;
-  const Numeric numeric = input.spec.implementation->numeric;
   c.numeric = numeric;
   c.prefix = prefix;
   c.dir = dir;
-  c.generated = GenerateCode(input);
+  c.generated = generated;
   if (c.generated.diagnostics.HasErrors()) return c;
   fs::remove_all(c.dir);
   for (const auto& [name, text] : c.generated.files) Write(c.dir / name, text);
 
-  const design::DiscreteController& ctl = input.controller;
-  const ClosedLoopRunner runner = MakeDiscretePlantRunner(*input.plant, DefaultLoopScenarios(input.spec.reference, 2000));
+  const ClosedLoopRunner runner = MakeDiscretePlantRunner(plant, DefaultLoopScenarios(spec_reference, 2000));
   // Float64 reference: the design stage's update.
-  design::ControllerState ref_state;
-  const ControllerCallable reference{[&](double y0) { ref_state = design::InitControllerState(ctl, y0); },
-                                     [&](double r, double y) { return design::ControllerUpdate(ctl, &ref_state, r, y).v; }};
+  ControllerState ref_state;
+  const ControllerCallable reference{[&](double y0) { ref_state = InitControllerState(ctl, y0); },
+                                     [&](double r, double y) { return ControllerUpdate(ctl, &ref_state, r, y).v; }};
   const std::vector<LoopTrace> ref_traces = runner(reference);
 
   std::vector<LoopTrace> traces;
@@ -148,6 +149,12 @@ inline Case MakeCaseFromInput(const CodegenInput& input, const std::string& pref
   replace_all("@PRINT@", IsFixed(numeric) ? "printf(\"%ld\\n\", (long)u)" : "print_value((double)u)");
   Write(c.dir / "driver.c", driver);
   return c;
+}
+
+// GenerateCode of `input`, then MakeCaseFromGenerated on input.plant.
+inline Case MakeCaseFromInput(const CodegenInput& input, const std::string& prefix, const fs::path& dir) {
+  return MakeCaseFromGenerated(GenerateCode(input), input.controller, input.spec.reference,
+                               input.spec.implementation->numeric, *input.plant, prefix, dir);
 }
 
 // The driver's printed commands: raw integers (fixed point) or hex doubles.

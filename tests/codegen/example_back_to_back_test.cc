@@ -1,10 +1,9 @@
-// Back-to-back on the maglev example's own designs (issue 5, "Done when" 1):
-// examples/maglev/maglev.json (servo, q31) and its variants
-// tests/compile/cases/maglev-*.json (servo and ADRC in float32, float64,
-// q15, q31). Each case runs the pipeline `qlcc compile` runs (ParseSpec,
-// Lower, DesignController, GenerateCode on the plant discretized exactly by
-// zero-order hold), compiles the emitted C strictly with gcc and clang, and
-// replays the compiler's own closed-loop runs through it:
+// Back-to-back on the maglev example's own designs: examples/maglev/maglev.json
+// (servo, q31) and its variants tests/compile/cases/maglev-*.json (servo and
+// ADRC in float32, float64, q15, q31). Each case runs the pipeline `qlcc
+// compile` runs (driver::RunCompilePipeline), compiles the emitted C strictly
+// with gcc and clang, and replays the compiler's loop scenarios, on the plant
+// discretized exactly by zero-order hold, through it:
 //   float64  equals the design stage's update to 1e-9 relative, per sample;
 //   float32  within 1e-4 of the actuator range of the float64 loop;
 //   q15/q31  bit-identical to the C++ fixed-point model, and within the
@@ -19,7 +18,7 @@
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
-#include "compiler/design/design_controller.h"
+#include "compiler/driver/compile_pipeline.h"
 #include "compiler/lti/discretize.h"
 #include "compiler/spec/parse_spec.h"
 #include "compiler/spec/problem.h"
@@ -35,6 +34,8 @@ struct ExampleCase {
   double actuator_range = 0.0;
 };
 
+// The spec compiled by the pipeline qlcc compile runs, its C written and its
+// loop scenarios recorded against the plant sampled exactly.
 ExampleCase MakeExampleCase(const std::string& spec_path) {
   ExampleCase e;
   const std::string text = Read(fs::path(QLCC_SOURCE_DIR) / spec_path);
@@ -45,19 +46,19 @@ ExampleCase MakeExampleCase(const std::string& spec_path) {
   EXPECT_TRUE(lowered.problem.has_value()) << spec_path;
   if (!lowered.problem) return e;
   const Problem& problem = *lowered.problem;
-  const design::DesignResult d = design::DesignController(problem);
-  EXPECT_TRUE(d.feasible && d.controller.has_value()) << spec_path << ": " << d.reason;
-  if (!d.controller) return e;
-
-  CodegenInput input;
-  input.controller = *d.controller;
-  input.spec = *parsed.spec;
-  input.spec_text = text;
-  const lti::DiscreteStateSpace zoh = lti::DiscretizeZoh(problem.plant_ss, d.controller->sample_time);
-  input.plant = DiscretePlant{zoh.A, zoh.B.col(0), zoh.C.row(0)};
+  driver::CompileOptions options;
+  options.spec_text = text;
+  options.measure_target_size = false;
+  const driver::CompileRun run = driver::RunCompilePipeline(problem, options);
+  EXPECT_EQ(run.exit_code(), 0) << spec_path;
+  if (!run.results.code_emitted) return e;
+  const DiscreteController& controller = *run.results.design->controller;
+  const lti::DiscreteStateSpace zoh = lti::DiscretizeZoh(problem.plant_ss, controller.sample_time);
   const std::string prefix = parsed.spec->implementation->prefix;
   const std::string name = fs::path(spec_path).stem().string();
-  e.c = MakeCaseFromInput(input, prefix, fs::path(CODEGEN_WORK_DIR) / "examples" / name);
+  e.c = MakeCaseFromGenerated(*run.results.codegen, controller, parsed.spec->reference,
+                              parsed.spec->implementation->numeric, DiscretePlant{zoh.A, zoh.B.col(0), zoh.C.row(0)},
+                              prefix, fs::path(CODEGEN_WORK_DIR) / "examples" / name);
   e.actuator_range = parsed.spec->saturation.max - parsed.spec->saturation.min;
   return e;
 }
@@ -112,7 +113,7 @@ TEST_P(MaglevBackToBack, EmittedCReproducesTheCompilersLoop) {
   }
 }
 
-// Issue 5, "Done when" 3: the extreme declared inputs cause no overflow. The
+// The extreme declared inputs cause no overflow. The
 // fixed-point model of the emitted C (bit-identical to it: the test above)
 // is driven by r and y at the corners of their declared ranges (+-max|r|,
 // +-max|y|), held, alternated at several periods and switched at random

@@ -357,9 +357,7 @@ TEST_P(MaglevReportFigures, EqualWhatThisTestMeasures) {
   // M and R against the emitted C's terms.
   const CountedWork counted = CountStepWork(e);
   const nlohmann::json& b = c.at("step_cost");
-  EXPECT_EQ(c.at("macs_per_step").get<int>(), counted.macs);
   EXPECT_EQ(b.at("macs").get<int>(), counted.macs);
-  EXPECT_EQ(c.at("stored_rows").get<int>(), counted.rows);
   EXPECT_EQ(b.at("stored_rows").get<int>(), counted.rows);
   EXPECT_EQ(e.model.at("macs").get<std::string>(), std::to_string(counted.macs)) << "the emitted README's count";
   const long bound = 2L * (b.at("instructions_per_mac").get<long>() * counted.macs +

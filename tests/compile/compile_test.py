@@ -80,24 +80,58 @@ def report_of(folder):
 
 
 THEORY_PAGE = "qlc-theory.md"
+RUNTIME_HEADER = "qlcc_fixed.h"
 
 
 def compared_files(folder):
-    """The files under golden comparison: everything but the SVG plots and
-    the theory page. The page is excluded on purpose: it is the binary's
-    embedded copy of dsl-spec/qlc-theory.md, compared byte for byte with that
-    file instead (check_theory_page), so that editing the theory does not
-    mean rebasing every golden folder."""
-    return sorted(n for n in os.listdir(folder) if not n.endswith(".svg") and n != THEORY_PAGE)
+    """The files under golden comparison: everything but the SVG plots, the
+    theory page, the runtime header and codegen-model.json. The page and the
+    runtime header are copies, compared byte for byte with dsl-spec/ and
+    runtime/ instead (check_copies), so that editing them does not mean
+    rebasing every golden folder; codegen-model.json is what the C was
+    rendered from, and the C is its golden form."""
+    return sorted(n for n in os.listdir(folder)
+                  if not n.endswith(".svg") and n not in (THEORY_PAGE, RUNTIME_HEADER, "codegen-model.json"))
 
 
-def check_theory_page(folder):
+# The Cortex-M4 sizes and the cross compiler's version are the host
+# toolchain's, not qlcc's: the golden text holds a placeholder, and the codegen
+# tests check the figures against their own build of the emitted C.
+HOST_TOOLCHAIN = "(the host toolchain's, compared outside the golden files)"
+
+
+def without_toolchain(name, text):
+    if name == "report.json":
+        # Only the measured target_size block has these keys.
+        text = re.sub(r'"compiler": "[^"]*"', '"compiler": "%s"' % HOST_TOOLCHAIN, text)
+        return re.sub(r'"(text|data|bss)_bytes": [0-9]+', r'"\1_bytes": "%s"' % HOST_TOOLCHAIN, text)
+    if name == "report.md":
+        lines = text.split("\n")
+        for i, line in enumerate(lines):
+            if line.startswith("| Cortex-M4 `.text` / `.data` / `.bss` (bytes) |"):
+                lines[i] = "| Cortex-M4 `.text` / `.data` / `.bss` (bytes) | %s |" % HOST_TOOLCHAIN
+            elif line.startswith("| Cortex-M4 compiler |"):
+                lines[i] = "| Cortex-M4 compiler | %s |" % HOST_TOOLCHAIN
+        return "\n".join(lines)
+    return text
+
+
+def check_copies(folder):
     page = os.path.join(folder, THEORY_PAGE)
     if not os.path.isfile(page):
         fail("%s: no %s beside report.md" % (folder, THEORY_PAGE))
     if read(page) != read(os.path.join(SOURCE, "dsl-spec", THEORY_PAGE)):
         fail("%s differs from dsl-spec/%s (rebuild qlcc: the page is embedded)" % (page, THEORY_PAGE))
     ok("%s beside report.md is dsl-spec/%s" % (THEORY_PAGE, THEORY_PAGE))
+    header = os.path.join(folder, RUNTIME_HEADER)
+    if os.path.isfile(header):
+        if read(header) != read(os.path.join(SOURCE, "runtime", RUNTIME_HEADER)):
+            fail("%s differs from runtime/%s (rebuild qlcc: the header is embedded)" % (header, RUNTIME_HEADER))
+        ok("%s is runtime/%s" % (RUNTIME_HEADER, RUNTIME_HEADER))
+    model = os.path.join(folder, "codegen-model.json")
+    if os.path.isfile(model):
+        json.loads(read(model))  # raises when it is not JSON
+        ok("codegen-model.json is JSON")
     # Every relative link of report.md (theory sections, plots) resolves in
     # the folder, anchors by GitHub's heading slugs.
     n = check_report.check_links([folder])
@@ -219,7 +253,7 @@ def golden(qlcc, src, case, spec, work):
     expected_dir = os.path.join(GOLDEN, case)
     actual = {"exit": "%d\n" % code}
     for name in compared_files(written):
-        actual[name] = read(os.path.join(written, name))
+        actual[name] = without_toolchain(name, read(os.path.join(written, name)))
     if os.environ.get("QLCC_REBASE") == "1":
         shutil.rmtree(expected_dir, ignore_errors=True)
         os.makedirs(expected_dir)
@@ -246,7 +280,7 @@ def golden(qlcc, src, case, spec, work):
     check_schema(written)
     check_svgs(written)
     check_loci(written, shutil.which("rsvg-convert"))
-    check_theory_page(written)
+    check_copies(written)
     # The report must not carry a machine path or the output folder's name.
     text = actual["report.json"] + actual["report.md"]
     for leak in (os.path.abspath(src), os.path.abspath(work), out):
@@ -388,7 +422,7 @@ def failed(qlcc, src, good, bad, work):
         fail("stderr does not say where the report is:\n%s" % err)
     ok("%s has the report, reason at the top (%s), no C" % (fdir, r["verdict"]["failure"]["stage"]))
     check_schema(fdir)
-    check_theory_page(fdir)
+    check_copies(fdir)
     # A failure again replaces DIR.failed (atomically) and still leaves DIR alone.
     code, _, _ = compile_spec(qlcc, src, bad, out, "-q")
     if code != 1 or snapshot(out) != before:

@@ -9,7 +9,7 @@
 #    -fsanitize=fuzzer-no-link,address,undefined for the whole library.
 add_library(qlcc_fuzz_pipeline STATIC spec_pipeline.cc)
 target_include_directories(qlcc_fuzz_pipeline PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(qlcc_fuzz_pipeline PUBLIC qlcc_design)
+target_link_libraries(qlcc_fuzz_pipeline PUBLIC qlcc::driver)
 
 add_executable(fuzz_replay_corpus replay_corpus.cc)
 target_link_libraries(fuzz_replay_corpus PRIVATE qlcc_fuzz_pipeline)

@@ -6,7 +6,10 @@
 #include <optional>
 #include <string>
 
+#include <nlohmann/json.hpp>
+
 #include "compiler/design/design_controller.h"
+#include "compiler/driver/compile_pipeline.h"
 #include "compiler/lti/numerical_error.h"
 #include "compiler/qlc/analysis.h"
 #include "compiler/qlc/trackable_domain.h"
@@ -95,13 +98,28 @@ SpecPipelineOutcome RunSpecPipeline(std::string_view bytes, const SpecPipelineOp
   const bool tf_architecture = spec.controller.architecture == Architecture::kTf ||
                                spec.controller.architecture == Architecture::kFixed;
   if (options.design && order <= options.max_design_order && (options.design_tf || !tf_architecture)) {
-    Stage("design", outcome, [&] {
-      const design::DesignResult result = design::DesignController(problem);
-      if (result.feasible && !result.controller) Bug("design", "feasible without a controller");
-      if (!result.feasible && result.reason.empty() && !result.diagnostics.HasErrors()) {
-        Bug("design", "infeasible without a reason");
+    Stage("compile", outcome, [&] {
+      driver::CompileOptions co;
+      co.spec_file = "fuzz.json";
+      co.spec_text = text;
+      co.measure_target_size = false;
+      co.monte_carlo_fraction = options.monte_carlo_fraction;
+      const driver::CompileRun run = driver::RunCompilePipeline(problem, co);
+      const int code = run.exit_code();
+      const report::CompileResults& r = run.results;
+      if (code == driver::kCompileMet && (!run.verified || r.failure)) Bug("compile", "met without a verified design");
+      if (code != driver::kCompileMet && !r.failure) Bug("compile", "failed without a failure");
+      if (r.failure && r.failure->diagnostic.message.empty()) Bug("compile", "a failure without a message");
+      if (r.code_emitted && (!r.codegen || r.codegen->files.empty())) Bug("compile", "emitted without C files");
+      if (code == driver::kCompileInvalid) {
+        if (!run.files.empty()) Bug("compile", "a spec failure that writes files");
+        return;
       }
-      design::ToJson(result).dump();
+      const auto report = run.files.find("report.json");
+      if (report == run.files.end()) Bug("compile", "no report.json");
+      if (nlohmann::json::parse(report->second, nullptr, false).is_discarded())
+        Bug("compile", "report.json is not JSON");
+      if (run.files.find("report.md") == run.files.end()) Bug("compile", "no report.md");
       outcome.designed = true;
     });
   }

@@ -1,7 +1,8 @@
 #pragma once
-// The pipeline a spec's bytes go through under the fuzzer (issue 8): parse and
+// The pipeline a spec's bytes go through under the fuzzer: parse and
 // validate, lower, analyze (existence, trackable domain, the quasilinear gain
-// equations of a fixed controller), design. Shared by the libFuzzer target
+// equations of a fixed controller), and the whole compile as qlcc compile
+// runs it (driver::RunCompilePipeline: design, verification, code, report). Shared by the libFuzzer target
 // (spec_fuzzer.cc) and by the regression replay run by ctest
 // (replay_corpus.cc), so a crash the fuzzer found stays a test.
 //
@@ -13,9 +14,9 @@
 // A NumericalError is a legitimate outcome (the CLI's exit 1).
 //
 // Bounds, so that one input is bounded in time without hiding a crash: the
-// design (a search over simulated loops) runs only for plants of order
-// <= max_design_order, and the Monte Carlo check of the analysis runs on a
-// short horizon. Every stage still sees every input that reaches it.
+// compile (a design search over simulated loops) runs only for plants of
+// order <= max_design_order, and the Monte Carlo runs (analysis and compile)
+// are short. Every stage still sees every input that reaches it.
 #include <cstddef>
 #include <cstdint>
 #include <string_view>
@@ -28,6 +29,7 @@ struct SpecPipelineOptions {
   double monte_carlo_horizon = 50;  // time constants (the CLI's default is 20000)
   double monte_carlo_burn_in = 5;   // time constants
   double monte_carlo_step_fraction = 0.02;  // of the fastest time constant
+  double monte_carlo_fraction = 0.02;       // of the compile's Monte Carlo run
   bool design = true;
   // The tf and fixed architectures' design simulates the loop on a grid of
   // gains: seconds in Release, minutes in the instrumented fuzzer build.

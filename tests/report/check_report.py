@@ -24,14 +24,12 @@ import jsonschema
 
 SVG = "{http://www.w3.org/2000/svg}"
 
-# Axis labels each plot must carry (with units), from compiler/report/report_plots.cc.
+# Axis labels each plot of the sample compile (a servo, limits [-5, 5], steps
+# of +-2) must carry, from compiler/report/report_plots.cc.
 LABELS = {
-    "step_response.svg": ["time t (s)", "output y (m)"],
-    "control_effort.svg": ["time t (s)", "actuator input (V)", "umax = 5", "umin = -5"],
-    "s_root_locus.svg": ["Re(s) (rad/s)", "Im(s) (rad/s)", "classical root locus", "S-root locus",
-                         "termination (Ke*)", "design poles", "admissible region (Re s \u2264 -0.5, \u03b6 \u2265 0.5)"],
-    "tracking_error_locus.svg": ["controller gain K on GC (dimensionless)"],
-    "u_histogram.svg": ["controller output u (V)", "probability density (1/V)"],
+    "step_response.svg": ["time t (s)", "output y (output units)", "y, r0 = +2", "y, r0 = -2"],
+    "control_effort.svg": ["time t (s)", "actuator input (input units)", "umax = 5", "umin = -5"],
+    "u_histogram.svg": ["controller output u (input units)", "probability density (1/input units)"],
 }
 
 
@@ -60,15 +58,18 @@ def check_schema(schema_path, folders):
     # The schema can fail: a report without verification, with a number as
     # "infinity" or with a bad plot name is rejected.
     report = load(folders[0])
+    # A figure written twice (an unknown key) is rejected too.
     for mutate in (lambda r: r.pop("verification"),
                    lambda r: r["existence"].__setitem__("C0", "infinity"),
                    lambda r: r["verification"].pop("saturated_fraction"),
-                   lambda r: r["plots"].append({"file": "../x.svg", "caption": ""})):
+                   lambda r: r["plots"].append({"file": "../x.svg", "caption": ""}),
+                   lambda r: r["design"].__setitem__("N", 1.0),
+                   lambda r: r["existence"].__setitem__("bound", 5.05)):
         bad = copy.deepcopy(report)
         mutate(bad)
         if validator.is_valid(bad):
             fail("the schema accepts a broken report")
-    print("%d passed, 0 failed" % (len(folders) + 4))
+    print("%d passed, 0 failed" % (len(folders) + 6))
 
 
 def text_of(element):

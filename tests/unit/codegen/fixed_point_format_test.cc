@@ -112,13 +112,13 @@ TEST(FixedPointStep, FollowsTheFloatUpdateOpenLoop) {
   for (Numeric numeric : {Numeric::kQ15, Numeric::kQ31}) {
     const auto fx = DesignFixedPoint(c, TestRanges(), numeric, std::nullopt);
     FixedPointStep model(fx);
-    design::ControllerState ref = design::InitControllerState(c, 0.5);
+    ControllerState ref = InitControllerState(c, 0.5);
     model.InitReal(0.5);
     std::mt19937_64 rng(3);
     for (int k = 0; k < 3000; ++k) {
       const double r = (static_cast<double>(rng() % 2001) - 1000.0) / 1000.0;
       const double y = 0.5 + 0.3 * std::sin(0.01 * k);
-      const double v_ref = design::ControllerUpdate(c, &ref, r, y).v;
+      const double v_ref = ControllerUpdate(c, &ref, r, y).v;
       const double v = model.StepReal(r, y);
       worst[index] = std::max(worst[index], std::abs(v - v_ref));
     }

@@ -136,11 +136,11 @@ TEST(FloatStep, Float64IsTheDesignUpdateBitForBit) {
   for (const auto& tc : AllTestControllers()) {
     const auto c = tc.make();
     FloatStateSpaceStep<double> mine(c);
-    design::ControllerState ref = design::InitControllerState(c, 0.3);
+    ControllerState ref = InitControllerState(c, 0.3);
     mine.Init(0.3);
     for (int k = 0; k < 500; ++k) {
       const double r = k < 250 ? 1.0 : -0.7, y = 0.2 * std::sin(0.05 * k);
-      ASSERT_EQ(mine.Step(r, y), design::ControllerUpdate(c, &ref, r, y).v) << tc.name << " " << k;
+      ASSERT_EQ(mine.Step(r, y), ControllerUpdate(c, &ref, r, y).v) << tc.name << " " << k;
     }
   }
 }
@@ -153,34 +153,30 @@ TEST(GenerateCode, ReportFiguresForTheLoop) {
   // q31 coefficients move the poles by ~1e-9: the radii agree to 1e-6.
   EXPECT_NEAR(r.loop->spectral_radius_quantized, r.loop->spectral_radius_reference, 1e-6);
   EXPECT_LT(r.loop->spectral_radius_reference, 1.0);
-  const auto j = r.ReportJson();
-  EXPECT_EQ(j["numeric"], "q31");
-  EXPECT_EQ(j["state_bytes"], 8);
+  EXPECT_EQ(r.view_model["numeric"], "q31");
+  EXPECT_EQ(r.state_bytes, 8);
 }
 
 // Every signal's format with its bound in the report: r, y and u from the
 // declared ranges (TestSpec: a step of 1, no implementation ranges) and the
 // actuator limits [-1.5, 1.5]; each format the largest f with bound 2^f
-// inside the word (FracBitsForBound), as the q_formats say.
-TEST(GenerateCode, ReportListsEverySignalsBound) {
+// inside the word (FracBitsForBound).
+TEST(GenerateCode, EverySignalHasItsBound) {
   const auto r = GenerateCode(TestInput(AdrcFirstOrder(), "adrc", Numeric::kQ31));
   ASSERT_TRUE(r.fixed_point);
-  const auto j = r.ReportJson();
-  const auto& signals = j["fixed_point"]["signals"];
-  ASSERT_EQ(signals.size(), 3u);
+  const FixedSignal signals[3] = {r.fixed_point->r, r.fixed_point->y, r.fixed_point->u};
   const SignalRanges ranges =
       ResolveSignalRanges(TestSpec("adrc", Numeric::kQ31).implementation, TestSpec("adrc", Numeric::kQ31).reference, Limits());
   const double expected[3] = {ranges.r.max_abs(), ranges.y.max_abs(), 1.5};
   const char* names[3] = {"r", "y", "u"};
   for (int i = 0; i < 3; ++i) {
-    EXPECT_EQ(signals[i]["name"], names[i]);
-    EXPECT_DOUBLE_EQ(signals[i]["bound"].get<double>(), expected[i]) << names[i];
-    const int f = signals[i]["frac_bits"].get<int>();
+    EXPECT_EQ(signals[i].name, names[i]);
+    EXPECT_DOUBLE_EQ(signals[i].bound, expected[i]) << names[i];
+    const int f = signals[i].frac_bits;
     EXPECT_EQ(f, FracBitsForBound(expected[i], 1.0, 32)) << names[i];
     EXPECT_LE(expected[i] * std::ldexp(1.0, f), 2147483647.0) << names[i];
     EXPECT_GT(expected[i] * std::ldexp(1.0, f + 1), 2147483647.0) << names[i];
   }
-  EXPECT_EQ(j["fixed_point"]["states"].size(), r.fixed_point->states.size());
 }
 
 }  // namespace

@@ -1,6 +1,10 @@
 #pragma once
 // Golden-file comparison for generated code: QLCC_REBASE=1 rewrites the
 // expected files; a mismatch fails with a unified diff (diff -u).
+// The C, its header, CMakeLists.txt and README.md are golden; the runtime
+// header qlcc_fixed.h is compared with runtime/ (it is copied as it is), and
+// codegen-model.json, what the C was rendered from, is left out (the C is
+// the golden form of the same content).
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -42,13 +46,23 @@ inline std::string UnifiedDiff(const std::filesystem::path& expected, const std:
 
 // "" when every file matches (or was rebased), else the diffs.
 inline std::string CompareGolden(const std::filesystem::path& dir,
-                                 const std::map<std::string, std::string>& files) {
+                                 const std::map<std::string, std::string>& generated) {
   const bool rebase = std::getenv("QLCC_REBASE") && std::string(std::getenv("QLCC_REBASE")) == "1";
   std::string problems;
+  std::map<std::string, std::string> files;
+  for (const auto& [name, text] : generated) {
+    if (name == "codegen-model.json") continue;
+    if (name == "qlcc_fixed.h") {
+      if (text != ReadFile(std::filesystem::path(QLCC_SOURCE_DIR) / "runtime" / name))
+        problems += "qlcc_fixed.h differs from runtime/qlcc_fixed.h\n";
+      continue;
+    }
+    files[name] = text;
+  }
   if (rebase) {
     std::filesystem::remove_all(dir);
     for (const auto& [name, text] : files) WriteFile(dir / name, text);
-    return "";
+    return problems;
   }
   for (const auto& [name, text] : files) {
     const auto path = dir / name;

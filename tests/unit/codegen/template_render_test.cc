@@ -57,10 +57,10 @@ TEST(TemplateRender, TemplatesAndRuntimeAreEmbedded) {
     EXPECT_NE(std::find(names.begin(), names.end(), expected), names.end()) << expected;
   }
   // The embedded copy is the source file byte for byte.
-  const auto from_dir = LoadCodegenFile("statespace_fixed.c.mustache", QLCC_TEMPLATE_DIR);
+  const auto from_dir = LoadCodegenFile("statespace_fixed.c.mustache", std::string(QLCC_SOURCE_DIR) + "/codegen-templates");
   ASSERT_TRUE(from_dir);
   EXPECT_EQ(*FindEmbeddedFile("statespace_fixed.c.mustache"), *from_dir);
-  EXPECT_EQ(*FindEmbeddedFile("qlcc_fixed.h"), *LoadCodegenFile("qlcc_fixed.h", QLCC_RUNTIME_DIR));
+  EXPECT_EQ(*FindEmbeddedFile("qlcc_fixed.h"), *LoadCodegenFile("qlcc_fixed.h", std::string(QLCC_SOURCE_DIR) + "/runtime"));
 }
 
 }  // namespace

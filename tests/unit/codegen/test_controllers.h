@@ -9,7 +9,7 @@
 
 #include "compiler/codegen/generate_code.h"
 #include "compiler/codegen/quantized_loop_check.h"
-#include "compiler/design/discrete_controller.h"
+#include "compiler/controller/discrete_controller.h"
 #include "compiler/spec/spec.h"
 
 namespace qlcc::codegen::testing {
@@ -33,9 +33,9 @@ inline Saturation Limits() { return {-1.5, 1.5}; }
 // finite), Br = Ts (1 - kt kp), By = -Ts (1 - kt kp), Bv = Ts kt.
 // At rest at y0 (r = y0, v = u = y0 because the plant's DC gain is 1):
 // z0 = y0 / ki.
-inline design::DiscreteController PiBackCalculation() {
+inline DiscreteController PiBackCalculation() {
   const double kp = 2.0, ki = 20.0, kt = 2.0;
-  design::DiscreteController c;
+  DiscreteController c;
   c.architecture = Architecture::kServo;
   c.sample_time = kTs;
   c.Ac = Eigen::MatrixXd::Constant(1, 1, 1.0 - kTs * kt * ki);
@@ -57,9 +57,9 @@ inline design::DiscreteController PiBackCalculation() {
 //   u = -K xhat + ki z
 //   xhat+ = (a - L) xhat + b v + L y,   z+ = z + Ts (r - y)
 // At rest at y0: xhat0 = y0, v0 = y0 -> z0 = (1 + K) y0 / ki.
-inline design::DiscreteController ObserverServoMarginal() {
+inline DiscreteController ObserverServoMarginal() {
   const double a = std::exp(-kTs), b = 1.0 - a, L = 0.2, K = 1.0, ki = 10.0;
-  design::DiscreteController c;
+  DiscreteController c;
   c.architecture = Architecture::kServo;
   c.sample_time = kTs;
   c.Ac = Eigen::MatrixXd::Zero(2, 2);
@@ -83,10 +83,10 @@ inline design::DiscreteController ObserverServoMarginal() {
 //   l1 = 2 - 2p, l2 = (1 - p)^2 / Ts   (char. polynomial (lambda - p)^2)
 //   u = (kp (r - z1) - z2) / b0,  kp = 10
 // At rest at y0: z1 = y0, z2 = -y0 (f = -x), u = y0.
-inline design::DiscreteController AdrcFirstOrder() {
+inline DiscreteController AdrcFirstOrder() {
   const double b0 = 1.0, kp = 10.0, p = std::exp(-50.0 * kTs);
   const double l1 = 2.0 - 2.0 * p, l2 = (1.0 - p) * (1.0 - p) / kTs;
-  design::DiscreteController c;
+  DiscreteController c;
   c.architecture = Architecture::kAdrc;
   c.sample_time = kTs;
   c.Ac = Eigen::MatrixXd(2, 2);
@@ -104,8 +104,8 @@ inline design::DiscreteController AdrcFirstOrder() {
 }
 
 // A static gain (order 0): u = 0.8 (r - y). Exercises the zero-dimension guards.
-inline design::DiscreteController StaticGain() {
-  design::DiscreteController c;
+inline DiscreteController StaticGain() {
+  DiscreteController c;
   c.architecture = Architecture::kServo;
   c.sample_time = kTs;
   c.Ac = Eigen::MatrixXd(0, 0);
@@ -132,7 +132,7 @@ inline Spec TestSpec(const std::string& prefix, Numeric numeric) {
   return spec;
 }
 
-inline CodegenInput TestInput(const design::DiscreteController& c, const std::string& prefix,
+inline CodegenInput TestInput(const DiscreteController& c, const std::string& prefix,
                               Numeric numeric) {
   CodegenInput in;
   in.controller = c;
@@ -144,7 +144,7 @@ inline CodegenInput TestInput(const design::DiscreteController& c, const std::st
 
 struct NamedController {
   std::string name;
-  design::DiscreteController (*make)();
+  DiscreteController (*make)();
 };
 
 inline std::vector<NamedController> AllTestControllers() {

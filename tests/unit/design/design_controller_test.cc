@@ -16,8 +16,7 @@ void ExpectMeetsEverySpecInsideTheLimits(const DesignResult& r, double margin) {
   ASSERT_TRUE(r.verification.has_value());
   const verify::Verification& v = *r.verification;
   ASSERT_EQ(v.runs.size(), 2u);
-  EXPECT_GT(v.runs[0].step * v.runs[1].step, 0.0 - 1e300);  // both runs present
-  EXPECT_LT(v.runs[0].step * v.runs[1].step, 0.0);           // opposite signs
+  EXPECT_LT(v.runs[0].step * v.runs[1].step, 0.0);  // non-zero steps of opposite signs
   for (const verify::StepRun& run : v.runs) {
     EXPECT_TRUE(run.meets_specs) << "step " << run.step;
     EXPECT_EQ(run.effort.saturated_fraction, 0.0);
@@ -35,9 +34,7 @@ TEST(DesignController, MaglevServoMeetsTheSpecsWithoutSaturating) {
   ExpectMeetsEverySpecInsideTheLimits(r, 0.1);
   EXPECT_EQ(r.limiting_constraint, "effort");
   ASSERT_TRUE(r.servo.has_value());
-  const nlohmann::json j = ToJson(r);
-  EXPECT_EQ(j["design"]["architecture"], "servo");
-  EXPECT_EQ(j["design"]["servo"]["observer_form"], "current");
+  EXPECT_EQ(r.architecture, Architecture::kServo);
 }
 
 TEST(DesignController, MaglevAdrcMeetsTheSpecsWithoutSaturating) {
@@ -62,8 +59,10 @@ TEST(DesignController, SeedProblemIsInfeasibleWithLargestStep) {
   EXPECT_FALSE(r.feasible);
   EXPECT_FALSE(r.existence.exists);
   const double P0 = 3473.12 / 208362.7;
-  EXPECT_NEAR(r.existence.largest_positive_step, 18.0 * P0, 1e-12);
-  EXPECT_NEAR(r.existence.largest_positive_step, 0.300, 5e-4);
+  EXPECT_NEAR(r.existence.exact_tracking_max, 18.0 * P0, 1e-12);
+  EXPECT_NEAR(r.existence.exact_tracking_max, 0.300, 5e-4);
+  // With the 1 % steady-state error allowance of the test's specs: hi P0 / (1 - 0.01).
+  EXPECT_NEAR(r.existence.largest_positive_step, 18.0 * P0 / 0.99, 1e-12);
   EXPECT_TRUE(r.diagnostics.HasErrors());
   EXPECT_NE(r.reason.find("largest trackable"), std::string::npos);
 }
@@ -81,11 +80,12 @@ TEST(CheckStepExistence, SteadyStateErrorAllowanceOnTheBoundary) {
   const double bound = 1.5 * 1.0 / (1.0 - 0.025);
   const StepExistence at_hi_p0 = CheckStepExistence(p);
   EXPECT_TRUE(at_hi_p0.exists) << at_hi_p0.reason;
-  ASSERT_TRUE(at_hi_p0.existence_bound.has_value());
-  EXPECT_NEAR(*at_hi_p0.existence_bound, bound, 1e-12);
-  EXPECT_NEAR(*at_hi_p0.existence_bound, 1.538, 5e-4);  // qlc-theory.md section 3's value
-  // The exact-tracking domain is still reported as hi P0.
-  EXPECT_NEAR(at_hi_p0.largest_positive_step, 1.5, 1e-12);
+  EXPECT_NEAR(at_hi_p0.largest_positive_step, bound, 1e-12);
+  EXPECT_NEAR(at_hi_p0.largest_positive_step, 1.538, 5e-4);  // qlc-theory.md section 3's value
+  EXPECT_NEAR(at_hi_p0.largest_negative_step, -bound, 1e-12);
+  EXPECT_EQ(at_hi_p0.steady_state_error, 0.025);
+  // The exact-tracking domain is hi P0.
+  EXPECT_NEAR(at_hi_p0.exact_tracking_max, 1.5, 1e-12);
 
   p.spec.reference.step_max = bound * (1.0 - 1e-9);
   EXPECT_TRUE(CheckStepExistence(p).exists);
@@ -168,8 +168,9 @@ TEST(DesignController, NonMinimumPhaseServoWithAsymmetricLimits) {
   p.spec.reference.step_max = 1.2;  // -1.2 needs u = -1.8 < -1.5
   const DesignResult bad = DesignController(p);
   EXPECT_FALSE(bad.existence.exists);
-  EXPECT_NEAR(bad.existence.largest_negative_step, -1.5 * 2.0 / 3.0, 1e-12);
-  EXPECT_NEAR(bad.existence.largest_positive_step, 3.0 * 2.0 / 3.0, 1e-12);
+  EXPECT_NEAR(bad.existence.exact_tracking_min, -1.5 * 2.0 / 3.0, 1e-12);
+  EXPECT_NEAR(bad.existence.exact_tracking_max, 3.0 * 2.0 / 3.0, 1e-12);
+  EXPECT_NEAR(bad.existence.largest_negative_step, -1.5 * 2.0 / 3.0 / 0.99, 1e-12);
 }
 
 TEST(DesignController, TfArchitectureNeedsAControllerTf) {

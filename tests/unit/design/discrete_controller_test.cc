@@ -1,4 +1,4 @@
-#include "compiler/design/discrete_controller.h"
+#include "compiler/controller/discrete_controller.h"
 
 #include <gtest/gtest.h>
 

@@ -231,9 +231,7 @@ TEST(DesignTfGain, ClosestGainWhenNothingIsAdmissible) {
   EXPECT_EQ(again.worst, c.miss.worst);
   EXPECT_GT(c.miss.worst, 0.0);
   EXPECT_FALSE(c.simulation_meets_specs);
-  const nlohmann::json j = ToJson(d);
-  EXPECT_EQ(j["closest"]["K"].get<double>(), c.K);
-  EXPECT_EQ(j["closest"]["violated"].size(), c.violated.size());
+  EXPECT_EQ(d.K, c.K);
   EXPECT_NE(d.reason.find("closest gain K ="), std::string::npos) << d.reason;
   EXPECT_NE(d.choice.find("misses the specs least"), std::string::npos) << d.choice;
 }
@@ -346,11 +344,9 @@ TEST(DesignController, DispatchesTheTfArchitecture) {
   EXPECT_EQ(r.controller->architecture, Architecture::kTf);
   ASSERT_TRUE(r.verification.has_value());
   EXPECT_TRUE(r.verification->meets_specs);
-  const nlohmann::json j = ToJson(r);
-  EXPECT_EQ(j["design"]["architecture"], "tf");
-  EXPECT_EQ(j["design"]["tf"]["K"].get<double>(), r.tf->K);
-  EXPECT_EQ(j["design"]["tf"]["constraints"].size(), 5u);
-  EXPECT_TRUE(j["design"]["tf"]["sos"]["controller"]["sections"].is_array());
+  EXPECT_EQ(r.architecture, Architecture::kTf);
+  EXPECT_EQ(r.speed, r.tf->K);
+  EXPECT_EQ(r.tf->constraints.size(), 5u);
 }
 
 // The seed examples of the tf and fixed architectures (examples/seed/).

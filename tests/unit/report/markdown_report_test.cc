@@ -7,6 +7,7 @@
 
 #include <gtest/gtest.h>
 
+#include "compiler/report/format_number.h"
 #include "compiler/report/write_report.h"
 #include "tests/unit/report/sample_report.h"
 
@@ -33,50 +34,48 @@ std::vector<std::string> Headings(const std::string& md) {
 }
 
 TEST(MarkdownReport, SectionsInPipelineOrderVerdictFirst) {
-  const auto sample = testing::MakeSampleReport();
-  const std::string md = Markdown(sample.document);
+  const std::string md = Markdown(testing::GoodSample().document);
   EXPECT_EQ(Headings(md), MarkdownSectionTitles());
   EXPECT_EQ(MarkdownSectionTitles().front(), "Verdict");
   auto lines = Lines(md);
   ASSERT_GE(lines.size(), 3u);
-  EXPECT_EQ(lines[0], "# qlcc report: second-order servo");
+  EXPECT_EQ(lines[0], "# qlcc report: second-order-servo");
   EXPECT_EQ(lines[2], "## Verdict");  // no failure block for a good design
-  // The sample saturates (its simulated u leaves [-5, 5]): the verdict says so.
-  EXPECT_NE(md.find("| Is the actuator saturation reached? | **yes** ("), std::string::npos);
+  // The inactive design keeps u inside the limits with its 10 % margin.
+  EXPECT_NE(md.find("| Is the actuator saturation reached? | **no** |"), std::string::npos);
   EXPECT_NE(md.find("| Are the specs met by the simulated saturated loop? | **yes** |"), std::string::npos);
+  EXPECT_NE(md.find("| Was C code emitted? | **yes** |"), std::string::npos);
 }
 
 TEST(MarkdownReport, InfeasibleSpecGivesTheReasonAtTheTop) {
-  const std::string md = Markdown(testing::MakeInfeasibleDocument());
+  const std::string md = Markdown(testing::InfeasibleSample().document);
   auto lines = Lines(md);
   ASSERT_GE(lines.size(), 3u);
-  // The bound hi P0 / (1 - e_ss*) = 5 / 0.99 = 5.0505 (qlc-theory.md section 3
-  // gives 5.05 for hi = 5, e_ss* = 1 %), below the step 6.
-  EXPECT_EQ(lines[2].rfind("> **No controller exists**: the largest step r0* = 6 exceeds hi P0 / (1 - e_ss*) = 5.0505", 0), 0u)
-      << lines[2];
+  // The failure of the existence stage, with section 3's bound
+  // hi P0 / (1 - e_ss*) = 5 / 0.99 = 5.05051 (qlc-theory.md section 3 gives
+  // 5.05 for hi = 5, e_ss* = 1 %), below the step 6.
+  EXPECT_EQ(lines[2].rfind("> **Failed** (existence): no controller exists: the step 6 needs", 0), 0u) << lines[2];
+  EXPECT_NE(lines[2].find("the largest trackable steps are 5.05051 and -5.05051"), std::string::npos) << lines[2];
   EXPECT_EQ(Headings(md), MarkdownSectionTitles());
   EXPECT_NE(md.find("| Can a controller exist? ("), std::string::npos);
+  EXPECT_NE(md.find("| hi P0 / (1 - e_ss*) | 5.0505 |"), std::string::npos);
   // Stages that did not run are "Not applicable", not missing or crashing.
   for (const char* why : {"no design was made", "the design was not verified", "no C code was generated",
                           "the quasilinear analysis did not run"})
     EXPECT_NE(md.find(std::string("Not applicable: ") + why), std::string::npos) << why;
 }
 
-TEST(MarkdownReport, DriverFailureAndFailedChecksComeFirst) {
-  json doc = testing::MakeSampleReport().document;
-  doc["failure"] = {{"stage", "design"}, {"message", "no speed meets N >= 0.99"}, {"hint", "relax the settling time"}};
-  auto lines = Lines(Markdown(doc));
-  EXPECT_EQ(lines[2], "> **Failed** (design): no speed meets N >= 0.99  ");
-  EXPECT_EQ(lines[3], "> Hint: relax the settling time");
-
-  json failed = testing::MakeSampleReport().document;
-  failed["verification"]["meets_specs"] = false;
-  failed["verification"]["checks"][1]["met"] = false;
-  failed["verification"]["checks"][1]["required"] = 1.0;
+TEST(MarkdownReport, FailedChecksComeFirst) {
+  json failed = testing::GoodSample().document;
+  failed["verdict"]["meets_specs"] = false;
+  json& check = failed["verification"]["runs"][0]["checks"][1];
+  ASSERT_EQ(check["metric"], "settling_time_s");
+  check["met"] = false;
+  check["limit"] = 1.0;
   const std::string md = Markdown(failed);
-  lines = Lines(md);
+  const auto lines = Lines(md);
   EXPECT_EQ(lines[2].rfind("> **The design does not meet the specs** in simulation of the saturated loop: "
-                           "settling_time_s = ", 0), 0u) << lines[2];
+                           "settling_time_s (r0 = 2.0) = ", 0), 0u) << lines[2];
   EXPECT_NE(lines[2].find("(required 1)"), std::string::npos);
 }
 
@@ -89,30 +88,50 @@ TEST(MarkdownReport, EmptyDocumentRendersEverySectionAsNotApplicable) {
 }
 
 TEST(MarkdownReport, NumbersRoundedForReadingJsonExact) {
-  const auto sample = testing::MakeSampleReport();
-  const json report = CompleteReport(sample.document, {});
+  const json report = CompleteReport(testing::GoodSample().document, {});
   const std::string md = RenderMarkdownReport(report);
   EXPECT_NE(md.find("| hi P0 / (1 - e_ss*) | 5.0505 |"), std::string::npos);
-  EXPECT_EQ(report["existence"]["bound"].get<double>(), 5.0 / 0.99);
-  // Infinite C0 (integral action) is "inf" in both.
+  EXPECT_EQ(report["existence"]["largest_trackable_step"]["positive"].get<double>(), 5.0 / 0.99);
+  // Infinite C0 (the servo's integral action) is "inf" in both.
   EXPECT_EQ(report["existence"]["C0"], "inf");
   EXPECT_NE(md.find("| C0 (controller DC gain) | inf |"), std::string::npos);
   // Counts are exact, not rounded to 5 digits.
-  EXPECT_NE(md.find("1000000 samples, seed 20261212"), std::string::npos);
+  const std::int64_t samples = report["quasilinear"]["monte_carlo"]["samples"];
+  EXPECT_NE(md.find(std::to_string(samples) + " samples, seed 20261212"), std::string::npos);
+}
+
+// The predicted-against-simulated table: each row's relative difference is
+// (simulated - predicted) / |predicted| of the document's own figures.
+TEST(MarkdownReport, ComparisonRowsAreTheDocumentsFigures) {
+  const json& doc = testing::GoodSample().document;
+  const std::string md = Markdown(doc);
+  const json& predicted = doc["design"]["predicted"];
+  const json& simulated = doc["verification"];
+  for (const char* key : {"overshoot_pct", "settling_time_s", "rise_time_s", "max_abs_u"}) {
+    const double p = predicted[key], s = simulated[key];
+    const std::string row = "| " + std::string(key) + " | step | " + FormatNumber(p) + " | " + FormatNumber(s) +
+                            " | " + FormatRelativeDifference(p, s) + " |";
+    EXPECT_NE(md.find(row), std::string::npos) << row;
+  }
+  const json& used = doc["quasilinear"]["solutions"][doc["quasilinear"]["selected"].get<std::size_t>()];
+  const json& mc = doc["quasilinear"]["monte_carlo"];
+  const std::string n_row = "| N | random reference | " + FormatNumber(used["N"].get<double>()) + " | " +
+                            FormatNumber(mc["N_effective"].get<double>()) + " | ";
+  EXPECT_NE(md.find(n_row), std::string::npos) << n_row;
 }
 
 TEST(MarkdownReport, TableCellsEscapePipesAndMarkup) {
-  const std::string md = Markdown(testing::MakeSampleReport().document);
-  EXPECT_NE(md.find("k1 = 47, k2 = 11.6, ki = 64 \\| same plant"), std::string::npos);
+  const std::string md = Markdown(testing::GoodSample().document);
+  EXPECT_NE(md.find("a fixed PI \\| same plant"), std::string::npos);
   json doc = json::object();
   doc["name"] = "<script>";
   EXPECT_EQ(Lines(Markdown(doc))[0], "# qlcc report: &lt;script>");
 }
 
 TEST(MarkdownReport, TheoryLinksPointAtHeadingsOfTheShippedTheoryPage) {
-  const std::string md = Markdown(testing::MakeSampleReport().document);
+  const std::string md = Markdown(testing::GoodSample().document);
   std::ifstream in(std::string(QLCC_SOURCE_DIR) + "/dsl-spec/qlc-theory.md");
-  if (!in) GTEST_SKIP() << "dsl-spec/qlc-theory.md not shipped yet";
+  ASSERT_TRUE(in) << "dsl-spec/qlc-theory.md";
   // GitHub's anchors of the page's "## N. ..." headings.
   std::set<std::string> anchors;
   for (std::string line; std::getline(in, line);) {

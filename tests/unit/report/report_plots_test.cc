@@ -30,11 +30,11 @@ int CountText(const testing::XmlElement& root, const std::string& s) {
 }
 
 TEST(ControlEffortFigure, LimitsDashedAndLabelledAboveAndBelowTheData) {
-  const auto sample = testing::MakeSampleReport();
+  const auto& sample = testing::GoodSample();
   const std::string svg = RenderSvg(ControlEffortFigure(*sample.plots.step, sample.plots.input_unit));
   auto root = ParseXml(svg);
   EXPECT_TRUE(HasText(*root, "time t (s)"));
-  EXPECT_TRUE(HasText(*root, "actuator input (V)"));
+  EXPECT_TRUE(HasText(*root, "actuator input (input units)"));
   // "u#dmax#u = 5": PLplot writes the subscript as a nested tspan.
   EXPECT_TRUE(HasText(*root, "umax = 5"));
   EXPECT_TRUE(HasText(*root, "umin = -5"));
@@ -50,30 +50,30 @@ TEST(ControlEffortFigure, LimitsDashedAndLabelledAboveAndBelowTheData) {
     heights.insert(pts[0].second);
   }
   ASSERT_EQ(heights.size(), 2u);
-  // u of the positive step (colour 0) goes above u_max (it saturates): its
-  // highest SVG point is above the upper limit line.
+  // u of the positive step (colour 0) peaks at 90 % of u_max (the design's
+  // effort margin): its highest SVG point lies between the two limit lines.
   double top = -1e300;
   for (auto* p : PolylinesOfColor(*root, SeriesColors()[0]))
     for (auto [x, y] : PolylinePoints(*p)) top = std::max(top, y);
-  EXPECT_GT(top, *heights.rbegin());
+  EXPECT_LT(top, *heights.rbegin());
+  EXPECT_GT(top, *heights.begin());
   // u and v for both steps: colours 0, 1 (u) and the pale 9, 10 (v).
   for (int c : {0, 1, 9, 10}) EXPECT_FALSE(PolylinesOfColor(*root, SeriesColors()[c]).empty()) << c;
 }
 
 TEST(StepResponseFigure, BothSignsAndReferences) {
-  const auto sample = testing::MakeSampleReport();
+  const auto& sample = testing::GoodSample();
   auto root = ParseXml(RenderSvg(StepResponseFigure(*sample.plots.step, sample.plots.output_unit)));
-  EXPECT_TRUE(HasText(*root, "output y (m)"));
-  EXPECT_TRUE(HasText(*root, "y, r0 = +4.5"));
-  EXPECT_TRUE(HasText(*root, "y, r0 = -4.5"));
+  EXPECT_TRUE(HasText(*root, "output y (output units)"));
+  EXPECT_TRUE(HasText(*root, "y, r0 = +2"));
+  EXPECT_TRUE(HasText(*root, "y, r0 = -2"));
   EXPECT_FALSE(PolylinesOfColor(*root, SeriesColors()[0]).empty());
   EXPECT_FALSE(PolylinesOfColor(*root, SeriesColors()[1]).empty());
   EXPECT_FALSE(PolylinesOfColor(*root, SeriesColors()[8]).empty());  // r, dashed grey
 }
 
 TEST(SRootLocusFigure, MarksTerminationTruncationPolesAndZeros) {
-  auto sample = testing::MakeSampleReport();
-  RootLocusPlotData locus = *sample.plots.root_locus;
+  RootLocusPlotData locus = *testing::WithLoci({}).root_locus;
   locus.truncation_points = {locus.s_branches[0][100], locus.s_branches[1][100]};
   auto root = ParseXml(RenderSvg(SRootLocusFigure(locus)));
   EXPECT_TRUE(HasText(*root, "Re(s) (rad/s)"));
@@ -92,8 +92,7 @@ TEST(SRootLocusFigure, MarksTerminationTruncationPolesAndZeros) {
 }
 
 TEST(SRootLocusFigure, DrawsTheAdmissibleRegionBoundary) {
-  auto sample = testing::MakeSampleReport();
-  RootLocusPlotData locus = *sample.plots.root_locus;
+  RootLocusPlotData locus = *testing::WithLoci({}).root_locus;
   // The seed's prototype 34/(s^2 + 8 s + 34): Re s <= -zeta wn = -4, zeta = 4 / sqrt(34).
   const double zeta = 4.0 / std::sqrt(34.0);
   locus.admissible_region = AdmissibleRegionData{-4.0, zeta};
@@ -128,8 +127,7 @@ TEST(SRootLocusFigure, DrawsTheAdmissibleRegionBoundary) {
 }
 
 TEST(TrackingErrorLocusFigure, PermissibleBandAndReferenceClass) {
-  auto sample = testing::MakeSampleReport();
-  TrackingErrorLocusPlotData d = *sample.plots.tracking_error_locus;
+  TrackingErrorLocusPlotData d = *testing::WithLoci({}).tracking_error_locus;
   d.permissible_error = 0.05;
   d.reference_mean = 1.0;
   d.reference_sigma = 0.5;
@@ -144,8 +142,7 @@ TEST(TrackingErrorLocusFigure, PermissibleBandAndReferenceClass) {
 }
 
 TEST(UHistogramFigure, DensityIntegratesToOneAndLimitsDrawn) {
-  const auto sample = testing::MakeSampleReport();
-  const HistogramPlotData& h = *sample.plots.u_histogram;
+  const HistogramPlotData& h = *testing::GoodSample().plots.u_histogram;
   Figure f = UHistogramFigure(h, "V");
   // Area under the histogram step line = 1 (counts / (total width)).
   const PlotSeries& bars = f.series[0];
@@ -159,7 +156,7 @@ TEST(UHistogramFigure, DensityIntegratesToOneAndLimitsDrawn) {
   EXPECT_NEAR(ga, 1.0, 1e-3);
   auto root = ParseXml(RenderSvg(f));
   EXPECT_TRUE(HasText(*root, "controller output u (V)"));
-  EXPECT_TRUE(HasText(*root, "umax = 1"));
+  EXPECT_TRUE(HasText(*root, "umax = 5"));
   EXPECT_FALSE(PolylinesOfColor(*root, ReferenceLineColor()).empty());
 }
 
@@ -179,9 +176,10 @@ TEST(TrackingErrorLocusFigure, SkipsNonFinitePointsOnTheLogAxis) {
 TEST(ReportPlots, OnlyThePlotsWithData) {
   PlotData empty;
   EXPECT_TRUE(ReportPlots(empty).empty());
-  auto sample = testing::MakeSampleReport();
-  sample.plots.root_locus.reset();
-  auto plots = ReportPlots(sample.plots);
+  PlotData all = testing::WithLoci(testing::GoodSample().plots);
+  ASSERT_EQ(ReportPlots(all).size(), 5u);
+  all.root_locus.reset();
+  auto plots = ReportPlots(all);
   ASSERT_EQ(plots.size(), 4u);
   EXPECT_EQ(plots[2].file, "tracking_error_locus.svg");
 }

@@ -27,8 +27,8 @@ lti::StateSpace FirstOrderPlant() {
   return p;
 }
 
-design::DiscreteController HandPi(Saturation limits) {
-  design::DiscreteController c;
+DiscreteController HandPi(Saturation limits) {
+  DiscreteController c;
   c.sample_time = kT;
   c.Ac = Eigen::MatrixXd::Identity(1, 1);
   c.Br = Eigen::VectorXd::Constant(1, kT);
@@ -43,8 +43,8 @@ design::DiscreteController HandPi(Saturation limits) {
 }
 
 // Static gain u = K (r - y): a controller without states.
-design::DiscreteController StaticGain(double k, double T, Saturation limits) {
-  design::DiscreteController c;
+DiscreteController StaticGain(double k, double T, Saturation limits) {
+  DiscreteController c;
   c.sample_time = T;
   c.Ac.resize(0, 0);
   c.Br.resize(0);
@@ -88,7 +88,7 @@ TEST(LoopSimulationTest, MatchesAHandSimulationOfThePiLoop) {
 }
 
 TEST(SampledLoopAnalysisTest, PiLoopPolesAndPhaseMarginFromTheZTransferFunction) {
-  const design::DiscreteController c = HandPi({-1.0, 1.0});
+  const DiscreteController c = HandPi({-1.0, 1.0});
   const SampledLoopAnalysis a = AnalyzeSampledLoop(FirstOrderPlant(), c);
   // (z - 1)(z - phi) + g (Kp (z - 1) + Ki T) = 0, P(z) = g / (z - phi),
   // C(z) = Kp + Ki T / (z - 1), phi = e^{-a T}, g = (b / a)(1 - phi).
@@ -199,7 +199,7 @@ TEST(VerifyDesignTest, FineGridSeesOvershootBetweenSamples) {
   p.C = Eigen::MatrixXd::Zero(1, 2);
   p.C(0, 0) = 1.0;
   p.D = Eigen::MatrixXd::Zero(1, 1);
-  const design::DiscreteController c = StaticGain(0.2, 0.3, {-10.0, 10.0});
+  const DiscreteController c = StaticGain(0.2, 0.3, {-10.0, 10.0});
   VerifyOptions coarse, fine;
   coarse.simulation.sub_steps = 1;
   fine.simulation.sub_steps = 30;
@@ -255,27 +255,6 @@ TEST(VerifyDesignTest, RandomLoadDisturbanceIsDeterministic) {
   EXPECT_GT(a.disturbance->rms_deviation, 0.0);
   EXPECT_EQ(a.disturbance->peak_deviation, b.disturbance->peak_deviation);
   EXPECT_EQ(a.disturbance->rms_deviation, b.disturbance->rms_deviation);
-}
-
-TEST(VerifyDesignTest, ToJsonReportsTheWorstCaseAndPerRunFigures) {
-  const Verification v =
-      VerifyDesign(FirstOrderPlant(), HandPi({-1.0, 1.0}), {0.5, 1.5}, PerformanceSpecs{});
-  const nlohmann::json j = ToJson(v);
-  for (const char* key : {"overshoot_pct", "settling_time_s", "rise_time_s", "steady_state_error",
-                          "max_abs_u", "saturated_fraction", "meets_specs", "runs", "sampled_loop"})
-    EXPECT_TRUE(j.contains(key)) << key;
-  ASSERT_EQ(j["runs"].size(), 2u);
-  const double worst_u = std::max(v.runs[0].effort.max_abs_u, v.runs[1].effort.max_abs_u);
-  EXPECT_EQ(j["max_abs_u"].get<double>(), worst_u);
-  EXPECT_EQ(j["saturated_fraction"].get<double>(), v.runs[1].effort.saturated_fraction);
-  EXPECT_EQ(j["runs"][1]["saturated_fraction"].get<double>(), v.runs[1].effort.saturated_fraction);
-  EXPECT_EQ(j["meets_specs"].get<bool>(), false);  // the 1.5 step saturates
-  // A run that never settles reports null, not a number.
-  Verification unsettled = v;
-  unsettled.runs[0].response.settling_time_s = std::numeric_limits<double>::infinity();
-  const nlohmann::json ju = ToJson(unsettled);
-  EXPECT_TRUE(ju["settling_time_s"].is_null());
-  EXPECT_TRUE(ju["runs"][0]["settling_time_s"].is_null());
 }
 
 }  // namespace

@@ -1,0 +1,133 @@
+#include "compiler/design/baselines.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "compiler/design/adrc_design.h"
+#include "compiler/lti/dense_decompositions.h"
+#include "compiler/lti/discretize.h"
+#include "compiler/lti/numerical_error.h"
+#include "compiler/verify/verify_design.h"
+
+namespace qlcc::design {
+namespace {
+
+BaselineRow Measure(const std::string& name, const std::string& note, const Problem& problem,
+                    const DiscreteController& c) {
+  BaselineRow row;
+  row.name = name;
+  row.note = note;
+  verify::VerifyOptions o;
+  o.require_unsaturated = false;  // measure, do not judge the effort
+  o.keep_trajectories = false;
+  // A fixed settling time of 0.2 s stands in when the spec has none.
+  o.duration_s = std::max(kBaselineMinDuration,
+                          kBaselineSettlingMultiple * problem.spec.specs.settling_time_s.value_or(0.2));
+  try {
+    const verify::Verification v = verify::VerifyDesign(
+        problem.plant_ss, c, verify::StepsToVerify(problem.spec.reference), problem.spec.specs, o);
+    row.stable = v.sampled_loop.stable;
+    for (const auto& run : v.runs) {
+      row.overshoot_pct = std::max(row.overshoot_pct, run.response.overshoot_pct);
+      row.settling_time_s = std::max(row.settling_time_s, run.response.settling_time_s);
+      row.rise_time_s = std::max(row.rise_time_s, run.response.rise_time_s);
+      row.steady_state_error = std::max(row.steady_state_error, run.response.steady_state_error);
+      row.max_abs_u = std::max(row.max_abs_u, run.effort.max_abs_u);
+      row.saturated_fraction = std::max(row.saturated_fraction, run.effort.saturated_fraction);
+    }
+    row.meets_specs = v.meets_specs;
+  } catch (const NumericalError& e) {
+    row.stable = false;
+    row.note += std::string("; diverges: ") + e.what();
+  }
+  return row;
+}
+
+// u = G_C (r - y), Tustin; at rest the integrator holds the rest input.
+DiscreteController UnityFeedbackController(const lti::TransferFunction& gc, double T,
+                                           const Saturation& limits, double rest_u_per_y) {
+  const lti::DiscreteStateSpace d = lti::DiscretizeTustin(lti::ToStateSpace(gc), T);
+  DiscreteController c;
+  c.architecture = Architecture::kTf;
+  c.sample_time = T;
+  c.limits = limits;
+  c.Ac = d.A;
+  c.Br = d.B.col(0);
+  c.By = -d.B.col(0);
+  c.Bv = Eigen::VectorXd::Zero(d.order());
+  c.Cc = d.C.row(0);
+  c.Dr = d.D(0, 0);
+  c.Dy = -d.D(0, 0);
+  // Rest: e = 0, x = Ad x, Cc x = u0: x along the null vector of I - Ad.
+  const Eigen::MatrixXd I_A = Eigen::MatrixXd::Identity(d.order(), d.order()) - d.A;
+  const Eigen::MatrixXd null = lti::FullPivLuKernel(I_A);
+  c.init_per_y = Eigen::VectorXd::Zero(d.order());
+  if (null.cols() >= 1 && std::abs((c.Cc * null.col(0))(0)) > 0.0) {
+    c.init_per_y = null.col(0) * (rest_u_per_y / (c.Cc * null.col(0))(0));
+  }
+  for (int i = 0; i < d.order(); ++i) c.state_names.push_back("x" + std::to_string(i + 1));
+  return c;
+}
+
+BaselineRow MeasureAdrc(const Problem& problem, const BaselineSpec& b) {
+  const double T = problem.spec.implementation->sample_time_s;
+  AdrcOptions o;
+  o.b0 = b.b0;
+  o.observer_bandwidth_ratio = b.observer_bandwidth_ratio;
+  o.max_observer_bandwidth_ratio = b.observer_bandwidth_ratio;
+  const double wc = b.wc.value_or(DominantPairFromSpecs(problem.spec.specs).wn);
+  try {
+    const AdrcDesign a = DesignAdrc(problem.plant_tf, problem.plant_ss, T, problem.spec.saturation, wc, o);
+    return Measure(b.name, b.note, problem, a.controller);
+  } catch (const NumericalError& e) {
+    BaselineRow row;
+    row.name = b.name;
+    row.note = b.note + ": " + e.what();
+    row.stable = false;
+    return row;
+  }
+}
+
+BaselineRow MeasureArchitecture(const Problem& problem, const BaselineSpec& b, const DesignResult& main) {
+  std::optional<DesignResult> other;
+  Problem p = problem;
+  if (b.architecture != problem.spec.controller.architecture) {
+    p.spec.controller.architecture = b.architecture;
+    other = DesignController(p);
+  }
+  const DesignResult& r = other ? *other : main;
+  const std::string prefix = b.note.empty() ? "" : b.note + "; ";
+  if (!r.controller) {
+    BaselineRow row;
+    row.name = b.name;
+    row.note = prefix + r.reason;
+    row.stable = false;
+    return row;
+  }
+  return Measure(b.name, prefix + "limited by " + r.limiting_constraint, p, *r.controller);
+}
+
+}  // namespace
+
+std::vector<BaselineRow> MeasureBaselines(const Problem& problem, const DesignResult& main) {
+  std::vector<BaselineRow> rows;
+  const double T = problem.spec.implementation->sample_time_s;
+  const double rest_u = problem.plant_dc.infinite ? 0.0 : 1.0 / problem.plant_dc.value;
+  for (const BaselineSpec& b : problem.spec.baselines) {
+    switch (b.kind) {
+      case BaselineSpec::Kind::kTransferFunction:
+        rows.push_back(Measure(b.name, b.note, problem,
+                               UnityFeedbackController(*b.tf, T, problem.spec.saturation, rest_u)));
+        break;
+      case BaselineSpec::Kind::kAdrc:
+        rows.push_back(MeasureAdrc(problem, b));
+        break;
+      case BaselineSpec::Kind::kArchitecture:
+        rows.push_back(MeasureArchitecture(problem, b, main));
+        break;
+    }
+  }
+  return rows;
+}
+
+}  // namespace qlcc::design

@@ -1,0 +1,300 @@
+#include "compiler/driver/compile_pipeline.h"
+
+#include <cmath>
+#include <limits>
+#include <memory>
+
+#include <fmt/format.h>
+
+#include "compiler/codegen/generate_code.h"
+#include "compiler/design/baselines.h"
+#include "compiler/design/design_controller.h"
+#include "compiler/design/tf_loci.h"
+#include "compiler/driver/simulator_loop_runner.h"
+#include "compiler/lti/discretize.h"
+#include "compiler/lti/numerical_error.h"
+#include "compiler/qlc/monte_carlo.h"
+#include "compiler/report/report_document.h"
+#include "compiler/report/theory_page.h"
+#include "compiler/report/write_report.h"
+#include "compiler/spec/nonlinear_plant.h"
+#include "compiler/verify/nonlinear_check.h"
+#include "compiler/verify/nonlinear_plant_simulator.h"
+#include "compiler/verify/sampled_monte_carlo.h"
+#include "compiler/verify/verify_design.h"
+
+namespace qlcc::driver {
+namespace {
+
+using report::PipelineFailure;
+using report::PipelineStage;
+
+// The Monte Carlo of a tf design's continuous loop: 2000 time constants
+// (seconds of compile time, not minutes).
+constexpr double kTfMonteCarloHorizon = 2000.0;
+
+void Report(ProgressSink* progress, std::string_view stage) {
+  if (progress) progress->StageStarted(stage);
+}
+
+std::string Human(double v) {
+  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
+  if (std::isnan(v)) return "nan";
+  return fmt::format("{:.6g}", v);
+}
+
+// The loop of a verified controller with the saturation removed: its step
+// figures are the linear model's prediction.
+std::optional<verify::Verification> PredictUnsaturated(const Problem& problem, const design::DesignResult& d) {
+  DiscreteController linear = *d.controller;
+  linear.limits.min = -std::numeric_limits<double>::infinity();
+  linear.limits.max = std::numeric_limits<double>::infinity();
+  verify::VerifyOptions o = verify::VerifyOptionsForController(problem.spec.controller);
+  o.require_unsaturated = false;
+  o.keep_trajectories = false;
+  if (d.verification) o.duration_s = d.verification->duration_s;
+  try {
+    return verify::VerifyDesign(problem.plant_ss, linear, d.existence.steps, problem.spec.specs, o);
+  } catch (const NumericalError&) {
+    return std::nullopt;
+  }
+}
+
+// The slowest time constant of the sampled loop and of the reference filter.
+double LoopTimeConstant(const design::DesignResult& d) {
+  double tau = d.reference_class.bandwidth > 0 ? 1.0 / d.reference_class.bandwidth : 0.0;
+  if (d.verification) {
+    const double rho = d.verification->sampled_loop.max_pole_modulus;
+    if (rho > 0.0 && rho < 1.0) tau = std::max(tau, -d.controller->sample_time / std::log(rho));
+  }
+  return tau;
+}
+
+// The Monte Carlo of the design's random reference class on the loop it
+// linearizes: the continuous u = K G_C (r - y) of a tf design, the sampled
+// two-degree-of-freedom loop of the others.
+void RunMonteCarlo(const Problem& problem, const design::DesignResult& d, double fraction,
+                   report::CompileResults& results) {
+  try {
+    if (d.tf) {
+      lti::TransferFunction controller = *problem.spec.controller.tf;
+      controller.num *= d.tf->K;
+      qlc::MonteCarloOptions mo;
+      mo.horizon_time_constants = kTfMonteCarloHorizon * fraction;
+      if (d.tf->solutions.empty()) throw NumericalError("no quasilinear solution at the chosen gain");
+      results.monte_carlo = qlc::SimulateSaturatedLoop(problem.plant_tf, controller, problem.spec.saturation,
+                                                       d.reference_class, std::nullopt, mo);
+    } else {
+      verify::SampledMonteCarloOptions so;
+      so.horizon_time_constants *= fraction;
+      so.max_samples = static_cast<std::int64_t>(static_cast<double>(so.max_samples) * fraction);
+      results.monte_carlo = verify::SimulateSampledSaturatedLoop(problem.plant_ss, *d.controller, d.reference_class,
+                                                                 LoopTimeConstant(d), so);
+    }
+  } catch (const NumericalError& e) {
+    results.monte_carlo_note = std::string("not run: ") + e.what();
+  }
+}
+
+// The simulator the quantized loop is re-verified on: the nonlinear
+// equations when the plant is given by them, else the exact ZOH plant.
+PlantFactory MakePlantFactory(const Problem& problem) {
+  if (problem.spec.plant.kind == PlantSpec::Kind::kNonlinear) {
+    const LinearizationResult lin = LinearizeNonlinearPlant(*problem.spec.plant.nonlinear);
+    if (lin.linearization) {
+      auto model = std::make_shared<Linearization>(*lin.linearization);
+      return [model] { return std::make_unique<verify::NonlinearPlantSimulator>(*model); };
+    }
+  }
+  const lti::StateSpace plant = problem.plant_ss;
+  return [plant] { return std::make_unique<verify::LinearPlantSimulator>(plant); };
+}
+
+codegen::DiscretePlant ZohPlant(const Problem& problem, double T) {
+  const lti::DiscreteStateSpace zoh = lti::DiscretizeZoh(problem.plant_ss, T);
+  return {zoh.A, zoh.B.col(0), zoh.C.row(0)};
+}
+
+PipelineFailure Failure(PipelineStage stage, std::string pointer, std::string code, std::string message,
+                        std::string hint) {
+  Diagnostic d;
+  d.code = std::move(code);
+  d.pointer = std::move(pointer);
+  d.message = std::move(message);
+  d.hint = std::move(hint);
+  return {stage, d};
+}
+
+// What compile needs beyond a valid spec.
+std::optional<PipelineFailure> CheckCompilable(const Spec& spec) {
+  if (!spec.implementation) {
+    return Failure(PipelineStage::kSpec, "", "compile-needs-implementation",
+                   "qlcc compile needs an \"implementation\" block (sample time, numeric type, C prefix)",
+                   "add \"implementation\": {\"sample_time_s\": 0.0002, \"numeric\": \"float64\", "
+                   "\"prefix\": \"ctl\"}; `qlcc check` and `qlcc analyze` work without it");
+  }
+  if (const std::string why = codegen::CheckPrefix(spec.implementation->prefix); !why.empty()) {
+    return Failure(PipelineStage::kSpec, "/implementation/prefix", "codegen-prefix",
+                   fmt::format("prefix '{}' cannot be used: {}", spec.implementation->prefix, why),
+                   "use a short C identifier of letters, digits and '_', starting with a letter");
+  }
+  return std::nullopt;
+}
+
+PipelineFailure ExistenceFailure(const design::StepExistence& ex) {
+  return Failure(PipelineStage::kExistence, "/reference/step", "infeasible",
+                 "no controller exists: " + ex.reason,
+                 fmt::format("the steady state needs an input beyond the actuator limits: keep the steps within "
+                             "({}, {}) or widen actuator.saturation",
+                             Human(ex.largest_negative_step), Human(ex.largest_positive_step)));
+}
+
+std::string JoinFailures(const verify::Verification& v) {
+  std::string s;
+  for (const std::string& f : v.failures) s += (s.empty() ? "" : "; ") + f;
+  return s;
+}
+
+PipelineFailure VerificationFailure(const design::DesignResult& d, const std::optional<verify::NonlinearCheck>& nl) {
+  std::string why = d.reason;
+  if (why.empty() && d.verification) why = JoinFailures(*d.verification);
+  if (nl && !nl->meets_specs()) {
+    std::string n = nl->error;
+    if (n.empty() && nl->verification) n = JoinFailures(*nl->verification);
+    why += (why.empty() ? "" : "; ") + std::string("on the nonlinear model: ") + n;
+  }
+  return Failure(PipelineStage::kVerification, "/specs", "verification-failed",
+                 "the simulated saturated loop misses the specs: " + why,
+                 "relax the specs (a slower settling time, more overshoot) or widen the actuator limits; "
+                 "--force emits the C anyway");
+}
+
+void Generate(const Problem& problem, const design::DesignResult& d, const CompileOptions& options, bool forced,
+              ProgressSink* progress, CompileRun& run) {
+  report::CompileResults& results = run.results;
+  const Spec& spec = problem.spec;
+  Report(progress, "codegen");
+  codegen::CodegenInput input;
+  input.controller = *d.controller;
+  input.spec = spec;
+  input.spec_text = options.spec_text;
+  input.plant = ZohPlant(problem, d.controller->sample_time);
+  input.runner = MakeSimulatorLoopRunner(MakePlantFactory(problem), d.controller->sample_time,
+                                         codegen::DefaultLoopScenarios(spec.reference, codegen::CodegenOptions{}.loop_steps));
+  input.forced = forced;
+  results.codegen = codegen::GenerateCode(input);
+  if (results.codegen->diagnostics.HasErrors()) {
+    std::string message;
+    const Diagnostic* first = nullptr;
+    for (const Diagnostic& dg : results.codegen->diagnostics.items()) {
+      if (dg.severity != Severity::kError) continue;
+      message += (message.empty() ? "" : "; ") + dg.message;
+      if (!first) first = &dg;
+    }
+    if (!results.failure)
+      results.failure = Failure(PipelineStage::kCodegen, first->pointer, first->code, message, first->hint);
+    run.diagnostics.Append(results.codegen->diagnostics);
+    run.verified = false;
+    results.forced = false;
+    return;
+  }
+  results.code_emitted = true;
+  results.forced = forced;
+  if (options.measure_target_size) {
+    Report(progress, "target size");
+    results.codegen->target_size = codegen::MeasureCortexM4Size(results.codegen->files, spec.implementation->prefix,
+                                                                options.target_size);
+  }
+}
+
+}  // namespace
+
+int CompileRun::exit_code() const {
+  if (results.failure && results.failure->stage == PipelineStage::kSpec) return kCompileInvalid;
+  return verified ? kCompileMet : kCompileFailed;
+}
+
+CompileRun RunCompilePipeline(const Problem& problem, const CompileOptions& options, ProgressSink* progress) {
+  CompileRun run;
+  report::CompileResults& results = run.results;
+  results.spec_file = options.spec_file;
+  results.problem = &problem;
+  const Spec& spec = problem.spec;
+  if (std::optional<PipelineFailure> f = CheckCompilable(spec)) {
+    run.diagnostics.Add(f->diagnostic);
+    results.failure = std::move(f);
+    return run;
+  }
+  const bool force = options.force || spec.implementation->force;
+
+  Report(progress, "design");
+  results.design = design::DesignController(problem);
+  const design::DesignResult& d = *results.design;
+  // The design's failures that are about the spec (no step reference, no
+  // time spec, a missing controller tf) stop here as the spec's failure.
+  if (design::IsSpecFailure(d.failure)) {
+    run.diagnostics.Append(d.diagnostics);
+    for (const Diagnostic& dg : d.diagnostics.items())
+      if (dg.severity == Severity::kError && !results.failure) results.failure = PipelineFailure{PipelineStage::kSpec, dg};
+    results.design.reset();
+    return run;
+  }
+  for (const Diagnostic& dg : d.diagnostics.items())
+    if (dg.severity != Severity::kError) run.diagnostics.Add(dg);
+
+  if (!d.existence.exists) {
+    results.failure = ExistenceFailure(d.existence);
+    run.diagnostics.Add(results.failure->diagnostic);
+  } else if (!d.controller) {
+    Diagnostic failure;
+    for (const Diagnostic& dg : d.diagnostics.items())
+      if (dg.severity == Severity::kError && failure.message.empty()) failure = dg;
+    if (failure.message.empty()) {
+      failure.code = "design-failed";
+      failure.pointer = "/specs";
+      failure.message = "no design was produced";
+    }
+    if (failure.hint.empty()) failure.hint = "relax the specs (a slower settling time) or widen the actuator limits";
+    results.failure = PipelineFailure{PipelineStage::kDesign, failure};
+    run.diagnostics.Add(failure);
+  } else {
+    bool verified = d.feasible;
+    Report(progress, "analysis");
+    results.predicted = PredictUnsaturated(problem, d);
+    RunMonteCarlo(problem, d, options.monte_carlo_fraction, results);
+    if (spec.plant.kind == PlantSpec::Kind::kNonlinear) {
+      Report(progress, "nonlinear");
+      results.nonlinear = verify::CheckOnNonlinearPlant(problem, *d.controller, d.existence.steps,
+                                                        d.existence.exact_tracking_max,
+                                                        d.existence.exact_tracking_min);
+      if (!results.nonlinear->meets_specs()) verified = false;
+    }
+    if (!spec.baselines.empty()) {
+      Report(progress, "baselines");
+      results.baselines = design::MeasureBaselines(problem, d);
+    }
+    if (!verified) {
+      results.failure = VerificationFailure(d, results.nonlinear);
+      run.diagnostics.Add(results.failure->diagnostic);
+    }
+    run.verified = verified;
+    // Fail closed: C only for a verified design, unless forced.
+    if (verified || force) Generate(problem, d, options, !verified, progress, run);
+  }
+
+  Report(progress, "report");
+  if (results.design && results.design->tf && results.design->tf->gain_designed && spec.controller.tf)
+    results.tf_loci = design::ComputeTfLoci(problem, *spec.controller.tf, *results.design->tf);
+  report::ReportOptions ro;
+  // The page report.md's formula links point to, beside it in DIR (and in
+  // DIR.failed): embedded in the binary, never read from the source tree.
+  ro.theory_page = std::string(report::TheoryPage());
+  const report::ReportFiles report_files =
+      report::WriteReport(report::BuildReportDocument(results), report::BuildPlotData(results), ro);
+  run.files.insert(report_files.begin(), report_files.end());
+  if (results.code_emitted)
+    for (const auto& [name, text] : results.codegen->files) run.files[name] = text;
+  return run;
+}
+
+}  // namespace qlcc::driver

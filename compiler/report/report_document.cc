@@ -1,0 +1,834 @@
+#include "compiler/report/report_document.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include <fmt/format.h>
+
+#include "compiler/codegen/manifest.h"
+#include "compiler/lti/state_space.h"
+#include "compiler/lti/transfer_function.h"
+#include "compiler/qlc/trackable_domain.h"
+#include "compiler/report/format_number.h"
+#include "compiler/report/report_json.h"
+
+namespace qlcc::report {
+namespace {
+
+using nlohmann::json;
+
+json Num(double x) { return JsonNumber(x); }
+
+json Vector(const Eigen::Ref<const Eigen::VectorXd>& v) {
+  json a = json::array();
+  for (Eigen::Index i = 0; i < v.size(); ++i) a.push_back(Num(v(i)));
+  return a;
+}
+
+json Matrix(const Eigen::MatrixXd& m) {
+  json a = json::array();
+  for (Eigen::Index i = 0; i < m.rows(); ++i) a.push_back(Vector(m.row(i).transpose()));
+  return a;
+}
+
+json ComplexList(const Eigen::VectorXcd& v) {
+  json a = json::array();
+  for (Eigen::Index i = 0; i < v.size(); ++i) a.push_back(JsonComplex(v(i)));
+  return a;
+}
+
+json ComplexList(const std::vector<std::complex<double>>& v) {
+  json a = json::array();
+  for (const auto& z : v) a.push_back(JsonComplex(z));
+  return a;
+}
+
+// Sorted (real part descending, then imaginary part descending) so that the
+// order does not depend on the eigenvalue solver's.
+std::vector<std::complex<double>> Sorted(const Eigen::VectorXcd& v) {
+  std::vector<std::complex<double>> s(v.data(), v.data() + v.size());
+  std::sort(s.begin(), s.end(), [](auto a, auto b) {
+    return a.real() != b.real() ? a.real() > b.real() : a.imag() > b.imag();
+  });
+  return s;
+}
+
+const char* PlantKindName(PlantSpec::Kind k) {
+  switch (k) {
+    case PlantSpec::Kind::kTf: return "tf";
+    case PlantSpec::Kind::kZpk: return "zpk";
+    case PlantSpec::Kind::kSs: return "ss";
+    case PlantSpec::Kind::kNonlinear: return "nonlinear";
+  }
+  return "tf";
+}
+
+// ---------------------------------------------------------------------------
+// spec, plant
+
+json SpecEcho(const Spec& spec, const std::string& spec_file) {
+  json reference;
+  switch (spec.reference.kind) {
+    case Reference::Kind::kStep:
+      reference = {{"kind", "step"},
+                   {"step_max", spec.reference.step_max},
+                   {"step_min", spec.reference.step_min.value_or(-spec.reference.step_max)}};
+      break;
+    case Reference::Kind::kRandom:
+      reference = {{"kind", "random"},
+                   {"sigma", spec.reference.random.sigma},
+                   {"mean", spec.reference.random.mean},
+                   {"bandwidth", spec.reference.random.bandwidth}};
+      break;
+    case Reference::Kind::kNone: reference = {{"kind", "none"}}; break;
+  }
+  json specs = json::object();
+  if (spec.specs.overshoot_pct) specs["overshoot_pct"] = *spec.specs.overshoot_pct;
+  if (spec.specs.settling_time_s) specs["settling_time_s"] = *spec.specs.settling_time_s;
+  if (spec.specs.rise_time_s) specs["rise_time_s"] = *spec.specs.rise_time_s;
+  if (spec.specs.steady_state_error) specs["steady_state_error"] = *spec.specs.steady_state_error;
+  const ControllerSpec& c = spec.controller;
+  json controller = {{"architecture", ArchitectureKeyword(c.architecture)},
+                     {"intent", c.intent},
+                     {"n_min", c.n_min},
+                     {"effort_margin", c.effort_margin}};
+  if (c.architecture == Architecture::kAdrc) {
+    controller["observer_bandwidth_ratio"] = c.observer_bandwidth_ratio;
+    if (c.b0) controller["b0"] = *c.b0;
+  }
+  json e = {{"file", spec_file},
+            {"name", spec.name},
+            {"plant", {{"kind", PlantKindName(spec.plant.kind)}, {"transfer_function", lti::ToString(spec.plant.tf)}}},
+            {"saturation", {{"min", spec.saturation.min}, {"max", spec.saturation.max}}},
+            {"reference", reference},
+            {"specs", specs},
+            {"controller", controller}};
+  if (spec.disturbance) {
+    e["disturbance"] = {{"sigma", spec.disturbance->sigma},
+                        {"mean", spec.disturbance->mean},
+                        {"bandwidth", spec.disturbance->bandwidth}};
+  }
+  if (spec.implementation) {
+    const ImplementationSpec& im = *spec.implementation;
+    json impl = {{"sample_time_s", im.sample_time_s},
+                 {"numeric", codegen::NumericName(im.numeric)},
+                 {"prefix", im.prefix},
+                 {"force", im.force}};
+    if (im.y_range) impl["y_range"] = {im.y_range->first, im.y_range->second};
+    if (im.r_range) impl["r_range"] = {im.r_range->first, im.r_range->second};
+    e["implementation"] = impl;
+  }
+  return e;
+}
+
+json Polynomial(const lti::Polynomial& p) {
+  json a = json::array();
+  for (Eigen::Index i = 0; i < p.size(); ++i) a.push_back(Num(p(i)));
+  return a;
+}
+
+json PlantJson(const Problem& problem) {
+  const Eigen::VectorXcd poles = problem.spec.plant.kind == PlantSpec::Kind::kSs ? lti::Poles(problem.plant_ss)
+                                                                                  : lti::Poles(problem.plant_tf);
+  double scale = 1.0;
+  bool stable = true;
+  for (Eigen::Index i = 0; i < poles.size(); ++i) scale = std::max(scale, std::abs(poles(i)));
+  // A pole within rounding of the axis (an integrator computed as 1e-17) is on it.
+  for (Eigen::Index i = 0; i < poles.size(); ++i)
+    if (poles(i).real() >= -1e-9 * scale) stable = false;
+  return {{"transfer_function", lti::ToString(problem.plant_tf)},
+          {"numerator", Polynomial(problem.plant_tf.num)},
+          {"denominator", Polynomial(problem.plant_tf.den)},
+          {"poles", ComplexList(Sorted(poles))},
+          {"zeros", ComplexList(Sorted(lti::Zeros(problem.plant_tf)))},
+          {"dc_gain", Num(qlc::DcGainValue(problem.plant_dc))},
+          {"stable", stable},
+          {"order", problem.plant_ss.order()}};
+}
+
+// ---------------------------------------------------------------------------
+// existence
+
+// C0 of the loop the design closes: the designed (or given) K G_C(0) of a tf
+// or fixed design; a servo or ADRC design has integral action (C0 = inf).
+lti::DcGain ControllerDcGain(const Problem& problem, const design::DesignResult& d, std::string* why) {
+  lti::DcGain integral{true, 1.0, 1};
+  if (d.tf && problem.spec.controller.tf && std::isfinite(d.tf->K) && d.tf->K > 0.0) {
+    lti::TransferFunction c = *problem.spec.controller.tf;
+    c.num *= d.tf->K;
+    *why = d.tf->gain_designed ? "K G_C(0) of the designed gain K and the controller structure"
+                               : "G_C(0) of the given controller";
+    return lti::ComputeDcGain(c);
+  }
+  *why = "the design has integral action (servo and ADRC: an integrator of the tracking error)";
+  return integral;
+}
+
+json ExistenceJson(const Problem& problem, const design::DesignResult& d) {
+  const Spec& spec = problem.spec;
+  if (spec.reference.kind != Reference::Kind::kStep) return nullptr;
+  const design::StepExistence& ex = d.existence;
+  std::string c0_reason;
+  const lti::DcGain c0 = ControllerDcGain(problem, d, &c0_reason);
+  const qlc::TrackableDomain domain = qlc::ComputeTrackableDomain(problem.plant_dc, c0, spec.saturation);
+  json e = {{"exists", ex.exists},
+            {"theory_section", "3"},
+            {"C0", Num(qlc::DcGainValue(c0))},
+            {"C0_reason", c0_reason},
+            {"steady_state_error", ex.steady_state_error},
+            {"trackable_domain", {{"lo", Num(domain.min)}, {"hi", Num(domain.max)}}},
+            {"largest_trackable_step",
+             {{"positive", Num(ex.largest_positive_step)}, {"negative", Num(ex.largest_negative_step)}}},
+            {"steady_state_inputs", ex.steady_state_inputs}};
+  if (!ex.exists) e["reason"] = ex.reason;
+  return e;
+}
+
+// ---------------------------------------------------------------------------
+// quasilinear
+
+json ReferenceClass(const RandomSignal& r) { return {{"sigma_r", r.sigma}, {"mean", r.mean}}; }
+
+json MonteCarloJson(const qlc::MonteCarloResult& mc, const char* loop) {
+  auto est = [](const qlc::MonteCarloEstimate& e) {
+    return json{{"mean", Num(e.mean)}, {"half_width_95", Num(e.half_width_95)}};
+  };
+  return {{"sigma_u", est(mc.sigma_u)},
+          {"mu_u", est(mc.mu_u)},
+          {"sigma_e", est(mc.sigma_e)},
+          {"mu_e", est(mc.mu_e)},
+          {"N_effective", Num(mc.N_effective)},
+          {"saturated_fraction", Num(mc.saturated_fraction)},
+          {"samples", mc.samples},
+          {"seed", mc.seed},
+          {"step_s", mc.step},
+          {"loop", loop}};
+}
+
+void AddMonteCarlo(const CompileResults& run, const char* loop, json& q) {
+  if (run.monte_carlo) {
+    q["monte_carlo"] = MonteCarloJson(*run.monte_carlo, loop);
+  } else if (!run.monte_carlo_note.empty()) {
+    q["monte_carlo_note"] = run.monte_carlo_note;
+  }
+}
+
+// The note of a tf locus without a truncation point.
+std::string TruncationNote(const design::TfLoci& loci) {
+  const std::string sup = FormatNumber(loci.truncation_supremum);
+  const std::string level = FormatNumber(loci.truncation_level);
+  if (loci.truncation_supremum >= loci.truncation_level)
+    return fmt::format("I0(K) = {} >= {} for every K (C0 = inf): truncation at every gain", sup, level);
+  return fmt::format("I0(K) = sigma_r / (|1/(K C0) + P0| alpha) {} {} < {}: no amplitude truncation at any K",
+                     loci.controller_integrates ? "is, for every K (C0 = inf),"
+                                                : "stays below its supremum sigma_r / (|P0| alpha) =",
+                     sup, level);
+}
+
+json TfRootLocusJson(const CompileResults& run) {
+  const design::TfGainDesign& tf = *run.design->tf;
+  json rl = {{"termination_gain", Num(tf.termination_gain)}};
+  if (!run.tf_loci) return rl;
+  const design::TfLoci& loci = *run.tf_loci;
+  rl["termination_points"] = ComplexList(loci.root_locus.termination_points);
+  if (loci.truncation_gain) rl["truncation_gain"] = Num(*loci.truncation_gain);
+  else rl["truncation_note"] = TruncationNote(loci);
+  rl["truncation_points"] = ComplexList(loci.root_locus.truncation_points);
+  json in_region = json::array();
+  for (const auto& [lo, hi] : loci.region_effective_gains) in_region.push_back({Num(lo), Num(hi)});
+  rl["region_effective_gains"] = in_region;
+  rl["max_effective_gain"] = Num(loci.max_effective_gain);
+  if (loci.root_locus.admissible_region)
+    rl["admissible_region"] = {{"max_real_part", Num(loci.root_locus.admissible_region->max_real_part)},
+                               {"min_damping", Num(loci.root_locus.admissible_region->min_damping)}};
+  if (loci.tracking_error) {
+    const design::TrackingErrorLocus& te = *loci.tracking_error;
+    json t = {{"reference_mean", Num(te.reference_mean.value_or(0.0))},
+              {"reference_sigma", Num(te.reference_sigma.value_or(0.0))},
+              {"points", te.gain.size()}};
+    if (te.permissible_error) t["permissible_error"] = Num(*te.permissible_error);
+    rl["tracking_error_locus"] = t;
+  } else if (!loci.tracking_error_note.empty()) {
+    rl["tracking_error_locus_note"] = loci.tracking_error_note;
+  }
+  return rl;
+}
+
+// tf and fixed: the continuous quasilinear analysis of u = K G_C (r - y) at
+// the chosen gain, every solution in ascending N; the design uses the
+// largest-N one.
+json TfQuasilinearJson(const CompileResults& run) {
+  const design::DesignResult& d = *run.design;
+  const design::TfGainDesign& tf = *d.tf;
+  json sols = json::array();
+  for (const qlc::QuasilinearSolution& s : tf.solutions) {
+    sols.push_back({{"N", Num(s.N)}, {"mu_u", Num(s.mu_u)}, {"sigma_u", Num(s.sigma_u)}, {"m", Num(s.m)},
+                    {"asymmetry", Num(s.asymmetry)}, {"sigma_e", Num(s.sigma_e)}, {"mu_e", Num(s.mu_e)},
+                    {"residual", Num(s.residual)}});
+  }
+  json j = {{"theory_section", "2, 5"},
+            {"loop", "u = K G_C (r - y) at the chosen K, continuous (qlc/quasilinear_gain.h)"},
+            {"reference_class", ReferenceClass(d.reference_class)},
+            {"solutions", sols},
+            {"truncation_indicator", Num(tf.truncation_indicator)},
+            {"root_locus", TfRootLocusJson(run)}};
+  if (!tf.solutions.empty()) {
+    j["selected"] = tf.solutions.size() - 1;
+    j["srs"] = Num(tf.solutions.back().srs);
+  }
+  AddMonteCarlo(run, "u = K G_C (r - y), continuous loop sampled exactly (qlc/monte_carlo.h)", j);
+  return j;
+}
+
+// The index of the solution the servo or ADRC design continued from its
+// linear loop (the principal one).
+std::optional<std::size_t> SelectedSolution(const design::SampledQuasilinearResult& q) {
+  for (std::size_t i = 0; i < q.solutions.size(); ++i)
+    if (q.solutions[i].N == q.principal.N) return i;
+  return std::nullopt;
+}
+
+json QuasilinearJson(const CompileResults& run) {
+  const design::DesignResult& d = *run.design;
+  if (d.tf) return TfQuasilinearJson(run);
+  if (!d.quasilinear) return nullptr;
+  const design::SampledQuasilinearResult& q = *d.quasilinear;
+  json sols = json::array();
+  for (const auto& s : q.solutions) {
+    // A mean below rounding of sigma_u is zero (the symmetric reference class
+    // has mu_r = 0), so its relative difference to the Monte Carlo reads nan
+    // instead of a meaningless 1e10.
+    const double mu_u = std::abs(s.mu_u) <= 1e-9 * std::abs(s.sigma_u) ? 0.0 : s.mu_u;
+    sols.push_back({{"N", Num(s.N)}, {"mu_u", Num(mu_u)}, {"sigma_u", Num(s.sigma_u)}, {"sigma_e", Num(s.sigma_e)}});
+  }
+  json j = {{"theory_section", "2, 6"},
+            {"loop", "the design's sampled two-degree-of-freedom loop with v = N u + m "
+                     "(design/sampled_quasilinear_gain.h), reference class r = sigma_r F_Omega_a w"},
+            {"reference_class", ReferenceClass(d.reference_class)},
+            {"solutions", sols},
+            {"sigma_u_linear", Num(q.sigma_u_linear)},
+            {"sigma_u_bound", Num(q.sigma_u_bound)}};
+  if (const std::optional<std::size_t> selected = SelectedSolution(q)) {
+    j["selected"] = *selected;
+    if (d.reference_class.sigma > 0.0) j["srs"] = Num(q.principal.sigma_e / d.reference_class.sigma);
+  }
+  AddMonteCarlo(run,
+                "the discrete controller and the ZOH plant, r sampled exactly (verify/sampled_monte_carlo.h)",
+                j);
+  return j;
+}
+
+// ---------------------------------------------------------------------------
+// design
+
+struct StepFigures {
+  double overshoot_pct = 0, settling_time_s = 0, rise_time_s = 0, steady_state_error = 0, max_abs_u = 0,
+         saturated_fraction = 0;
+};
+
+// The worst case over the runs.
+StepFigures WorstFigures(const verify::Verification& v) {
+  StepFigures f;
+  for (const verify::StepRun& r : v.runs) {
+    f.overshoot_pct = std::max(f.overshoot_pct, r.response.overshoot_pct);
+    f.settling_time_s = std::max(f.settling_time_s, r.response.settling_time_s);
+    f.rise_time_s = std::max(f.rise_time_s, r.response.rise_time_s);
+    f.steady_state_error = std::max(f.steady_state_error, r.response.steady_state_error);
+    f.max_abs_u = std::max(f.max_abs_u, r.effort.max_abs_u);
+    f.saturated_fraction = std::max(f.saturated_fraction, r.effort.saturated_fraction);
+  }
+  return f;
+}
+
+void PutFigures(const StepFigures& f, json& j) {
+  j["overshoot_pct"] = Num(f.overshoot_pct);
+  j["settling_time_s"] = Num(f.settling_time_s);
+  j["rise_time_s"] = Num(f.rise_time_s);
+  j["steady_state_error"] = Num(f.steady_state_error);
+  j["max_abs_u"] = Num(f.max_abs_u);
+  j["saturated_fraction"] = Num(f.saturated_fraction);
+}
+
+json IntervalList(const std::vector<design::KInterval>& v) {
+  json a = json::array();
+  for (const design::KInterval& i : v) a.push_back({Num(i.lower), Num(i.upper)});
+  return a;
+}
+
+json SosJson(const design::SosCascade& sos) {
+  json sections = json::array();
+  for (const design::SecondOrderSection& s : sos.sections)
+    sections.push_back({Num(s.b0), Num(s.b1), Num(s.b2), Num(s.a1), Num(s.a2)});
+  return {{"gain", Num(sos.gain)}, {"sections", sections}, {"layout", "b0 b1 b2 a1 a2"}};
+}
+
+// The tf design's own figures; K is in design.gains, the quasilinear
+// solutions and the S-root locus figures under quasilinear.
+json TfDesignJson(const design::TfGainDesign& d) {
+  json j;
+  j["notes"] = d.notes;
+  j["gain_designed"] = d.gain_designed;
+  j["choice"] = d.choice;
+  j["prefilter"] = {{"zeta", Num(d.prefilter.zeta)},
+                    {"wn", Num(d.prefilter.wn)},
+                    {"num", Vector(d.prefilter.tf.num)},
+                    {"den", Vector(d.prefilter.tf.den)},
+                    {"omega_a", Num(d.prefilter.omega_a)},
+                    {"overshoot_pct", Num(d.prefilter.overshoot_pct)},
+                    {"settling_time_s", Num(d.prefilter.settling_time_s)},
+                    {"rise_time_s", Num(d.prefilter.rise_time_s)},
+                    {"binding", d.prefilter.binding}};
+  j["k_range"] = {Num(d.k_min), Num(d.k_max)};
+  json constraints = json::array();
+  for (const design::TfGainConstraint& c : d.constraints)
+    constraints.push_back({{"name", c.name}, {"meaning", c.meaning}, {"intervals", IntervalList(c.intervals)}});
+  j["constraints"] = constraints;
+  j["admissible"] = IntervalList(d.admissible);
+  j["meets_specs"] = IntervalList(d.meets_specs);
+  j["at_K"] = {{"effective_gain", Num(d.effective_gain)},
+               {"s_poles", ComplexList(d.s_poles)},
+               {"static_error", Num(d.static_error)},
+               {"crossover_frequency", Num(d.crossover_frequency)}};
+  if (d.realization) {
+    const design::TfRealization& r = *d.realization;
+    j["realization"] = {{"controller_method", r.controller_method},
+                        {"prewarp_frequency", Num(r.prewarp_frequency)},
+                        {"prefilter_method", r.prefilter_method},
+                        {"anti_windup", r.anti_windup},
+                        {"anti_windup_gain", Vector(r.anti_windup_gain)},
+                        {"anti_windup_poles_z", ComplexList(r.anti_windup_poles_z)},
+                        {"controller_poles_z", ComplexList(r.controller_poles_z)}};
+    const design::TfControllerSections sos = design::SecondOrderSectionsOf(r);
+    j["sos"] = {{"controller", SosJson(sos.controller)}, {"prefilter", SosJson(sos.prefilter)}};
+  }
+  json locus = json::array();
+  for (const design::SLocusPoint& p : d.locus) {
+    json n = json::array();
+    for (double x : p.N) n.push_back(Num(x));
+    locus.push_back({{"K", Num(p.K)},
+                     {"spec_miss", Num(p.spec_miss)},
+                     {"N", n},
+                     {"effective_gain", Num(p.effective_gain)},
+                     {"s_poles", ComplexList(p.s_poles)},
+                     {"in_region", p.in_region},
+                     {"truncation_indicator", Num(p.truncation_indicator)},
+                     {"static_error", Num(p.static_error)}});
+  }
+  j["locus"] = locus;
+  if (d.closest) {
+    const design::TfClosestGain& c = *d.closest;
+    j["closest"] = {{"rule", c.rule},
+                    {"violated", c.violated},
+                    {"simulation_meets_specs", c.simulation_meets_specs},
+                    {"worst_miss", Num(c.miss.worst)},
+                    {"worst_metric", c.miss.metric},
+                    {"worst_step", Num(c.miss.step)},
+                    {"total_miss", Num(c.miss.total)},
+                    {"failed_checks", c.miss.failed_checks}};
+  } else {
+    j["closest"] = nullptr;
+  }
+  return j;
+}
+
+json Gains(const design::DesignResult& d) {
+  json g = json::object();
+  if (d.servo) {
+    for (Eigen::Index i = 0; i < d.servo->K.size(); ++i) g[fmt::format("K{}", i + 1)] = Num(d.servo->K(i));
+    g["k_i"] = Num(d.servo->k_i);
+    g["k_aw"] = Num(d.servo->k_aw);
+    for (Eigen::Index i = 0; i < d.servo->L.size(); ++i) g[fmt::format("L{}", i + 1)] = Num(d.servo->L(i));
+  } else if (d.adrc) {
+    g["b0"] = Num(d.adrc->b0);
+    g["wc"] = Num(d.adrc->wc);
+    g["wo"] = Num(d.adrc->wo);
+    for (Eigen::Index i = 0; i < d.adrc->k.size(); ++i) g[fmt::format("k{}", i + 1)] = Num(d.adrc->k(i));
+    for (Eigen::Index i = 0; i < d.adrc->L.size(); ++i) g[fmt::format("L{}", i + 1)] = Num(d.adrc->L(i));
+  } else if (d.tf && d.tf->gain_designed && std::isfinite(d.tf->K) && d.tf->K > 0.0) {
+    // The closest gain of a failed design under its own name.
+    g[d.tf->closest ? "K_closest" : "K"] = Num(d.tf->K);
+  }
+  return g;
+}
+
+json ControllerJson(const DiscreteController& c) {
+  return {{"order", c.order()},         {"sample_time", c.sample_time},
+          {"Ac", Matrix(c.Ac)},         {"Br", Vector(c.Br)},
+          {"By", Vector(c.By)},         {"Bv", Vector(c.Bv)},
+          {"Cc", Vector(c.Cc.transpose())}, {"Dr", Num(c.Dr)},
+          {"Dy", Num(c.Dy)},            {"init_per_y", Vector(c.init_per_y)},
+          {"state_names", c.state_names}};
+}
+
+json DesignJson(const CompileResults& run) {
+  const design::DesignResult& d = *run.design;
+  if (!d.controller && !d.servo && !d.adrc) return nullptr;
+  json j = {{"architecture", ArchitectureKeyword(d.architecture)},
+            {"intent", d.intent},
+            {"feasible", d.feasible},
+            {"reason", d.reason}};
+  if (d.adjoint_bandwidth && !d.tf) {
+    j["pole_selection"] = {{"zeta", d.pair.zeta},
+                           {"wn", d.pair.wn},
+                           {"wn_from", d.pair.wn_from},
+                           {"far_pole_ratio", d.far_pole_ratio},
+                           {"observer_ratio", d.observer_ratio}};
+  }
+  j["search"] = {{"speed", Num(d.speed)},
+                 {"speed_meaning", d.speed_meaning},
+                 {"limiting_constraint", d.limiting_constraint},
+                 {"evaluations", d.evaluations}};
+  j["gains"] = Gains(d);
+  if (d.servo) {
+    const design::ServoDesign& s = *d.servo;
+    j["closed_loop_poles"] = {{"continuous", ComplexList(s.poles_s)}, {"discrete", ComplexList(s.achieved_poles_z)}};
+    j["servo"] = {{"observer_form", "current"},
+                  {"requested_poles_z", ComplexList(s.poles_z)},
+                  {"observer_poles_s", ComplexList(s.observer_poles_s)},
+                  {"observer_poles_z", ComplexList(s.observer_poles_z)},
+                  {"achieved_observer_poles_z", ComplexList(s.achieved_observer_poles_z)},
+                  {"gain_boost", d.gain_boost}};
+  }
+  if (d.adrc) {
+    const design::AdrcDesign& a = *d.adrc;
+    j["closed_loop_poles"] = {{"continuous", ComplexList(a.closed_loop_poles_s)},
+                              {"discrete", ComplexList(a.closed_loop_poles_z)}};
+    j["adrc"] = {{"observer_bandwidth_ratio", a.observer_bandwidth_ratio},
+                 {"l_continuous", Vector(a.l_continuous)},
+                 {"observer_form", "current"}};
+  }
+  if (d.tf) j["tf"] = TfDesignJson(*d.tf);
+  if (d.controller) j["controller"] = ControllerJson(*d.controller);
+  if (run.predicted) {
+    json p;
+    PutFigures(WorstFigures(*run.predicted), p);
+    p["source"] = "the same sampled loop without the saturation (N = 1): the linear model the "
+                  "quasilinear-inactive design relies on";
+    j["predicted"] = p;
+  }
+  json warnings = json::array();
+  for (const Diagnostic& w : d.diagnostics.items())
+    if (w.severity != Severity::kError) warnings.push_back({{"pointer", w.pointer}, {"message", w.message}});
+  j["warnings"] = warnings;
+  return j;
+}
+
+// ---------------------------------------------------------------------------
+// verification
+
+json RunJson(const verify::StepRun& r) {
+  json checks = json::array();
+  for (const verify::SpecCheck& c : r.checks) {
+    // The checked value is the run's own figure of that name.
+    checks.push_back({{"metric", c.metric}, {"limit", Num(c.limit)}, {"met", c.pass}, {"margin", Num(c.margin)}});
+  }
+  return {{"step", r.step},
+          {"overshoot_pct", Num(r.response.overshoot_pct)},
+          {"settling_time_s", Num(r.response.settling_time_s)},
+          {"settled", r.response.settled},
+          {"rise_time_s", Num(r.response.rise_time_s)},
+          {"steady_state_error", Num(r.response.steady_state_error)},
+          {"final_value", Num(r.response.final_value)},
+          {"peak_time_s", Num(r.response.peak_time_s)},
+          {"max_abs_u", Num(r.effort.max_abs_u)},
+          {"min_u", Num(r.effort.min_u)},
+          {"max_u", Num(r.effort.max_u)},
+          {"saturated_fraction", Num(r.effort.saturated_fraction)},
+          {"limit_usage", Num(r.effort.limit_usage)},
+          {"checks", checks},
+          {"meets_specs", r.meets_specs}};
+}
+
+json SampledLoopJson(const verify::SampledLoopAnalysis& s) {
+  return {{"stable", s.stable},
+          {"max_pole_modulus", Num(s.max_pole_modulus)},
+          {"closed_loop_poles_z", ComplexList(s.closed_loop_poles)},
+          {"phase_margin_deg", Num(s.phase_margin_deg)},
+          {"gain_crossover_rad_s", Num(s.gain_crossover_rad_s)},
+          {"gain_margin_db", Num(s.gain_margin_db)},
+          {"phase_crossover_rad_s", Num(s.phase_crossover_rad_s)},
+          {"lower_gain_margin_db", Num(s.lower_gain_margin_db)},
+          {"modulus_margin", Num(s.modulus_margin)},
+          {"nyquist_rad_s", Num(s.nyquist_rad_s)},
+          {"loop_break", "plant input (L = -K P, ZOH plant, controller sees its own v = u)"}};
+}
+
+// One verification: the worst figures, the runs, the simulation settings.
+// The sampled loop (margins, poles) belongs to the linear model and is
+// written once, at the top of the verification section.
+json VerificationRunsJson(const verify::Verification& v, const char* plant_integration) {
+  json j;
+  PutFigures(WorstFigures(v), j);
+  j["meets_specs"] = v.meets_specs;
+  json runs = json::array();
+  for (const verify::StepRun& r : v.runs) runs.push_back(RunJson(r));
+  j["runs"] = runs;
+  j["simulation"] = {{"duration_s", v.duration_s}, {"sub_steps", v.sub_steps}, {"plant_integration", plant_integration}};
+  j["failures"] = v.failures;
+  if (v.disturbance) {
+    const verify::DisturbanceRun& d = *v.disturbance;
+    json dj = {{"kind", d.disturbance.kind == verify::LoadDisturbance::Kind::kStep ? "step" : "random"},
+               {"peak_deviation", Num(d.peak_deviation)},
+               {"peak_time_s", Num(d.peak_time_s)},
+               {"rms_deviation", Num(d.rms_deviation)},
+               {"final_deviation", Num(d.final_deviation)},
+               {"max_abs_u", Num(d.effort.max_abs_u)},
+               {"min_u", Num(d.effort.min_u)},
+               {"max_u", Num(d.effort.max_u)},
+               {"saturated_fraction", Num(d.effort.saturated_fraction)},
+               {"limit_usage", Num(d.effort.limit_usage)}};
+    if (d.disturbance.kind == verify::LoadDisturbance::Kind::kStep) {
+      dj["step"] = d.disturbance.step;
+    } else {
+      dj["sigma"] = d.disturbance.random.sigma;
+      dj["mean"] = d.disturbance.random.mean;
+      dj["bandwidth"] = d.disturbance.random.bandwidth;
+      dj["seed"] = d.disturbance.seed;
+    }
+    j["disturbance"] = dj;
+  }
+  return j;
+}
+
+constexpr const char* kExactZoh = "exact zero-order hold between samples";
+constexpr const char* kNonlinearIntegration =
+    "the nonlinear equations of plant.nonlinear, adaptive Dormand-Prince 5(4), input held over each sub-step";
+
+json StepLimitJson(const verify::LargestStepResult& r) {
+  return {{"largest_passing", Num(r.largest_passing)},
+          {"smallest_failing", Num(r.smallest_failing)},
+          {"whole_range_passes", r.largest_passes},
+          {"no_step_passes", r.smallest_fails},
+          {"converged", r.converged},
+          {"evaluations", r.evaluations}};
+}
+
+double PeakLimitUsage(const verify::Verification& v) {
+  double usage = 0.0;
+  for (const verify::StepRun& r : v.runs) usage = std::max(usage, r.effort.limit_usage);
+  return usage;
+}
+
+json VerificationJson(const CompileResults& run) {
+  const design::DesignResult& d = *run.design;
+  if (!d.verification) return nullptr;
+  const verify::Verification& linear = *d.verification;
+  const verify::Verification* main = run.verdict_verification();
+  json v;
+  if (run.nonlinear) {
+    const verify::NonlinearCheck& nl = *run.nonlinear;
+    v = VerificationRunsJson(*main, nl.verification ? kNonlinearIntegration : kExactZoh);
+    v["plant_model"] = nl.verification ? "nonlinear" : "linearized (the nonlinear run failed)";
+    json linear_model = VerificationRunsJson(linear, kExactZoh);
+    v["linear_model"] = linear_model;
+    json nonlinear = {{"error", nl.error.empty() ? json(nullptr) : json(nl.error)},
+                      {"effort_margin_note",
+                       "on the nonlinear model the verdict needs u inside the limits (margin 0): the spec's effort "
+                       "margin is the reserve, chosen on the linear model, for exactly this model error"}};
+    if (nl.largest_steps)
+      nonlinear["largest_passing_steps"] = {{"positive", StepLimitJson(nl.largest_steps->positive)},
+                                            {"negative", StepLimitJson(nl.largest_steps->negative)}};
+    v["nonlinear"] = nonlinear;
+    if (!nl.error.empty()) v["failures"].push_back("nonlinear model: " + nl.error);
+  } else {
+    v = VerificationRunsJson(linear, kExactZoh);
+    v["plant_model"] = run.problem->spec.plant.kind == PlantSpec::Kind::kNonlinear ? "linearized" : "linear";
+  }
+  v["meets_specs"] = run.meets_specs();
+  v["require_unsaturated"] = main->require_unsaturated;
+  v["sampled_loop"] = SampledLoopJson(linear.sampled_loop);
+  const double usage = PeakLimitUsage(*main);
+  v["effort"] = {{"peak_limit_usage", Num(usage)},
+                 {"effort_margin_required",
+                  run.nonlinear && run.nonlinear->verification ? 0.0 : run.problem->spec.controller.effort_margin},
+                 {"effort_margin_achieved", Num(1.0 - usage)},
+                 {"meaning", "limit usage = peak of u / hi (or u / lo) over the simulated steps; the "
+                             "inactive intent needs usage <= 1 - effort_margin"}};
+  return v;
+}
+
+// ---------------------------------------------------------------------------
+// baselines, codegen, verdict
+
+json BaselinesJson(const std::vector<design::BaselineRow>& rows) {
+  json a = json::array();
+  for (const design::BaselineRow& r : rows) {
+    auto figure = [&](double x) { return r.stable ? Num(x) : json(nullptr); };
+    a.push_back({{"name", r.name},
+                 {"note", r.note},
+                 {"stable", r.stable},
+                 {"overshoot_pct", figure(r.overshoot_pct)},
+                 {"settling_time_s", figure(r.settling_time_s)},
+                 {"rise_time_s", figure(r.rise_time_s)},
+                 {"steady_state_error", figure(r.steady_state_error)},
+                 {"max_abs_u", figure(r.max_abs_u)},
+                 {"saturated_fraction", figure(r.saturated_fraction)},
+                 {"meets_specs", r.meets_specs}});
+  }
+  return a;
+}
+
+json FixedSignalJson(const codegen::FixedSignal& s, int word_bits) {
+  // Q<integer bits>.<fraction bits> of a signed word (the sign bit not counted).
+  return {{"name", s.name},
+          {"bound", Num(s.bound)},
+          {"headroom", Num(s.headroom)},
+          {"frac_bits", s.frac_bits},
+          {"q_format", fmt::format("Q{}.{}", word_bits - 1 - s.frac_bits, s.frac_bits)},
+          {"bound_source", s.bound_source}};
+}
+
+json CodegenJson(const CompileResults& run) {
+  if (!run.codegen) return nullptr;
+  const codegen::CodegenResult& c = *run.codegen;
+  json j;
+  json files = json::array();
+  for (const auto& [name, text] : c.files) files.push_back({{"name", name}, {"bytes", text.size()}});
+  j["files"] = files;
+  j["numeric"] = codegen::NumericName(run.problem->spec.implementation->numeric);
+  j["emitted"] = run.code_emitted;
+  j["forced"] = run.forced;
+  json diags = json::array();
+  for (const Diagnostic& dg : c.diagnostics.items())
+    diags.push_back({{"severity", SeverityName(dg.severity)}, {"pointer", dg.pointer}, {"message", dg.message},
+                     {"hint", dg.hint}});
+  j["diagnostics"] = diags;
+  if (!c.files.empty()) {
+    j["state_bytes"] = c.state_bytes;
+    j["step_cost"] = c.step_cost.ToJson();
+  }
+  if (c.target_size) j["target_size"] = c.target_size->ToJson();
+  if (c.loop) {
+    j["quantized_loop"] = {{"passed", c.loop->passed},
+                           {"worst_u_deviation", Num(c.loop->worst_u_deviation)},
+                           {"u_deviation_limit", Num(c.loop->u_deviation_limit)},
+                           {"worst_run", c.loop->worst_run},
+                           {"state_saturations", c.loop->state_saturations},
+                           {"poles_checked", c.loop->poles_checked},
+                           // Against verification.sampled_loop.max_pole_modulus, the
+                           // same loop with the float64 coefficients.
+                           {"spectral_radius_quantized", Num(c.loop->spectral_radius_quantized)}};
+  }
+  if (c.fixed_point) {
+    const codegen::FixedPointRealization& f = *c.fixed_point;
+    json states = json::array();
+    for (const auto& s : f.states) states.push_back(FixedSignalJson(s, f.word_bits));
+    j["fixed_point"] = {{"signals", {FixedSignalJson(f.r, f.word_bits), FixedSignalJson(f.y, f.word_bits),
+                                     FixedSignalJson(f.u, f.word_bits)}},
+                        {"states", states},
+                        {"max_coefficient_error", Num(f.max_coefficient_error)}};
+  }
+  return j;
+}
+
+json VerdictJson(const CompileResults& run, const json& doc) {
+  json v = {{"kind", VerdictKindName(run.verdict_kind())},
+            {"code_emitted", run.code_emitted},
+            {"forced", run.forced}};
+  const json& existence = doc["existence"];
+  v["exists"] = existence.is_object() ? existence["exists"] : json(nullptr);
+  const verify::Verification* main = run.design ? run.verdict_verification() : nullptr;
+  v["meets_specs"] = main ? json(run.meets_specs()) : json(nullptr);
+  v["saturation_reached"] = main ? json(WorstFigures(*main).saturated_fraction > 0.0) : json(nullptr);
+  if (run.failure) {
+    json f = {{"stage", PipelineStageName(run.failure->stage)}, {"message", run.failure->diagnostic.message}};
+    if (!run.failure->diagnostic.hint.empty()) f["hint"] = run.failure->diagnostic.hint;
+    if (!run.failure->diagnostic.pointer.empty()) f["pointer"] = run.failure->diagnostic.pointer;
+    v["failure"] = f;
+  } else {
+    v["failure"] = nullptr;
+  }
+  return v;
+}
+
+// The samples of a run, thinned to at most `max_points` for the plot.
+StepTrajectory PlotTrajectory(const verify::LoopTrajectory& t, double step, std::size_t max_points) {
+  StepTrajectory s;
+  s.r0 = step;
+  const std::size_t n = t.t.size();
+  const std::size_t stride = std::max<std::size_t>(1, (n + max_points - 1) / max_points);
+  for (std::size_t k = 0; k < n; k += stride) {
+    s.t.push_back(t.t[k]);
+    s.r.push_back(t.r[k]);
+    s.y.push_back(t.y[k]);
+    s.u.push_back(t.u[k]);
+    s.v.push_back(t.v[k]);
+  }
+  return s;
+}
+
+}  // namespace
+
+json BuildReportDocument(const CompileResults& run) {
+  const Problem& problem = *run.problem;
+  json doc = {{"report_version", kReportVersion},
+              {"name", problem.spec.name},
+              {"spec", SpecEcho(problem.spec, run.spec_file)},
+              {"plant", PlantJson(problem)},
+              {"existence", nullptr},
+              {"adjoint_bandwidth", nullptr},
+              {"quasilinear", nullptr},
+              {"design", nullptr},
+              {"verification", nullptr},
+              {"codegen", nullptr}};
+  if (run.design) {
+    const design::DesignResult& d = *run.design;
+    doc["existence"] = ExistenceJson(problem, d);
+    if (d.adjoint_bandwidth) {
+      doc["adjoint_bandwidth"] = {{"omega_a", Num(d.adjoint_bandwidth->omega_a)},
+                                  {"zeta", Num(d.adjoint_bandwidth->zeta)},
+                                  {"wn", Num(d.adjoint_bandwidth->wn)},
+                                  {"binding", d.adjoint_bandwidth->binding},
+                                  {"theory_section", "4"}};
+    }
+    doc["quasilinear"] = QuasilinearJson(run);
+    doc["design"] = DesignJson(run);
+    doc["verification"] = VerificationJson(run);
+  }
+  if (run.baselines) doc["baselines"] = BaselinesJson(*run.baselines);
+  doc["codegen"] = CodegenJson(run);
+  doc["verdict"] = VerdictJson(run, doc);
+  return doc;
+}
+
+PlotData BuildPlotData(const CompileResults& run) {
+  PlotData plots;
+  if (!run.design) return plots;
+  const design::DesignResult& d = *run.design;
+  if (const verify::Verification* v = run.verdict_verification()) {
+    StepPlotData step;
+    step.u_min = run.problem->spec.saturation.min;
+    step.u_max = run.problem->spec.saturation.max;
+    for (const verify::StepRun& r : v->runs)
+      if (r.trajectory) step.steps.push_back(PlotTrajectory(*r.trajectory, r.step, kPlotPoints));
+    if (!step.steps.empty()) plots.step = step;
+  }
+  if (run.tf_loci) {
+    const design::TfLoci& loci = *run.tf_loci;
+    if (!loci.root_locus.s_branches.empty() || !loci.root_locus.classical_branches.empty())
+      plots.root_locus = loci.root_locus;
+    if (loci.tracking_error) plots.tracking_error_locus = *loci.tracking_error;
+  }
+  if (run.monte_carlo && (d.quasilinear || d.tf) && !run.monte_carlo->u_histogram_counts.empty()) {
+    HistogramPlotData h;
+    h.edges = run.monte_carlo->u_histogram_edges;
+    h.counts = run.monte_carlo->u_histogram_counts;
+    double mu = 0.0, sigma = 0.0;
+    if (d.tf && !d.tf->solutions.empty()) {
+      mu = d.tf->solutions.back().mu_u;  // the largest-N solution, the one the design uses
+      sigma = d.tf->solutions.back().sigma_u;
+    } else if (d.quasilinear) {
+      mu = d.quasilinear->principal.mu_u;
+      sigma = d.quasilinear->principal.sigma_u;
+    }
+    h.predicted_mu_u = std::isfinite(mu) ? mu : 0.0;
+    h.predicted_sigma_u = std::isfinite(sigma) ? sigma : 0.0;
+    h.u_min = run.problem->spec.saturation.min;
+    h.u_max = run.problem->spec.saturation.max;
+    plots.u_histogram = h;
+  }
+  return plots;
+}
+
+}  // namespace qlcc::report

@@ -1,0 +1,70 @@
+// The baselines of a spec, each measured by the same simulation as the design,
+// on the maglev (mm) with the seed's loop-shaping controller, the seed's
+// saturation-unaware ADRC and qlcc's servo and ADRC designs.
+#include "compiler/design/baselines.h"
+
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+#include "compiler/lti/transfer_function.h"
+#include "design_test_plants.h"
+
+namespace qlcc::design {
+namespace {
+
+// The seed's loop-shaping controller (qlc-theory.md section 8), per mm:
+// G_C = -108.6 (s + 1.705)(s + 5.15) / (s (s + 7821)).
+lti::TransferFunction SeedLoopShaping() {
+  return lti::MakeTransferFunction(
+      lti::PolyScale(lti::PolyMultiply((Eigen::VectorXd(2) << 1, 1.705).finished(),
+                                       (Eigen::VectorXd(2) << 1, 5.15).finished()),
+                     -108.6),
+      (Eigen::VectorXd(3) << 1, 7821, 0).finished());
+}
+
+std::vector<BaselineSpec> SeedBaselines() {
+  BaselineSpec shaping{.kind = BaselineSpec::Kind::kTransferFunction, .name = "seed loop shaping",
+                       .note = "the seed's controller", .tf = SeedLoopShaping()};
+  BaselineSpec adrc{.kind = BaselineSpec::Kind::kAdrc, .name = "seed ADRC, b0 = 1", .note = "b0 = 1 per metre"};
+  adrc.b0 = 1000.0;
+  BaselineSpec servo{.kind = BaselineSpec::Kind::kArchitecture, .name = "qlcc servo"};
+  servo.architecture = Architecture::kServo;
+  BaselineSpec qlcc_adrc{.kind = BaselineSpec::Kind::kArchitecture, .name = "qlcc ADRC"};
+  qlcc_adrc.architecture = Architecture::kAdrc;
+  return {shaping, adrc, servo, qlcc_adrc};
+}
+
+TEST(Baselines, MaglevRowsMeasuredByTheSameSimulation) {
+  Problem p = testing::MaglevProblem(Architecture::kServo);
+  p.spec.baselines = SeedBaselines();
+  const DesignResult main = DesignController(p);
+  ASSERT_TRUE(main.controller.has_value()) << main.reason;
+  const std::vector<BaselineRow> rows = MeasureBaselines(p, main);
+  ASSERT_EQ(rows.size(), 4u);
+  EXPECT_EQ(rows[0].name, "seed loop shaping");
+  EXPECT_EQ(rows[0].note, "the seed's controller");
+  // The Tustin controller's first output is D r with D = G_C(s = 2/T) (the
+  // bilinear map sends z = inf to s = 2/T): the seed's controller asks far
+  // more than the limits allow, so its loop saturates.
+  const double first_u = std::abs(lti::Evaluate(SeedLoopShaping(), {2.0 / 0.0002, 0.0}).real()) * 2.0;
+  if (rows[0].stable) {
+    EXPECT_GE(rows[0].max_abs_u, first_u * (1 - 1e-9));
+    EXPECT_GT(rows[0].saturated_fraction, 0.0);
+  }
+  for (int i : {2, 3}) {
+    EXPECT_TRUE(rows[i].stable) << rows[i].name;
+    EXPECT_TRUE(rows[i].meets_specs) << rows[i].name << ": " << rows[i].note;
+    EXPECT_EQ(rows[i].saturated_fraction, 0.0);
+    EXPECT_LE(rows[i].max_abs_u, 0.9 * 1.2 + 1e-12);
+    EXPECT_EQ(rows[i].note.rfind("limited by ", 0), 0u) << rows[i].note;
+  }
+}
+
+TEST(Baselines, NoneAskedNoneMeasured) {
+  const Problem p = testing::MaglevProblem(Architecture::kServo);
+  EXPECT_TRUE(MeasureBaselines(p, DesignResult{}).empty());
+}
+
+}  // namespace
+}  // namespace qlcc::design
