@@ -303,7 +303,7 @@ void PrintExistence(const StepExistenceVerdict& v, std::ostream& out) {
 
 void PrintDesignedLoop(const AnalyzedLoop& loop, std::ostream& out) {
   const design::DesignResult& d = *loop.design;
-  out << fmt::format("designed loop:    {} ({}), {}\n", ArchitectureKeyword(d.architecture), d.intent,
+  out << fmt::format("designed loop:    {} ({}), {}\n", ArchitectureKeyword(d.architecture), IntentKeyword(d.intent),
                      d.feasible ? "meets the specs in simulation" : "not feasible: " + d.reason);
   if (d.adjoint_bandwidth) {
     out << fmt::format("adjoint bandwidth: Omega_a = {} rad/s (zeta = {}, wn = {} rad/s, binding {})\n",

@@ -6,21 +6,16 @@
 // emits the C anyway, its header saying so. An internal error (any other
 // exception) exits 3 and writes nothing: every file is written by the last
 // step.
-#include <chrono>
-#include <cmath>
 #include <filesystem>
-#include <fstream>
-#include <sstream>
-#include <string_view>
 
 #include <fmt/format.h>
-#include <nlohmann/json.hpp>
 
 #include "compiler/cli/command.h"
+#include "compiler/cli/compile_summary.h"
 #include "compiler/cli/output_folder.h"
 #include "compiler/cli/progress_line.h"
 #include "compiler/cli/spec_loading.h"
-#include "compiler/codegen/manifest.h"
+#include "compiler/cli/stage_clock.h"
 #include "compiler/driver/compile_pipeline.h"
 
 namespace qlcc::cli {
@@ -119,115 +114,6 @@ std::string ParseArgs(const std::vector<std::string>& args, CompileArgs* a) {
   return "";
 }
 
-const char* ArchitectureLabel(Architecture a) {
-  switch (a) {
-    case Architecture::kServo: return "servo";
-    case Architecture::kAdrc: return "ADRC";
-    case Architecture::kTf: return "tf (gain by the S-root locus)";
-    case Architecture::kFixed: return "fixed-controller";
-  }
-  return "servo";
-}
-
-std::string Human(double v) {
-  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
-  if (std::isnan(v)) return "nan";
-  return fmt::format("{:.6g}", v);
-}
-
-// The spec's bytes as canonical JSON (sorted keys, no whitespace): the hash
-// in the generated files' banner depends on the content, not the layout.
-std::string CanonicalSpecText(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream text;
-  text << in.rdbuf();
-  const nlohmann::json j = nlohmann::json::parse(text.str(), nullptr, /*allow_exceptions=*/false);
-  return j.is_discarded() ? text.str() : j.dump();
-}
-
-// The pipeline's stages on the progress line, and their times for --verbose.
-class StageClock final : public driver::ProgressSink {
- public:
-  StageClock(bool verbose, ProgressLine& progress) : verbose_(verbose), progress_(progress) {}
-  void StageStarted(std::string_view stage) override {
-    Stop();
-    stage_ = stage;
-    start_ = std::chrono::steady_clock::now();
-    progress_.Stage(stage_);
-  }
-  void Stop() {
-    if (!stage_.empty() && verbose_) {
-      const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
-      lines_ += fmt::format("qlcc compile: {:<13} {:.3f} s\n", stage_, s);
-    }
-    stage_.clear();
-  }
-  // Printed after the progress line is gone.
-  void Flush(std::ostream& err) {
-    Stop();
-    progress_.Finish();
-    err << lines_;
-    lines_.clear();
-  }
-
- private:
-  bool verbose_;
-  ProgressLine& progress_;
-  std::string stage_, lines_;
-  std::chrono::steady_clock::time_point start_;
-};
-
-// One line per verified step for the summary.
-void PrintVerification(const verify::Verification& v, bool verbose, std::ostream& out) {
-  for (const verify::StepRun& r : v.runs) {
-    out << fmt::format("  step {:+g}: overshoot {} %, settling {} s, rise {} s, steady-state error {}, "
-                       "u in [{}, {}] (limit usage {}){}\n",
-                       r.step, Human(r.response.overshoot_pct), Human(r.response.settling_time_s),
-                       Human(r.response.rise_time_s), Human(r.response.steady_state_error), Human(r.effort.min_u),
-                       Human(r.effort.max_u), Human(r.effort.limit_usage),
-                       r.meets_specs ? "" : "  -- misses a spec");
-    if (verbose) {
-      for (const verify::SpecCheck& c : r.checks)
-        out << fmt::format("    {:<20} {:>12} vs limit {:<12} {}\n", c.metric, Human(c.value), Human(c.limit),
-                           c.pass ? "met" : "MISSED");
-    }
-  }
-}
-
-void PrintSuccess(const std::string& path, const driver::CompileRun& run, const std::string& shown, bool verbose,
-                  bool removed_failed, const std::string& failed_dir, std::ostream& out) {
-  const report::CompileResults& r = run.results;
-  const Spec& spec = r.problem->spec;
-  const verify::Verification& v = *r.verdict_verification();
-  out << fmt::format("{}: {} design meets every spec in simulation of the saturated loop{}\n", path,
-                     ArchitectureLabel(spec.controller.architecture), r.nonlinear ? " (nonlinear model)" : "");
-  PrintVerification(v, verbose, out);
-  double usage = 0.0;
-  for (const auto& s : v.runs) usage = std::max(usage, s.effort.limit_usage);
-  if (r.nonlinear) {
-    out << fmt::format("  peak use of the limits {} on the nonlinear model (inside the limits required; "
-                       "the design kept the effort margin {} on the linear model)\n",
-                       Human(usage), Human(spec.controller.effort_margin));
-  } else {
-    out << fmt::format("  peak use of the limits {} (effort margin {} required, {} left)\n", Human(usage),
-                       Human(spec.controller.effort_margin), Human(1.0 - usage));
-  }
-  if (r.nonlinear && r.nonlinear->largest_steps) {
-    out << fmt::format("  nonlinear model: largest passing steps {} and {}\n",
-                       Human(r.nonlinear->largest_steps->positive.largest_passing),
-                       Human(r.nonlinear->largest_steps->negative.largest_passing));
-  }
-  const codegen::CodegenResult& c = *r.codegen;
-  out << fmt::format("  C: {}, state {} bytes{}\n", codegen::NumericName(spec.implementation->numeric), c.state_bytes,
-                     c.loop ? fmt::format(", quantized loop re-verified (worst |u - u_float64| = {})",
-                                          Human(c.loop->worst_u_deviation))
-                            : std::string());
-  std::string files;
-  for (const auto& [name, text] : run.files) files += (files.empty() ? "" : " ") + name;
-  out << fmt::format("wrote {}/: {}\n", shown, files);
-  if (removed_failed) out << fmt::format("removed the outdated {}/\n", failed_dir);
-}
-
 int RunCompile(const std::vector<std::string>& args, CommandIo& io) {
   CompileArgs a;
   if (const std::string usage = ParseArgs(args, &a); !usage.empty()) {
@@ -257,7 +143,7 @@ int RunCompile(const std::vector<std::string>& args, CommandIo& io) {
   }
 
   clock.StageStarted("spec");
-  LoadedProblem loaded = LoadProblem(path);
+  const LoadedProblem loaded = LoadProblem(path);
   if (!loaded.problem) {
     clock.Flush(io.err);
     PrintDiagnostics(path, loaded.diagnostics, io.err);
@@ -266,7 +152,7 @@ int RunCompile(const std::vector<std::string>& args, CommandIo& io) {
   driver::CompileOptions options;
   options.force = a.force;
   options.spec_file = fs::path(path).filename().string();
-  options.spec_text = CanonicalSpecText(path);
+  options.spec_text = CanonicalSpecText(loaded.text);
   const driver::CompileRun run = driver::RunCompilePipeline(*loaded.problem, options, &clock);
   Diagnostics diagnostics = loaded.diagnostics;
   diagnostics.Append(run.diagnostics);
@@ -301,11 +187,7 @@ int RunCompile(const std::vector<std::string>& args, CommandIo& io) {
       if (fs::exists(dir / "report.json")) io.err << fmt::format("; the earlier output {}/ is unchanged", dir.string());
       io.err << "\n";
     }
-    if (!a.quiet && r.design && r.design->verification) {
-      io.out << fmt::format("{}: {} design does not meet the specs (simulated saturated loop):\n", path,
-                            ArchitectureLabel(r.problem->spec.controller.architecture));
-      PrintVerification(*r.verdict_verification(), a.verbose, io.out);
-    }
+    if (!a.quiet) PrintMissedSpecs(path, run, a.verbose, io.out);
     return kExitInfeasible;
   }
   if (!a.quiet) PrintSuccess(path, run, shown, a.verbose, removed_failed, failed_dir.string(), io.out);

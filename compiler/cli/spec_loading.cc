@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include <fmt/format.h>
+#include <nlohmann/json.hpp>
 
 #include "compiler/spec/parse_spec.h"
 
@@ -59,6 +60,7 @@ LoadedProblem LoadProblem(const std::string& path) {
   loaded.exit_code = kExitInvalid;
   std::optional<std::string> text = ReadSpecFile(path, loaded.diagnostics);
   if (!text) return loaded;
+  loaded.text = *text;
   ParseResult parsed = ParseSpec(*text);
   loaded.diagnostics.Append(parsed.diagnostics);
   if (!parsed.spec) return loaded;
@@ -68,6 +70,11 @@ LoadedProblem LoadProblem(const std::string& path) {
   loaded.problem = std::move(lowered.problem);
   loaded.exit_code = kExitOk;
   return loaded;
+}
+
+std::string CanonicalSpecText(const std::string& text) {
+  const nlohmann::json j = nlohmann::json::parse(text, nullptr, /*allow_exceptions=*/false);
+  return j.is_discarded() ? text : j.dump();
 }
 
 void PrintDiagnostics(const std::string& path, const Diagnostics& diagnostics, std::ostream& err) {

@@ -12,6 +12,7 @@
 namespace qlcc::cli {
 
 struct LoadedProblem {
+  std::string text;                // the spec's bytes, read once
   std::optional<Problem> problem;  // set when exit_code == kExitOk
   Diagnostics diagnostics;         // everything found, errors and warnings
   int exit_code = kExitOk;         // kExitInvalid when the spec could not be read or lowered
@@ -24,6 +25,11 @@ struct LoadedProblem {
 // A file larger than kMaxSpecFileBytes is refused unread (a "file" diagnostic).
 inline constexpr std::uintmax_t kMaxSpecFileBytes = 16u << 20;
 LoadedProblem LoadProblem(const std::string& path);
+
+// The spec's text as canonical JSON (sorted keys, no whitespace; the text
+// itself when it is not JSON): the hash in the emitted files' banner depends
+// on the content, not the layout.
+std::string CanonicalSpecText(const std::string& text);
 
 // Diagnostics rendered as `FILE: /pointer: error: message` to `err`.
 void PrintDiagnostics(const std::string& path, const Diagnostics& diagnostics, std::ostream& err);

@@ -21,13 +21,13 @@ SpeedSearchResult SearchFastestSpeed(const std::function<SpeedCandidate(double)>
       // One last try at the bound itself.
       const double bound = c.too_fast ? options.min : options.max;
       if (bound == s) {
-        result.limiting = c.violated;
+        result.limiting = c;
         return result;
       }
       s = bound;
       c = eval(s);
       if (!c.admissible) {
-        result.limiting = c.violated;
+        result.limiting = c;
         return result;
       }
       break;
@@ -38,18 +38,18 @@ SpeedSearchResult SearchFastestSpeed(const std::function<SpeedCandidate(double)>
     if (!c.admissible && c.too_fast != was_too_fast) {
       // Too slow below, too fast above: no admissible speed in between at
       // this resolution; report the later violation.
-      result.limiting = c.violated;
+      result.limiting = c;
       return result;
     }
   }
   // 2. Expand.
   double lo = s, hi = 0.0;
-  std::string hi_violation;
+  SpeedCandidate hi_violation;
   while (true) {
     if (lo >= options.max) {
       result.found = true;
       result.speed = lo;
-      result.limiting = "sample_rate";
+      result.limiting = SpeedCandidate{false, true, Constraint::kSampleRate, ""};
       return result;
     }
     const double next = std::min(2.0 * lo, options.max);
@@ -58,7 +58,7 @@ SpeedSearchResult SearchFastestSpeed(const std::function<SpeedCandidate(double)>
       lo = next;
     } else {
       hi = next;
-      hi_violation = cn.violated;
+      hi_violation = cn;
       break;
     }
   }
@@ -70,7 +70,7 @@ SpeedSearchResult SearchFastestSpeed(const std::function<SpeedCandidate(double)>
       lo = mid;
     } else {
       hi = mid;
-      hi_violation = cm.violated;
+      hi_violation = cm;
     }
   }
   result.found = true;

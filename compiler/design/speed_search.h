@@ -1,5 +1,5 @@
 #pragma once
-// Search of the fastest admissible speed of a design family (issue 4): one
+// Search of the fastest admissible speed of a design family: one
 // speed parameter s (a multiple of the closed-loop poles, or ADRC's wc), an
 // evaluation that says whether the design at s is admissible (effort inside
 // the limits, quasilinear N >= n_min, stable, inside the sampling range) and,
@@ -12,16 +12,20 @@
 //      inadmissible s until they differ by rel_tol.
 // The result is the last admissible s and the constraint that stopped it
 // ("limiting"): the violation at the first inadmissible speed above it, or
-// "sample_rate" when s_max itself is admissible.
+// the sample rate when s_max itself is admissible.
 #include <functional>
 #include <string>
+
+#include "compiler/design/constraint.h"
 
 namespace qlcc::design {
 
 struct SpeedCandidate {
   bool admissible = false;
   bool too_fast = true;   // when not admissible: true = slow down, false = speed up
-  std::string violated;   // e.g. "effort", "quasilinear_gain", "stability"
+  Constraint violated = Constraint::kStability;  // when not admissible
+  std::string detail;     // the missed specs or the numerical failure
+  std::string Describe() const { return DescribeConstraint(violated, detail); }
 };
 
 struct SpeedSearchOptions {
@@ -34,7 +38,7 @@ struct SpeedSearchOptions {
 struct SpeedSearchResult {
   bool found = false;
   double speed = 0.0;
-  std::string limiting;    // the constraint above `speed`
+  SpeedCandidate limiting;  // the violation above `speed` (or below the range)
   int evaluations = 0;
 };
 

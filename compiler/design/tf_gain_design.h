@@ -81,6 +81,7 @@
 
 #include <Eigen/Dense>
 
+#include "compiler/design/constraint.h"
 #include "compiler/design/prefilter.h"
 #include "compiler/design/tf_realization.h"
 #include "compiler/lti/transfer_function.h"
@@ -101,7 +102,8 @@ struct KInterval {
 };
 
 struct TfGainConstraint {
-  std::string name;                 // "stability", "admissible_region", ...
+  Constraint constraint = Constraint::kStability;
+  const char* name() const { return ConstraintKeyword(constraint); }
   std::string meaning;              // one line for the report
   std::vector<KInterval> intervals; // where it holds, inside [k_min, k_max]
   bool holds_at(double k) const {
@@ -140,7 +142,7 @@ struct TfClosestGain {
   std::string rule;                   // how it was chosen, for the report
   verify::SpecMiss miss;              // at K, full verification options
   verify::SpecMiss search_miss;       // at K, the search's options (compared with SLocusPoint::spec_miss)
-  std::vector<std::string> violated;  // constraint names that do not hold at K
+  std::vector<Constraint> violated;   // the constraints that do not hold at K
   bool simulation_meets_specs = false;
 };
 

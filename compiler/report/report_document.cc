@@ -90,7 +90,7 @@ json SpecEcho(const Spec& spec, const std::string& spec_file) {
   if (spec.specs.steady_state_error) specs["steady_state_error"] = *spec.specs.steady_state_error;
   const ControllerSpec& c = spec.controller;
   json controller = {{"architecture", ArchitectureKeyword(c.architecture)},
-                     {"intent", c.intent},
+                     {"intent", IntentKeyword(c.intent)},
                      {"n_min", c.n_min},
                      {"effort_margin", c.effort_margin}};
   if (c.architecture == Architecture::kAdrc) {
@@ -363,6 +363,12 @@ json SosJson(const design::SosCascade& sos) {
   return {{"gain", Num(sos.gain)}, {"sections", sections}, {"layout", "b0 b1 b2 a1 a2"}};
 }
 
+json ViolatedNames(const std::vector<design::Constraint>& violated) {
+  json a = json::array();
+  for (design::Constraint c : violated) a.push_back(design::ConstraintKeyword(c));
+  return a;
+}
+
 // The tf design's own figures; K is in design.gains, the quasilinear
 // solutions and the S-root locus figures under quasilinear.
 json TfDesignJson(const design::TfGainDesign& d) {
@@ -382,7 +388,7 @@ json TfDesignJson(const design::TfGainDesign& d) {
   j["k_range"] = {Num(d.k_min), Num(d.k_max)};
   json constraints = json::array();
   for (const design::TfGainConstraint& c : d.constraints)
-    constraints.push_back({{"name", c.name}, {"meaning", c.meaning}, {"intervals", IntervalList(c.intervals)}});
+    constraints.push_back({{"name", c.name()}, {"meaning", c.meaning}, {"intervals", IntervalList(c.intervals)}});
   j["constraints"] = constraints;
   j["admissible"] = IntervalList(d.admissible);
   j["meets_specs"] = IntervalList(d.meets_specs);
@@ -419,10 +425,10 @@ json TfDesignJson(const design::TfGainDesign& d) {
   if (d.closest) {
     const design::TfClosestGain& c = *d.closest;
     j["closest"] = {{"rule", c.rule},
-                    {"violated", c.violated},
+                    {"violated", ViolatedNames(c.violated)},
                     {"simulation_meets_specs", c.simulation_meets_specs},
                     {"worst_miss", Num(c.miss.worst)},
-                    {"worst_metric", c.miss.metric},
+                    {"worst_metric", verify::WorstMissName(c.miss)},
                     {"worst_step", Num(c.miss.step)},
                     {"total_miss", Num(c.miss.total)},
                     {"failed_checks", c.miss.failed_checks}};
@@ -465,7 +471,7 @@ json DesignJson(const CompileResults& run) {
   const design::DesignResult& d = *run.design;
   if (!d.controller && !d.servo && !d.adrc) return nullptr;
   json j = {{"architecture", ArchitectureKeyword(d.architecture)},
-            {"intent", d.intent},
+            {"intent", IntentKeyword(d.intent)},
             {"feasible", d.feasible},
             {"reason", d.reason}};
   if (d.adjoint_bandwidth && !d.tf) {
@@ -521,7 +527,7 @@ json RunJson(const verify::StepRun& r) {
   json checks = json::array();
   for (const verify::SpecCheck& c : r.checks) {
     // The checked value is the run's own figure of that name.
-    checks.push_back({{"metric", c.metric}, {"limit", Num(c.limit)}, {"met", c.pass}, {"margin", Num(c.margin)}});
+    checks.push_back({{"metric", verify::MetricKey(c.metric)}, {"limit", Num(c.limit)}, {"met", c.pass}, {"margin", Num(c.margin)}});
   }
   return {{"step", r.step},
           {"overshoot_pct", Num(r.response.overshoot_pct)},

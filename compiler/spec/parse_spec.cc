@@ -256,7 +256,7 @@ std::optional<ControllerSpec> ParseController(SpecFieldReader& r, const SpecJson
       s.reset();
     }
     ok = ok && s.has_value();
-    if (s) c.intent = *s;
+    if (s) c.intent = *s == "boost" ? Intent::kBoost : Intent::kInactive;
   }
   if (auto n_min = r.OptionalNumber(j, p, "n_min")) {
     if (*n_min > 0 && *n_min <= 1) {

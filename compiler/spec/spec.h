@@ -83,8 +83,15 @@ struct PerformanceSpecs {
 
 enum class Architecture { kFixed, kTf, kServo, kAdrc };
 // The spec language's keyword of an architecture ("fixed", "tf", "servo",
-// "adrc"), as controller.architecture spells it (architecture_keyword.cc).
+// "adrc"), as controller.architecture spells it (spec_keywords.cc).
 const char* ArchitectureKeyword(Architecture architecture);
+
+// What the design may do with the saturation: keep it inactive (N >= n_min
+// and the simulated effort inside the limits) or accept it and boost the
+// gains by 1/N (qlc-theory.md section 6).
+enum class Intent { kInactive, kBoost };
+// "inactive", "boost" (spec_keywords.cc).
+const char* IntentKeyword(Intent intent);
 
 struct ControllerSpec {
   Architecture architecture = Architecture::kServo;
@@ -92,8 +99,7 @@ struct ControllerSpec {
   // kAdrc
   std::optional<double> b0;                 // default: plant high-frequency gain
   double observer_bandwidth_ratio = 5.0;    // wo = ratio * wc
-  // kServo: "inactive" keeps saturation inactive (N >= n_min); "boost" accepts it.
-  std::string intent = "inactive";
+  Intent intent = Intent::kInactive;
   double n_min = 0.99;
   double effort_margin = 0.1;  // simulated peak |u| stays within (1 - margin) of the limits
 };

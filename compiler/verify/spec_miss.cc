@@ -20,7 +20,7 @@ SpecMiss MeasureSpecMiss(const Verification& v) {
   if (!v.sampled_loop.stable) {
     m.worst = kInf;
     m.total = kInf;
-    m.metric = "sampled_loop";
+    m.cause = "sampled_loop";
     m.failed_checks = 1;
   }
   for (const StepRun& run : v.runs) {
@@ -29,9 +29,10 @@ SpecMiss MeasureSpecMiss(const Verification& v) {
       const double miss = CheckMiss(c);
       ++m.failed_checks;
       m.total += miss;
-      if (m.metric.empty() || miss > m.worst) {
+      if ((!m.metric && m.cause.empty()) || miss > m.worst) {
         m.worst = miss;
         m.metric = c.metric;
+        m.cause.clear();
         m.step = run.step;
       }
     }
@@ -43,9 +44,14 @@ SpecMiss UnsimulatedSpecMiss(const std::string& why) {
   SpecMiss m;
   m.worst = kInf;
   m.total = kInf;
-  m.metric = why;
+  m.cause = why;
   m.failed_checks = 1;
   return m;
+}
+
+std::string WorstMissName(const SpecMiss& miss) {
+  if (miss.metric) return MetricKey(*miss.metric);
+  return miss.cause;
 }
 
 bool Less(const SpecMiss& a, const SpecMiss& b) {

@@ -11,6 +11,7 @@
 // worst = max_c miss_c (+inf when the sampled loop is unstable), total =
 // sum_c miss_c; worst = 0 iff every check passes (and the loop is stable).
 // Comparing designs: smaller worst first, then smaller total (Less).
+#include <optional>
 #include <string>
 
 #include "compiler/verify/verify_design.h"
@@ -20,12 +21,20 @@ namespace qlcc::verify {
 struct SpecMiss {
   double worst = 0.0;
   double total = 0.0;
-  std::string metric;  // the check of the worst miss ("" when none misses)
+  // The check of the worst miss (none when nothing misses, or when the cause
+  // below is not a check).
+  std::optional<Metric> metric;
+  // "sampled_loop" for an unstable sampled loop, or why the design could not
+  // be simulated; empty when a check (or nothing) misses.
+  std::string cause;
   double step = 0.0;   // its run's step (0 for the sampled-loop stability)
   int failed_checks = 0;
 };
 
 SpecMiss MeasureSpecMiss(const Verification& verification);
+
+// The worst miss in words: its metric's key, its cause, or "" when nothing misses.
+std::string WorstMissName(const SpecMiss& miss);
 
 // The miss of a design whose simulation could not be run: worst = total = +inf.
 SpecMiss UnsimulatedSpecMiss(const std::string& why);

@@ -13,7 +13,7 @@ namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-SpecCheck Check(const std::string& metric, double value, double limit) {
+SpecCheck Check(Metric metric, double value, double limit) {
   SpecCheck c;
   c.metric = metric;
   c.value = value;
@@ -34,9 +34,21 @@ double AutomaticDuration(const SampledLoopAnalysis& loop, double T, const Perfor
 
 }  // namespace
 
+const char* MetricKey(Metric metric) {
+  switch (metric) {
+    case Metric::kOvershoot: return "overshoot_pct";
+    case Metric::kSettlingTime: return "settling_time_s";
+    case Metric::kRiseTime: return "rise_time_s";
+    case Metric::kSteadyStateError: return "steady_state_error";
+    case Metric::kSaturatedFraction: return "saturated_fraction";
+    case Metric::kLimitUsage: return "limit_usage";
+  }
+  return "?";
+}
+
 VerifyOptions VerifyOptionsForController(const ControllerSpec& controller) {
   VerifyOptions o;
-  o.require_unsaturated = controller.intent != "boost";
+  o.require_unsaturated = controller.intent != Intent::kBoost;
   o.effort_margin = o.require_unsaturated ? controller.effort_margin : 0.0;
   return o;
 }
@@ -76,26 +88,26 @@ Verification VerifyDesign(PlantSimulator& plant, const lti::StateSpace& plant_mo
     run.response = ComputeStepResponseMetrics(tr.t_fine, tr.y_fine, tr.y0, step, options.metrics);
     run.effort = ComputeEffortMetrics(tr.u, controller.limits);
     if (specs.overshoot_pct)
-      run.checks.push_back(Check("overshoot_pct", run.response.overshoot_pct, *specs.overshoot_pct));
+      run.checks.push_back(Check(Metric::kOvershoot, run.response.overshoot_pct, *specs.overshoot_pct));
     if (specs.settling_time_s)
       run.checks.push_back(
-          Check("settling_time_s", run.response.settling_time_s, *specs.settling_time_s));
+          Check(Metric::kSettlingTime, run.response.settling_time_s, *specs.settling_time_s));
     if (specs.rise_time_s)
-      run.checks.push_back(Check("rise_time_s", run.response.rise_time_s, *specs.rise_time_s));
+      run.checks.push_back(Check(Metric::kRiseTime, run.response.rise_time_s, *specs.rise_time_s));
     if (specs.steady_state_error)
-      run.checks.push_back(Check("steady_state_error", run.response.steady_state_error,
+      run.checks.push_back(Check(Metric::kSteadyStateError, run.response.steady_state_error,
                                  *specs.steady_state_error));
     if (options.require_unsaturated) {
-      run.checks.push_back(Check("saturated_fraction", run.effort.saturated_fraction, 0.0));
+      run.checks.push_back(Check(Metric::kSaturatedFraction, run.effort.saturated_fraction, 0.0));
       run.checks.push_back(
-          Check("limit_usage", run.effort.limit_usage, 1.0 - options.effort_margin));
+          Check(Metric::kLimitUsage, run.effort.limit_usage, 1.0 - options.effort_margin));
     }
     run.meets_specs = true;
     for (const SpecCheck& c : run.checks) {
       if (c.pass) continue;
       run.meets_specs = false;
       ver.failures.push_back(
-          fmt::format("step {:g}: {} = {:.6g} exceeds {:.6g}", step, c.metric, c.value, c.limit));
+          fmt::format("step {:g}: {} = {:.6g} exceeds {:.6g}", step, MetricKey(c.metric), c.value, c.limit));
     }
     all_runs = all_runs && run.meets_specs;
     if (options.keep_trajectories) run.trajectory = std::move(tr);

@@ -51,8 +51,14 @@ VerifyOptions VerifyOptionsForController(const ControllerSpec& controller);
 // The steps a reference asks to verify: {step_max, step_min (default -step_max)}.
 std::vector<double> StepsToVerify(const Reference& reference);
 
+// What a check measures, each a figure of a simulated step run.
+enum class Metric { kOvershoot, kSettlingTime, kRiseTime, kSteadyStateError, kSaturatedFraction, kLimitUsage };
+// Its name in report.json and in messages: "overshoot_pct", "settling_time_s",
+// "rise_time_s", "steady_state_error", "saturated_fraction", "limit_usage".
+const char* MetricKey(Metric metric);
+
 struct SpecCheck {
-  std::string metric;  // "overshoot_pct", "settling_time_s", ..., "limit_usage"
+  Metric metric = Metric::kOvershoot;
   double value = 0.0;
   double limit = 0.0;
   bool pass = false;

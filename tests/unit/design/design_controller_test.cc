@@ -129,7 +129,7 @@ TEST(DesignController, BoostIntentSearchesTheFastestSimulatedServo) {
   const auto g = lti::MakeTransferFunction(Eigen::VectorXd::Constant(1, 10.0),
                                            (Eigen::VectorXd(3) << 1, 10, 0).finished());
   Problem p = testing::MakeProblem(g, {-1, 1}, 1.0, 5.0, 3.0, 0.01, Architecture::kServo);
-  p.spec.controller.intent = "boost";
+  p.spec.controller.intent = Intent::kBoost;
   const DesignResult r = DesignController(p);
   ASSERT_TRUE(r.feasible) << r.reason;
   ASSERT_TRUE(r.verification.has_value());

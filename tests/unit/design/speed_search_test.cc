@@ -13,31 +13,31 @@ TEST(SpeedSearch, FindsTheUpperEdgeOfTheAdmissibleInterval) {
   o.rel_tol = 1e-6;
   const SpeedSearchResult r = SearchFastestSpeed(
       [&](double s) {
-        if (s < lo) return SpeedCandidate{false, false, "stability"};
-        if (s > hi) return SpeedCandidate{false, true, "effort"};
-        return SpeedCandidate{true, true, ""};
+        if (s < lo) return SpeedCandidate{false, false, Constraint::kStability, ""};
+        if (s > hi) return SpeedCandidate{false, true, Constraint::kEffort, ""};
+        return SpeedCandidate{true, true, Constraint::kStability, ""};
       },
       o);
   ASSERT_TRUE(r.found);
   EXPECT_NEAR(r.speed, hi, 1e-5 * hi);
   EXPECT_LE(r.speed, hi);
-  EXPECT_EQ(r.limiting, "effort");
+  EXPECT_EQ(r.limiting.violated, Constraint::kEffort);
 }
 
 TEST(SpeedSearch, ReportsTheBoundWhenEverythingIsAdmissible) {
   SpeedSearchOptions o;
   o.max = 10.0;
-  const SpeedSearchResult r = SearchFastestSpeed([](double) { return SpeedCandidate{true, true, ""}; }, o);
+  const SpeedSearchResult r = SearchFastestSpeed([](double) { return SpeedCandidate{true, true, Constraint::kStability, ""}; }, o);
   ASSERT_TRUE(r.found);
   EXPECT_EQ(r.speed, 10.0);
-  EXPECT_EQ(r.limiting, "sample_rate");
+  EXPECT_EQ(r.limiting.violated, Constraint::kSampleRate);
 }
 
 TEST(SpeedSearch, NothingAdmissible) {
   const SpeedSearchResult r = SearchFastestSpeed(
-      [](double) { return SpeedCandidate{false, true, "effort"}; }, {});
+      [](double) { return SpeedCandidate{false, true, Constraint::kEffort, ""}; }, {});
   EXPECT_FALSE(r.found);
-  EXPECT_EQ(r.limiting, "effort");
+  EXPECT_EQ(r.limiting.violated, Constraint::kEffort);
 }
 
 }  // namespace

@@ -54,9 +54,9 @@ TfGainDesignOptions Options(bool saturation_accepted) {
   return o;
 }
 
-const TfGainConstraint& Constraint(const TfGainDesign& d, const std::string& name) {
+const TfGainConstraint& ConstraintNamed(const TfGainDesign& d, const std::string& name) {
   for (const TfGainConstraint& c : d.constraints)
-    if (c.name == name) return c;
+    if (c.name() == std::string(name)) return c;
   ADD_FAILURE() << "no constraint " << name;
   return d.constraints.front();
 }
@@ -72,7 +72,7 @@ bool InAny(const std::vector<KInterval>& v, double k) {
 void ExpectSoundDesign(const TfGainDesign& d) {
   ASSERT_TRUE(d.feasible) << d.reason;
   EXPECT_TRUE(InAny(d.admissible, d.K)) << d.K << " not in " << FormatIntervals(d.admissible);
-  for (const TfGainConstraint& c : d.constraints) EXPECT_TRUE(c.holds_at(d.K)) << c.name;
+  for (const TfGainConstraint& c : d.constraints) EXPECT_TRUE(c.holds_at(d.K)) << c.name();
   ASSERT_GT(d.s_poles.size(), 0);
   for (Eigen::Index i = 0; i < d.s_poles.size(); ++i) {
     EXPECT_TRUE(d.region.contains(d.s_poles(i))) << d.s_poles(i);
@@ -135,21 +135,21 @@ TEST(DesignTfGain, SeedExample1Alpha25) {
   EXPECT_NEAR(d.prototype.omega_a, 3.8, 0.05);
   EXPECT_NEAR(d.reference_class.sigma, 1.0, 0.0);
   // Steady state: 1/(1 + 200 K) <= 0.01  <=>  K >= 99/200 (closed form).
-  const TfGainConstraint& ss = Constraint(d, "steady_state_error");
+  const TfGainConstraint& ss = ConstraintNamed(d, "steady_state_error");
   ASSERT_FALSE(ss.intervals.empty());
   EXPECT_NEAR(ss.intervals.front().lower, 99.0 / 200.0, 1e-6);
   // The continuous loop is stable for every K (Routh: 1.004 (1.4 + 22 K) >
   // 0.01 (1 + 200 K)), so the stability bound is the sampling's: the sampled
   // loop's largest pole modulus crosses 1 there.
-  const KInterval st = Constraint(d, "stability").intervals.front();
+  const KInterval st = ConstraintNamed(d, "stability").intervals.front();
   ASSERT_LT(st.upper, d.k_max);
   const lti::Polynomial cl = lti::PolyAdd(
       lti::PolyMultiply(kPlant1.den, kLead1.den),
       lti::PolyScale(lti::PolyMultiply(kPlant1.num, kLead1.num), 2.0 * st.upper));
   EXPECT_LT(lti::PolyRoots(cl).real().maxCoeff(), 0.0);
-  EXPECT_TRUE(Constraint(d, "truncation").holds_at(d.K));
+  EXPECT_TRUE(ConstraintNamed(d, "truncation").holds_at(d.K));
   // The seed's choice K = 1 lies in the admissible domain it describes.
-  EXPECT_TRUE(Constraint(d, "admissible_region").holds_at(1.0));
+  EXPECT_TRUE(ConstraintNamed(d, "admissible_region").holds_at(1.0));
   // Saturation is accepted here (the unsaturated case is the next test).
   EXPECT_GT(d.verification->runs[0].effort.limit_usage, 1.0);
   // The termination gain is beyond the admissible effective gains.
@@ -169,7 +169,7 @@ TEST(DesignTfGain, SeedExample1UnsaturatedIsInfeasible) {
   ASSERT_TRUE(d.verification.has_value());
   EXPECT_FALSE(d.closest->violated.empty());
   EXPECT_NE(d.reason.find("closest gain K ="), std::string::npos) << d.reason;
-  const TfGainConstraint& effort = Constraint(d, "effort");
+  const TfGainConstraint& effort = ConstraintNamed(d, "effort");
   ASSERT_FALSE(effort.intervals.empty());
   EXPECT_LT(effort.intervals.back().upper, 99.0 / 200.0);
   EXPECT_NE(d.reason.find("no K in"), std::string::npos) << d.reason;
@@ -184,7 +184,7 @@ TEST(DesignTfGain, SeedExample1SmallLimitsTerminateTheLocus) {
     const TfGainDesign d = DesignTfGain(kPlant1, kLead1, {-alpha, alpha}, {1.0, -1.0}, Specs(0.01),
                                         0.001, Options(true));
     EXPECT_FALSE(d.feasible) << alpha;
-    EXPECT_TRUE(Constraint(d, "admissible_region").intervals.empty()) << alpha;
+    EXPECT_TRUE(ConstraintNamed(d, "admissible_region").intervals.empty()) << alpha;
     ASSERT_TRUE(std::isfinite(d.termination_gain)) << alpha;
     // Property of the termination: on the grid, K N(K) approaches K_e* from below.
     double largest = 0.0;
@@ -209,11 +209,11 @@ TEST(DesignTfGain, ClosestGainWhenNothingIsAdmissible) {
   EXPECT_EQ(d.K, c.K);
   // Off the stability boundary by the choice margin (the range's lower end
   // is the searched range's, not a boundary).
-  const KInterval st = Constraint(d, "stability").intervals.front();
+  const KInterval st = ConstraintNamed(d, "stability").intervals.front();
   ASSERT_LT(st.upper, d.k_max);
   EXPECT_LE(c.K, st.upper / o.choice_margin * (1.0 + 1e-12));
-  EXPECT_TRUE(Constraint(d, "stability").holds_at(c.K));
-  EXPECT_FALSE(Constraint(d, "admissible_region").holds_at(c.K));
+  EXPECT_TRUE(ConstraintNamed(d, "stability").holds_at(c.K));
+  EXPECT_FALSE(ConstraintNamed(d, "admissible_region").holds_at(c.K));
   // The selection property: no simulated grid point inside the allowed set
   // misses less (the same simulation options, deterministic).
   int compared = 0;
@@ -243,7 +243,7 @@ TEST(DesignTfGain, TranscribedStructure512HasNoAdmissibleGain) {
   const TfGainDesign d = DesignTfGain(kPlant1, Tf({22, 200}, {0.1, 1}), {-25, 25}, {1.0, -1.0},
                                       Specs(0.01), 0.001, Options(true));
   EXPECT_FALSE(d.feasible);
-  EXPECT_TRUE(Constraint(d, "admissible_region").intervals.empty());
+  EXPECT_TRUE(ConstraintNamed(d, "admissible_region").intervals.empty());
   EXPECT_NE(d.reason.find("admissible_region"), std::string::npos) << d.reason;
 }
 
@@ -255,9 +255,9 @@ TEST(DesignTfGain, SeedExample2IsInconsistent) {
                                       0.001, Options(true));
   EXPECT_FALSE(d.feasible);
   EXPECT_TRUE(d.admissible.empty());
-  EXPECT_NEAR(Constraint(d, "steady_state_error").intervals.front().lower, 1.3, 1e-6);
-  EXPECT_NEAR(Constraint(d, "truncation").intervals.back().upper, 1.0 / 45.0, 1e-7);
-  const double stable_upper = Constraint(d, "stability").intervals.back().upper;
+  EXPECT_NEAR(ConstraintNamed(d, "steady_state_error").intervals.front().lower, 1.3, 1e-6);
+  EXPECT_NEAR(ConstraintNamed(d, "truncation").intervals.back().upper, 1.0 / 45.0, 1e-7);
+  const double stable_upper = ConstraintNamed(d, "stability").intervals.back().upper;
   EXPECT_LT(stable_upper, 1.3);
   // Independent check: the continuous characteristic polynomial
   // (0.02 s^3 + 1.4 s^2 + 22.32 s + 116)(0.01 s + 1) + 116 K (s + 30) at K = 1.3.

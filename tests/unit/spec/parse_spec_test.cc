@@ -55,7 +55,7 @@ TEST(ParseSpec, ReadsTheMaglevSpec) {
   EXPECT_EQ(*s.specs.overshoot_pct, 5);
   EXPECT_EQ(*s.specs.steady_state_error, 0.01);
   EXPECT_EQ(s.controller.architecture, Architecture::kServo);
-  EXPECT_EQ(s.controller.intent, "inactive");
+  EXPECT_EQ(s.controller.intent, Intent::kInactive);
   ASSERT_TRUE(s.implementation.has_value());
   EXPECT_EQ(s.implementation->numeric, Numeric::kQ31);
   EXPECT_EQ(s.implementation->prefix, "maglev");

@@ -8,7 +8,7 @@
 namespace qlcc::verify {
 namespace {
 
-SpecCheck Check(const char* metric, double value, double limit) {
+SpecCheck Check(Metric metric, double value, double limit) {
   SpecCheck c;
   c.metric = metric;
   c.value = value;
@@ -23,11 +23,11 @@ Verification TwoRuns() {
   v.sampled_loop.stable = true;
   StepRun a;
   a.step = 1.0;
-  a.checks = {Check("overshoot_pct", 7.5, 5.0), Check("settling_time_s", 0.8, 1.0)};
+  a.checks = {Check(Metric::kOvershoot, 7.5, 5.0), Check(Metric::kSettlingTime, 0.8, 1.0)};
   StepRun b;
   b.step = -1.0;
-  b.checks = {Check("overshoot_pct", 4.0, 5.0), Check("settling_time_s", 1.2, 1.0),
-              Check("saturated_fraction", 0.25, 0.0)};
+  b.checks = {Check(Metric::kOvershoot, 4.0, 5.0), Check(Metric::kSettlingTime, 1.2, 1.0),
+              Check(Metric::kSaturatedFraction, 0.25, 0.0)};
   v.runs = {a, b};
   return v;
 }
@@ -37,7 +37,8 @@ TEST(MeasureSpecMiss, RelativeToTheSpecAbsoluteForAZeroLimit) {
   // and saturated fraction 0.25 - 0 = 0.25 at step -1.
   const SpecMiss m = MeasureSpecMiss(TwoRuns());
   EXPECT_DOUBLE_EQ(m.worst, 0.5);
-  EXPECT_EQ(m.metric, "overshoot_pct");
+  EXPECT_EQ(m.metric, Metric::kOvershoot);
+  EXPECT_EQ(WorstMissName(m), "overshoot_pct");
   EXPECT_EQ(m.step, 1.0);
   EXPECT_DOUBLE_EQ(m.total, 0.5 + 0.2 + 0.25);
   EXPECT_EQ(m.failed_checks, 3);
@@ -45,27 +46,29 @@ TEST(MeasureSpecMiss, RelativeToTheSpecAbsoluteForAZeroLimit) {
 
 TEST(MeasureSpecMiss, ZeroWhenEverythingPasses) {
   Verification v = TwoRuns();
-  v.runs[0].checks[0] = Check("overshoot_pct", 5.0, 5.0);  // on the limit passes
+  v.runs[0].checks[0] = Check(Metric::kOvershoot, 5.0, 5.0);  // on the limit passes
   v.runs[1].checks.resize(1);
   const SpecMiss m = MeasureSpecMiss(v);
   EXPECT_EQ(m.worst, 0.0);
   EXPECT_EQ(m.total, 0.0);
   EXPECT_EQ(m.failed_checks, 0);
-  EXPECT_TRUE(m.metric.empty());
+  EXPECT_FALSE(m.metric.has_value());
+  EXPECT_EQ(WorstMissName(m), "");
 }
 
 TEST(MeasureSpecMiss, UndefinedFiguresAndUnstableLoopsAreInfinite) {
   Verification v = TwoRuns();
-  v.runs[1].checks[1] = Check("settling_time_s", std::numeric_limits<double>::infinity(), 1.0);
+  v.runs[1].checks[1] = Check(Metric::kSettlingTime, std::numeric_limits<double>::infinity(), 1.0);
   const SpecMiss never_settles = MeasureSpecMiss(v);
   EXPECT_TRUE(std::isinf(never_settles.worst));
-  EXPECT_EQ(never_settles.metric, "settling_time_s");
+  EXPECT_EQ(never_settles.metric, Metric::kSettlingTime);
   EXPECT_EQ(never_settles.step, -1.0);
   v = TwoRuns();
   v.sampled_loop.stable = false;
   const SpecMiss unstable = MeasureSpecMiss(v);
   EXPECT_TRUE(std::isinf(unstable.worst));
-  EXPECT_EQ(unstable.metric, "sampled_loop");
+  EXPECT_EQ(unstable.cause, "sampled_loop");
+  EXPECT_EQ(WorstMissName(unstable), "sampled_loop");
 }
 
 TEST(SpecMissLess, WorstFirstThenTotal) {

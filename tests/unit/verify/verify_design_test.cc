@@ -170,7 +170,7 @@ TEST(VerifyDesignTest, SaturatingLoopFailsWhenSaturationIsNotAllowed) {
   EXPECT_NE(v.failures[0].find("saturated_fraction"), std::string::npos) << v.failures[0];
   // The "boost" intent accepts saturation: the same loop passes (stable, no specs).
   ControllerSpec boost;
-  boost.intent = "boost";
+  boost.intent = Intent::kBoost;
   const Verification b =
       VerifyDesign(FirstOrderPlant(), HandPi({-1.0, 1.0}), {1.5}, no_specs, VerifyOptionsForController(boost));
   EXPECT_TRUE(b.meets_specs);

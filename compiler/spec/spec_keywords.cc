@@ -1,3 +1,4 @@
+// The spec language's keywords of its enumerations, as the JSON spells them.
 #include "compiler/spec/spec.h"
 
 namespace qlcc {
@@ -10,6 +11,14 @@ const char* ArchitectureKeyword(Architecture architecture) {
     case Architecture::kAdrc: return "adrc";
   }
   return "?";
+}
+
+const char* IntentKeyword(Intent intent) {
+  switch (intent) {
+    case Intent::kInactive: return "inactive";
+    case Intent::kBoost: return "boost";
+  }
+  return "inactive";
 }
 
 }  // namespace qlcc

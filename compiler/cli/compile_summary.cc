@@ -1,0 +1,90 @@
+#include "compiler/cli/compile_summary.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include <fmt/format.h>
+
+#include "compiler/codegen/manifest.h"
+
+namespace qlcc::cli {
+namespace {
+
+const char* ArchitectureLabel(Architecture a) {
+  switch (a) {
+    case Architecture::kServo: return "servo";
+    case Architecture::kAdrc: return "ADRC";
+    case Architecture::kTf: return "tf (gain by the S-root locus)";
+    case Architecture::kFixed: return "fixed-controller";
+  }
+  return "servo";
+}
+
+std::string Human(double v) {
+  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
+  if (std::isnan(v)) return "nan";
+  return fmt::format("{:.6g}", v);
+}
+
+// One line per verified step for the summary.
+void PrintVerification(const verify::Verification& v, bool verbose, std::ostream& out) {
+  for (const verify::StepRun& r : v.runs) {
+    out << fmt::format("  step {:+g}: overshoot {} %, settling {} s, rise {} s, steady-state error {}, "
+                       "u in [{}, {}] (limit usage {}){}\n",
+                       r.step, Human(r.response.overshoot_pct), Human(r.response.settling_time_s),
+                       Human(r.response.rise_time_s), Human(r.response.steady_state_error), Human(r.effort.min_u),
+                       Human(r.effort.max_u), Human(r.effort.limit_usage),
+                       r.meets_specs ? "" : "  -- misses a spec");
+    if (verbose) {
+      for (const verify::SpecCheck& c : r.checks)
+        out << fmt::format("    {:<20} {:>12} vs limit {:<12} {}\n", verify::MetricKey(c.metric), Human(c.value), Human(c.limit),
+                           c.pass ? "met" : "MISSED");
+    }
+  }
+}
+
+}  // namespace
+
+void PrintSuccess(const std::string& path, const driver::CompileRun& run, const std::string& shown, bool verbose,
+                  bool removed_failed, const std::string& failed_dir, std::ostream& out) {
+  const report::CompileResults& r = run.results;
+  const Spec& spec = r.problem->spec;
+  const verify::Verification& v = *r.verdict_verification();
+  out << fmt::format("{}: {} design meets every spec in simulation of the saturated loop{}\n", path,
+                     ArchitectureLabel(spec.controller.architecture), r.nonlinear ? " (nonlinear model)" : "");
+  PrintVerification(v, verbose, out);
+  double usage = 0.0;
+  for (const auto& s : v.runs) usage = std::max(usage, s.effort.limit_usage);
+  if (r.nonlinear) {
+    out << fmt::format("  peak use of the limits {} on the nonlinear model (inside the limits required; "
+                       "the design kept the effort margin {} on the linear model)\n",
+                       Human(usage), Human(spec.controller.effort_margin));
+  } else {
+    out << fmt::format("  peak use of the limits {} (effort margin {} required, {} left)\n", Human(usage),
+                       Human(spec.controller.effort_margin), Human(1.0 - usage));
+  }
+  if (r.nonlinear && r.nonlinear->largest_steps) {
+    out << fmt::format("  nonlinear model: largest passing steps {} and {}\n",
+                       Human(r.nonlinear->largest_steps->positive.largest_passing),
+                       Human(r.nonlinear->largest_steps->negative.largest_passing));
+  }
+  const codegen::CodegenResult& c = *r.codegen;
+  out << fmt::format("  C: {}, state {} bytes{}\n", codegen::NumericName(spec.implementation->numeric), c.state_bytes,
+                     c.loop ? fmt::format(", quantized loop re-verified (worst |u - u_float64| = {})",
+                                          Human(c.loop->worst_u_deviation))
+                            : std::string());
+  std::string files;
+  for (const auto& [name, text] : run.files) files += (files.empty() ? "" : " ") + name;
+  out << fmt::format("wrote {}/: {}\n", shown, files);
+  if (removed_failed) out << fmt::format("removed the outdated {}/\n", failed_dir);
+}
+
+void PrintMissedSpecs(const std::string& path, const driver::CompileRun& run, bool verbose, std::ostream& out) {
+  const report::CompileResults& r = run.results;
+  if (!r.design || !r.design->verification) return;
+  out << fmt::format("{}: {} design does not meet the specs (simulated saturated loop):\n", path,
+                     ArchitectureLabel(r.problem->spec.controller.architecture));
+  PrintVerification(*r.verdict_verification(), verbose, out);
+}
+
+}  // namespace qlcc::cli

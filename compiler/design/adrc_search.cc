@@ -1,0 +1,101 @@
+// The ADRC architecture's search (qlc-theory.md section 7): the controller
+// bandwidth wc for the fastest admissible design, the observer ratio grown
+// only when none at the given ratio meets the specs.
+#include <algorithm>
+#include <cmath>
+
+#include <fmt/format.h>
+
+#include "compiler/design/architecture_search.h"
+#include "compiler/lti/numerical_error.h"
+
+namespace qlcc::design {
+namespace {
+
+struct AdrcFamily {
+  const Problem& problem;
+  DominantPair pair;
+  double sample_time;
+  double ratio;
+
+  AdrcDesign Build(double scale) const {
+    AdrcOptions o;
+    o.b0 = problem.spec.controller.b0;
+    o.observer_bandwidth_ratio = ratio;
+    o.max_observer_bandwidth_ratio = ratio;  // no growth inside the search
+    return DesignAdrc(problem.plant_tf, problem.plant_ss, sample_time, problem.spec.saturation,
+                      scale * pair.wn, o);
+  }
+};
+
+}  // namespace
+
+void DesignAdrcArchitecture(const Problem& problem, const DesignOptions& options,
+                            const std::vector<double>& steps, DesignResult* r) {
+  const double T = problem.spec.implementation->sample_time_s;
+  const lti::DiscreteStateSpace plant_zoh = lti::DiscretizeZoh(problem.plant_ss, T);
+  r->speed_meaning = "wc / wn (wc = speed x dominant wn, rad/s)";
+  const double ratio0 = problem.spec.controller.observer_bandwidth_ratio;
+  std::string notes;
+  // The observer ratio is grown (x1.5) only when the search at the given one
+  // finds no design that meets the specs; the report says so.
+  for (double ratio = ratio0; ratio <= 60.0; ratio *= 1.5) {
+    AdrcFamily family{problem, r->pair, T, ratio};
+    r->observer_ratio = ratio;
+    SpeedSearchOptions so;
+    so.max = options.max_pole_times_sample / (T * ratio * r->pair.wn);
+    so.initial = std::min(2.0, so.max);
+    so.min = std::min(so.initial, 1.0 / 8.0);
+    const SpeedSearchResult found = SearchFastestSpeed(
+        [&](double s) {
+          try {
+            const AdrcDesign d = family.Build(s);
+            return Check(problem, d.controller, plant_zoh, r->reference_class, steps).candidate;
+          } catch (const NumericalError& e) {
+            // DesignAdrc throws when the loop with the real plant is unstable:
+            // for an unstable plant that happens when wc is too small.
+            return SpeedCandidate{false, false, Constraint::kStability, ""};
+          }
+        },
+        so);
+    r->evaluations += found.evaluations;
+    r->limiting_constraint = found.limiting.Describe();
+    if (!found.found) {
+      notes += fmt::format("observer ratio {:.4g}: no admissible wc (violated: {}); ", ratio,
+                           found.limiting.Describe());
+      continue;
+    }
+    r->speed = found.speed;
+    r->adrc = family.Build(found.speed);
+    Finish(problem, r->adrc->controller, plant_zoh, steps, r);
+    if (!r->feasible) {
+      const std::string missed = Failures(*r->verification);
+      const std::optional<double> slower = SlowerSpeedMeetingSpecs(
+          problem, found.speed, so.min, [&](double s) { return family.Build(s).controller; },
+          plant_zoh, r->reference_class, steps);
+      if (slower) {
+        r->reason.clear();
+        r->speed = *slower;
+        r->adrc = family.Build(*slower);
+        Finish(problem, r->adrc->controller, plant_zoh, steps, r);
+        if (r->feasible) {
+          r->limiting_constraint = "specs (the faster admissible designs miss one: " + missed + ")";
+        }
+      }
+    }
+    if (r->feasible) {
+      r->reason.clear();
+      if (ratio != ratio0) {
+        r->diagnostics.Warning("/controller/observer_bandwidth_ratio", "observer-ratio-raised",
+                               fmt::format("the observer ratio was raised from {:.4g} to {:.4g}: {}",
+                                           ratio0, ratio, notes),
+                               "set observer_bandwidth_ratio to the reported value");
+      }
+      return;
+    }
+    notes += fmt::format("observer ratio {:.4g}: {}; ", ratio, r->reason);
+  }
+  r->reason = "no ADRC design meets the specs inside the limits: " + notes;
+}
+
+}  // namespace qlcc::design

@@ -1,0 +1,74 @@
+#pragma once
+// What the design stage returns (design_controller.h), and its options.
+#include <optional>
+#include <string>
+
+#include "compiler/controller/discrete_controller.h"
+#include "compiler/design/adrc_design.h"
+#include "compiler/design/pole_selection.h"
+#include "compiler/design/sampled_quasilinear_gain.h"
+#include "compiler/design/servo_design.h"
+#include "compiler/design/step_existence.h"
+#include "compiler/design/tf_gain_design.h"
+#include "compiler/qlc/adjoint_bandwidth.h"
+#include "compiler/spec/diagnostic.h"
+#include "compiler/verify/verify_design.h"
+
+namespace qlcc::design {
+
+struct DesignOptions {
+  PoleSelectionOptions poles;
+  // Servo observer poles: the controller's plant poles times this ratio.
+  double servo_observer_ratio = 4.0;
+  ServoOptions servo;
+  // The fastest continuous pole (observer) may reach |s| T <= this.
+  double max_pole_times_sample = 1.0;
+};
+
+// Why the design stage gave no design, or one that misses a spec.
+enum class DesignFailureCode {
+  kNone,
+  kNoStepReference,     // the servo, ADRC and tf designs are specified by steps
+  kNoSampleTime,        // the design is made in discrete time
+  kNoTimeSpec,          // a settling or rise time sets the closed-loop speed
+  kNoControllerTf,      // tf and fixed need the controller's transfer function
+  kStaticPlant,         // no dynamics to place poles of
+  kInfeasible,          // no controller exists (qlc-theory.md section 3)
+  kNoAdmissibleDesign,  // the search found no design inside its constraints
+  kMissesSpecs,         // the chosen design misses a spec in simulation
+  kNumerical,           // a numerical failure of a part the design calls
+};
+// True for the codes that say the spec cannot be designed as written (the
+// command line's usage error), not that the problem is infeasible.
+bool IsSpecFailure(DesignFailureCode code);
+
+struct DesignResult {
+  bool feasible = false;     // a design was produced and meets every spec in simulation
+  DesignFailureCode failure = DesignFailureCode::kNone;
+  std::string reason;        // why not, or "" when feasible
+  Diagnostics diagnostics;
+  Architecture architecture = Architecture::kServo;
+  Intent intent = Intent::kInactive;
+  StepExistence existence;
+  std::optional<qlc::AdjointBandwidth> adjoint_bandwidth;
+  RandomSignal reference_class;
+  DominantPair pair;
+  double far_pole_ratio = 0.0;
+  double observer_ratio = 0.0;
+  // The search.
+  double speed = 0.0;
+  std::string speed_meaning;   // "pole scale (x wn)" or "wc (rad/s) / wn"
+  std::string limiting_constraint;
+  int evaluations = 0;
+  double gain_boost = 1.0;     // intent "boost": 1/N
+  std::optional<ServoDesign> servo;
+  std::optional<AdrcDesign> adrc;
+  std::optional<TfGainDesign> tf;  // tf and fixed (tf_gain_design.h); JSON under "tf"
+  std::optional<DiscreteController> controller;
+  std::optional<SampledQuasilinearResult> quasilinear;
+  std::optional<verify::Verification> verification;
+  double effort_margin = 0.0;
+  double n_min = 0.0;
+};
+
+}  // namespace qlcc::design
