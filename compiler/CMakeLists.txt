@@ -28,7 +28,8 @@ target_compile_definitions(qlcc_report PRIVATE QLCC_VERSION="${PROJECT_VERSION}"
 # The theory page report.md links to, embedded (report owns it).
 include(${CMAKE_CURRENT_SOURCE_DIR}/report/embed_theory_page.cmake)
 
-qlcc_stage(driver PUBLIC qlcc::report qlcc::codegen qlcc::design qlcc::verify qlcc::spec PRIVATE fmt::fmt)
+qlcc_stage(driver PUBLIC qlcc::report qlcc::codegen qlcc::design qlcc::verify qlcc::spec
+           PRIVATE fmt::fmt nlohmann_json::nlohmann_json)
 
 file(GLOB cli_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cc)
 add_executable(qlcc ${cli_sources})

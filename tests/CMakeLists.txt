@@ -1,5 +1,16 @@
 include(GoogleTest)
 
+# Every test carries one of the labels
+#   unit         a stage's own tests, in process (tests/unit, tests/architecture)
+#   golden       output compared with files under tests/ (compile, diagnostics)
+#   e2e          the qlcc binary end to end (tests/compile, tests/analyze, tests/cli)
+#   toolchain    the emitted C on gcc, clang, the Cortex-M4 compiler and QEMU
+#   adversarial  hostile and careless inputs (tests/adversarial)
+#   fuzz         the fuzzer's regressions and seeds replayed (tests/fuzz)
+# and, besides, sanitize when it also runs in the sanitizer pass beyond the
+# unit, adversarial and fuzz labels (make test-sanitize: ctest -L
+# 'unit|adversarial|fuzz|sanitize').
+#
 # Unit tests: one executable per stage, from tests/unit/<stage>/*_test.cc,
 # linked against that stage's library.
 file(GLOB unit_dirs LIST_DIRECTORIES true ${CMAKE_CURRENT_SOURCE_DIR}/unit/*)
@@ -17,10 +28,10 @@ foreach(dir IN LISTS unit_dirs)
         # the driver once per process: one ctest runs them all.
         target_link_libraries(${stage}_unit_tests PRIVATE qlcc::driver)
         add_test(NAME report.unit COMMAND ${stage}_unit_tests)
-        set_tests_properties(report.unit PROPERTIES ENVIRONMENT "QLCC_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+        set_tests_properties(report.unit PROPERTIES ENVIRONMENT "QLCC_SOURCE_DIR=${PROJECT_SOURCE_DIR}" LABELS unit)
       else()
         gtest_discover_tests(${stage}_unit_tests DISCOVERY_TIMEOUT 60
-          PROPERTIES ENVIRONMENT "QLCC_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+          PROPERTIES ENVIRONMENT "QLCC_SOURCE_DIR=${PROJECT_SOURCE_DIR}" LABELS unit)
       endif()
     endif()
   endif()

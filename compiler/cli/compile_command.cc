@@ -152,7 +152,7 @@ int RunCompile(const std::vector<std::string>& args, CommandIo& io) {
   driver::CompileOptions options;
   options.force = a.force;
   options.spec_file = fs::path(path).filename().string();
-  options.spec_text = CanonicalSpecText(loaded.text);
+  options.spec_text = loaded.text;
   const driver::CompileRun run = driver::RunCompilePipeline(*loaded.problem, options, &clock);
   Diagnostics diagnostics = loaded.diagnostics;
   diagnostics.Append(run.diagnostics);

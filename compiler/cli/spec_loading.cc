@@ -7,7 +7,6 @@
 #include <sstream>
 
 #include <fmt/format.h>
-#include <nlohmann/json.hpp>
 
 #include "compiler/spec/parse_spec.h"
 
@@ -70,11 +69,6 @@ LoadedProblem LoadProblem(const std::string& path) {
   loaded.problem = std::move(lowered.problem);
   loaded.exit_code = kExitOk;
   return loaded;
-}
-
-std::string CanonicalSpecText(const std::string& text) {
-  const nlohmann::json j = nlohmann::json::parse(text, nullptr, /*allow_exceptions=*/false);
-  return j.is_discarded() ? text : j.dump();
 }
 
 void PrintDiagnostics(const std::string& path, const Diagnostics& diagnostics, std::ostream& err) {

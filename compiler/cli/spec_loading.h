@@ -26,11 +26,6 @@ struct LoadedProblem {
 inline constexpr std::uintmax_t kMaxSpecFileBytes = 16u << 20;
 LoadedProblem LoadProblem(const std::string& path);
 
-// The spec's text as canonical JSON (sorted keys, no whitespace; the text
-// itself when it is not JSON): the hash in the emitted files' banner depends
-// on the content, not the layout.
-std::string CanonicalSpecText(const std::string& text);
-
 // Diagnostics rendered as `FILE: /pointer: error: message` to `err`.
 void PrintDiagnostics(const std::string& path, const Diagnostics& diagnostics, std::ostream& err);
 

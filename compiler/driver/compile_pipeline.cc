@@ -5,6 +5,7 @@
 #include <memory>
 
 #include <fmt/format.h>
+#include <nlohmann/json.hpp>
 
 #include "compiler/codegen/generate_code.h"
 #include "compiler/design/baselines.h"
@@ -115,6 +116,13 @@ codegen::DiscretePlant ZohPlant(const Problem& problem, double T) {
   return {zoh.A, zoh.B.col(0), zoh.C.row(0)};
 }
 
+// The parsed JSON dumped with sorted keys and no whitespace; the text itself
+// when it is not JSON.
+std::string CanonicalSpecText(const std::string& text) {
+  const nlohmann::json j = nlohmann::json::parse(text, nullptr, /*allow_exceptions=*/false);
+  return j.is_discarded() ? text : j.dump();
+}
+
 PipelineFailure Failure(PipelineStage stage, std::string pointer, std::string code, std::string message,
                         std::string hint) {
   Diagnostic d;
@@ -177,7 +185,7 @@ void Generate(const Problem& problem, const design::DesignResult& d, const Compi
   codegen::CodegenInput input;
   input.controller = *d.controller;
   input.spec = spec;
-  input.spec_text = options.spec_text;
+  input.spec_text = CanonicalSpecText(options.spec_text);
   input.plant = ZohPlant(problem, d.controller->sample_time);
   input.runner = MakeSimulatorLoopRunner(MakePlantFactory(problem), d.controller->sample_time,
                                          codegen::DefaultLoopScenarios(spec.reference, codegen::CodegenOptions{}.loop_steps));

@@ -46,8 +46,9 @@ struct CompileOptions {
   // The spec's file name as the report shows it (no machine path, so the
   // report is byte-identical wherever it is compiled).
   std::string spec_file;
-  // The spec's canonical text (sorted keys, no whitespace): its FNV-1a hash
-  // goes into the banner of every emitted file.
+  // The spec's text as read: its canonical form (the parsed JSON with sorted
+  // keys and no whitespace) is hashed (FNV-1a 64) into the banner of every
+  // emitted file, so the hash follows the content, not the layout.
   std::string spec_text;
   // Compile the emitted C with arm-none-eabi-gcc for the report's Cortex-M4
   // sizes (not measured when the compiler is missing, or when false).

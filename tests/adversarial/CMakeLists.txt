@@ -40,4 +40,6 @@ add_test(NAME adversarial.fail_closed
   COMMAND ${QLCC_ADVERSARIAL_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/fail_closed_test.py
           --qlcc $<TARGET_FILE:qlcc> --work ${CMAKE_CURRENT_BINARY_DIR}/fail_closed
           --source-dir ${PROJECT_SOURCE_DIR} ${fail_closed_args})
-set_tests_properties(adversarial.fail_closed PROPERTIES LABELS "adversarial" TIMEOUT 1800)
+# The SIGKILL protocol: 14 compiles killed at chosen points, in the Release
+# pass only (the sanitizer build adds nothing to a test of the file system).
+set_tests_properties(adversarial.fail_closed PROPERTIES LABELS "e2e" TIMEOUT 600)

@@ -12,4 +12,4 @@ target_compile_features(analyze_tests PRIVATE cxx_std_20)
 target_compile_definitions(analyze_tests PRIVATE
   QLCC_SOURCE_DIR="${PROJECT_SOURCE_DIR}" QLCC_BINARY="$<TARGET_FILE:qlcc>")
 add_dependencies(analyze_tests qlcc)
-gtest_discover_tests(analyze_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+gtest_discover_tests(analyze_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300 LABELS e2e)

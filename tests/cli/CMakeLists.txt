@@ -19,6 +19,7 @@ foreach(case_file IN LISTS golden_cases)
     COMMAND ${CMAKE_COMMAND} -DQLCC=$<TARGET_FILE:qlcc> -DCASE_DIR=${golden_dir} -DCASE=${case}
             -DACTUAL_DIR=${CMAKE_CURRENT_BINARY_DIR}/golden-actual
             -P ${CMAKE_CURRENT_SOURCE_DIR}/run_golden_diagnostic.cmake)
+  set_tests_properties(golden_diagnostics.${case} PROPERTIES LABELS "golden;sanitize")
 endforeach()
 
 # Bad nonlinear plants (issue 7): the same driver on tests/golden/nonlinear.
@@ -30,6 +31,7 @@ foreach(case_file IN LISTS nonlinear_golden_cases)
     COMMAND ${CMAKE_COMMAND} -DQLCC=$<TARGET_FILE:qlcc> -DCASE_DIR=${nonlinear_golden_dir} -DCASE=${case}
             -DACTUAL_DIR=${CMAKE_CURRENT_BINARY_DIR}/golden-actual-nonlinear
             -P ${CMAKE_CURRENT_SOURCE_DIR}/run_golden_diagnostic.cmake)
+  set_tests_properties(golden_nonlinear.${case} PROPERTIES LABELS "golden;sanitize")
 endforeach()
 
 add_executable(cli_tests check_command_test.cc)
@@ -37,7 +39,7 @@ target_link_libraries(cli_tests PRIVATE qlcc_spec GTest::gtest_main)
 target_compile_definitions(cli_tests PRIVATE
   QLCC_SOURCE_DIR="${PROJECT_SOURCE_DIR}" QLCC_BINARY="$<TARGET_FILE:qlcc>")
 add_dependencies(cli_tests qlcc)
-gtest_discover_tests(cli_tests DISCOVERY_TIMEOUT 60)
+gtest_discover_tests(cli_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "e2e;sanitize")
 
 # The schema test needs Debian's python3 with jsonschema (the PATH python3 may
 # be another installation without it).
@@ -56,3 +58,5 @@ add_test(NAME spec_schema
 add_test(NAME check_mutations
   COMMAND ${QLCC_DEBIAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_mutations_test.py
           ${PROJECT_SOURCE_DIR} $<TARGET_FILE:qlcc> 300)
+set_tests_properties(spec_schema PROPERTIES LABELS e2e)
+set_tests_properties(check_mutations PROPERTIES LABELS adversarial)

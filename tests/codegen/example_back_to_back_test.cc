@@ -1,27 +1,23 @@
 // Back-to-back on the maglev example's own designs: examples/maglev/maglev.json
 // (servo, q31) and its variants tests/compile/cases/maglev-*.json (servo and
-// ADRC in float32, float64, q15, q31). Each case runs the pipeline `qlcc
-// compile` runs (driver::RunCompilePipeline), compiles the emitted C strictly
-// with gcc and clang, and replays the compiler's loop scenarios, on the plant
-// discretized exactly by zero-order hold, through it:
+// ADRC in float32, float64, q15, q31), each compiled once by the pipeline
+// qlcc compile runs (the fixture example_fixture.cc: the emitted files and
+// the compiler's loop scenarios recorded on the plant sampled exactly). The
+// emitted C, built strictly with gcc and clang, replays those scenarios:
 //   float64  equals the design stage's update to 1e-9 relative, per sample;
 //   float32  within 1e-4 of the actuator range of the float64 loop;
 //   q15/q31  bit-identical to the C++ fixed-point model, and within the
 //            worst deviation from float64 the codegen report states;
-// and the fixed-point states at the extreme declared inputs (below).
+// and the fixed-point states stay bounded at the extreme declared inputs.
 #include <algorithm>
 #include <cmath>
-#include <random>
 #include <string>
 #include <vector>
 
 #include <fmt/format.h>
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
-#include "compiler/driver/compile_pipeline.h"
-#include "compiler/lti/discretize.h"
-#include "compiler/spec/parse_spec.h"
-#include "compiler/spec/problem.h"
 #include "tests/codegen/codegen_harness.h"
 
 namespace qlcc::codegen {
@@ -29,38 +25,33 @@ namespace {
 
 using namespace qlcc::codegen::testing;
 
-struct ExampleCase {
+struct FixtureCase {
   Case c;
   double actuator_range = 0.0;
+  double worst_u_deviation = 0.0;
 };
 
-// The spec compiled by the pipeline qlcc compile runs, its C written and its
-// loop scenarios recorded against the plant sampled exactly.
-ExampleCase MakeExampleCase(const std::string& spec_path) {
-  ExampleCase e;
-  const std::string text = Read(fs::path(QLCC_SOURCE_DIR) / spec_path);
-  const ParseResult parsed = ParseSpec(text);
-  EXPECT_TRUE(parsed.spec.has_value()) << spec_path;
-  if (!parsed.spec) return e;
-  const LowerResult lowered = Lower(*parsed.spec);
-  EXPECT_TRUE(lowered.problem.has_value()) << spec_path;
-  if (!lowered.problem) return e;
-  const Problem& problem = *lowered.problem;
-  driver::CompileOptions options;
-  options.spec_text = text;
-  options.measure_target_size = false;
-  const driver::CompileRun run = driver::RunCompilePipeline(problem, options);
-  EXPECT_EQ(run.exit_code(), 0) << spec_path;
-  if (!run.results.code_emitted) return e;
-  const DiscreteController& controller = *run.results.design->controller;
-  const lti::DiscreteStateSpace zoh = lti::DiscretizeZoh(problem.plant_ss, controller.sample_time);
-  const std::string prefix = parsed.spec->implementation->prefix;
-  const std::string name = fs::path(spec_path).stem().string();
-  e.c = MakeCaseFromGenerated(*run.results.codegen, controller, parsed.spec->reference,
-                              parsed.spec->implementation->numeric, DiscretePlant{zoh.A, zoh.B.col(0), zoh.C.row(0)},
-                              prefix, fs::path(CODEGEN_WORK_DIR) / "examples" / name);
-  e.actuator_range = parsed.spec->saturation.max - parsed.spec->saturation.min;
-  return e;
+Numeric NumericNamed(const std::string& name) {
+  if (name == "float32") return Numeric::kFloat32;
+  if (name == "float64") return Numeric::kFloat64;
+  return name == "q15" ? Numeric::kQ15 : Numeric::kQ31;
+}
+
+// The fixture's replay of one variant (OUT/<name>/b2b/).
+FixtureCase LoadFixtureCase(const std::string& name) {
+  FixtureCase f;
+  const fs::path dir = fs::path(CODEGEN_FIXTURE_DIR) / name / "b2b";
+  const nlohmann::json e = nlohmann::json::parse(Read(dir / "expected.json"));
+  f.c.prefix = e.at("prefix");
+  f.c.numeric = NumericNamed(e.at("numeric"));
+  f.c.dir = dir;
+  f.c.expected = e.at("expected").get<std::vector<double>>();
+  f.c.reference = e.at("reference").get<std::vector<double>>();
+  f.c.model_real = e.at("model_real").get<std::vector<double>>();
+  f.c.u_lsb = e.at("u_lsb");
+  f.actuator_range = e.at("actuator_range");
+  f.worst_u_deviation = e.at("worst_u_deviation");
+  return f;
 }
 
 class MaglevBackToBack : public ::testing::TestWithParam<const char*> {};
@@ -68,10 +59,9 @@ class MaglevBackToBack : public ::testing::TestWithParam<const char*> {};
 TEST_P(MaglevBackToBack, EmittedCReproducesTheCompilersLoop) {
   RequireTool(TOOL_GCC, "gcc");
   RequireTool(TOOL_CLANG, "clang");
-  const ExampleCase e = MakeExampleCase(GetParam());
-  const Case& c = e.c;
+  const FixtureCase f = LoadFixtureCase(GetParam());
+  const Case& c = f.c;
   ASSERT_FALSE(c.prefix.empty());
-  ASSERT_FALSE(c.generated.diagnostics.HasErrors()) << GetParam();
   ASSERT_FALSE(c.expected.empty());
 
   for (const char* cc : {TOOL_GCC, TOOL_CLANG}) {
@@ -88,109 +78,102 @@ TEST_P(MaglevBackToBack, EmittedCReproducesTheCompilersLoop) {
     ASSERT_EQ(tail, "end");
     ASSERT_EQ(got.size(), c.expected.size());
     const ReplayDeviation dev = CompareReplay(c, got);
-    const double worst_model = dev.worst_model, worst_reference = dev.worst_reference;
     // float64: every sample within 1e-9 relative of the design stage's update.
     EXPECT_EQ(dev.first_float64_miss, -1) << GetParam() << " with " << cc << ": first sample beyond 1e-9 relative";
     switch (c.numeric) {
       case Numeric::kFloat64:
         break;  // per sample above
       case Numeric::kFloat32:
-        EXPECT_LE(worst_reference, 1e-4 * e.actuator_range) << GetParam() << " with " << cc;
+        EXPECT_LE(dev.worst_reference, 1e-4 * f.actuator_range) << GetParam() << " with " << cc;
         break;
       case Numeric::kQ15:
       case Numeric::kQ31:
-        EXPECT_EQ(worst_model, 0.0) << GetParam() << " with " << cc << ": not bit-identical to the C++ model";
-        ASSERT_TRUE(c.generated.loop.has_value());
-        EXPECT_LE(worst_reference, c.generated.loop->worst_u_deviation) << GetParam() << " with " << cc;
+        EXPECT_EQ(dev.worst_model, 0.0) << GetParam() << " with " << cc << ": not bit-identical to the C++ model";
+        EXPECT_LE(dev.worst_reference, f.worst_u_deviation) << GetParam() << " with " << cc;
         break;
     }
     // The loop must move: a controller stuck at one command proves nothing.
     std::vector<double> distinct = got;
     std::sort(distinct.begin(), distinct.end());
     EXPECT_GT(std::unique(distinct.begin(), distinct.end()) - distinct.begin(), 100) << GetParam();
-    std::printf("[ b2b  ] %-40s %-5s %zu samples, worst |u - u_float64| = %.3g\n", GetParam(),
-                fs::path(cc).filename().c_str(), got.size(), worst_reference);
+    std::printf("[ b2b  ] %-24s %-5s %zu samples, worst |u - u_float64| = %.3g\n", GetParam(),
+                fs::path(cc).filename().c_str(), got.size(), dev.worst_reference);
   }
 }
 
-// The extreme declared inputs cause no overflow. The
-// fixed-point model of the emitted C (bit-identical to it: the test above)
-// is driven by r and y at the corners of their declared ranges (+-max|r|,
-// +-max|y|), held, alternated at several periods and switched at random
-// (fixed seed), after bumpless starts at both ends of y. Every state whose
-// bound is a peak-to-peak (l1) gain must stay inside that bound (before the
-// headroom), and no state store may saturate.
-class MaglevFixedPointExtremes : public ::testing::TestWithParam<const char*> {};
-
-TEST_P(MaglevFixedPointExtremes, StatesStayInsideTheirBounds) {
-  const ExampleCase e = MakeExampleCase(GetParam());
-  ASSERT_TRUE(e.c.generated.fixed_point.has_value()) << GetParam();
-  const FixedPointRealization& fx = *e.c.generated.fixed_point;
-  const double r_max = fx.r.bound, y_max = fx.y.bound;
-  FixedPointStep model(fx);
-  std::vector<double> peak(fx.states.size(), 0.0);
-  long steps = 0;
-  auto step = [&](double r, double y) {
-    model.StepReal(r, y);
-    ++steps;
-    for (size_t i = 0; i < fx.states.size(); ++i)
-      peak[i] = std::max(peak[i], std::abs(DequantizeSignal(model.state()[i], fx.states[i].frac_bits)));
-  };
-  const double corners[4][2] = {{r_max, y_max}, {r_max, -y_max}, {-r_max, y_max}, {-r_max, -y_max}};
-  std::mt19937_64 rng(20261212);
-  for (double y0 : {y_max, -y_max}) {
-    for (const auto& corner : corners) {
-      model.Reset();
-      model.InitReal(y0);
-      for (int k = 0; k < 3000; ++k) step(corner[0], corner[1]);
-    }
-    for (int period : {1, 2, 5, 17, 50, 400}) {
-      model.Reset();
-      model.InitReal(y0);
-      for (int k = 0; k < 6000; ++k) {
-        const auto& corner = corners[(k / period) % 4];
-        step(corner[0], corner[1]);
-      }
-    }
-    model.Reset();
-    model.InitReal(y0);
-    for (int k = 0; k < 20000; ++k) {
-      const auto& corner = corners[rng() % 4];
-      step(corner[0], corner[1]);
-    }
-  }
-  EXPECT_EQ(model.state_saturations(), 0) << GetParam();
-  for (size_t i = 0; i < fx.states.size(); ++i) {
-    const FixedSignal& st = fx.states[i];
-    if (st.bound_source.rfind("peak-to-peak gain", 0) != 0) continue;  // marginal: bounded by anti-windup
-    // Quantization adds at most a few LSBs per step over the real bound.
-    EXPECT_LE(peak[i], st.bound + 64 * std::ldexp(1.0, -st.frac_bits)) << GetParam() << " " << st.name;
-    std::printf("[ ext  ] %-44s %-6s peak %-10.4g bound %-10.4g (%ld steps)\n", GetParam(), st.name.c_str(), peak[i],
-                st.bound, steps);
-  }
-}
-
-INSTANTIATE_TEST_SUITE_P(Examples, MaglevFixedPointExtremes,
-                         ::testing::Values("examples/maglev/maglev.json", "tests/compile/cases/maglev-servo-q15.json",
-                                           "tests/compile/cases/maglev-adrc-q15.json",
-                                           "tests/compile/cases/maglev-adrc-q31.json"),
+INSTANTIATE_TEST_SUITE_P(Examples, MaglevBackToBack,
+                         ::testing::Values("maglev", "maglev-servo-float32", "maglev-servo-float64", "maglev-servo-q15",
+                                           "maglev-adrc-float32", "maglev-adrc-float64", "maglev-adrc-q15",
+                                           "maglev-adrc-q31"),
                          [](const ::testing::TestParamInfo<const char*>& info) {
-                           std::string name = fs::path(info.param).stem().string();
+                           std::string name = info.param;
                            std::replace(name.begin(), name.end(), '-', '_');
                            return name;
                          });
 
-INSTANTIATE_TEST_SUITE_P(
-    Examples, MaglevBackToBack,
-    ::testing::Values("examples/maglev/maglev.json", "tests/compile/cases/maglev-servo-float32.json",
-                      "tests/compile/cases/maglev-servo-float64.json", "tests/compile/cases/maglev-servo-q15.json",
-                      "tests/compile/cases/maglev-adrc-float32.json", "tests/compile/cases/maglev-adrc-float64.json",
-                      "tests/compile/cases/maglev-adrc-q15.json", "tests/compile/cases/maglev-adrc-q31.json"),
-    [](const ::testing::TestParamInfo<const char*>& info) {
-      std::string name = fs::path(info.param).stem().string();
-      std::replace(name.begin(), name.end(), '-', '_');
-      return name;
-    });
+// The extreme declared inputs cause no overflow: the emitted fixed-point C is
+// driven by r and y at the corners of their declared ranges (+-max|r|,
+// +-max|y|; extremes.c.in), held, alternated at several periods and switched
+// at random, after bumpless starts at both ends of y. Every state whose
+// bound is a peak-to-peak (l1) gain stays inside that bound (before the
+// headroom, plus a few LSBs of quantization per step), and no state store
+// reaches the rail of its word.
+class MaglevFixedPointExtremes : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(MaglevFixedPointExtremes, StatesStayInsideTheirBounds) {
+  RequireTool(TOOL_GCC, "gcc");
+  const fs::path dir = fs::path(CODEGEN_FIXTURE_DIR) / GetParam();
+  const nlohmann::json report = nlohmann::json::parse(Read(dir / "report.json"));
+  const nlohmann::json model = nlohmann::json::parse(Read(dir / "codegen-model.json"));
+  const std::string prefix = model.at("prefix"), type = model.at("c_type");
+  const nlohmann::json& fx = report.at("codegen").at("fixed_point");
+  const nlohmann::json& signals = fx.at("signals");  // r, y, u
+  auto raw_max = [](const nlohmann::json& s) {
+    return std::llround(std::ldexp(s.at("bound").get<double>(), s.at("frac_bits").get<int>()));
+  };
+  std::string driver = Read(fs::path(QLCC_SOURCE_DIR) / "tests/codegen/extremes.c.in");
+  for (const auto& [from, to] : {std::pair<std::string, std::string>{"@PREFIX@", prefix}, {"@TYPE@", type}}) {
+    for (size_t at = driver.find(from); at != std::string::npos; at = driver.find(from, at + to.size()))
+      driver.replace(at, from.size(), to);
+  }
+  const fs::path work = dir / "extremes";
+  Write(work / "extremes.c", driver);
+  const fs::path exe = work / "extremes";
+  const RunResult build = RunCommand(fmt::format("{} -std=c99 -O2 -DR_MAX={} -DY_MAX={} -I{} {} {} -o {}", TOOL_GCC,
+                                                 raw_max(signals[0]), raw_max(signals[1]), dir.string(),
+                                                 (work / "extremes.c").string(), (dir / (prefix + ".c")).string(),
+                                                 exe.string()));
+  ASSERT_EQ(build.status, 0) << build.out;
+  const RunResult run = RunCommand(exe.string());
+  ASSERT_EQ(run.status, 0) << run.out;
+  std::istringstream out(run.out);
+  const nlohmann::json& states = fx.at("states");
+  for (const nlohmann::json& st : states) {
+    long peak = 0, at_rail = 0;
+    out >> peak >> at_rail;
+    const std::string name = st.at("name");
+    const int frac = st.at("frac_bits");
+    EXPECT_EQ(at_rail, 0) << GetParam() << " " << name << ": a state store reached the rail";
+    if (st.at("bound_source").get<std::string>().rfind("peak-to-peak gain", 0) != 0) continue;  // bounded by anti-windup
+    const double real_peak = std::ldexp(static_cast<double>(peak), -frac);
+    EXPECT_LE(real_peak, st.at("bound").get<double>() + 64 * std::ldexp(1.0, -frac)) << GetParam() << " " << name;
+    std::printf("[ ext  ] %-22s %-6s peak %-10.4g bound %-10.4g\n", GetParam(), name.c_str(), real_peak,
+                st.at("bound").get<double>());
+  }
+  long steps = 0;
+  std::string end;
+  out >> steps >> end;
+  EXPECT_EQ(end, "end");
+  EXPECT_EQ(steps, 2 * (4 * 3000 + 6 * 6000 + 20000)) << "the sequence ran whole";
+}
+
+INSTANTIATE_TEST_SUITE_P(Examples, MaglevFixedPointExtremes,
+                         ::testing::Values("maglev", "maglev-servo-q15", "maglev-adrc-q15", "maglev-adrc-q31"),
+                         [](const ::testing::TestParamInfo<const char*>& info) {
+                           std::string name = info.param;
+                           std::replace(name.begin(), name.end(), '-', '_');
+                           return name;
+                         });
 
 }  // namespace
 }  // namespace qlcc::codegen

@@ -1,7 +1,8 @@
 // The C that `qlcc compile` emits for the maglev example and its variants
 // (examples/maglev/maglev.json: servo, q31; tests/compile/cases/*.json: servo
-// and ADRC in the other numeric types), built with the embedded toolchain:
-//  - the q31 servo's Cortex-M4 code size (issue 5: under 1 KiB of .text);
+// and ADRC in the other numeric types; compiled once, by the fixture
+// example_fixture.cc), built with the embedded toolchain:
+//  - the q31 servo's Cortex-M4 code size (under 1 KiB of .text);
 //  - QEMU bit-identity: one recorded input sequence replayed through the C
 //    built for the host (gcc) and for a Cortex-M4 (arm-none-eabi-gcc -Os,
 //    run under qemu-system-arm, semihosting); fixed-point commands equal bit
@@ -51,21 +52,18 @@ using testing::kStrict;
 // The flags of the issue's measurement (and of target_test.cc's QEMU runs).
 const char* kArmFlags = "-Os -mthumb -mcpu=cortex-m4 -mfloat-abi=hard -mfpu=fpv4-sp-d16 -ffunction-sections";
 
-// A spec compiled by the real binary into work/<name>.
+// A spec's compile in the fixture folder (example_fixture.cc), as qlcc
+// compile writes it.
 struct Emitted {
   fs::path dir;
   std::string prefix, numeric, architecture;
   nlohmann::json spec, model;
 };
 
-Emitted CompileSpec(const std::string& spec, const std::string& name) {
+Emitted FixtureFolder(const std::string& spec, const std::string& name) {
   Emitted e;
-  e.dir = fs::path(CODEGEN_WORK_DIR) / "example" / name;
-  fs::remove_all(e.dir);
-  fs::create_directories(e.dir.parent_path());
-  const RunResult r = RunCommand(fmt::format("{} compile {}/{} -o {} --quiet", QLCC_BINARY, QLCC_SOURCE_DIR, spec,
-                                             e.dir.string()));
-  EXPECT_EQ(r.status, 0) << "qlcc compile " << spec << ":\n" << r.out;
+  e.dir = fs::path(CODEGEN_FIXTURE_DIR) / name;
+  EXPECT_TRUE(fs::exists(e.dir / "report.json")) << "no fixture folder " << e.dir << " (fixture maglev_variants)";
   e.spec = nlohmann::json::parse(Read(fs::path(QLCC_SOURCE_DIR) / spec));
   e.model = nlohmann::json::parse(Read(e.dir / "codegen-model.json"));
   e.prefix = e.model.at("prefix").get<std::string>();
@@ -96,13 +94,13 @@ Sizes ArmSizes(const Emitted& e) {
 TEST(MaglevExample, Q31ServoIsUnderOneKibibyteOfCortexM4Text) {
   RequireTool(TOOL_ARM_GCC, "gcc-arm-none-eabi");
   RequireTool(TOOL_ARM_SIZE, "binutils-arm-none-eabi");
-  const Emitted e = CompileSpec("examples/maglev/maglev.json", "size-maglev");
+  const Emitted e = FixtureFolder("examples/maglev/maglev.json", "maglev");
   ASSERT_EQ(e.numeric, "q31");
   ASSERT_EQ(e.architecture, "servo");
   const Sizes s = ArmSizes(e);
   std::printf("[ size ] %s .text %ld .data %ld .bss %ld (arm-none-eabi-size, %s)\n", e.prefix.c_str(), s.text, s.data,
               s.bss, kArmFlags);
-  // The target of issue 5 ("Done when" 4): under 1 KiB of .text.
+  // Under 1 KiB of .text: the size target of the q31 maglev servo.
   EXPECT_GT(s.text, 0);
   EXPECT_LT(s.text, 1024) << "the q31 maglev servo's .text";
   EXPECT_EQ(s.data, 0) << "no mutable globals";
@@ -208,6 +206,7 @@ double FromBits(const std::string& hex) {
 struct ExampleCase {
   const char* name;
   const char* spec;
+  const char* fixture;  // its folder in the fixture
 };
 
 void PrintTo(const ExampleCase& c, std::ostream* os) { *os << c.spec; }
@@ -219,7 +218,7 @@ TEST_P(MaglevOnCortexM4, ReplayMatchesTheHostBuild) {
   RequireTool(TOOL_ARM_GCC, "gcc-arm-none-eabi");
   RequireTool(TOOL_ARM_SIZE, "binutils-arm-none-eabi");
   RequireTool(TOOL_QEMU_ARM, "qemu-system-arm");
-  const Emitted e = CompileSpec(GetParam().spec, std::string("qemu-") + GetParam().name);
+  const Emitted e = FixtureFolder(GetParam().spec, GetParam().fixture);
   ASSERT_FALSE(::testing::Test::HasFailure());
   WriteReplay(e);
   const fs::path replay = e.dir / "replay";
@@ -277,14 +276,14 @@ TEST_P(MaglevOnCortexM4, ReplayMatchesTheHostBuild) {
 
 INSTANTIATE_TEST_SUITE_P(
     ServoAndAdrc, MaglevOnCortexM4,
-    ::testing::Values(ExampleCase{"servo_float32", "tests/compile/cases/maglev-servo-float32.json"},
-                      ExampleCase{"servo_float64", "tests/compile/cases/maglev-servo-float64.json"},
-                      ExampleCase{"servo_q15", "tests/compile/cases/maglev-servo-q15.json"},
-                      ExampleCase{"servo_q31", "examples/maglev/maglev.json"},
-                      ExampleCase{"adrc_float32", "tests/compile/cases/maglev-adrc-float32.json"},
-                      ExampleCase{"adrc_float64", "tests/compile/cases/maglev-adrc-float64.json"},
-                      ExampleCase{"adrc_q15", "tests/compile/cases/maglev-adrc-q15.json"},
-                      ExampleCase{"adrc_q31", "tests/compile/cases/maglev-adrc-q31.json"}),
+    ::testing::Values(ExampleCase{"servo_float32", "tests/compile/cases/maglev-servo-float32.json", "maglev-servo-float32"},
+                      ExampleCase{"servo_float64", "tests/compile/cases/maglev-servo-float64.json", "maglev-servo-float64"},
+                      ExampleCase{"servo_q15", "tests/compile/cases/maglev-servo-q15.json", "maglev-servo-q15"},
+                      ExampleCase{"servo_q31", "examples/maglev/maglev.json", "maglev"},
+                      ExampleCase{"adrc_float32", "tests/compile/cases/maglev-adrc-float32.json", "maglev-adrc-float32"},
+                      ExampleCase{"adrc_float64", "tests/compile/cases/maglev-adrc-float64.json", "maglev-adrc-float64"},
+                      ExampleCase{"adrc_q15", "tests/compile/cases/maglev-adrc-q15.json", "maglev-adrc-q15"},
+                      ExampleCase{"adrc_q31", "tests/compile/cases/maglev-adrc-q31.json", "maglev-adrc-q31"}),
     [](const ::testing::TestParamInfo<ExampleCase>& info) { return std::string(info.param.name); });
 
 // The multiply-accumulates and rows one step of the emitted C performs,
@@ -329,7 +328,7 @@ TEST_P(MaglevReportFigures, EqualWhatThisTestMeasures) {
   RequireTool(TOOL_ARM_GCC, "gcc-arm-none-eabi");
   RequireTool(TOOL_ARM_SIZE, "binutils-arm-none-eabi");
   RequireTool(TOOL_VALGRIND, "valgrind");
-  const Emitted e = CompileSpec(GetParam().spec, std::string("figures-") + GetParam().name);
+  const Emitted e = FixtureFolder(GetParam().spec, GetParam().fixture);
   ASSERT_FALSE(::testing::Test::HasFailure());
   const nlohmann::json report = nlohmann::json::parse(Read(e.dir / "report.json"));
   const nlohmann::json& c = report.at("codegen");
@@ -391,10 +390,10 @@ TEST_P(MaglevReportFigures, EqualWhatThisTestMeasures) {
 
 INSTANTIATE_TEST_SUITE_P(
     ServoAndAdrc, MaglevReportFigures,
-    ::testing::Values(ExampleCase{"servo_q31", "examples/maglev/maglev.json"},
-                      ExampleCase{"servo_float32", "tests/compile/cases/maglev-servo-float32.json"},
-                      ExampleCase{"adrc_q15", "tests/compile/cases/maglev-adrc-q15.json"},
-                      ExampleCase{"adrc_float64", "tests/compile/cases/maglev-adrc-float64.json"}),
+    ::testing::Values(ExampleCase{"servo_q31", "examples/maglev/maglev.json", "maglev"},
+                      ExampleCase{"servo_float32", "tests/compile/cases/maglev-servo-float32.json", "maglev-servo-float32"},
+                      ExampleCase{"adrc_q15", "tests/compile/cases/maglev-adrc-q15.json", "maglev-adrc-q15"},
+                      ExampleCase{"adrc_float64", "tests/compile/cases/maglev-adrc-float64.json", "maglev-adrc-float64"}),
     [](const ::testing::TestParamInfo<ExampleCase>& info) { return std::string(info.param.name); });
 
 // Without the cross compiler on PATH the report says so, and the compile

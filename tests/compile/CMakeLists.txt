@@ -29,9 +29,10 @@ set(compile_timeout 600)
 if(QLCC_SANITIZE)
   set(compile_timeout 1800)
 endif()
-function(qlcc_compile_test name)
+function(qlcc_compile_test name labels)
   add_test(NAME compile.${name} COMMAND ${QLCC_COMPILE_PYTHON} ${script} ${ARGN} WORKING_DIRECTORY ${src})
-  set_tests_properties(compile.${name} PROPERTIES TIMEOUT ${compile_timeout} ENVIRONMENT "QLCC_SOURCE_DIR=${src}")
+  set_tests_properties(compile.${name} PROPERTIES TIMEOUT ${compile_timeout} ENVIRONMENT "QLCC_SOURCE_DIR=${src}"
+                       LABELS "${labels}")
 endfunction()
 
 # Golden cases: <case> -> spec (relative to the source folder).
@@ -58,24 +59,44 @@ foreach(entry IN LISTS golden_cases)
   string(REPLACE "=" ";" pair ${entry})
   list(GET pair 0 case)
   list(GET pair 1 spec)
-  qlcc_compile_test(golden.${case} golden ${qlcc} ${src} ${case} ${spec} ${work}/golden)
+  qlcc_compile_test(golden.${case} golden golden ${qlcc} ${src} ${case} ${spec} ${work}/golden)
 endforeach()
 
-qlcc_compile_test(variant.maglev variant ${qlcc} ${src} examples/maglev/maglev.json ${work}/variant ${QLCC_COMPILE_GCC})
-file(GLOB variant_specs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cases/*.json)
-foreach(spec_file IN LISTS variant_specs)
-  get_filename_component(case ${spec_file} NAME_WE)
-  file(RELATIVE_PATH spec ${src} ${spec_file})
-  qlcc_compile_test(variant.${case} variant ${qlcc} ${src} ${spec} ${work}/variant ${QLCC_COMPILE_GCC})
+# The variants read the maglev variants fixture (tests/codegen/CMakeLists.txt):
+# each spec compiled once per run, read by every test of its emitted C.
+if(DEFINED QLCC_MAGLEV_VARIANTS_DIR)
+  qlcc_compile_test(variant.maglev toolchain variant ${QLCC_MAGLEV_VARIANTS_DIR}/maglev ${src} examples/maglev/maglev.json
+                    ${QLCC_COMPILE_GCC})
+  set_tests_properties(compile.variant.maglev PROPERTIES FIXTURES_REQUIRED maglev_variants)
+  file(GLOB variant_specs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cases/*.json)
+  foreach(spec_file IN LISTS variant_specs)
+    get_filename_component(case ${spec_file} NAME_WE)
+    file(RELATIVE_PATH spec ${src} ${spec_file})
+    qlcc_compile_test(variant.${case} toolchain variant ${QLCC_MAGLEV_VARIANTS_DIR}/${case} ${src} ${spec} ${QLCC_COMPILE_GCC})
+    set_tests_properties(compile.variant.${case} PROPERTIES FIXTURES_REQUIRED maglev_variants)
+  endforeach()
+endif()
+
+# One compile per architecture and numeric type through the binary, in both
+# passes (the sanitizer pass's end-to-end compiles): servo q31, ADRC q15, tf
+# float64, fixed float32.
+foreach(entry IN ITEMS "servo-q31=examples/maglev/maglev.json" "adrc-q15=tests/compile/cases/maglev-adrc-q15.json"
+                       "tf-float64=tests/compile/sanitize/tf-float64.json"
+                       "fixed-float32=tests/compile/sanitize/fixed-float32.json")
+  string(REPLACE "=" ";" pair ${entry})
+  list(GET pair 0 case)
+  list(GET pair 1 spec)
+  qlcc_compile_test(sanitize.${case} "e2e;sanitize" sanitize ${qlcc} ${src} ${spec} ${work}/sanitize/${case}
+                    ${QLCC_COMPILE_GCC})
 endforeach()
 
-qlcc_compile_test(deterministic deterministic ${qlcc} ${src} examples/maglev/maglev.json ${work}/deterministic)
-qlcc_compile_test(failed_keeps_good failed ${qlcc} ${src} examples/maglev/maglev.json
+qlcc_compile_test(deterministic e2e deterministic ${qlcc} ${src} examples/maglev/maglev.json ${work}/deterministic)
+qlcc_compile_test(failed_keeps_good e2e failed ${qlcc} ${src} examples/maglev/maglev.json
                   examples/maglev/maglev-seed.json ${work}/failed)
-qlcc_compile_test(stale_temporaries stale ${qlcc} ${src} examples/maglev/maglev.json ${work}/stale)
-qlcc_compile_test(usage usage ${qlcc} ${src} examples/maglev/maglev.json ${work}/usage)
-qlcc_compile_test(force force ${qlcc} ${src} examples/maglev/maglev.json ${work}/force)
-qlcc_compile_test(killed_mid_write killed ${qlcc} ${src} examples/maglev/maglev.json
+qlcc_compile_test(stale_temporaries e2e stale ${qlcc} ${src} examples/maglev/maglev.json ${work}/stale)
+qlcc_compile_test(usage e2e usage ${qlcc} ${src} examples/maglev/maglev.json ${work}/usage)
+qlcc_compile_test(force e2e force ${qlcc} ${src} examples/maglev/maglev.json ${work}/force)
+qlcc_compile_test(killed_mid_write e2e killed ${qlcc} ${src} examples/maglev/maglev.json
                   tests/compile/cases/maglev-servo-float64.json ${work}/killed)
 
 # The atomic folder replacement on its own (the cli sources are compiled
@@ -85,4 +106,4 @@ target_include_directories(compile_output_folder_tests PRIVATE ${PROJECT_SOURCE_
 target_link_libraries(compile_output_folder_tests PRIVATE fmt::fmt GTest::gtest_main)
 target_compile_definitions(compile_output_folder_tests PRIVATE
   OUTPUT_FOLDER_WORK_DIR="${CMAKE_CURRENT_BINARY_DIR}/output-folder-work")
-gtest_discover_tests(compile_output_folder_tests DISCOVERY_TIMEOUT 60)
+gtest_discover_tests(compile_output_folder_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)

@@ -327,16 +327,11 @@ def build_and_run_c(folder, prefix, numeric, gcc):
     ok("%s runs in the harness driver (100 steps, reacts to r) [%s]" % (prefix, model.get("numeric")))
 
 
-def variant(qlcc, src, spec, work, gcc):
-    name = os.path.splitext(os.path.basename(spec))[0]
-    out = os.path.join(work, name)
-    shutil.rmtree(out, ignore_errors=True)
-    code, stdout, stderr = compile_spec(qlcc, src, spec, out, "--quiet")
-    if code != 0:
-        fail("qlcc compile %s exited %d (expected 0):\n%s" % (spec, code, stderr))
-    if stdout:
-        fail("--quiet printed on stdout: %r" % stdout[:200])
-    ok("%s compiles (exit 0)" % spec)
+def variant(out, src, spec, gcc):
+    """A variant of the maglev example as compiled once per run into the
+    folder `out` (the fixture of tests/codegen/example_fixture.cc)."""
+    if not os.path.isfile(os.path.join(out, "report.json")):
+        fail("no compile of %s in %s (fixture maglev_variants)" % (spec, out))
     r = report_of(out)
     v = r["verification"]
     if v["meets_specs"] is not True or r["verdict"]["meets_specs"] is not True:
@@ -363,6 +358,20 @@ def variant(qlcc, src, spec, work, gcc):
     ok("the C files are listed and written")
     build_and_run_c(out, prefix, numeric, gcc)
     check_schema(out)
+
+
+def sanitize(qlcc, src, spec, work, gcc):
+    """One compile through the binary, checked as a variant is: the pass of
+    the sanitizer build runs one per architecture and numeric type."""
+    out = os.path.join(work, os.path.splitext(os.path.basename(spec))[0])
+    shutil.rmtree(out, ignore_errors=True)
+    code, stdout, stderr = compile_spec(qlcc, src, spec, out, "--quiet")
+    if code != 0:
+        fail("qlcc compile %s exited %d (expected 0):\n%s" % (spec, code, stderr))
+    if stdout:
+        fail("--quiet printed on stdout: %r" % stdout[:200])
+    ok("%s compiles (exit 0)" % spec)
+    variant(out, src, spec, gcc)
 
 
 def deterministic(qlcc, src, spec, work):
@@ -590,7 +599,7 @@ def main(argv):
     if len(argv) < 2:
         fail(__doc__)
     what, args = argv[1], argv[2:]
-    {"golden": golden, "variant": variant, "deterministic": deterministic, "failed": failed,
+    {"golden": golden, "variant": variant, "sanitize": sanitize, "deterministic": deterministic, "failed": failed,
      "stale": stale, "usage": usage, "force": force, "killed": killed}[what](*args)
     print("%d passed, 0 failed" % passed)
 

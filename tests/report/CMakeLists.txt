@@ -18,7 +18,7 @@ add_test(NAME report_sample_write_again COMMAND report_sample_writer ${out}/seco
 add_test(NAME report_infeasible_write COMMAND report_sample_writer ${out}/infeasible infeasible)
 add_test(NAME report_unmeasured_write COMMAND report_sample_writer ${out}/unmeasured unmeasured)
 set_tests_properties(report_sample_write report_sample_write_again report_infeasible_write report_unmeasured_write
-  PROPERTIES FIXTURES_SETUP report_sample)
+  PROPERTIES FIXTURES_SETUP report_sample LABELS e2e)
 
 add_test(NAME report_json_schema
   COMMAND ${QLCC_SYSTEM_PYTHON} ${check} schema ${PROJECT_SOURCE_DIR}/dsl-spec/report.schema.json
@@ -36,4 +36,4 @@ set_tests_properties(report_code_unmeasured PROPERTIES PASS_REGULAR_EXPRESSION
   "\\| multiply-accumulates per step \\(M\\) \\| [0-9]+ \\|[^\n]*\n\\| rows stored per step \\(R: u and the states\\) \\| 4 \\|[^\n]*\n\\| instruction bound per step \\| 2 \\(w M \\+ s R \\+ F\\) = 2 \\(13 x [0-9]+ \\+ 24 x 4 \\+ 12\\) = [0-9]+;[^\n]*\n\\| Cortex-M4 `.text` / `.data` / `.bss` \\| not measured: qlcc-no-such-compiler not found \\|")
 set_tests_properties(report_json_schema report_svg_well_formed report_svg_to_png report_deterministic
   report_links_resolve report_code_unmeasured
-  PROPERTIES FIXTURES_REQUIRED report_sample)
+  PROPERTIES FIXTURES_REQUIRED report_sample LABELS e2e)
