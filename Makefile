@@ -44,14 +44,16 @@ run: configure
 	cmake --build $(BUILD) -j $(JOBS) --target qlcc
 	$(BUILD)/compiler/qlcc compile examples/maglev/maglev.json -o out/maglev
 
-# `make test` runs the Release suite (build/), then the whole suite again built
-# with AddressSanitizer + UndefinedBehaviorSanitizer (LeakSanitizer included)
-# in $(ASAN_BUILD): both must pass. Measured on this project's 2-core machine
-# while other builds ran: the sanitizer tests took 22 min of user CPU (49 min
-# wall at load 5-10); on CI's 2 quiet cores expect about 15 min for them and
-# 12 for the sanitizer build. Third-party frames only (Ipopt, GiNaC/CLN,
-# SLICOT, LAPACK) are suppressed: tests/sanitizers/*.supp says which and why.
+# `make test` runs the Release suite (build/, every test), then the sanitizer
+# pass: the tests labelled unit, adversarial, fuzz and sanitize (one compile
+# per architecture and numeric type, the diagnostics goldens) built with
+# AddressSanitizer + UndefinedBehaviorSanitizer (LeakSanitizer included) in
+# $(ASAN_BUILD), which does not build the toolchain tests (the emitted C does
+# not depend on how qlcc was built). Both must pass; the times are in the
+# README. Third-party frames only (Ipopt, GiNaC/CLN, SLICOT, LAPACK) are
+# suppressed: tests/sanitizers/*.supp says which and why.
 ASAN_BUILD ?= build-asan
+SANITIZER_LABELS := unit|adversarial|fuzz|sanitize
 SANITIZER_ENV := \
   ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:strict_string_checks=1:detect_stack_use_after_return=0:check_initialization_order=1 \
   UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1:suppressions=$(CURDIR)/tests/sanitizers/ubsan.supp \
@@ -64,11 +66,13 @@ test: test-release
 test-release: build
 	cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
 
+# -O1 with assertions on (no NDEBUG); -g1: the line tables are all the
+# sanitizers' stack traces need.
 test-sanitize: setup
 	cmake -S . -B $(ASAN_BUILD) -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-	  "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -g" "-DCMAKE_C_FLAGS_RELWITHDEBINFO=-O1 -g" -DQLCC_SANITIZE=ON $(CMAKE_FLAGS)
+	  "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -g1" "-DCMAKE_C_FLAGS_RELWITHDEBINFO=-O1 -g1" -DQLCC_SANITIZE=ON $(CMAKE_FLAGS)
 	$(SANITIZER_ENV) cmake --build $(ASAN_BUILD) -j $(JOBS)
-	cd $(ASAN_BUILD) && $(SANITIZER_ENV) ctest --output-on-failure -j $(JOBS)
+	cd $(ASAN_BUILD) && $(SANITIZER_ENV) ctest --output-on-failure -j $(JOBS) -L '$(SANITIZER_LABELS)'
 
 # `make fuzz`: the libFuzzer target tests/fuzz/spec_fuzzer.cc (clang, with
 # the whole library instrumented) for FUZZ_SECONDS, seeded from examples/ and

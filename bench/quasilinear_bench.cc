@@ -1,6 +1,6 @@
-// Issue 3, "Done when" 6: one quasilinear solve for the maglev with the seed's
-// loop-shaping controller (its equation 2.32, total order 8 with the coloring
-// filter) under 1 ms median; a 200-gain S-root locus under 200 ms.
+// One quasilinear solve for the maglev with the seed's loop-shaping
+// controller (qlc-theory.md section 8; total order 8 with the coloring filter),
+// target under 1 ms median; a 200-gain S-root locus, target under 200 ms.
 #include <benchmark/benchmark.h>
 
 #include "compiler/lti/polynomial.h"
@@ -47,7 +47,7 @@ BENCHMARK(BM_QuasilinearSolveMaglevLoopShaping)->Unit(benchmark::kMicrosecond)
     ->Repetitions(5)->ReportAggregatesOnly(true);
 
 void BM_RootLocus200Gains(benchmark::State& state) {
-  // issue 3, "Done when" 3: G_P = 1/(s(s+1)), G_C = K, Omega = 1, alpha = sigma_r = 1.
+  // G_P = 1/(s(s+1)), G_C = K, Omega = 1, alpha = sigma_r = 1.
   const auto plant = MakeTransferFunction(P({1}), P({1, 1, 0}));
   const auto controller = MakeTransferFunction(P({1}), P({1}));
   const qlcc::Saturation saturation{-1.0, 1.0};

@@ -7,8 +7,8 @@
 # on varying inputs, and prints the instructions counted inside the step
 # divided by the number of calls. Exit status 1 when a step exceeds its bound.
 #
-# The bound (issue 5: "within 2x of the realization's multiply-accumulate
-# count plus a stated fixed overhead"):
+# The bound (within 2x of the realization's multiply-accumulate count plus a
+# stated overhead per row and per step):
 #
 #   instructions <= 2 (w M + s R + F)
 #

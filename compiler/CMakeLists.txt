@@ -12,7 +12,17 @@ function(qlcc_stage stage)
 endfunction()
 
 qlcc_stage(lti PUBLIC Eigen3::Eigen PRIVATE fmt::fmt qlcc_slicot)
-qlcc_stage(spec PUBLIC qlcc::lti nlohmann_json::nlohmann_json PkgConfig::GINAC PRIVATE fmt::fmt)
+# The versions of the numerical libraries qlcc is built against, as
+# lti/numerical_libraries.h reports them.
+qlcc_package_version("${QLCC_REFERENCE_BLAS}" blas_version)
+qlcc_package_version("${SLICOT_LIBRARY}" slicot_version)
+find_library(QLCC_MUMPS_LIBRARY dmumps_seq)
+qlcc_package_version("${QLCC_MUMPS_LIBRARY}" mumps_version)
+find_library(QLCC_IPOPT_LIBRARY ipopt HINTS ${IPOPT_LIBRARY_DIRS})
+qlcc_package_version("${QLCC_IPOPT_LIBRARY}" ipopt_version)
+set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/lti/numerical_libraries.cc PROPERTIES COMPILE_DEFINITIONS
+  "QLCC_BLAS_VERSION=\"${blas_version}\";QLCC_SLICOT_VERSION=\"${slicot_version}\";QLCC_MUMPS_VERSION=\"${mumps_version}\";QLCC_IPOPT_VERSION=\"${ipopt_version}\"")
+qlcc_stage(spec PUBLIC qlcc::lti nlohmann_json::nlohmann_json PRIVATE PkgConfig::GINAC fmt::fmt)
 qlcc_stage(qlc PUBLIC qlcc::spec qlcc::lti nlohmann_json::nlohmann_json PRIVATE fmt::fmt PkgConfig::IPOPT)
 qlcc_stage(controller PUBLIC qlcc::spec Eigen3::Eigen)
 qlcc_stage(verify PUBLIC qlcc::controller qlcc::qlc qlcc::spec qlcc::lti PRIVATE fmt::fmt)

@@ -23,6 +23,11 @@ foreach(dir IN LISTS unit_dirs)
       target_link_libraries(${stage}_unit_tests PRIVATE qlcc_${stage} GTest::gtest_main)
       target_compile_definitions(${stage}_unit_tests PRIVATE
         QLCC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+      if(stage STREQUAL "spec")
+        # The spec stage's tests reach its symbolic internals, which no other
+        # stage sees.
+        target_link_libraries(${stage}_unit_tests PRIVATE PkgConfig::GINAC)
+      endif()
       if(stage STREQUAL "report")
         # The report tests read the sample compile (sample_report.h), made by
         # the driver once per process: one ctest runs them all.

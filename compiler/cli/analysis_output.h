@@ -1,6 +1,6 @@
 #pragma once
 // What `qlcc analyze` prints: the readable summary and the --json object of
-// one analysed loop (architecture.md, "Command line"). The numbers come from
+// one analysed loop. The numbers come from
 // qlc::AnalyzeLoop (a fixed or free-gain controller) or from the design stage
 // (servo / ADRC); this file only lays them out, it computes nothing but the
 // stochastic-linearization figures the design stage does not report

@@ -1,5 +1,5 @@
 // `qlcc analyze SPEC [--json]`: the quasilinear analysis of the loop the spec
-// declares (architecture.md). A thin wrapper: the numbers come from
+// declares. A thin wrapper: the numbers come from
 // qlc::AnalyzeLoop (fixed and free-gain controllers) or from the design stage
 // (servo / ADRC, whose sampled loop it analyses itself); this file picks the
 // signals from the spec, maps failures to diagnostics and exit codes, and

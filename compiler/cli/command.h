@@ -13,7 +13,7 @@
 
 namespace qlcc::cli {
 
-// Exit codes of every command (architecture.md, "Command line").
+// Exit codes of every command (the command line's contract, README.md).
 enum ExitCode : int {
   kExitOk = 0,          // success
   kExitInfeasible = 1,  // valid spec, but infeasible / fails verification / numerical failure

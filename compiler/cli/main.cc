@@ -10,6 +10,7 @@
 
 #include "compiler/cli/command.h"
 #include "compiler/lti/numerical_error.h"
+#include "compiler/lti/numerical_libraries.h"
 #include "compiler/spec/spec_field_reader.h"
 
 namespace qlcc::cli {
@@ -63,6 +64,11 @@ int Dispatch(const std::vector<std::string>& args, CommandIo& io) {
   }
   if (first == "--version" || first == "-V") {
     io.out << "qlcc " << QLCC_VERSION << "\n";
+    // The numerical libraries as loaded: the build pins the reference
+    // BLAS/LAPACK, and this shows which files the process actually uses.
+    for (const qlcc::lti::NumericalLibrary& l : qlcc::lti::NumericalLibraries())
+      io.out << fmt::format("  {:<8} {:<16} {}\n", l.name, l.version.empty() ? "-" : l.version,
+                            l.path.empty() ? "(not loaded)" : l.path);
     return kExitOk;
   }
   const Command* command = FindCommand(first);

@@ -1,6 +1,6 @@
 #pragma once
 // Writing the output of `qlcc compile` so that nothing is lost on a failed or
-// killed run (architecture.md, "Nothing lost on bad input"): the folder DIR
+// killed run: the folder DIR
 // is replaced whole, or not at all.
 //
 // ReplaceFolder(DIR, files), in this order:

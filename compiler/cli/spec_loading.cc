@@ -28,7 +28,7 @@ std::optional<std::string> ReadSpecFile(const std::string& path, Diagnostics& di
     return std::nullopt;
   }
   // Refused before reading: a spec is a few kilobytes, and a 100 MB file took
-  // seconds to parse before any diagnostic (issue 8).
+  // seconds to parse before any diagnostic.
   const std::uintmax_t bytes = std::filesystem::file_size(path, ec);
   if (!ec && bytes > kMaxSpecFileBytes) {
     diagnostics.Error("", "file",

@@ -1,6 +1,6 @@
 #pragma once
 // The first steps of every command that takes a spec: read the file, parse
-// and validate it, lower it. Only this layer touches the disk (style.md).
+// and validate it, lower it. Only the command line touches the disk.
 #include <cstdint>
 #include <optional>
 #include <string>

@@ -81,7 +81,7 @@ void CheckController(const DiscreteController& c, Diagnostics& diags) {
   if (!finite) diags.Error("", "codegen-not-finite", "a controller coefficient is not finite");
   if (!(c.sample_time > 0.0)) diags.Error("/implementation/sample_time_s", "codegen-sample-time",
                                           "the sample time is not positive");
-  if (!(c.limits.min < c.limits.max)) diags.Error("/saturation", "codegen-limits",
+  if (!(c.limits.min < c.limits.max)) diags.Error("/actuator/saturation", "codegen-limits",
                                                   "the actuator limits are empty");
 }
 

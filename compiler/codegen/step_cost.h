@@ -1,7 +1,7 @@
 #pragma once
 // The work of one emitted <prefix>_step and the instruction bound it is held
-// to (issue 5: "instructions per step within 2x of the realization's
-// multiply-accumulate count plus a stated fixed overhead"):
+// to (within 2x of the realization's multiply-accumulate count plus a stated
+// overhead per row and per step):
 //
 //   instructions <= 2 (w M + s R + F)
 //

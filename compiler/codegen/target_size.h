@@ -1,6 +1,6 @@
 #pragma once
 // Cortex-M4 code size of the emitted controller, as the report states it
-// (issue 5: "The report states .text, .data and .bss sizes"): the emitted
+// (.text, .data and .bss): the emitted
 // <prefix>.c (with its headers) is written into a fresh temporary folder,
 // compiled there by arm-none-eabi-gcc with the flags of the codegen size
 // test and of bench/step_instructions.sh,

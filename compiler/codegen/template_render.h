@@ -1,6 +1,6 @@
 #pragma once
 // Rendering of codegen templates (kainjow mustache) against a flat JSON view
-// model, with the two safety rails style.md asks for:
+// model, with two safety rails:
 //   - identity escaping (mustache HTML-escapes by default, which would turn
 //     "a < b" in C into "a &lt; b");
 //   - a missing key is an error, not an empty string: every tag of the

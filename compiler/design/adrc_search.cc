@@ -12,6 +12,14 @@
 namespace qlcc::design {
 namespace {
 
+// The observer ratio wo / wc grows by kObserverRatioGrowth, up to
+// kMaxObserverRatio, only when no design at the given one meets the specs.
+constexpr double kObserverRatioGrowth = 1.5;
+constexpr double kMaxObserverRatio = 60.0;
+// wc is searched from twice the specs' wn down to an eighth of it.
+constexpr double kInitialBandwidthScale = 2.0;
+constexpr double kSlowestBandwidthScale = 1.0 / 8.0;
+
 struct AdrcFamily {
   const Problem& problem;
   DominantPair pair;
@@ -37,15 +45,15 @@ void DesignAdrcArchitecture(const Problem& problem, const DesignOptions& options
   r->speed_meaning = "wc / wn (wc = speed x dominant wn, rad/s)";
   const double ratio0 = problem.spec.controller.observer_bandwidth_ratio;
   std::string notes;
-  // The observer ratio is grown (x1.5) only when the search at the given one
+  // The observer ratio is grown (kObserverRatioGrowth) only when the search at the given one
   // finds no design that meets the specs; the report says so.
-  for (double ratio = ratio0; ratio <= 60.0; ratio *= 1.5) {
+  for (double ratio = ratio0; ratio <= kMaxObserverRatio; ratio *= kObserverRatioGrowth) {
     AdrcFamily family{problem, r->pair, T, ratio};
     r->observer_ratio = ratio;
     SpeedSearchOptions so;
     so.max = options.max_pole_times_sample / (T * ratio * r->pair.wn);
-    so.initial = std::min(2.0, so.max);
-    so.min = std::min(so.initial, 1.0 / 8.0);
+    so.initial = std::min(kInitialBandwidthScale, so.max);
+    so.min = std::min(so.initial, kSlowestBandwidthScale);
     const SpeedSearchResult found = SearchFastestSpeed(
         [&](double s) {
           try {
@@ -66,8 +74,8 @@ void DesignAdrcArchitecture(const Problem& problem, const DesignOptions& options
       continue;
     }
     r->speed = found.speed;
-    r->adrc = family.Build(found.speed);
-    Finish(problem, r->adrc->controller, plant_zoh, steps, r);
+    r->architecture_design = family.Build(found.speed);
+    Finish(problem, r->adrc()->controller, plant_zoh, steps, r);
     if (!r->feasible) {
       const std::string missed = Failures(*r->verification);
       const std::optional<double> slower = SlowerSpeedMeetingSpecs(
@@ -76,8 +84,8 @@ void DesignAdrcArchitecture(const Problem& problem, const DesignOptions& options
       if (slower) {
         r->reason.clear();
         r->speed = *slower;
-        r->adrc = family.Build(*slower);
-        Finish(problem, r->adrc->controller, plant_zoh, steps, r);
+        r->architecture_design = family.Build(*slower);
+        Finish(problem, r->adrc()->controller, plant_zoh, steps, r);
         if (r->feasible) {
           r->limiting_constraint = "specs (the faster admissible designs miss one: " + missed + ")";
         }

@@ -44,7 +44,7 @@ void DesignTfArchitecture(const Problem& problem, const std::vector<double>& ste
   r->feasible = d.feasible;
   r->reason = d.reason;
   for (const std::string& note : d.notes) r->diagnostics.Warning("/controller/tf", "tf-analysis", note);
-  r->tf = std::move(d);
+  r->architecture_design = std::move(d);
 }
 
 }  // namespace
@@ -91,7 +91,7 @@ DesignResult DesignController(const Problem& problem, const DesignOptions& optio
     r.reason = "no time spec";
     return r;
   }
-  // A static plant has no poles to place (issue 8: SelectClosedLoopPoles
+  // A static plant has no poles to place (SelectClosedLoopPoles
   // threw std::invalid_argument on it, an internal error).
   if ((spec.controller.architecture == Architecture::kServo ||
        spec.controller.architecture == Architecture::kAdrc) &&

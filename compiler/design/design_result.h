@@ -2,6 +2,7 @@
 // What the design stage returns (design_controller.h), and its options.
 #include <optional>
 #include <string>
+#include <variant>
 
 #include "compiler/controller/discrete_controller.h"
 #include "compiler/design/adrc_design.h"
@@ -61,9 +62,13 @@ struct DesignResult {
   std::string limiting_constraint;
   int evaluations = 0;
   double gain_boost = 1.0;     // intent "boost": 1/N
-  std::optional<ServoDesign> servo;
-  std::optional<AdrcDesign> adrc;
-  std::optional<TfGainDesign> tf;  // tf and fixed (tf_gain_design.h); JSON under "tf"
+  // The architecture's own design: none (the stage stopped before), the
+  // servo, the ADRC, or the tf gain design (tf and fixed).
+  std::variant<std::monostate, ServoDesign, AdrcDesign, TfGainDesign> architecture_design;
+  const ServoDesign* servo() const { return std::get_if<ServoDesign>(&architecture_design); }
+  const AdrcDesign* adrc() const { return std::get_if<AdrcDesign>(&architecture_design); }
+  const TfGainDesign* tf() const { return std::get_if<TfGainDesign>(&architecture_design); }
+  TfGainDesign* tf() { return std::get_if<TfGainDesign>(&architecture_design); }
   std::optional<DiscreteController> controller;
   std::optional<SampledQuasilinearResult> quasilinear;
   std::optional<verify::Verification> verification;

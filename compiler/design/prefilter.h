@@ -1,6 +1,6 @@
 #pragma once
-// The pre-filter of the two-degree-of-freedom step-tracking design (seed
-// 5.1, figure 5.3(b); qlc-theory.md section 4):
+// The pre-filter of the two-degree-of-freedom step-tracking design
+// (qlc-theory.md section 4):
 //
 //   F_d(s) = wn^2 / (s^2 + 2 zeta wn s + wn^2),     r_f = F_d r,  e = r_f - y
 //

@@ -13,6 +13,17 @@
 namespace qlcc::design {
 namespace {
 
+// The pole scale's search: from the specs' own poles (scale 1) down to 1/64
+// of them (six halvings), up to the fastest the sample time allows.
+constexpr double kSlowestPoleScale = 1.0 / 64.0;
+// The boost's fixed point b = 1/N(b): at most this many secant steps, to a
+// relative residual of kBoostTolerance.
+constexpr int kBoostIterations = 60;
+constexpr double kBoostTolerance = 1e-10;
+// Each boosted evaluation is a fixed point and a simulation: the boosted
+// search stops at 1 % of the scale, the inactive one at speed_search.h's 0.2 %.
+constexpr double kBoostedScaleTolerance = 1e-2;
+
 struct ServoFamily {
   const Problem& problem;
   const DesignOptions& options;
@@ -61,10 +72,10 @@ double BoostFixedPoint(ServoFamily& family, double scale, const lti::DiscreteSta
   double b_prev = 1.0;
   double h_prev = b_prev - inverse_n(b_prev);
   double boost = b_prev - h_prev;  // the plain step
-  for (int it = 0; it < 60; ++it) {
+  for (int it = 0; it < kBoostIterations; ++it) {
     const double g = inverse_n(boost);
     const double h = boost - g;
-    if (std::abs(h) < 1e-10 * boost) break;
+    if (std::abs(h) < kBoostTolerance * boost) break;
     double next = h != h_prev ? boost - h * (boost - b_prev) / (h - h_prev) : g;
     if (!(next > 0.0) || !std::isfinite(next)) next = g;
     b_prev = boost;
@@ -117,8 +128,8 @@ void DesignBoostedServo(const Problem& problem, ServoFamily& family,
   SpeedSearchOptions so;
   so.initial = std::min(1.0, max_scale);
   so.max = max_scale;
-  so.min = std::min(so.initial, 1.0 / 64.0);
-  so.rel_tol = 1e-2;  // each evaluation is a boost fixed point and a simulation
+  so.min = std::min(so.initial, kSlowestPoleScale);
+  so.rel_tol = kBoostedScaleTolerance;
   const SpeedSearchResult found = SearchFastestSpeed(evaluate, so);
   r->evaluations = found.evaluations;
   const double scale = found.found ? found.speed : so.initial;
@@ -129,8 +140,8 @@ void DesignBoostedServo(const Problem& problem, ServoFamily& family,
   const double boost = BoostFixedPoint(family, scale, plant_zoh, r->reference_class, problem.plant_dc);
   family.gain_boost = boost;
   r->gain_boost = boost;
-  r->servo = family.Build(scale);
-  Finish(problem, r->servo->controller, plant_zoh, steps, r);
+  r->architecture_design = family.Build(scale);
+  Finish(problem, r->servo()->controller, plant_zoh, steps, r);
   if (found.found && !r->feasible) {
     r->reason = fmt::format(
         "intent boost: the fastest pole scale {:.4g} met every spec in the search's simulation but the full "
@@ -162,7 +173,7 @@ void DesignServoArchitecture(const Problem& problem, const DesignOptions& option
   SpeedSearchOptions so;
   so.initial = std::min(1.0, max_scale);
   so.max = max_scale;
-  so.min = std::min(so.initial, 1.0 / 64.0);
+  so.min = std::min(so.initial, kSlowestPoleScale);
   const SpeedSearchResult found = SearchFastestSpeed(
       [&](double s) {
         try {
@@ -182,8 +193,8 @@ void DesignServoArchitecture(const Problem& problem, const DesignOptions& option
     return;
   }
   r->speed = found.speed;
-  r->servo = family.Build(found.speed);
-  Finish(problem, r->servo->controller, plant_zoh, steps, r);
+  r->architecture_design = family.Build(found.speed);
+  Finish(problem, r->servo()->controller, plant_zoh, steps, r);
   if (!r->feasible) {
     const std::optional<double> slower = SlowerSpeedMeetingSpecs(
         problem, found.speed, so.min,
@@ -194,8 +205,8 @@ void DesignServoArchitecture(const Problem& problem, const DesignOptions& option
                                Failures(*r->verification) + ")";
       r->reason.clear();
       r->speed = *slower;
-      r->servo = family.Build(*slower);
-      Finish(problem, r->servo->controller, plant_zoh, steps, r);
+      r->architecture_design = family.Build(*slower);
+      Finish(problem, r->servo()->controller, plant_zoh, steps, r);
     }
   }
 }

@@ -40,9 +40,9 @@ struct TfGainContext {
   verify::VerifyOptions search_verify{};
   // The predicates below are pure in K; each result is kept, so that a K the
   // grid, a bisection and the final checks all ask about is computed once.
-  mutable std::map<double, bool> stable_at;
-  mutable std::map<double, std::vector<qlc::QuasilinearSolution>> solutions_at;
-  mutable std::map<double, Simulated> simulated_at;
+  mutable std::map<double, bool> stable_at{};
+  mutable std::map<double, std::vector<qlc::QuasilinearSolution>> solutions_at{};
+  mutable std::map<double, Simulated> simulated_at{};
 };
 
 TfGainContext MakeTfGainContext(const lti::TransferFunction& plant, const lti::TransferFunction& structure,

@@ -1,16 +1,16 @@
 #pragma once
 // Gain design of a given controller structure by the S-root locus (the `tf`
-// architecture; seed 5.1 and 4.3.4, qlc-theory.md sections 3-5), and the
+// architecture; qlc-theory.md sections 3-5), and the
 // analysis of a given controller (the `fixed` architecture).
 //
-// Loop (seed figure 5.3(b)): r_f = F_d r, e = r_f - y, u = K G_C(s) e,
+// Loop (two degrees of freedom): r_f = F_d r, e = r_f - y, u = K G_C(s) e,
 // v = sat(u), y = G_P(s) v, sampled at T (tf_realization.h).
 //
 // Steps:
 //  1. The analysis prototype F_d = wn^2/(s^2 + 2 zeta wn s + wn^2) of the
 //     transient specs and its adjoint bandwidth Omega_a
 //     (qlc::ComputeAdjointBandwidth: zeta from the overshoot, wn from
-//     ts = 4/(zeta wn) or the rise time; the seed's 34/(s^2+8s+34), Omega_a = 3.8).
+//     ts = 4/(zeta wn) or the rise time; e.g. 34/(s^2+8s+34), Omega_a = 3.82488).
 //     It defines the reference class and the admissible region.
 //     The IMPLEMENTED pre-filter (prefilter.h) is that prototype tightened so
 //     that its own exact step response uses only spec_fraction of each spec:
@@ -58,7 +58,7 @@
 //     empty AND that verification meets every spec; a failed simulation is
 //     reported as failing, never as met.
 //  6. No admissible K (e.g. the S-root locus terminates before the admissible
-//     region, seed 5.2): the design fails, and says how close the structure
+//     region): the design fails, and says how close the structure
 //     gets. The closest gain is the stable K whose SIMULATED saturated sampled
 //     loop misses the specs least (verify/spec_miss.h: the smallest worst
 //     relative miss max_c (value_c - limit_c) / limit_c over every check of

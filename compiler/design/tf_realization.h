@@ -1,6 +1,6 @@
 #pragma once
 // Realization of a transfer-function controller with a pre-filter (the `tf`
-// and `fixed` architectures; seed figure 5.3(b)) as the DiscreteController
+// and `fixed` architectures, tf_gain_design.h) as the DiscreteController
 // every architecture is lowered to (discrete_controller.h):
 //
 //   r_f = F_d r,   e = r_f - y,   u = C(z) e,   v = sat(u)

@@ -77,12 +77,12 @@ double LoopTimeConstant(const design::DesignResult& d) {
 void RunMonteCarlo(const Problem& problem, const design::DesignResult& d, double fraction,
                    report::CompileResults& results) {
   try {
-    if (d.tf) {
+    if (d.tf()) {
       lti::TransferFunction controller = *problem.spec.controller.tf;
-      controller.num *= d.tf->K;
+      controller.num *= d.tf()->K;
       qlc::MonteCarloOptions mo;
       mo.horizon_time_constants = kTfMonteCarloHorizon * fraction;
-      if (d.tf->solutions.empty()) throw NumericalError("no quasilinear solution at the chosen gain");
+      if (d.tf()->solutions.empty()) throw NumericalError("no quasilinear solution at the chosen gain");
       results.monte_carlo = qlc::SimulateSaturatedLoop(problem.plant_tf, controller, problem.spec.saturation,
                                                        d.reference_class, std::nullopt, mo);
     } else {
@@ -291,8 +291,8 @@ CompileRun RunCompilePipeline(const Problem& problem, const CompileOptions& opti
   }
 
   Report(progress, "report");
-  if (results.design && results.design->tf && results.design->tf->gain_designed && spec.controller.tf)
-    results.tf_loci = design::ComputeTfLoci(problem, *spec.controller.tf, *results.design->tf);
+  if (results.design && results.design->tf() && results.design->tf()->gain_designed && spec.controller.tf)
+    results.tf_loci = design::ComputeTfLoci(problem, *spec.controller.tf, *results.design->tf());
   report::ReportOptions ro;
   // The page report.md's formula links point to, beside it in DIR (and in
   // DIR.failed): embedded in the binary, never read from the source tree.

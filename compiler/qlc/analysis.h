@@ -1,5 +1,5 @@
 #pragma once
-// The analyze stage (architecture.md): everything the quasilinear theory says
+// The analysis of `qlcc analyze`: everything the quasilinear theory says
 // about one loop (plant, controller, saturation, random reference and/or
 // disturbance, optional step specs), with the Monte Carlo simulation of the
 // real saturated loop beside the prediction (qlc-theory.md section 9).

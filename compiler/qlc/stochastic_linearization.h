@@ -16,7 +16,7 @@
 //   dM/dmu    = N                      (E[sat'(u)], Stein's lemma)
 //   dM/dsigma = phi(a) - phi(b)
 //
-// Asymmetry indicator (seed 4.1.5): A = P(u >= hi) - P(u <= lo) in (-1, 1).
+// Asymmetry indicator (qlc-theory.md section 1): A = P(u >= hi) - P(u <= lo) in (-1, 1).
 //
 // sigma = 0 is the deterministic limit: N = 1 inside (lo, hi), 0 outside,
 // 1/2 on a limit; M = sat(mu); every derivative is 0 except dM/dmu = N.

@@ -9,7 +9,7 @@
 //
 //     (1/C0 + P0) lo < r0 < (1/C0 + P0) hi          (bounds ordered by sign)
 //
-// Existence (seed 5.1.1 with its typo fixed): a controller tracking every step
+// Existence (qlc-theory.md section 3): a controller tracking every step
 // up to r0* with relative steady-state error at most e_ss* exists iff
 //
 //     r0* <= hi P0 / (1 - e_ss*)                      (always when P0 = inf)

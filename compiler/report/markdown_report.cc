@@ -541,7 +541,7 @@ class Writer {
     Plot("control_effort.svg");
   }
 
-  // Issue 7: when the plant was given as equations, the runs above are on the
+  // When the plant was given as equations, the runs above are on the
   // nonlinear model; the linearized model's figures stand beside them, and the
   // largest steps of each sign that still meet the specs follow.
   void NonlinearModel(const json& v) {

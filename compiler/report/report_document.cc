@@ -154,10 +154,10 @@ json PlantJson(const Problem& problem) {
 // or fixed design; a servo or ADRC design has integral action (C0 = inf).
 lti::DcGain ControllerDcGain(const Problem& problem, const design::DesignResult& d, std::string* why) {
   lti::DcGain integral{true, 1.0, 1};
-  if (d.tf && problem.spec.controller.tf && std::isfinite(d.tf->K) && d.tf->K > 0.0) {
+  if (d.tf() && problem.spec.controller.tf && std::isfinite(d.tf()->K) && d.tf()->K > 0.0) {
     lti::TransferFunction c = *problem.spec.controller.tf;
-    c.num *= d.tf->K;
-    *why = d.tf->gain_designed ? "K G_C(0) of the designed gain K and the controller structure"
+    c.num *= d.tf()->K;
+    *why = d.tf()->gain_designed ? "K G_C(0) of the designed gain K and the controller structure"
                                : "G_C(0) of the given controller";
     return lti::ComputeDcGain(c);
   }
@@ -227,7 +227,7 @@ std::string TruncationNote(const design::TfLoci& loci) {
 }
 
 json TfRootLocusJson(const CompileResults& run) {
-  const design::TfGainDesign& tf = *run.design->tf;
+  const design::TfGainDesign& tf = *run.design->tf();
   json rl = {{"termination_gain", Num(tf.termination_gain)}};
   if (!run.tf_loci) return rl;
   const design::TfLoci& loci = *run.tf_loci;
@@ -260,7 +260,7 @@ json TfRootLocusJson(const CompileResults& run) {
 // largest-N one.
 json TfQuasilinearJson(const CompileResults& run) {
   const design::DesignResult& d = *run.design;
-  const design::TfGainDesign& tf = *d.tf;
+  const design::TfGainDesign& tf = *d.tf();
   json sols = json::array();
   for (const qlc::QuasilinearSolution& s : tf.solutions) {
     sols.push_back({{"N", Num(s.N)}, {"mu_u", Num(s.mu_u)}, {"sigma_u", Num(s.sigma_u)}, {"m", Num(s.m)},
@@ -291,7 +291,7 @@ std::optional<std::size_t> SelectedSolution(const design::SampledQuasilinearResu
 
 json QuasilinearJson(const CompileResults& run) {
   const design::DesignResult& d = *run.design;
-  if (d.tf) return TfQuasilinearJson(run);
+  if (d.tf()) return TfQuasilinearJson(run);
   if (!d.quasilinear) return nullptr;
   const design::SampledQuasilinearResult& q = *d.quasilinear;
   json sols = json::array();
@@ -440,20 +440,20 @@ json TfDesignJson(const design::TfGainDesign& d) {
 
 json Gains(const design::DesignResult& d) {
   json g = json::object();
-  if (d.servo) {
-    for (Eigen::Index i = 0; i < d.servo->K.size(); ++i) g[fmt::format("K{}", i + 1)] = Num(d.servo->K(i));
-    g["k_i"] = Num(d.servo->k_i);
-    g["k_aw"] = Num(d.servo->k_aw);
-    for (Eigen::Index i = 0; i < d.servo->L.size(); ++i) g[fmt::format("L{}", i + 1)] = Num(d.servo->L(i));
-  } else if (d.adrc) {
-    g["b0"] = Num(d.adrc->b0);
-    g["wc"] = Num(d.adrc->wc);
-    g["wo"] = Num(d.adrc->wo);
-    for (Eigen::Index i = 0; i < d.adrc->k.size(); ++i) g[fmt::format("k{}", i + 1)] = Num(d.adrc->k(i));
-    for (Eigen::Index i = 0; i < d.adrc->L.size(); ++i) g[fmt::format("L{}", i + 1)] = Num(d.adrc->L(i));
-  } else if (d.tf && d.tf->gain_designed && std::isfinite(d.tf->K) && d.tf->K > 0.0) {
+  if (d.servo()) {
+    for (Eigen::Index i = 0; i < d.servo()->K.size(); ++i) g[fmt::format("K{}", i + 1)] = Num(d.servo()->K(i));
+    g["k_i"] = Num(d.servo()->k_i);
+    g["k_aw"] = Num(d.servo()->k_aw);
+    for (Eigen::Index i = 0; i < d.servo()->L.size(); ++i) g[fmt::format("L{}", i + 1)] = Num(d.servo()->L(i));
+  } else if (d.adrc()) {
+    g["b0"] = Num(d.adrc()->b0);
+    g["wc"] = Num(d.adrc()->wc);
+    g["wo"] = Num(d.adrc()->wo);
+    for (Eigen::Index i = 0; i < d.adrc()->k.size(); ++i) g[fmt::format("k{}", i + 1)] = Num(d.adrc()->k(i));
+    for (Eigen::Index i = 0; i < d.adrc()->L.size(); ++i) g[fmt::format("L{}", i + 1)] = Num(d.adrc()->L(i));
+  } else if (d.tf() && d.tf()->gain_designed && std::isfinite(d.tf()->K) && d.tf()->K > 0.0) {
     // The closest gain of a failed design under its own name.
-    g[d.tf->closest ? "K_closest" : "K"] = Num(d.tf->K);
+    g[d.tf()->closest ? "K_closest" : "K"] = Num(d.tf()->K);
   }
   return g;
 }
@@ -469,12 +469,12 @@ json ControllerJson(const DiscreteController& c) {
 
 json DesignJson(const CompileResults& run) {
   const design::DesignResult& d = *run.design;
-  if (!d.controller && !d.servo && !d.adrc) return nullptr;
+  if (!d.controller && !d.servo() && !d.adrc()) return nullptr;
   json j = {{"architecture", ArchitectureKeyword(d.architecture)},
             {"intent", IntentKeyword(d.intent)},
             {"feasible", d.feasible},
             {"reason", d.reason}};
-  if (d.adjoint_bandwidth && !d.tf) {
+  if (d.adjoint_bandwidth && !d.tf()) {
     j["pole_selection"] = {{"zeta", d.pair.zeta},
                            {"wn", d.pair.wn},
                            {"wn_from", d.pair.wn_from},
@@ -486,8 +486,8 @@ json DesignJson(const CompileResults& run) {
                  {"limiting_constraint", d.limiting_constraint},
                  {"evaluations", d.evaluations}};
   j["gains"] = Gains(d);
-  if (d.servo) {
-    const design::ServoDesign& s = *d.servo;
+  if (d.servo()) {
+    const design::ServoDesign& s = *d.servo();
     j["closed_loop_poles"] = {{"continuous", ComplexList(s.poles_s)}, {"discrete", ComplexList(s.achieved_poles_z)}};
     j["servo"] = {{"observer_form", "current"},
                   {"requested_poles_z", ComplexList(s.poles_z)},
@@ -496,15 +496,15 @@ json DesignJson(const CompileResults& run) {
                   {"achieved_observer_poles_z", ComplexList(s.achieved_observer_poles_z)},
                   {"gain_boost", d.gain_boost}};
   }
-  if (d.adrc) {
-    const design::AdrcDesign& a = *d.adrc;
+  if (d.adrc()) {
+    const design::AdrcDesign& a = *d.adrc();
     j["closed_loop_poles"] = {{"continuous", ComplexList(a.closed_loop_poles_s)},
                               {"discrete", ComplexList(a.closed_loop_poles_z)}};
     j["adrc"] = {{"observer_bandwidth_ratio", a.observer_bandwidth_ratio},
                  {"l_continuous", Vector(a.l_continuous)},
                  {"observer_form", "current"}};
   }
-  if (d.tf) j["tf"] = TfDesignJson(*d.tf);
+  if (d.tf()) j["tf"] = TfDesignJson(*d.tf());
   if (d.controller) j["controller"] = ControllerJson(*d.controller);
   if (run.predicted) {
     json p;
@@ -816,14 +816,14 @@ PlotData BuildPlotData(const CompileResults& run) {
       plots.root_locus = loci.root_locus;
     if (loci.tracking_error) plots.tracking_error_locus = *loci.tracking_error;
   }
-  if (run.monte_carlo && (d.quasilinear || d.tf) && !run.monte_carlo->u_histogram_counts.empty()) {
+  if (run.monte_carlo && (d.quasilinear || d.tf()) && !run.monte_carlo->u_histogram_counts.empty()) {
     HistogramPlotData h;
     h.edges = run.monte_carlo->u_histogram_edges;
     h.counts = run.monte_carlo->u_histogram_counts;
     double mu = 0.0, sigma = 0.0;
-    if (d.tf && !d.tf->solutions.empty()) {
-      mu = d.tf->solutions.back().mu_u;  // the largest-N solution, the one the design uses
-      sigma = d.tf->solutions.back().sigma_u;
+    if (d.tf() && !d.tf()->solutions.empty()) {
+      mu = d.tf()->solutions.back().mu_u;  // the largest-N solution, the one the design uses
+      sigma = d.tf()->solutions.back().sigma_u;
     } else if (d.quasilinear) {
       mu = d.quasilinear->principal.mu_u;
       sigma = d.quasilinear->principal.sigma_u;

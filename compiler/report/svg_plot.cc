@@ -294,11 +294,6 @@ const std::string& ReferenceLineColor() {
   return c;
 }
 
-const std::string& AxisColor() {
-  static const std::string c = Hex(kAxisRgb);
-  return c;
-}
-
 std::string RenderSvg(const Figure& f) {
   Validate(f);
   const bool has_legend =

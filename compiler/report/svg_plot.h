@@ -70,7 +70,6 @@ struct Figure {
 // tests can find a series by its colour.
 const std::vector<std::string>& SeriesColors();
 const std::string& ReferenceLineColor();
-const std::string& AxisColor();
 
 // Throws PlotError on empty or non-finite data, mismatched x/y sizes, x <= 0
 // on a log axis, or a PLplot failure.

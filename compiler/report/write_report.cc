@@ -1,5 +1,6 @@
 #include "compiler/report/write_report.h"
 
+#include "compiler/lti/numerical_libraries.h"
 #include "compiler/report/markdown_report.h"
 #include "compiler/report/report_json.h"
 #include "compiler/report/svg_plot.h"
@@ -8,7 +9,10 @@ namespace qlcc::report {
 
 nlohmann::json CompleteReport(const nlohmann::json& document, const std::vector<NamedPlot>& plots) {
   nlohmann::json doc = document;
-  doc["generator"] = {{"name", "qlcc"}, {"version", QLCC_VERSION}};
+  nlohmann::json libraries = nlohmann::json::array();
+  for (const lti::NumericalLibrary& l : lti::NumericalLibraries())
+    libraries.push_back({{"name", l.name}, {"version", l.version}});
+  doc["generator"] = {{"name", "qlcc"}, {"version", QLCC_VERSION}, {"numerical_libraries", libraries}};
   nlohmann::json list = nlohmann::json::array();
   for (const NamedPlot& p : plots) list.push_back({{"file", p.file}, {"caption", p.caption}});
   doc["plots"] = list;

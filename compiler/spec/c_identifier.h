@@ -1,6 +1,6 @@
 #pragma once
-// Which strings of a spec may reach generated C (architecture.md, "strings
-// from the spec never reach generated code unchecked").
+// Which strings of a spec may reach generated C: names become C identifiers
+// only after these checks, and no spec string reaches the code unchecked.
 #include <string>
 
 namespace qlcc {

@@ -39,7 +39,7 @@ const char* SeverityName(Severity s) {
 namespace {
 
 // Spec text reaches messages and pointers (names, keys, values), so each
-// rendered field is made one bounded line whatever the spec holds (issue 8):
+// rendered field is made one bounded line whatever the spec holds:
 // control characters are escaped (a name with a newline forged a diagnostic
 // line of its own) and a field longer than kMaxFieldBytes keeps its head and
 // tail (a 10 MB name was echoed whole).

@@ -1,6 +1,6 @@
 #pragma once
-// Diagnostics are data; rendering is separate (style.md, "wabt and Halide").
-// Rendered as `FILE: /json/pointer: error: message` (architecture.md).
+// Diagnostics are data; rendering is separate, once, at the end of a command,
+// as `FILE: /json/pointer: error: message` (the command line's contract).
 #include <string>
 #include <vector>
 

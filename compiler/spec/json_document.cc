@@ -67,7 +67,7 @@ class StrictDomBuilder : public nlohmann::json_sax<SpecJson> {
 
   bool key(string_t& k) override {
     // A set per open object: ordered_json's own lookup is linear, which made
-    // an object of 10^5 keys take minutes (issue 8).
+    // an object of 10^5 keys take minutes.
     duplicate_ = !keys_.back().insert(k).second;
     if (duplicate_) {
       diagnostics_.Error(JsonPointerAppend(PointerOfTop(), k), "duplicate-key",
@@ -122,7 +122,7 @@ class StrictDomBuilder : public nlohmann::json_sax<SpecJson> {
   bool Open(SpecJson container) {
     if (stack_.size() >= kMaxJsonDepth) {
       // Deeper documents are refused before anything recursive (dump, copy,
-      // validation) sees them: 10^5 brackets overflowed the stack (issue 8).
+      // validation) sees them: 10^5 brackets overflowed the stack.
       failed_ = true;
       diagnostics_.Error(JsonPointerAppend(PointerOfTop(), Token()), "too-deep",
                          fmt::format("the JSON nests deeper than {} levels", kMaxJsonDepth),

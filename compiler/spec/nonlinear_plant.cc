@@ -1,4 +1,4 @@
-#include "compiler/spec/nonlinear_plant.h"
+#include "compiler/spec/nonlinear_plant_symbolic.h"
 
 #include <algorithm>
 #include <cctype>
@@ -11,7 +11,7 @@
 
 #include "compiler/lti/dense_decompositions.h"
 #include "compiler/lti/numerical_error.h"
-#include "compiler/spec/compiled_expression.h"
+#include "compiler/spec/expression_compiler.h"
 #include "compiler/spec/parse_expression.h"
 
 namespace qlcc {
@@ -77,7 +77,7 @@ GiNaC::ex FirstNonFinite(const GiNaC::ex& e, const std::vector<GiNaC::ex>& varia
     const GiNaC::ex operand = e.op(k);
     double v = 0.0;
     try {
-      v = CompiledExpression::Compile(operand, variables).Evaluate(values);
+      v = CompileExpression(operand, variables).Evaluate(values);
     } catch (const NumericalError&) {
       continue;
     }
@@ -286,15 +286,15 @@ std::optional<OperatingPoint> SolveOperatingPoint(const NonlinearPlant& plant,
   try {
     for (int i = 0; i < n; ++i) {
       const GiNaC::ex& f = plant.derivatives[i];
-      equations[i].value = CompiledExpression::Compile(f, variables);
+      equations[i].value = CompileExpression(f, variables);
       if (GiNaC::is_a<GiNaC::add>(f)) {
         for (std::size_t k = 0; k < f.nops(); ++k)
-          equations[i].terms.push_back(CompiledExpression::Compile(f.op(k), variables));
+          equations[i].terms.push_back(CompileExpression(f.op(k), variables));
       } else {
         equations[i].terms.push_back(equations[i].value);
       }
       for (int j = 0; j < n; ++j)
-        jacobian[i][j] = CompiledExpression::Compile(f.diff(GiNaC::ex_to<GiNaC::symbol>(variables[unknown[j]])),
+        jacobian[i][j] = CompileExpression(f.diff(GiNaC::ex_to<GiNaC::symbol>(variables[unknown[j]])),
                                                      variables);
     }
   } catch (const NumericalError& e) {
@@ -314,7 +314,7 @@ std::optional<OperatingPoint> SolveOperatingPoint(const NonlinearPlant& plant,
 
   CompiledExpression output;
   try {
-    output = CompiledExpression::Compile(plant.output, variables);
+    output = CompileExpression(plant.output, variables);
   } catch (const NumericalError& e) {
     AddError(diagnostics, options.pointer + "/output", "not-evaluable", e.what(), e.hint());
     return std::nullopt;
@@ -480,7 +480,7 @@ LinearizationResult LinearizeNonlinearPlant(const NonlinearPlantSpec& spec, cons
     const GiNaC::ex derivative = numeric.diff(GiNaC::ex_to<GiNaC::symbol>(by));
     double value = 0.0;
     try {
-      value = CompiledExpression::Compile(derivative, variables).Evaluate(values.data());
+      value = CompileExpression(derivative, variables).Evaluate(values.data());
     } catch (const NumericalError& e) {
       AddError(diagnostics, pointer, "not-evaluable", e.what(), e.hint());
       return 0.0;
@@ -513,7 +513,12 @@ LinearizationResult LinearizeNonlinearPlant(const NonlinearPlantSpec& spec, cons
   lin.model.B = lin.dfdu;
   lin.model.C = plant->output_scale * lin.dhdx;
   lin.model.D = Eigen::MatrixXd::Constant(1, 1, plant->output_scale * lin.dhdu);
-  lin.plant = std::move(*plant);
+  try {
+    lin.plant = CompileEquations(*plant);
+  } catch (const NumericalError& e) {
+    AddError(diagnostics, options.pointer, "not-evaluable", e.what(), e.hint());
+    return result;
+  }
   lin.operating_point = std::move(*op);
   result.linearization = std::move(lin);
   return result;
@@ -533,16 +538,31 @@ nlohmann::json MatrixToJson(const Eigen::MatrixXd& m) {
 
 }  // namespace
 
+NonlinearEquations CompileEquations(const NonlinearPlant& plant) {
+  NonlinearEquations e;
+  e.state_names = plant.state_names;
+  e.input_name = plant.input_name;
+  e.parameters = plant.parameters;
+  e.output_scale = plant.output_scale;
+  const std::vector<GiNaC::ex> variables = plant.variables();
+  for (const GiNaC::ex& f : plant.derivatives) e.derivatives.push_back(CompileExpression(f, variables));
+  e.output = CompileExpression(plant.output, variables);
+  e.output_depends_on_input = plant.output.has(plant.input);
+  for (const GiNaC::ex& f : plant.derivatives_symbolic) e.derivatives_text.push_back(Print(f));
+  e.output_text = Print(plant.output_symbolic);
+  return e;
+}
+
 nlohmann::json ToJson(const Linearization& lin) {
-  const NonlinearPlant& plant = lin.plant;
+  const NonlinearEquations& plant = lin.plant;
   const OperatingPoint& op = lin.operating_point;
   nlohmann::json j;
   j["states"] = plant.state_names;
   j["input"] = plant.input_name;
-  j["output"] = Print(plant.output_symbolic);
+  j["output"] = plant.output_text;
   j["output_scale"] = plant.output_scale;
   nlohmann::json equations = nlohmann::json::object();
-  for (int i = 0; i < plant.order(); ++i) equations[plant.state_names[i]] = Print(plant.derivatives_symbolic[i]);
+  for (int i = 0; i < plant.order(); ++i) equations[plant.state_names[i]] = plant.derivatives_text[i];
   j["equations"] = equations;
   nlohmann::json point = nlohmann::json::object();
   for (int i = 0; i < plant.order(); ++i) point[plant.state_names[i]] = op.x(i);

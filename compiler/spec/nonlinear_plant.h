@@ -1,5 +1,5 @@
 #pragma once
-// Nonlinear plants written as equations (spec `plant.nonlinear`, issue 7):
+// Nonlinear plants written as equations (spec `plant.nonlinear`):
 //
 //     x' = f(x, u; p),   y = output_scale * h(x, u; p)
 //
@@ -24,10 +24,10 @@
 #include <vector>
 
 #include <Eigen/Dense>
-#include <ginac/ginac.h>
 #include <nlohmann/json.hpp>
 
 #include "compiler/lti/state_space.h"
+#include "compiler/spec/compiled_expression.h"
 #include "compiler/spec/diagnostic.h"
 #include "compiler/spec/spec.h"
 
@@ -46,28 +46,6 @@ struct NonlinearPlantOptions {
   double singular_tolerance = 1e-10;
 };
 
-// The parsed plant. `derivatives` and `output` have the parameter values
-// substituted (only states and input remain); the `_symbolic` forms keep the
-// parameter names, for the report.
-struct NonlinearPlant {
-  std::vector<std::string> state_names;
-  std::string input_name;
-  // Real symbols (GiNaC::realsymbol), held as GiNaC::ex: a realsymbol copied
-  // into a GiNaC::symbol compares unequal to itself.
-  std::vector<GiNaC::ex> states;  // in spec order
-  GiNaC::ex input;
-  std::vector<std::pair<std::string, double>> parameters;
-  std::vector<GiNaC::ex> derivatives;  // f_i(x, u), one per state
-  GiNaC::ex output;                    // h(x, u), unscaled
-  std::vector<GiNaC::ex> derivatives_symbolic;
-  GiNaC::ex output_symbolic;
-  double output_scale = 1.0;
-  bool equations_keyed_by_state = false;  // as written in the spec (for pointers)
-  int order() const { return static_cast<int>(states.size()); }
-  // States then the input: the argument order of every compiled expression.
-  std::vector<GiNaC::ex> variables() const;
-};
-
 // The equilibrium (x0, u0): f(x0, u0) = 0.
 struct OperatingPoint {
   Eigen::VectorXd x;        // all states, spec order
@@ -78,8 +56,24 @@ struct OperatingPoint {
   std::vector<std::string> solved;  // names that were solved for (not given)
 };
 
+// The plant's equations as they are evaluated: f_i(x, u) and h(x, u) with the
+// parameters substituted, compiled (states then the input, spec order), and
+// as text for the report (parameters by name).
+struct NonlinearEquations {
+  std::vector<std::string> state_names;
+  std::string input_name;
+  std::vector<std::pair<std::string, double>> parameters;
+  double output_scale = 1.0;
+  std::vector<CompiledExpression> derivatives;  // f_i(x, u), one per state
+  CompiledExpression output;                    // h(x, u), unscaled
+  bool output_depends_on_input = false;
+  std::vector<std::string> derivatives_text;    // f_i, parameters by name
+  std::string output_text;
+  int order() const { return static_cast<int>(state_names.size()); }
+};
+
 struct Linearization {
-  NonlinearPlant plant;
+  NonlinearEquations plant;
   OperatingPoint operating_point;
   lti::StateSpace model;  // deviation variables, output scaled (see top)
   // Unscaled Jacobians at the operating point, and their symbolic forms
@@ -94,31 +88,12 @@ struct Linearization {
   std::string dhdu_symbolic;
 };
 
-// Step 1. Returns nullopt (and adds errors) on: an invalid or repeated name,
-// a name reserved by the expression language (I, Pi, Euler, Catalan, a
-// function name), a missing equation (an empty string), a count mismatch, a
-// syntax error, an unknown symbol or function, a non-finite parameter or
-// output scale, an output that depends on no state.
-std::optional<NonlinearPlant> ParseNonlinearPlant(const NonlinearPlantSpec& spec, Diagnostics* diagnostics,
-                                                  const NonlinearPlantOptions& options = {});
-
-// Step 2. `given` fixes some of the states and the input (spec order of
-// operating_point); there must be exactly n unknowns. Returns nullopt (and
-// adds errors) on: a name that is not a state or the input, a wrong count,
-// equations not finite where evaluated (division by zero), no convergence
-// from any starting point (with the smallest residual), a singular Jacobian
-// (equilibrium not isolated). Deterministic: starting values of the unknowns
-// are tried in a fixed order (1, 0.1, 10, -1, 0.01, 100, -0.1).
-std::optional<OperatingPoint> SolveOperatingPoint(const NonlinearPlant& plant,
-                                                  const std::vector<std::pair<std::string, double>>& given,
-                                                  Diagnostics* diagnostics,
-                                                  const NonlinearPlantOptions& options = {});
-
 struct LinearizationResult {
   std::optional<Linearization> linearization;  // set only when there are no errors
   Diagnostics diagnostics;
 };
-// Steps 1-3. Also reports a Jacobian entry that is not finite at the
+// Steps 1-3 (nonlinear_plant_symbolic.h has steps 1 and 2 on their own).
+// Also reports a Jacobian entry that is not finite at the
 // operating point (e.g. d sqrt(h)/dh at h = 0).
 LinearizationResult LinearizeNonlinearPlant(const NonlinearPlantSpec& spec,
                                             const NonlinearPlantOptions& options = {});

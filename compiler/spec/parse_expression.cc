@@ -107,8 +107,6 @@ std::optional<LexicalError> Tokenize(const std::string& text, std::vector<Token>
 
 }  // namespace
 
-const std::set<std::string>& ExpressionFunctions() { return Functions(); }
-
 bool IsReservedExpressionName(const std::string& name) {
   return kReservedNames.count(name) > 0 || Functions().count(name) > 0;
 }

@@ -37,8 +37,6 @@ ParsedExpression ParseExpression(const std::string& text, const GiNaC::symtab& n
 // becomes sqrt(x): "g - kL*i^2/(h^2*m)".
 std::string FormatExpression(const GiNaC::ex& e);
 
-// Functions an expression may call (sqrt and pow become powers).
-const std::set<std::string>& ExpressionFunctions();
 // True for a name GiNaC's reader would not treat as a declared symbol: the
 // literals I, Pi, Euler, Catalan and the function names.
 bool IsReservedExpressionName(const std::string& name);

@@ -10,7 +10,7 @@
 
 namespace qlcc {
 
-// Limits of the spec language (issue 8), each an error with its pointer: a
+// Limits of the spec language, each an error with its pointer: a
 // plant or controller of order above kMaxOrder (a degree-5000 polynomial took
 // minutes in its roots), and a nonlinear expression longer than
 // kMaxExpressionBytes or nesting parentheses deeper than

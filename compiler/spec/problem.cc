@@ -37,7 +37,7 @@ std::string Factor(std::complex<double> p) {
                      num(std::norm(p)));
 }
 
-// Modes no controller can stabilize (issue 8): an unstable or marginal mode
+// Modes no controller can stabilize: an unstable or marginal mode
 // (Re p >= 0) that the input cannot move or the output cannot see. In a tf or
 // zpk plant it is a root common to num and den; in an ss plant the PBH test
 // of (A, B) and (A', C'). Such a plant is refused: a design on it would be
@@ -148,7 +148,7 @@ LowerResult Lower(const Spec& spec) {
       problem.plant_tf = lti::ToTransferFunction(problem.plant_ss);
       break;
     case PlantSpec::Kind::kNonlinear: {
-      // Issue 7: parse the equations, solve the equilibrium, linearize there
+      // Parse the equations, solve the equilibrium, linearize there
       // (deviation variables, output scaled by output_scale).
       LinearizationResult linearized = LinearizeNonlinearPlant(*plant.nonlinear);
       result.diagnostics.Append(linearized.diagnostics);

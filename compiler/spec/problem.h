@@ -1,6 +1,6 @@
 #pragma once
 // A validated spec lowered to what the analysis needs: the LTI plant in both
-// forms, its DC gain, the limits and the specs (architecture.md, "lower").
+// forms, its DC gain, the limits and the specs (the "lower" step of docs/architecture.md).
 #include "compiler/lti/state_space.h"
 #include "compiler/lti/transfer_function.h"
 #include "compiler/spec/diagnostic.h"

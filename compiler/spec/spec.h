@@ -11,7 +11,7 @@
 
 namespace qlcc {
 
-// A nonlinear plant written as equations (issue 7). Strings are kept as
+// A nonlinear plant written as equations. Strings are kept as
 // written; compiler/spec/nonlinear_plant.* parses them.
 struct NonlinearPlantSpec {
   std::vector<std::string> states;

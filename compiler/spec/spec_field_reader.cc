@@ -47,7 +47,7 @@ std::string ClosestMatch(std::string_view word, const std::vector<std::string>& 
     const bool truncated = lowered.size() >= 4 && Lower(c).rfind(lowered, 0) == 0;
     // The distance is at least the difference of the lengths: a candidate
     // that cannot be within `allowed` is not measured (a 10 MB word made the
-    // O(n m) table take minutes; issue 8).
+    // O(n m) table take minutes).
     const std::size_t gap = lowered.size() > c.size() ? lowered.size() - c.size() : c.size() - lowered.size();
     if (!truncated && gap > static_cast<std::size_t>(allowed)) continue;
     int distance = TypoDistance(lowered, Lower(c));

@@ -16,15 +16,14 @@ NonlinearPlantSimulator::NonlinearPlantSimulator(const Linearization& linearizat
       y0_(linearization.operating_point.y),
       output_scale_(linearization.plant.output_scale),
       integrator_(options.integration) {
-  const NonlinearPlant& plant = linearization.plant;
-  if (plant.output.has(plant.input))
+  const NonlinearEquations& plant = linearization.plant;
+  if (plant.output_depends_on_input)
     throw NumericalError("verification: the nonlinear plant's output depends on its input, which closes an "
                          "algebraic loop with the controller",
                          "measure a state (or a function of the states only)");
-  const std::vector<GiNaC::ex> variables = plant.variables();
-  for (const GiNaC::ex& f : plant.derivatives) derivatives_.push_back(CompiledExpression::Compile(f, variables));
-  output_ = CompiledExpression::Compile(plant.output, variables);
-  values_.assign(variables.size(), 0.0);
+  derivatives_ = plant.derivatives;
+  output_ = plant.output;
+  values_.assign(plant.order() + 1, 0.0);
   Reset();
 }
 

@@ -1,5 +1,5 @@
 #pragma once
-// The nonlinear plant of a spec (plant.nonlinear, issue 7) behind the
+// The nonlinear plant of a spec (plant.nonlinear) behind the
 // PlantSimulator interface: x' = f(x, u0 + input) integrated by adaptive
 // Dormand-Prince 5(4) (verify/runge_kutta.h) with the input held constant
 // over each Advance (ZOH; saturation is applied by the caller). In the
@@ -10,7 +10,8 @@
 //   Advance(input, dt): integrate over dt with u = u0 + input
 //
 // so for small inputs it matches LinearPlantSimulator on the linearized
-// model. The expressions are compiled once (spec/compiled_expression.h).
+// model. The expressions come compiled from the spec stage
+// (spec/compiled_expression.h).
 #include <Eigen/Dense>
 
 #include "compiler/spec/compiled_expression.h"

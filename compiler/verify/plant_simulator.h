@@ -2,7 +2,7 @@
 // The plant side of a verification run, behind a small interface so that the
 // loop simulation and the metrics do not care how the plant is integrated:
 // the linear plant is sampled exactly (zero-order hold, below); a nonlinear
-// plant integrated by adaptive Runge-Kutta (issue 7) implements the same
+// plant integrated by adaptive Runge-Kutta implements the same
 // interface.
 //
 // Contract: the input is held constant over each Advance(input, dt) (the

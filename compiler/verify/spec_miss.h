@@ -1,6 +1,6 @@
 #pragma once
-// How far a verification misses its specs (issue 4: "the closest achievable
-// figure" of a design that cannot meet them). For each check c of each run
+// How far a verification misses its specs: the closest figure a design that
+// cannot meet them reaches. For each check c of each run
 // (verify_design.h), in units of the spec:
 //
 //     miss_c = 0                                   when c passes

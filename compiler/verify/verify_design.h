@@ -1,9 +1,9 @@
 #pragma once
-// Verification of a design by simulation of the real saturated, sampled loop
-// (architecture.md, "verify"; issue 4): for each step size, the discrete
-// controller against the plant (exact ZOH for a linear plant, behind
-// PlantSimulator), the metrics of verify/step_metrics.h checked against the
-// specs, plus the discrete-time re-check of verify/sampled_loop_analysis.h.
+// Verification of a design by simulation of the real saturated, sampled loop,
+// for each step size: the discrete controller against the plant (exact ZOH
+// for a linear plant, behind PlantSimulator), the metrics of
+// verify/step_metrics.h checked against the specs, plus the discrete-time
+// re-check of verify/sampled_loop_analysis.h.
 //
 // Verdict meets_specs = every run meets every given spec
 //                       AND, when require_unsaturated, every run keeps u inside the limits

@@ -1,4 +1,4 @@
-# The adversarial corpus (issue 8): every cases/*.json is one ctest
+# The adversarial corpus: every cases/*.json is one ctest
 # `adversarial.<case>`, run through the real qlcc binary by run_case.py, which
 # asserts the exit code, the diagnostics and a wall-time bound (run_case.py's
 # docstring gives the case format). Inputs too big to commit (a 100 MB file, a

@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Fail closed (issue 8): a killed or failing `qlcc compile` never damages an
+"""Fail closed: a killed or failing `qlcc compile` never damages an
 earlier good output folder and never leaves C behind.
 
     fail_closed_test.py --qlcc BIN --work DIR --source-dir SRC [--oom] [--time-scale S]

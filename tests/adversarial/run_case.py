@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""One adversarial case of qlcc (issue 8), run through the real binary.
+"""One adversarial case of qlcc, run through the real binary.
 
     run_case.py --qlcc BIN --case CASE.json --work DIR [--source-dir DIR] [--time-scale S]
 

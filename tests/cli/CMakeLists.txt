@@ -22,7 +22,7 @@ foreach(case_file IN LISTS golden_cases)
   set_tests_properties(golden_diagnostics.${case} PROPERTIES LABELS "golden;sanitize")
 endforeach()
 
-# Bad nonlinear plants (issue 7): the same driver on tests/golden/nonlinear.
+# Bad nonlinear plants: the same driver on tests/golden/nonlinear.
 set(nonlinear_golden_dir ${PROJECT_SOURCE_DIR}/tests/golden/nonlinear)
 file(GLOB nonlinear_golden_cases CONFIGURE_DEPENDS ${nonlinear_golden_dir}/bad-*.json)
 foreach(case_file IN LISTS nonlinear_golden_cases)

@@ -98,10 +98,15 @@ def compared_files(folder):
 # toolchain's, not qlcc's: the golden text holds a placeholder, and the codegen
 # tests check the figures against their own build of the emitted C.
 HOST_TOOLCHAIN = "(the host toolchain's, compared outside the golden files)"
+# Likewise the versions of the numerical libraries qlcc runs on are the
+# host's Debian packages (tests/numerics checks which ones are loaded).
+HOST_LIBRARIES = "(the host's Debian packages, compared outside the golden files)"
 
 
 def without_toolchain(name, text):
     if name == "report.json":
+        # The numerical libraries' versions are the host's Debian release's.
+        text = re.sub(r'("numerical_libraries": \[)[^\]]*(\])', r'\1"%s"\2' % HOST_LIBRARIES, text, flags=re.S)
         # Only the measured target_size block has these keys.
         text = re.sub(r'"compiler": "[^"]*"', '"compiler": "%s"' % HOST_TOOLCHAIN, text)
         return re.sub(r'"(text|data|bss)_bytes": [0-9]+', r'"\1_bytes": "%s"' % HOST_TOOLCHAIN, text)

@@ -1,4 +1,4 @@
-# Fuzzing of the spec pipeline (issue 8). See README.md here.
+# Fuzzing of the spec pipeline. See README.md here.
 #  - qlcc_fuzz_pipeline: the harness (spec_pipeline.h), parse -> lower ->
 #    analyze -> design of a spec given as bytes;
 #  - replay_corpus + ctest `fuzz_regressions.*`: every input in regressions/

@@ -1,4 +1,4 @@
-// libFuzzer target over a spec given as bytes (issue 8): see spec_pipeline.h
+// libFuzzer target over a spec given as bytes: see spec_pipeline.h
 // for the stages and what counts as a bug. Built only with -DQLCC_FUZZ=ON and
 // clang (`make fuzz`).
 #include <cstddef>

@@ -179,5 +179,18 @@ TEST(GenerateCode, EverySignalHasItsBound) {
   }
 }
 
+// A controller with empty limits is refused at the spec's field of the limits.
+TEST(GenerateCode, EmptyLimitsAreReportedAtTheActuatorSaturation) {
+  CodegenInput input = TestInput(AdrcFirstOrder(), "adrc", Numeric::kFloat64);
+  input.controller.limits = {1.0, 1.0};
+  const CodegenResult r = GenerateCode(input);
+  ASSERT_TRUE(r.diagnostics.HasErrors());
+  bool found = false;
+  for (const Diagnostic& d : r.diagnostics.items())
+    if (d.code == "codegen-limits") found = d.pointer == "/actuator/saturation";
+  EXPECT_TRUE(found) << ErrorsOf(r);
+  EXPECT_TRUE(r.files.empty());
+}
+
 }  // namespace
 }  // namespace qlcc::codegen

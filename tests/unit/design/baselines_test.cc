@@ -24,13 +24,21 @@ lti::TransferFunction SeedLoopShaping() {
 }
 
 std::vector<BaselineSpec> SeedBaselines() {
-  BaselineSpec shaping{.kind = BaselineSpec::Kind::kTransferFunction, .name = "seed loop shaping",
-                       .note = "the seed's controller", .tf = SeedLoopShaping()};
-  BaselineSpec adrc{.kind = BaselineSpec::Kind::kAdrc, .name = "seed ADRC, b0 = 1", .note = "b0 = 1 per metre"};
+  BaselineSpec shaping;
+  shaping.kind = BaselineSpec::Kind::kTransferFunction;
+  shaping.name = "seed loop shaping";
+  shaping.note = "the seed's controller";
+  shaping.tf = SeedLoopShaping();
+  BaselineSpec adrc;
+  adrc.kind = BaselineSpec::Kind::kAdrc;
+  adrc.name = "seed ADRC, b0 = 1";
+  adrc.note = "b0 = 1 per metre";
   adrc.b0 = 1000.0;
-  BaselineSpec servo{.kind = BaselineSpec::Kind::kArchitecture, .name = "qlcc servo"};
+  BaselineSpec servo;
+  servo.name = "qlcc servo";
   servo.architecture = Architecture::kServo;
-  BaselineSpec qlcc_adrc{.kind = BaselineSpec::Kind::kArchitecture, .name = "qlcc ADRC"};
+  BaselineSpec qlcc_adrc;
+  qlcc_adrc.name = "qlcc ADRC";
   qlcc_adrc.architecture = Architecture::kAdrc;
   return {shaping, adrc, servo, qlcc_adrc};
 }

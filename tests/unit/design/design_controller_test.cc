@@ -33,19 +33,19 @@ TEST(DesignController, MaglevServoMeetsTheSpecsWithoutSaturating) {
   const DesignResult r = DesignController(testing::MaglevProblem(Architecture::kServo));
   ExpectMeetsEverySpecInsideTheLimits(r, 0.1);
   EXPECT_EQ(r.limiting_constraint, "effort");
-  ASSERT_TRUE(r.servo.has_value());
+  ASSERT_TRUE(r.servo() != nullptr);
   EXPECT_EQ(r.architecture, Architecture::kServo);
 }
 
 TEST(DesignController, MaglevAdrcMeetsTheSpecsWithoutSaturating) {
   const DesignResult r = DesignController(testing::MaglevProblem(Architecture::kAdrc));
   ExpectMeetsEverySpecInsideTheLimits(r, 0.1);
-  ASSERT_TRUE(r.adrc.has_value());
-  EXPECT_DOUBLE_EQ(r.adrc->b0, -3473120.0);
-  EXPECT_TRUE(r.adrc->stable);
+  ASSERT_TRUE(r.adrc() != nullptr);
+  EXPECT_DOUBLE_EQ(r.adrc()->b0, -3473120.0);
+  EXPECT_TRUE(r.adrc()->stable);
   // The initial kick of u is Dr r = k1 r / b0 = wc^3 r / b0: the effort bound
   // |wc^3 * 2 / b0| <= 0.9 * 1.2 caps wc (the search is limited by effort).
-  EXPECT_LE(std::pow(r.adrc->wc, 3) * 2.0 / 3473120.0, 0.9 * 1.2 + 1e-9);
+  EXPECT_LE(std::pow(r.adrc()->wc, 3) * 2.0 / 3473120.0, 0.9 * 1.2 + 1e-9);
 }
 
 // The seed's problem as stated (metres, unit step, |u| <= 18): infeasible;

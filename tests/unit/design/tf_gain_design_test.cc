@@ -338,15 +338,15 @@ TEST(DesignController, DispatchesTheTfArchitecture) {
   im.sample_time_s = 0.001;
   p.spec.implementation = im;
   const DesignResult r = DesignController(p);
-  ASSERT_TRUE(r.tf.has_value());
+  ASSERT_TRUE(r.tf() != nullptr);
   EXPECT_TRUE(r.feasible) << r.reason;
   ASSERT_TRUE(r.controller.has_value());
   EXPECT_EQ(r.controller->architecture, Architecture::kTf);
   ASSERT_TRUE(r.verification.has_value());
   EXPECT_TRUE(r.verification->meets_specs);
   EXPECT_EQ(r.architecture, Architecture::kTf);
-  EXPECT_EQ(r.speed, r.tf->K);
-  EXPECT_EQ(r.tf->constraints.size(), 5u);
+  EXPECT_EQ(r.speed, r.tf()->K);
+  EXPECT_EQ(r.tf()->constraints.size(), 5u);
 }
 
 // The seed examples of the tf and fixed architectures (examples/seed/).
@@ -375,8 +375,8 @@ TEST(SeedExamples, ParseAndTheFixedOneVerifies) {
   const std::optional<Problem> p = LoadExample("fixed-e52-alpha25.json");
   ASSERT_TRUE(p.has_value());
   const DesignResult r = DesignController(*p);
-  ASSERT_TRUE(r.tf.has_value());
-  EXPECT_FALSE(r.tf->gain_designed);
+  ASSERT_TRUE(r.tf() != nullptr);
+  EXPECT_FALSE(r.tf()->gain_designed);
   EXPECT_TRUE(r.feasible) << r.reason;
 }
 

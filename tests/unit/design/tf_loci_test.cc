@@ -9,7 +9,7 @@
 //    gains the design's grid reaches;
 //  - K0 of the truncation points solves I0(K0) = 0.4 (qlc::AmplitudeTruncationIndicator);
 //  - the tracking-error locus: at small K the loop is linear and
-//    mu_e = mu_r / (1 + K C0 P0); with C0 = inf it is 0 for every K (seed 4.3.3).
+//    mu_e = mu_r / (1 + K C0 P0); with C0 = inf it is 0 for every K (qlc-theory.md section 5).
 #include "compiler/design/tf_loci.h"
 
 #include <cmath>
@@ -50,7 +50,7 @@ TfGainDesign MakeDesign(const Problem& p, double k_min, double k_max) {
   TfGainDesign d;
   d.k_min = k_min;
   d.k_max = k_max;
-  d.reference_class = {1.0, 0.0, 3.789315801374016};  // sigma_r = |r0|, Omega_a of the seed's 34/(s^2+8s+34)
+  d.reference_class = {1.0, 0.0, 3.789315801374016};  // sigma_r = |r0|, Omega_a of 34/(s^2+8s+34) (qlc-theory.md section 4)
   d.region = {-4.0, 0.6901067305598217};
   d.termination_gain = std::nan("");
   const qlc::QuasilinearLoop loop =
@@ -161,7 +161,7 @@ TEST(TfLoci, TrackingErrorLocusLinearAtSmallGainDecreasing) {
   // error of the linear loop mu_r / (1 + K C0 P0) = 1 / 1.02.
   EXPECT_NEAR(te.gain[0], 1e-4, 1e-18);
   EXPECT_NEAR(te.mu_e[0], 1.0 / (1.0 + 1e-4 * 200.0), 1e-6);
-  // mu_e(inf) < mu_e(0): a decreasing locus (seed 4.3.3, property 4), and
+  // mu_e(inf) < mu_e(0): a decreasing locus, and
   // inside mu_r - P0 hi <= mu_e <= mu_r - P0 lo (property 3).
   for (std::size_t i = 1; i < te.mu_e.size(); ++i) EXPECT_LE(te.mu_e[i], te.mu_e[i - 1] + 1e-9) << te.gain[i];
   for (double e : te.mu_e) {

@@ -12,9 +12,11 @@ namespace {
 
 TEST(AdjointBandwidth, SeedPrototype) {
   // F_d = 34/(s^2+8s+34): wn = sqrt(34), zeta = 4/sqrt(34); qlc-theory.md
-  // section 4 gives Omega_a = 3.828.
+  // section 4 gives Omega_a = 3.82488 (the seed prints 3.828, a rounding:
+  // sigma = 4, wd = sqrt(18), sqrt(2) sqrt(34) exp(-(4/wd) atan(wd/4)) =
+  // 3.8248822, by hand in python3).
   const double wn = std::sqrt(34.0);
-  EXPECT_NEAR(AdjointBandwidthOf(4.0 / wn, wn), 3.828, 5e-3);
+  EXPECT_NEAR(AdjointBandwidthOf(4.0 / wn, wn), 3.8248822, 1e-6);
 }
 
 TEST(AdjointBandwidth, OvershootAndSettlingClosedForm) {

@@ -89,7 +89,7 @@ TEST(ReportDocument, TfDesignSelectsTheLargestNSolution) {
   high.N = 0.9;
   high.sigma_u = 1.0;
   tf.solutions = {low, high};
-  r.design->tf = tf;
+  r.design->architecture_design = tf;
   r.design->quasilinear.reset();
   const json doc = BuildReportDocument(r);
   ASSERT_EQ(doc["quasilinear"]["solutions"].size(), 2u);
@@ -116,7 +116,7 @@ TEST(ReportDocument, ControllerDcGainOfATfDesign) {
   r.problem = &p;
   design::TfGainDesign tf;
   tf.K = 2.0;
-  r.design->tf = tf;
+  r.design->architecture_design = tf;
   const json doc = BuildReportDocument(r);
   EXPECT_EQ(doc["existence"]["C0"].get<double>(), 400.0);
   EXPECT_DOUBLE_EQ(doc["existence"]["trackable_domain"]["hi"].get<double>(), (1.0 / 400.0 + 1.0) * 5.0);

@@ -16,7 +16,8 @@
 #include "compiler/lti/transfer_function.h"
 #include "compiler/spec/parse_spec.h"
 #include "compiler/spec/problem.h"
-#include "compiler/spec/compiled_expression.h"
+#include "compiler/spec/expression_compiler.h"
+#include "compiler/spec/nonlinear_plant_symbolic.h"
 #include "compiler/spec/parse_expression.h"
 
 namespace qlcc {
@@ -65,7 +66,7 @@ TEST(CompiledExpression, MatchesGinacEvaluation) {
   GiNaC::realsymbol x("x"), y("y");
   const GiNaC::ex e = GiNaC::pow(x, 2) * GiNaC::exp(-y) + GiNaC::sqrt(x + y) - 3 * GiNaC::pow(y, -3) +
                       GiNaC::sin(x) * GiNaC::tanh(y) + GiNaC::Pi * GiNaC::log(x);
-  const CompiledExpression compiled = CompiledExpression::Compile(e, {x, y});
+  const CompiledExpression compiled = CompileExpression(e, {x, y});
   const double values[2] = {1.3, 0.7};
   const double expected =
       GiNaC::ex_to<GiNaC::numeric>(e.subs(GiNaC::lst{x == 1.3, y == 0.7}).evalf()).to_double();
@@ -86,9 +87,9 @@ TEST(FormatExpression, CanonicalText) {
 TEST(CompiledExpression, DivisionByZeroIsNotFiniteAndUnknownSymbolThrows) {
   GiNaC::realsymbol x("x"), z("z");
   const double zero = 0.0;
-  EXPECT_FALSE(std::isfinite(CompiledExpression::Compile(1 / x, {x}).Evaluate(&zero)));
-  EXPECT_THROW(CompiledExpression::Compile(x + z, {x}), NumericalError);
-  EXPECT_THROW(CompiledExpression::Compile(GiNaC::I * x, {x}), NumericalError);
+  EXPECT_FALSE(std::isfinite(CompileExpression(1 / x, {x}).Evaluate(&zero)));
+  EXPECT_THROW(CompileExpression(x + z, {x}), NumericalError);
+  EXPECT_THROW(CompileExpression(GiNaC::I * x, {x}), NumericalError);
 }
 
 TEST(NonlinearPlant, MaglevOperatingPointAndLinearization) {
