@@ -7,6 +7,7 @@
 
 #include <fmt/format.h>
 
+#include "compiler/codegen/float32_rounding.h"
 #include "compiler/codegen/peak_gain.h"
 #include "compiler/lti/numerical_error.h"
 
@@ -260,7 +261,7 @@ DiscreteController QuantizedCoefficients(const FixedPointRealization& fx,
 
 DiscreteController Float32Coefficients(const DiscreteController& original) {
   DiscreteController f = original;
-  auto round = [](double v) { return static_cast<double>(static_cast<float>(v)); };
+  auto round = [](double v) { return RoundToFloat32(v); };
   f.Ac = f.Ac.unaryExpr(round);
   f.Br = f.Br.unaryExpr(round);
   f.By = f.By.unaryExpr(round);

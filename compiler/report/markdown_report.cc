@@ -377,6 +377,11 @@ class Writer {
       }
       if (mc.contains("N_effective")) Row({"N (fraction of samples inside the limits)", Num(mc, "N_effective"), ""});
       if (mc.contains("saturated_fraction")) Row({"saturated fraction", Num(mc, "saturated_fraction"), ""});
+    } else if (q.contains("monte_carlo_note")) {
+      // The simulation did not finish (it diverged, or could not start): said
+      // here, in the section the figures would have been in.
+      out_ << "\nMonte Carlo check of the prediction on the simulated saturated loop (" << Theory(9)
+           << "): " << Text(Get(q, "monte_carlo_note")) << ".\n";
     }
     Plot("u_histogram.svg");
   }

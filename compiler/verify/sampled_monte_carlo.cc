@@ -66,7 +66,8 @@ qlc::MonteCarloResult SimulateSampledSaturatedLoop(const lti::StateSpace& plant,
     const double y = sim.Output();
     const ControllerStep step = ControllerUpdate(controller, &state, r, y);
     if (!std::isfinite(step.u) || !std::isfinite(y)) {
-      throw NumericalError(fmt::format("Monte Carlo: the saturated loop diverged after {} samples", k),
+      throw NumericalError(fmt::format("Monte Carlo: the saturated loop diverged after {} samples ({:.6g} s)", k,
+                                       static_cast<double>(k) * T),
                            "the design is not stable under this random reference");
     }
     sim.Advance(step.v, T);

@@ -149,5 +149,34 @@ TEST(FixedPointStep, MarginalIntegratorClampsInsteadOfWrapping) {
   EXPECT_GT(model.state_saturations(), 0);
 }
 
+// Every coefficient of the float32 model is the float the emitted C stores.
+// 0.1 and -0.3 are not floats; the floats nearest to them are 13421773 / 2^27
+// and -10066330 / 2^25 (the exact binary32 roundings, computed outside C++ with
+// Python's struct module). Dr and Dy are two adjacent doubles: an optimizer that
+// folds their (double)(float) round trips as one vector operation into nothing
+// (GCC 12 at -O2 does) leaves them at 0.1 and -0.3, and this fails.
+TEST(Float32Coefficients, EveryCoefficientIsTheFloatTheCStores) {
+  auto c = PiBackCalculation();
+  c.Ac(0, 0) = 0.1;
+  c.Br(0) = 0.1;
+  c.By(0) = -0.3;
+  c.Bv(0) = 0.1;
+  c.Cc(0) = -0.3;
+  c.init_per_y(0) = 0.1;
+  c.Dr = 0.1;
+  c.Dy = -0.3;
+  const double tenth = 13421773.0 / 134217728.0;
+  const double minus_three_tenths = -10066330.0 / 33554432.0;
+  const auto f = Float32Coefficients(c);
+  EXPECT_EQ(f.Dr, tenth);
+  EXPECT_EQ(f.Dy, minus_three_tenths);
+  EXPECT_EQ(f.Ac(0, 0), tenth);
+  EXPECT_EQ(f.Br(0), tenth);
+  EXPECT_EQ(f.By(0), minus_three_tenths);
+  EXPECT_EQ(f.Bv(0), tenth);
+  EXPECT_EQ(f.Cc(0), minus_three_tenths);
+  EXPECT_EQ(f.init_per_y(0), tenth);
+}
+
 }  // namespace
 }  // namespace qlcc::codegen

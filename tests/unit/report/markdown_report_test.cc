@@ -120,6 +120,26 @@ TEST(MarkdownReport, ComparisonRowsAreTheDocumentsFigures) {
   EXPECT_NE(md.find(n_row), std::string::npos) << n_row;
 }
 
+// A Monte Carlo that did not finish leaves a note instead of figures; report.md
+// says so where the figures would be, with the note's text (which says when).
+TEST(MarkdownReport, DivergedMonteCarloIsSaidWhereItsFiguresWouldBe) {
+  json doc = testing::GoodSample().document;
+  doc["quasilinear"].erase("monte_carlo");
+  const std::string note = "not run: Monte Carlo: the saturated loop diverged after 812 samples (0.812 s)";
+  doc["quasilinear"]["monte_carlo_note"] = note;
+  const std::string md = Markdown(doc);
+  // The quasilinear section is the sixth (the order of the pipeline).
+  const std::vector<std::string> titles = MarkdownSectionTitles();
+  ASSERT_GE(titles.size(), 7u);
+  const std::size_t section = md.find("\n## " + titles[5] + "\n");
+  const std::size_t next = md.find("\n## " + titles[6] + "\n");
+  const std::size_t said = md.find("): " + note + ".\n");
+  ASSERT_NE(said, std::string::npos) << md;
+  EXPECT_GT(said, section);
+  EXPECT_LT(said, next);
+  EXPECT_EQ(md.find("| statistic | simulated |"), std::string::npos);
+}
+
 TEST(MarkdownReport, TableCellsEscapePipesAndMarkup) {
   const std::string md = Markdown(testing::GoodSample().document);
   EXPECT_NE(md.find("a fixed PI \\| same plant"), std::string::npos);
