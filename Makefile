@@ -67,9 +67,12 @@ test-release: build
 	cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
 
 # -O1 with assertions on (no NDEBUG); -g1: the line tables are all the
-# sanitizers' stack traces need.
+# sanitizers' stack traces need. Built with clang: it compiles this code base
+# with the sanitizers in about half the time GCC takes (7.6 against 13.3 min
+# on the 2-core machine), and the Release build is GCC's, so both compilers'
+# warnings are seen.
 test-sanitize: setup
-	cmake -S . -B $(ASAN_BUILD) -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+	cmake -S . -B $(ASAN_BUILD) -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=RelWithDebInfo \
 	  "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -g1" "-DCMAKE_C_FLAGS_RELWITHDEBINFO=-O1 -g1" -DQLCC_SANITIZE=ON $(CMAKE_FLAGS)
 	$(SANITIZER_ENV) cmake --build $(ASAN_BUILD) -j $(JOBS)
 	cd $(ASAN_BUILD) && $(SANITIZER_ENV) ctest --output-on-failure -j $(JOBS) -L '$(SANITIZER_LABELS)'

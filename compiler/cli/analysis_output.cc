@@ -7,6 +7,7 @@
 
 #include <fmt/format.h>
 
+#include "compiler/cli/human_number.h"
 #include "compiler/lti/transfer_function.h"
 #include "compiler/qlc/stochastic_linearization.h"
 #include "compiler/report/report_document.h"
@@ -16,33 +17,20 @@ namespace qlcc::cli {
 
 namespace {
 
-
-// Six significant digits for people; JSON keeps the round-trip form.
-std::string Human(double v) {
-  if (std::isnan(v)) return "undefined";
-  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
-  return fmt::format("{:.6g}", v);
-}
-
-std::string HumanComplex(std::complex<double> z) {
-  if (z.imag() == 0.0) return Human(z.real());
-  return fmt::format("{} {} {}j", Human(z.real()), z.imag() < 0 ? "-" : "+", Human(std::abs(z.imag())));
-}
-
 std::string Percent(double relative) {
-  if (!std::isfinite(relative)) return Human(relative);
+  if (!std::isfinite(relative)) return HumanNumber(relative);
   return fmt::format("{:+.1f} %", 100.0 * relative);
 }
 
 std::string SignalText(const RandomSignal& s) {
-  return fmt::format("sigma = {}, mean = {}, bandwidth = {} rad/s", Human(s.sigma), Human(s.mean),
-                     Human(s.bandwidth));
+  return fmt::format("sigma = {}, mean = {}, bandwidth = {} rad/s", HumanNumber(s.sigma), HumanNumber(s.mean),
+                     HumanNumber(s.bandwidth));
 }
 
 std::string Intervals(const qlc::GainStability& st) {
   std::string text;
   for (const qlc::GainInterval& iv : st.stable_intervals) {
-    text += fmt::format("{}({}, {}{}", text.empty() ? "" : " U ", Human(iv.lower), Human(iv.upper),
+    text += fmt::format("{}({}, {}{}", text.empty() ? "" : " U ", HumanNumber(iv.lower), HumanNumber(iv.upper),
                         iv.upper == 1.0 ? "]" : ")");
   }
   return text.empty() ? "none" : text;
@@ -230,13 +218,14 @@ void PrintSolutions(const qlc::Analysis& a, bool verbose, std::ostream& out) {
   out << fmt::format("solutions:        {} (N in (0, 1] with the loop stable{})\n", q.solutions.size(),
                      q.symmetric_zero_mean ? "; symmetric, zero mean: mu_u = 0" : "");
   for (const qlc::QuasilinearSolution& s : q.solutions) {
-    out << fmt::format("  N = {:<10}  mu_u = {:<11}  sigma_u = {:<10}  m = {:<11}  A = {:<9}  sigma_e = {:<10}  "
-                       "residual = {:.2g}\n",
-                       Human(s.N), Human(s.mu_u), Human(s.sigma_u), Human(s.m), Human(s.asymmetry),
-                       Human(s.sigma_e), s.residual);
+    out << fmt::format(
+        "  N = {:<10}  mu_u = {:<11}  sigma_u = {:<10}  m = {:<11}  A = {:<9}  sigma_e = {:<10}  "
+        "residual = {:.2g}\n",
+        HumanNumber(s.N), HumanNumber(s.mu_u), HumanNumber(s.sigma_u), HumanNumber(s.m), HumanNumber(s.asymmetry),
+        HumanNumber(s.sigma_e), s.residual);
     if (verbose) {
-      out << fmt::format("      mu_e = {}  SRS = {}  I0 = {}  dsigma_u/dN = {}  solver: {}\n", Human(s.mu_e),
-                         Human(s.srs), Human(s.i0), Human(s.dsigma_u_dN), s.method);
+      out << fmt::format("      mu_e = {}  SRS = {}  I0 = {}  dsigma_u/dN = {}  solver: {}\n", HumanNumber(s.mu_e),
+                         HumanNumber(s.srs), HumanNumber(s.i0), HumanNumber(s.dsigma_u_dN), s.method);
     }
   }
 }
@@ -247,24 +236,27 @@ void PrintMonteCarlo(const qlc::Analysis& a, const qlc::MonteCarloOptions& o, bo
     return;
   }
   const qlc::MonteCarloResult& mc = *a.monte_carlo;
-  out << fmt::format("Monte Carlo:      saturated loop simulated, {} samples, step {} s, seed {}, "
-                     "horizon {} time constants\n",
-                     mc.samples, Human(mc.step), mc.seed, Human(o.horizon_time_constants));
+  out << fmt::format(
+      "Monte Carlo:      saturated loop simulated, {} samples, step {} s, seed {}, "
+      "horizon {} time constants\n",
+      mc.samples, HumanNumber(mc.step), mc.seed, HumanNumber(o.horizon_time_constants));
   auto figure = [&](const char* name, const qlc::MonteCarloEstimate& e) {
-    return verbose ? fmt::format("{} = {} +- {}", name, Human(e.mean), Human(e.half_width_95))
-                   : fmt::format("{} = {}", name, Human(e.mean));
+    return verbose ? fmt::format("{} = {} +- {}", name, HumanNumber(e.mean), HumanNumber(e.half_width_95))
+                   : fmt::format("{} = {}", name, HumanNumber(e.mean));
   };
   out << "  simulated:      " << figure("sigma_u", mc.sigma_u) << "  " << figure("mu_u", mc.mu_u) << "  "
-      << figure("sigma_e", mc.sigma_e) << fmt::format("  N_eff = {}  saturated {} %\n", Human(mc.N_effective),
-                                                      Human(100.0 * mc.saturated_fraction));
+      << figure("sigma_e", mc.sigma_e)
+      << fmt::format("  N_eff = {}  saturated {} %\n", HumanNumber(mc.N_effective),
+                     HumanNumber(100.0 * mc.saturated_fraction));
   for (std::size_t i = 0; i < a.quasilinear.solutions.size() && i < a.monte_carlo_errors.size(); ++i) {
     const qlc::QuasilinearSolution& s = a.quasilinear.solutions[i];
     const qlc::PredictionError& e = a.monte_carlo_errors[i];
-    out << fmt::format("  vs N = {:<9}   sigma_u {} predicted / {} simulated ({}); sigma_e {} / {} ({}); "
-                       "N {} / {} ({})\n",
-                       Human(s.N), Human(s.sigma_u), Human(mc.sigma_u.mean), Percent(e.sigma_u), Human(s.sigma_e),
-                       Human(mc.sigma_e.mean), Percent(e.sigma_e), Human(s.N), Human(mc.N_effective),
-                       Percent(e.N));
+    out << fmt::format(
+        "  vs N = {:<9}   sigma_u {} predicted / {} simulated ({}); sigma_e {} / {} ({}); "
+        "N {} / {} ({})\n",
+        HumanNumber(s.N), HumanNumber(s.sigma_u), HumanNumber(mc.sigma_u.mean), Percent(e.sigma_u),
+        HumanNumber(s.sigma_e), HumanNumber(mc.sigma_e.mean), Percent(e.sigma_e), HumanNumber(s.N),
+        HumanNumber(mc.N_effective), Percent(e.N));
   }
 }
 
@@ -272,13 +264,13 @@ void PrintRootLocus(const qlc::RootLocus& rl, bool verbose, std::ostream& out) {
   const double k_lo = rl.points.empty() ? 0.0 : rl.points.front().K;
   const double k_hi = rl.points.empty() ? 0.0 : rl.points.back().K;
   out << fmt::format("S-root locus:     K G_C for K in [{}, {}] ({} gains); termination gain K_e* = {}\n",
-                     Human(k_lo), Human(k_hi), rl.points.size(), Human(rl.termination_gain));
+                     HumanNumber(k_lo), HumanNumber(k_hi), rl.points.size(), HumanNumber(rl.termination_gain));
   if (rl.truncation) {
     std::string poles;
     for (const Eigen::VectorXcd& p : rl.truncation->poles)
       for (Eigen::Index i = 0; i < p.size(); ++i) poles += (poles.empty() ? "" : ", ") + HumanComplex(p(i));
-    out << fmt::format("  truncation:     K0 = {} (I0 = {}), S-poles {}\n", Human(rl.truncation->K0),
-                       Human(rl.truncation->I0), poles.empty() ? "none" : poles);
+    out << fmt::format("  truncation:     K0 = {} (I0 = {}), S-poles {}\n", HumanNumber(rl.truncation->K0),
+                       HumanNumber(rl.truncation->I0), poles.empty() ? "none" : poles);
   } else {
     out << "  truncation:     I0 never reaches the truncation level\n";
   }
@@ -288,17 +280,17 @@ void PrintRootLocus(const qlc::RootLocus& rl, bool verbose, std::ostream& out) {
       std::string poles;
       for (Eigen::Index k = 0; k < p.poles[i].size(); ++k)
         poles += (poles.empty() ? "" : ", ") + HumanComplex(p.poles[i](k));
-      out << fmt::format("  K = {:<10} N = {:<10} K_e = {:<10} poles {}\n", Human(p.K), Human(p.N[i]),
-                         Human(p.effective_gain[i]), poles);
+      out << fmt::format("  K = {:<10} N = {:<10} K_e = {:<10} poles {}\n", HumanNumber(p.K), HumanNumber(p.N[i]),
+                         HumanNumber(p.effective_gain[i]), poles);
     }
   }
 }
 
 void PrintExistence(const StepExistenceVerdict& v, std::ostream& out) {
   out << fmt::format("existence:        {} for steps {} .. {} (largest trackable {} .. {}, e_ss* = {})\n",
-                     v.existence.exists ? "a controller exists" : "no controller exists", Human(v.required_min),
-                     Human(v.required_max), Human(v.existence.min_step), Human(v.existence.max_step),
-                     Human(v.steady_state_error));
+                     v.existence.exists ? "a controller exists" : "no controller exists", HumanNumber(v.required_min),
+                     HumanNumber(v.required_max), HumanNumber(v.existence.min_step), HumanNumber(v.existence.max_step),
+                     HumanNumber(v.steady_state_error));
 }
 
 void PrintDesignedLoop(const AnalyzedLoop& loop, std::ostream& out) {
@@ -307,8 +299,8 @@ void PrintDesignedLoop(const AnalyzedLoop& loop, std::ostream& out) {
                      d.feasible ? "meets the specs in simulation" : "not feasible: " + d.reason);
   if (d.adjoint_bandwidth) {
     out << fmt::format("adjoint bandwidth: Omega_a = {} rad/s (zeta = {}, wn = {} rad/s, binding {})\n",
-                       Human(d.adjoint_bandwidth->omega_a), Human(d.adjoint_bandwidth->zeta),
-                       Human(d.adjoint_bandwidth->wn), d.adjoint_bandwidth->binding);
+                       HumanNumber(d.adjoint_bandwidth->omega_a), HumanNumber(d.adjoint_bandwidth->zeta),
+                       HumanNumber(d.adjoint_bandwidth->wn), d.adjoint_bandwidth->binding);
   }
   if (!d.quasilinear) {
     out << "quasilinear:      none (the design stage stopped before it)\n";
@@ -316,10 +308,10 @@ void PrintDesignedLoop(const AnalyzedLoop& loop, std::ostream& out) {
   }
   const design::SampledQuasilinearResult& q = *d.quasilinear;
   out << fmt::format("quasilinear (sampled loop): sigma_u linear = {}, bound sqrt(2/pi) min(|lo|, hi) = {}\n",
-                     Human(q.sigma_u_linear), Human(q.sigma_u_bound));
+                     HumanNumber(q.sigma_u_linear), HumanNumber(q.sigma_u_bound));
   for (const auto& s : q.solutions) {
-    out << fmt::format("  N = {:<10}  mu_u = {:<11}  sigma_u = {:<10}  sigma_e = {}\n", Human(s.N), Human(s.mu_u),
-                       Human(s.sigma_u), Human(s.sigma_e));
+    out << fmt::format("  N = {:<10}  mu_u = {:<11}  sigma_u = {:<10}  sigma_e = {}\n", HumanNumber(s.N),
+                       HumanNumber(s.mu_u), HumanNumber(s.sigma_u), HumanNumber(s.sigma_e));
   }
   out << "Monte Carlo:      the designed (sampled) loop is checked by simulating steps; see qlcc compile's "
          "report (verification)\n";
@@ -337,22 +329,23 @@ void PrintAnalysisText(const std::string& path, const AnalyzedLoop& loop, bool v
     out << "controller:       G_C(s) = " << lti::ToString(*spec.controller.tf)
         << (spec.controller.architecture == Architecture::kTf ? "  (free gain K: analysed at K = 1)" : "") << "\n";
   }
-  out << fmt::format("saturation:       [{}, {}]\n", Human(spec.saturation.min), Human(spec.saturation.max));
+  out << fmt::format("saturation:       [{}, {}]\n", HumanNumber(spec.saturation.min),
+                     HumanNumber(spec.saturation.max));
   out << "reference:        " << loop.reference_class.statement << "\n";
   if (spec.disturbance) out << "disturbance:      " << SignalText(*spec.disturbance) << " (at the plant input)\n";
   if (loop.analysis) {
     const qlc::Analysis& a = *loop.analysis;
     if (a.adjoint_bandwidth) {
       out << fmt::format("adjoint bandwidth: Omega_a = {} rad/s (zeta = {}, wn = {} rad/s, binding {})\n",
-                         Human(a.adjoint_bandwidth->omega_a), Human(a.adjoint_bandwidth->zeta),
-                         Human(a.adjoint_bandwidth->wn), a.adjoint_bandwidth->binding);
+                         HumanNumber(a.adjoint_bandwidth->omega_a), HumanNumber(a.adjoint_bandwidth->zeta),
+                         HumanNumber(a.adjoint_bandwidth->wn), a.adjoint_bandwidth->binding);
     }
     PrintSolutions(a, verbose, out);
     PrintMonteCarlo(a, loop.monte_carlo_options, verbose, out);
     if (a.root_locus) PrintRootLocus(*a.root_locus, verbose, out);
     out << fmt::format("trackable domain: {} < r0 < {}   ((1/C0 + P0) [lo, hi], C0 = {}, P0 = {})\n",
-                       Human(a.trackable_domain.min), Human(a.trackable_domain.max),
-                       Human(qlc::DcGainValue(a.controller_dc)), Human(qlc::DcGainValue(a.plant_dc)));
+                       HumanNumber(a.trackable_domain.min), HumanNumber(a.trackable_domain.max),
+                       HumanNumber(qlc::DcGainValue(a.controller_dc)), HumanNumber(qlc::DcGainValue(a.plant_dc)));
     for (const std::string& n : a.notes) out << "note:             " << n << "\n";
   } else if (loop.design) {
     PrintDesignedLoop(loop, out);

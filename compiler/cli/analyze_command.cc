@@ -16,6 +16,7 @@
 
 #include "compiler/cli/analysis_output.h"
 #include "compiler/cli/command.h"
+#include "compiler/cli/human_number.h"
 #include "compiler/cli/json_output.h"
 #include "compiler/cli/progress_line.h"
 #include "compiler/cli/spec_loading.h"
@@ -224,11 +225,6 @@ StepExistenceVerdict StepVerdict(const Problem& problem) {
   return v;
 }
 
-std::string Human(double v) {
-  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
-  return fmt::format("{:.6g}", v);
-}
-
 // Diagnostics about an analysis that ran: no solution with the loop stable
 // (an error: the prediction has no meaning), a Monte Carlo that could not
 // run, a step outside the fixed controller's trackable domain (warnings).
@@ -273,7 +269,8 @@ void JudgeAnalysis(const Problem& problem, const qlc::Analysis& a, const Analyze
       ds.Warning("/reference/step", "outside-trackable-domain",
                  fmt::format("the steps {} .. {} leave this controller's trackable domain ({}, {}): in steady state "
                              "the actuator would saturate",
-                             Human(lo), Human(hi), Human(a.trackable_domain.min), Human(a.trackable_domain.max)),
+                             HumanNumber(lo), HumanNumber(hi), HumanNumber(a.trackable_domain.min),
+                             HumanNumber(a.trackable_domain.max)),
                  "a controller with integral action (C0 = inf) has the largest domain, P0 [lo, hi]");
     }
   }
@@ -313,10 +310,11 @@ Diagnostic InfeasibleDiagnostic(const StepExistenceVerdict& v) {
   Diagnostic d;
   d.code = "infeasible";
   d.pointer = max_side ? "/reference/step/max" : "/reference/step/min";
-  d.message = fmt::format("no controller can track a step of {}: the largest {} step is {} (r0* <= hi P0 / (1 - e_ss*), "
-                          "qlc-theory.md section 3)",
-                          Human(max_side ? v.required_max : v.required_min), max_side ? "positive" : "negative",
-                          Human(max_side ? v.existence.max_step : v.existence.min_step));
+  d.message = fmt::format(
+      "no controller can track a step of {}: the largest {} step is {} (r0* <= hi P0 / (1 - e_ss*), "
+      "qlc-theory.md section 3)",
+      HumanNumber(max_side ? v.required_max : v.required_min), max_side ? "positive" : "negative",
+      HumanNumber(max_side ? v.existence.max_step : v.existence.min_step));
   d.hint = "the steady state needs an input beyond the actuator limits: reduce the step or widen actuator.saturation";
   return d;
 }
@@ -420,7 +418,7 @@ int RunAnalyze(const std::vector<std::string>& args, CommandIo& io) {
   return failed ? kExitInfeasible : kExitOk;
 }
 
-const bool kRegistered = RegisterCommand({
+const bool kAnalyzeRegistered = RegisterCommand({
     "analyze",
     "quasilinear analysis of the loop: solutions, stability in N, Monte Carlo, loci",
     kAnalyzeHelp,

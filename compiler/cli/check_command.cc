@@ -9,8 +9,10 @@
 
 #include "compiler/cli/analysis_output.h"
 #include "compiler/cli/command.h"
+#include "compiler/cli/human_number.h"
 #include "compiler/cli/json_output.h"
 #include "compiler/cli/spec_loading.h"
+#include "compiler/lti/non_finite.h"
 #include "compiler/lti/numerical_error.h"
 #include "compiler/lti/state_space.h"
 #include "compiler/qlc/trackable_domain.h"
@@ -18,8 +20,6 @@
 namespace qlcc::cli {
 
 namespace {
-
-constexpr double kInf = std::numeric_limits<double>::infinity();
 
 const char* kCheckHelp = R"(usage: qlcc check SPEC [--json]
 
@@ -59,17 +59,6 @@ std::string PlantForm(PlantSpec::Kind k) {
     case PlantSpec::Kind::kNonlinear: return "nonlinear";
   }
   return "tf";
-}
-
-// Six significant digits for people; JSON gets the round-trip form.
-std::string Human(double v) {
-  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
-  return fmt::format("{:.6g}", v + 0.0);  // + 0.0: no "-0"
-}
-
-std::string HumanComplex(std::complex<double> z) {
-  if (z.imag() == 0.0) return Human(z.real());
-  return fmt::format("{} {} {}j", Human(z.real()), z.imag() < 0 ? "-" : "+", Human(std::abs(z.imag())));
 }
 
 struct PlantFacts {
@@ -198,7 +187,7 @@ void PrintText(const std::string& path, const Problem& problem, const PlantFacts
                        f.dc.value < 0 ? "-" : "+", f.dc.integrators,
                        f.dc.integrators == 1 ? "" : "s");
   } else {
-    out << "DC gain:          P0 = " << Human(f.dc.value) << "\n";
+    out << "DC gain:          P0 = " << HumanNumber(f.dc.value) << "\n";
   }
   if (f.unstable_poles > 0) {
     out << fmt::format("stability:        open-loop unstable ({} pole{} in the right half-plane)\n",
@@ -210,24 +199,24 @@ void PrintText(const std::string& path, const Problem& problem, const PlantFacts
     out << "stability:        open-loop stable\n";
   }
   const std::string c0 = v.controller_given
-                             ? "C0 = " + Human(qlc::DcGainValue(v.controller_dc)) + " (fixed controller)"
+                             ? "C0 = " + HumanNumber(qlc::DcGainValue(v.controller_dc)) + " (fixed controller)"
                              : std::string("C0 = inf");
   out << fmt::format("trackable domain: {} < r0 < {}   ((1/C0 + P0) [lo, hi], {}, limits [{}, {}])\n",
-                     Human(v.domain.min), Human(v.domain.max), c0, Human(spec.saturation.min),
-                     Human(spec.saturation.max));
-  const std::string steps = fmt::format("largest trackable steps: {} .. {} (e_ss* = {})",
-                                        Human(v.existence.min_step), Human(v.existence.max_step),
-                                        Human(v.e_ss));
+                     HumanNumber(v.domain.min), HumanNumber(v.domain.max), c0, HumanNumber(spec.saturation.min),
+                     HumanNumber(spec.saturation.max));
+  const std::string steps =
+      fmt::format("largest trackable steps: {} .. {} (e_ss* = {})", HumanNumber(v.existence.min_step),
+                  HumanNumber(v.existence.max_step), HumanNumber(v.e_ss));
   if (!v.applicable) {
     out << "existence:        not applicable (" <<
         (spec.reference.kind == Reference::Kind::kRandom ? "random reference" : "no reference")
         << "); " << steps << "\n";
   } else if (v.existence.exists) {
-    out << fmt::format("existence:        a controller exists for steps {} .. {}; {}\n",
-                       Human(v.required_min), Human(v.required_max), steps);
+    out << fmt::format("existence:        a controller exists for steps {} .. {}; {}\n", HumanNumber(v.required_min),
+                       HumanNumber(v.required_max), steps);
   } else {
-    out << fmt::format("existence:        no controller exists for steps {} .. {}; {}\n",
-                       Human(v.required_min), Human(v.required_max), steps);
+    out << fmt::format("existence:        no controller exists for steps {} .. {}; {}\n", HumanNumber(v.required_min),
+                       HumanNumber(v.required_max), steps);
   }
 }
 
@@ -243,13 +232,15 @@ Diagnostic InfeasibleDiagnostic(const Problem& problem, const Verdict& v) {
   d.message = fmt::format(
       "no controller can track a step of {}: the largest {} step is {} (r0* <= hi P0 / (1 - e_ss*), "
       "qlc-theory.md section 3)",
-      Human(required), max_side ? "positive" : "negative", Human(limit));
+      HumanNumber(required), max_side ? "positive" : "negative", HumanNumber(limit));
   d.hint = problem.plant_dc.value == 0.0 && !problem.plant_dc.infinite
-               ? std::string("the plant's DC gain is 0 (a zero at s = 0): no input holds a constant "
-                             "output, so no step can be tracked")
-               : fmt::format("the steady state needs an input beyond the actuator limits: reduce the "
-                             "step to {} or widen actuator.saturation",
-                             Human(limit));
+               ? std::string(
+                     "the plant's DC gain is 0 (a zero at s = 0): no input holds a constant "
+                     "output, so no step can be tracked")
+               : fmt::format(
+                     "the steady state needs an input beyond the actuator limits: reduce the "
+                     "step to {} or widen actuator.saturation",
+                     HumanNumber(limit));
   return d;
 }
 
@@ -304,7 +295,7 @@ int RunCheck(const std::vector<std::string>& args, CommandIo& io) {
   }
 }
 
-const bool kRegistered = RegisterCommand({
+const bool kCheckRegistered = RegisterCommand({
     "check",
     "validate a spec; poles, DC gain, trackable domain, controller existence",
     kCheckHelp,

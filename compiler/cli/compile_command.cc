@@ -194,7 +194,7 @@ int RunCompile(const std::vector<std::string>& args, CommandIo& io) {
   return kExitOk;
 }
 
-const bool kRegistered = RegisterCommand({
+const bool kCompileRegistered = RegisterCommand({
     "compile",
     "design, verify and emit C99 plus an audit report into a folder",
     kCompileHelp,

@@ -5,6 +5,7 @@
 
 #include <fmt/format.h>
 
+#include "compiler/cli/human_number.h"
 #include "compiler/codegen/manifest.h"
 
 namespace qlcc::cli {
@@ -20,25 +21,19 @@ const char* ArchitectureLabel(Architecture a) {
   return "servo";
 }
 
-std::string Human(double v) {
-  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
-  if (std::isnan(v)) return "nan";
-  return fmt::format("{:.6g}", v);
-}
-
 // One line per verified step for the summary.
 void PrintVerification(const verify::Verification& v, bool verbose, std::ostream& out) {
   for (const verify::StepRun& r : v.runs) {
-    out << fmt::format("  step {:+g}: overshoot {} %, settling {} s, rise {} s, steady-state error {}, "
-                       "u in [{}, {}] (limit usage {}){}\n",
-                       r.step, Human(r.response.overshoot_pct), Human(r.response.settling_time_s),
-                       Human(r.response.rise_time_s), Human(r.response.steady_state_error), Human(r.effort.min_u),
-                       Human(r.effort.max_u), Human(r.effort.limit_usage),
-                       r.meets_specs ? "" : "  -- misses a spec");
+    out << fmt::format(
+        "  step {:+g}: overshoot {} %, settling {} s, rise {} s, steady-state error {}, "
+        "u in [{}, {}] (limit usage {}){}\n",
+        r.step, HumanNumber(r.response.overshoot_pct), HumanNumber(r.response.settling_time_s),
+        HumanNumber(r.response.rise_time_s), HumanNumber(r.response.steady_state_error), HumanNumber(r.effort.min_u),
+        HumanNumber(r.effort.max_u), HumanNumber(r.effort.limit_usage), r.meets_specs ? "" : "  -- misses a spec");
     if (verbose) {
       for (const verify::SpecCheck& c : r.checks)
-        out << fmt::format("    {:<20} {:>12} vs limit {:<12} {}\n", verify::MetricKey(c.metric), Human(c.value), Human(c.limit),
-                           c.pass ? "met" : "MISSED");
+        out << fmt::format("    {:<20} {:>12} vs limit {:<12} {}\n", verify::MetricKey(c.metric), HumanNumber(c.value),
+                           HumanNumber(c.limit), c.pass ? "met" : "MISSED");
     }
   }
 }
@@ -56,22 +51,23 @@ void PrintSuccess(const std::string& path, const driver::CompileRun& run, const 
   double usage = 0.0;
   for (const auto& s : v.runs) usage = std::max(usage, s.effort.limit_usage);
   if (r.nonlinear) {
-    out << fmt::format("  peak use of the limits {} on the nonlinear model (inside the limits required; "
-                       "the design kept the effort margin {} on the linear model)\n",
-                       Human(usage), Human(spec.controller.effort_margin));
+    out << fmt::format(
+        "  peak use of the limits {} on the nonlinear model (inside the limits required; "
+        "the design kept the effort margin {} on the linear model)\n",
+        HumanNumber(usage), HumanNumber(spec.controller.effort_margin));
   } else {
-    out << fmt::format("  peak use of the limits {} (effort margin {} required, {} left)\n", Human(usage),
-                       Human(spec.controller.effort_margin), Human(1.0 - usage));
+    out << fmt::format("  peak use of the limits {} (effort margin {} required, {} left)\n", HumanNumber(usage),
+                       HumanNumber(spec.controller.effort_margin), HumanNumber(1.0 - usage));
   }
   if (r.nonlinear && r.nonlinear->largest_steps) {
     out << fmt::format("  nonlinear model: largest passing steps {} and {}\n",
-                       Human(r.nonlinear->largest_steps->positive.largest_passing),
-                       Human(r.nonlinear->largest_steps->negative.largest_passing));
+                       HumanNumber(r.nonlinear->largest_steps->positive.largest_passing),
+                       HumanNumber(r.nonlinear->largest_steps->negative.largest_passing));
   }
   const codegen::CodegenResult& c = *r.codegen;
   out << fmt::format("  C: {}, state {} bytes{}\n", codegen::NumericName(spec.implementation->numeric), c.state_bytes,
                      c.loop ? fmt::format(", quantized loop re-verified (worst |u - u_float64| = {})",
-                                          Human(c.loop->worst_u_deviation))
+                                          HumanNumber(c.loop->worst_u_deviation))
                             : std::string());
   std::string files;
   for (const auto& [name, text] : run.files) files += (files.empty() ? "" : " ") + name;

@@ -19,8 +19,6 @@ namespace {
 
 constexpr const char* kImpl = "/implementation";
 
-bool IsFixed(Numeric n) { return n == Numeric::kQ15 || n == Numeric::kQ31; }
-
 // Quantization step of r and y needed by the spec: resolution_fraction of
 // the steady-state error tolerance (default 1 %) of the smallest step
 // magnitude the reference declares (for a random reference, its sigma).
@@ -118,7 +116,7 @@ CodegenResult GenerateCode(const CodegenInput& input, const CodegenOptions& opti
 
   const Numeric numeric = impl.numeric;
   const SignalRanges ranges = ResolveSignalRanges(input.spec.implementation, input.spec.reference, c.limits);
-  if (IsFixed(numeric)) {
+  if (IsFixedPoint(numeric)) {
     CheckRangesFit(input.spec, ranges, numeric, options.resolution_fraction, diags);
     if (diags.HasErrors()) return result;
   }
@@ -143,7 +141,7 @@ CodegenResult GenerateCode(const CodegenInput& input, const CodegenOptions& opti
           peaks = peaks.cwiseMax(reference.x.cwiseAbs());
           return v;
         }};
-    if (IsFixed(numeric)) {
+    if (IsFixedPoint(numeric)) {
       if (!runner) {
         diags.Error("/implementation/numeric", "codegen-needs-loop",
                     "fixed point is emitted only after the quantized loop is re-verified, and no plant "

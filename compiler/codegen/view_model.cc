@@ -24,8 +24,6 @@ std::string Upper(std::string s) {
 // Human-readable number for comments and the README (not for code).
 std::string Readable(double v) { return fmt::format("{:.6g}", v); }
 
-bool IsFixed(Numeric n) { return n == Numeric::kQ15 || n == Numeric::kQ31; }
-
 struct TypeNames {
   std::string signal, acc, suffix;  // suffix of the runtime functions
 };
@@ -249,7 +247,7 @@ int StateBytes(Numeric numeric, int order) {
 nlohmann::json BuildStateSpaceViewModel(const ViewModelInput& in) {
   const auto& c = *in.controller;
   const int n = c.order();
-  const bool fixed = IsFixed(in.numeric);
+  const bool fixed = IsFixedPoint(in.numeric);
   json m;
   m["tool_version"] = QLCC_VERSION;
   m["spec_hash"] = in.spec_hash;

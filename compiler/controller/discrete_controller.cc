@@ -55,7 +55,8 @@ ControllerStep ControllerUpdate(const DiscreteController& controller, Controller
   step.u = ControllerOutput(controller, *state, r, y);
   step.v = Saturate(controller.limits, step.u);
   const Eigen::Index n = state->x.size();
-  Eigen::VectorXd next(n);
+  Eigen::VectorXd& next = state->next;
+  next.resize(n);
   for (Eigen::Index i = 0; i < n; ++i) {
     double acc = 0.0;
     for (Eigen::Index j = 0; j < n; ++j) acc += controller.Ac(i, j) * state->x[j];
@@ -64,7 +65,7 @@ ControllerStep ControllerUpdate(const DiscreteController& controller, Controller
     acc += controller.Bv[i] * step.v;
     next[i] = acc;
   }
-  state->x = std::move(next);
+  state->x.swap(next);
   return step;
 }
 

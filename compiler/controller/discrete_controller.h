@@ -50,7 +50,8 @@ struct DiscreteController {
 // product at a time (no reassociation, no fused multiply-add by intent).
 
 struct ControllerState {
-  Eigen::VectorXd x;  // nc
+  Eigen::VectorXd x;     // nc
+  Eigen::VectorXd next;  // scratch for the update, so that a step allocates nothing
 };
 
 // The loop at rest at measurement y0: x0 = init_per_y * y0 (a zero vector

@@ -11,7 +11,7 @@
 namespace qlcc::design {
 namespace {
 
-double MaxAbs(const std::vector<double>& v) {
+double LargestMagnitude(const std::vector<double>& v) {
   double m = 0.0;
   for (double x : v) m = std::max(m, std::abs(x));
   return m;
@@ -110,7 +110,7 @@ DesignResult DesignController(const Problem& problem, const DesignOptions& optio
   r.adjoint_bandwidth = qlc::ComputeAdjointBandwidth(spec.specs.overshoot_pct,
                                                      spec.specs.settling_time_s,
                                                      spec.specs.rise_time_s);
-  r.reference_class.sigma = MaxAbs(steps);
+  r.reference_class.sigma = LargestMagnitude(steps);
   r.reference_class.bandwidth = r.adjoint_bandwidth->omega_a;
   r.reference_class.mean = 0.0;
   r.pair = DominantPairFromSpecs(spec.specs, options.poles);

@@ -7,13 +7,12 @@
 
 #include "compiler/design/sampled_closed_loop.h"
 #include "compiler/lti/lyapunov.h"
+#include "compiler/lti/non_finite.h"
 #include "compiler/qlc/coloring_filter.h"
 #include "compiler/qlc/stochastic_linearization.h"
 
 namespace qlcc::design {
 namespace {
-
-constexpr double kInf = std::numeric_limits<double>::infinity();
 
 // mu_u with F_M(sigma, mu_u) = target, by bisection (F_M increases with mu).
 double MeanInput(const Saturation& s, double sigma, double target) {

@@ -7,13 +7,12 @@
 
 #include <fmt/format.h>
 
+#include "compiler/lti/non_finite.h"
 #include "compiler/qlc/trackable_domain.h"
 #include "compiler/verify/verify_design.h"
 
 namespace qlcc::design {
 namespace {
-
-constexpr double kInf = std::numeric_limits<double>::infinity();
 
 std::vector<double> DeclaredSteps(const Reference& reference) {
   if (reference.kind != Reference::Kind::kStep) return {};

@@ -10,6 +10,7 @@
 
 #include "compiler/design/sampled_closed_loop.h"
 #include "compiler/lti/eigenvalues.h"
+#include "compiler/lti/non_finite.h"
 #include "compiler/lti/numerical_error.h"
 #include "compiler/lti/polynomial.h"
 #include "compiler/qlc/loop_stability.h"
@@ -18,8 +19,6 @@
 
 namespace qlcc::design {
 namespace {
-
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 double MaxAbs(const std::vector<double>& v) {
   double m = 0.0;
@@ -157,7 +156,6 @@ Simulated Simulate(const TfGainContext& ctx, double K) {
 }
 
 std::string FormatK(double k) { return fmt::format("{:.6g}", k); }
-
 
 TfGainContext MakeTfGainContext(const lti::TransferFunction& plant, const lti::TransferFunction& structure,
                                const Saturation& saturation, const std::vector<double>& steps,

@@ -15,6 +15,7 @@
 #include "compiler/design/sampled_closed_loop.h"
 #include "compiler/lti/discretize.h"
 #include "compiler/lti/eigenvalues.h"
+#include "compiler/lti/non_finite.h"
 #include "compiler/lti/numerical_error.h"
 #include "compiler/lti/polynomial.h"
 #include "compiler/lti/state_space.h"
@@ -25,8 +26,6 @@
 
 namespace qlcc::design {
 namespace {
-
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 SLocusPoint LocusPoint(const TfGainContext& ctx, double K) {
   SLocusPoint p;

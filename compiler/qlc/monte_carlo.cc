@@ -62,7 +62,7 @@ namespace {
 
 bool HasNoise(const std::optional<RandomSignal>& s) { return s && s->sigma != 0.0; }
 
-void CheckSignal(const std::optional<RandomSignal>& s, const char* what) {
+void CheckNoiseBandwidth(const std::optional<RandomSignal>& s, const char* what) {
   if (!HasNoise(s)) return;
   if (!(s->bandwidth > 0.0) || !std::isfinite(s->bandwidth)) {
     throw NumericalError(fmt::format("Monte Carlo: the {} has sigma = {} but its coloring filter "
@@ -133,8 +133,8 @@ MonteCarloResult SimulateSaturatedLoop(const lti::TransferFunction& plant,
                          "horizon > 0, burn-in >= 0)",
                          "use the defaults of MonteCarloOptions");
   }
-  CheckSignal(reference, "reference");
-  CheckSignal(disturbance, "disturbance");
+  CheckNoiseBandwidth(reference, "reference");
+  CheckNoiseBandwidth(disturbance, "disturbance");
 
   const lti::StateSpace p = lti::ToStateSpace(plant);
   const lti::StateSpace c = lti::ToStateSpace(controller);

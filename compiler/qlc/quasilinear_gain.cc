@@ -7,6 +7,7 @@
 
 #include <fmt/format.h>
 
+#include "compiler/lti/non_finite.h"
 #include "compiler/lti/numerical_error.h"
 #include "compiler/qlc/coupled_gain_nlp.h"
 #include "compiler/qlc/gain_equations.h"
@@ -15,8 +16,6 @@
 
 namespace qlcc::qlc {
 namespace {
-
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 void CheckSaturation(const Saturation& s) {
   if (!std::isfinite(s.min) || !std::isfinite(s.max) || !(s.min < 0.0) || !(s.max > 0.0)) {

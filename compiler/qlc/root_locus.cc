@@ -7,14 +7,13 @@
 
 #include <fmt/format.h>
 
+#include "compiler/lti/non_finite.h"
 #include "compiler/lti/numerical_error.h"
 #include "compiler/qlc/loop_stability.h"
 #include "compiler/qlc/scalar_root.h"
 
 namespace qlcc::qlc {
 namespace {
-
-constexpr double kInf = std::numeric_limits<double>::infinity();
 
 double Alpha(const Saturation& sat) { return std::min(-sat.min, sat.max); }
 

@@ -6,12 +6,12 @@
 
 #include <fmt/format.h>
 
+#include "compiler/lti/non_finite.h"
 #include "compiler/lti/numerical_error.h"
 
 namespace qlcc::qlc {
 
 namespace {
-constexpr double kInf = std::numeric_limits<double>::infinity();
 // x + 0.0 turns -0 into +0 (P0 = 0 gives 0 * lo = -0), so that bounds print as 0.
 double NoNegativeZero(double x) { return x + 0.0; }
 }  // namespace

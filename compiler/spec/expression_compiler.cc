@@ -12,8 +12,6 @@
 namespace qlcc {
 namespace {
 
-std::string Print(const GiNaC::ex& e) { return FormatExpression(e); }
-
 using Op = CompiledExpression::Op;
 
 struct Emitter {
@@ -27,7 +25,7 @@ void Emitter::Emit(const GiNaC::ex& e, const GiNaC::exmap& index_of, int depth) 
   if (GiNaC::is_a<GiNaC::numeric>(e) || GiNaC::is_a<GiNaC::constant>(e)) {
     const GiNaC::ex value = e.evalf();
     if (!GiNaC::is_a<GiNaC::numeric>(value) || !GiNaC::ex_to<GiNaC::numeric>(value).is_real())
-      throw NumericalError(fmt::format("the number {} is not real", Print(e)),
+      throw NumericalError(fmt::format("the number {} is not real", FormatExpression(e)),
                            "write the model in real arithmetic (the literal I is the imaginary unit)");
     program_.push_back({Op::kConstant, 0, GiNaC::ex_to<GiNaC::numeric>(value).to_double()});
     return;
@@ -35,7 +33,7 @@ void Emitter::Emit(const GiNaC::ex& e, const GiNaC::exmap& index_of, int depth) 
   if (GiNaC::is_a<GiNaC::symbol>(e)) {
     auto it = index_of.find(e);
     if (it == index_of.end())
-      throw NumericalError(fmt::format("the symbol {} has no value", Print(e)),
+      throw NumericalError(fmt::format("the symbol {} has no value", FormatExpression(e)),
                            "declare it as a state, the input or a parameter");
     program_.push_back({Op::kVariable, GiNaC::ex_to<GiNaC::numeric>(it->second).to_int(), 0.0});
     return;
@@ -81,11 +79,10 @@ void Emitter::Emit(const GiNaC::ex& e, const GiNaC::exmap& index_of, int depth) 
       return;
     }
   }
-  throw NumericalError(fmt::format("cannot evaluate {} in real arithmetic", Print(e)),
+  throw NumericalError(fmt::format("cannot evaluate {} in real arithmetic", FormatExpression(e)),
                        "use only + - * / ^ and the functions sin cos tan asin acos atan sinh "
                        "cosh tanh asinh acosh atanh exp log sqrt abs");
 }
-
 
 }  // namespace
 

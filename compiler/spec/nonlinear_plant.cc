@@ -17,9 +17,6 @@
 namespace qlcc {
 namespace {
 
-// Deterministic text (GiNaC's own printing orders terms by run-dependent hashes).
-std::string Print(const GiNaC::ex& e) { return FormatExpression(e); }
-
 // RFC 6901 escaping of one reference token.
 std::string PointerToken(const std::string& name) {
   std::string token;
@@ -334,7 +331,7 @@ std::optional<OperatingPoint> SolveOperatingPoint(const NonlinearPlant& plant,
       AddError(diagnostics, options.pointer + "/output", "not-finite",
                fmt::format("the output is not finite at the operating point ({}): {} is not finite",
                            DescribePoint(plant, values.data()),
-                           Print(FirstNonFinite(plant.output, variables, values.data()))));
+                           FormatExpression(FirstNonFinite(plant.output, variables, values.data()))));
       return std::nullopt;
     }
     return op;
@@ -429,8 +426,8 @@ std::optional<OperatingPoint> SolveOperatingPoint(const NonlinearPlant& plant,
              fmt::format("the equation of \"{}\" is not finite at the operating point {} whatever {}: {} is not "
                          "finite",
                          plant.state_names[std::min(i, n - 1)], given_values, JoinNames(unknown_names),
-                         Print(FirstNonFinite(plant.derivatives[std::min(i, n - 1)], variables,
-                                              non_finite_point.data()))),
+                         FormatExpression(FirstNonFinite(plant.derivatives[std::min(i, n - 1)], variables,
+                                                         non_finite_point.data()))),
              "a division by zero: choose another operating point or reformulate the equation");
     return std::nullopt;
   }
@@ -476,7 +473,7 @@ LinearizationResult LinearizeNonlinearPlant(const NonlinearPlantSpec& spec, cons
   // evaluated from the substituted form.
   const auto partial = [&](const GiNaC::ex& numeric, const GiNaC::ex& symbolic, const GiNaC::ex& by,
                            const std::string& pointer, const std::string& of, std::string* text) -> double {
-    *text = Print(symbolic.diff(GiNaC::ex_to<GiNaC::symbol>(by)));
+    *text = FormatExpression(symbolic.diff(GiNaC::ex_to<GiNaC::symbol>(by)));
     const GiNaC::ex derivative = numeric.diff(GiNaC::ex_to<GiNaC::symbol>(by));
     double value = 0.0;
     try {
@@ -489,7 +486,7 @@ LinearizationResult LinearizeNonlinearPlant(const NonlinearPlantSpec& spec, cons
       AddError(diagnostics, pointer, "not-finite",
                fmt::format("d({})/d{} = {} is not finite at the operating point ({}): {} is not finite", of,
                            GiNaC::ex_to<GiNaC::symbol>(by).get_name(), *text, DescribePoint(*plant, values.data()),
-                           Print(FirstNonFinite(derivative, variables, values.data()))),
+                           FormatExpression(FirstNonFinite(derivative, variables, values.data()))),
                "the model is not differentiable there: choose another operating point");
     return value;
   };
@@ -548,8 +545,8 @@ NonlinearEquations CompileEquations(const NonlinearPlant& plant) {
   for (const GiNaC::ex& f : plant.derivatives) e.derivatives.push_back(CompileExpression(f, variables));
   e.output = CompileExpression(plant.output, variables);
   e.output_depends_on_input = plant.output.has(plant.input);
-  for (const GiNaC::ex& f : plant.derivatives_symbolic) e.derivatives_text.push_back(Print(f));
-  e.output_text = Print(plant.output_symbolic);
+  for (const GiNaC::ex& f : plant.derivatives_symbolic) e.derivatives_text.push_back(FormatExpression(f));
+  e.output_text = FormatExpression(plant.output_symbolic);
   return e;
 }
 

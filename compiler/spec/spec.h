@@ -105,6 +105,7 @@ struct ControllerSpec {
 };
 
 enum class Numeric { kFloat32, kFloat64, kQ15, kQ31 };
+inline bool IsFixedPoint(Numeric n) { return n == Numeric::kQ15 || n == Numeric::kQ31; }
 
 struct ImplementationSpec {
   double sample_time_s = 0.0;

@@ -35,8 +35,10 @@ LoopTrajectory SimulateSampledLoop(PlantSimulator& plant,
   const double r = tr.y0 + scenario.reference_step;
   ControllerState state = InitControllerState(controller, tr.y0);
 
-  tr.t.reserve(samples);
+  for (std::vector<double>* at_samples : {&tr.t, &tr.r, &tr.y, &tr.u, &tr.v}) at_samples->reserve(samples);
   tr.t_fine.reserve(samples * sub + 1);
+  tr.y_fine.reserve(samples * sub + 1);
+  tr.d_fine.reserve(samples * sub);
   tr.t_fine.push_back(0.0);
   tr.y_fine.push_back(tr.y0);
   for (long k = 0; k < samples; ++k) {

@@ -27,7 +27,9 @@ LinearPlantSimulator::LinearPlantSimulator(const lti::StateSpace& plant) : plant
 
 void LinearPlantSimulator::Reset() { x_ = Eigen::VectorXd::Zero(plant_.order()); }
 
-double LinearPlantSimulator::Output() const { return (plant_.C * x_)(0, 0); }
+// 0.0 + the dot product: what Eigen computes for the 1 x n by n x 1 product
+// (C x)(0, 0), without allocating the 1 x 1 result.
+double LinearPlantSimulator::Output() const { return 0.0 + plant_.C.row(0).dot(x_); }
 
 const lti::DiscreteStateSpace& LinearPlantSimulator::Discretization(double dt) {
   // Exact match on dt: a run reuses the same one or two values.
@@ -40,7 +42,12 @@ const lti::DiscreteStateSpace& LinearPlantSimulator::Discretization(double dt) {
 void LinearPlantSimulator::Advance(double input, double dt) {
   assert(dt > 0.0);
   const lti::DiscreteStateSpace& d = Discretization(dt);
-  x_ = d.A * x_ + d.B.col(0) * input;
+  // The same operations as x_ = A x_ + B input, into a buffer kept between
+  // steps: the product first, then the input term, element by element.
+  next_.resize(x_.size());
+  next_.noalias() = d.A * x_;
+  next_ += d.B.col(0) * input;
+  x_.swap(next_);
 }
 
 }  // namespace qlcc::verify

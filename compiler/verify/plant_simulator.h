@@ -47,6 +47,7 @@ class LinearPlantSimulator final : public PlantSimulator {
   const lti::DiscreteStateSpace& Discretization(double dt);
   lti::StateSpace plant_;
   Eigen::VectorXd x_;
+  Eigen::VectorXd next_;  // scratch of Advance: a step allocates nothing
   std::vector<std::pair<double, lti::DiscreteStateSpace>> cache_;  // (dt, ZOH)
 };
 

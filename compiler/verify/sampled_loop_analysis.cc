@@ -10,14 +10,12 @@
 
 #include "compiler/lti/dense_decompositions.h"
 #include "compiler/lti/discretize.h"
+#include "compiler/lti/non_finite.h"
 #include "compiler/lti/numerical_error.h"
 
 namespace qlcc::verify {
 
 namespace {
-
-constexpr double kInf = std::numeric_limits<double>::infinity();
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 // The two discrete blocks of the loop, built once per analysis.
 struct DiscreteLoop {

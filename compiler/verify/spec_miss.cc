@@ -3,10 +3,11 @@
 #include <cmath>
 #include <limits>
 
+#include "compiler/lti/non_finite.h"
+
 namespace qlcc::verify {
 
 namespace {
-constexpr double kInf = std::numeric_limits<double>::infinity();
 
 double CheckMiss(const SpecCheck& c) {
   if (c.pass) return 0.0;

@@ -5,11 +5,11 @@
 #include <cmath>
 #include <limits>
 
+#include "compiler/lti/non_finite.h"
+
 namespace qlcc::verify {
 
 namespace {
-
-constexpr double kInf = std::numeric_limits<double>::infinity();
 
 // First time yn reaches `level` (from below, yn starting under it): linear
 // interpolation between the bracketing samples.

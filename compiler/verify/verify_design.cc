@@ -7,11 +7,11 @@
 
 #include <fmt/format.h>
 
+#include "compiler/lti/non_finite.h"
+
 namespace qlcc::verify {
 
 namespace {
-
-constexpr double kInf = std::numeric_limits<double>::infinity();
 
 SpecCheck Check(Metric metric, double value, double limit) {
   SpecCheck c;

@@ -26,7 +26,13 @@ foreach(case_file IN LISTS adversarial_cases)
             --work ${CMAKE_CURRENT_BINARY_DIR}/${case}
             --source-dir ${PROJECT_SOURCE_DIR}
             --time-scale ${QLCC_ADVERSARIAL_TIME_SCALE})
-  set_tests_properties(adversarial.${case} PROPERTIES LABELS "adversarial" TIMEOUT 600)
+  # The case's time bound is its cost: ctest starts the slow cases first.
+  file(READ ${case_file} case_json)
+  string(JSON case_seconds ERROR_VARIABLE case_has_no_bound GET "${case_json}" expect seconds)
+  if(case_has_no_bound)
+    set(case_seconds 1)
+  endif()
+  set_tests_properties(adversarial.${case} PROPERTIES LABELS "adversarial" TIMEOUT 600 COST ${case_seconds})
 endforeach()
 
 # Fail closed: SIGKILL during `qlcc compile` into an earlier good output, and

@@ -2,7 +2,8 @@
 # table of qlc-theory.md section 10, the Monte Carlo against the linear theory
 # and section 9, the maglev's critical N, step references, the S-root locus,
 # bad inputs (cases/bad-*.json) and usage.
-if(NOT TARGET qlcc)
+# Label e2e: the Release pass only (the sanitizer pass does not build them).
+if(NOT TARGET qlcc OR QLCC_SANITIZE)
   return()
 endif()
 

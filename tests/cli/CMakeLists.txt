@@ -55,8 +55,17 @@ endif()
 qlcc_require(QLCC_JSONSCHEMA_FOUND python3-jsonschema "python3 with jsonschema (/usr/bin/python3)")
 add_test(NAME spec_schema
   COMMAND ${QLCC_DEBIAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/spec_schema_test.py ${PROJECT_SOURCE_DIR})
+# 300 mutated specs in Release; 60 in the sanitizer build, where each qlcc
+# process starts ten times slower and the fuzzer covers the same ground.
+if(QLCC_SANITIZE)
+  set(check_mutation_count 60)
+else()
+  set(check_mutation_count 300)
+endif()
 add_test(NAME check_mutations
   COMMAND ${QLCC_DEBIAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_mutations_test.py
-          ${PROJECT_SOURCE_DIR} $<TARGET_FILE:qlcc> 300)
+          ${PROJECT_SOURCE_DIR} $<TARGET_FILE:qlcc> ${check_mutation_count})
 set_tests_properties(spec_schema PROPERTIES LABELS e2e)
-set_tests_properties(check_mutations PROPERTIES LABELS adversarial)
+# COST: ctest starts the longest tests first, so that none of them is left
+# running alone at the end of a parallel run.
+set_tests_properties(check_mutations PROPERTIES LABELS adversarial COST 300)

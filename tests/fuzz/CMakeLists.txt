@@ -29,6 +29,8 @@ add_test(NAME fuzz_regressions.golden_bad
 add_test(NAME fuzz_regressions.examples
   COMMAND fuzz_replay_corpus --max-seconds ${replay_bound} --suffix .json ${PROJECT_SOURCE_DIR}/examples)
 set_tests_properties(fuzz_regressions.found fuzz_regressions.golden_bad PROPERTIES LABELS "fuzz" TIMEOUT 900)
+# The longest test of the sanitizer pass: started first (ctest's COST).
+set_tests_properties(fuzz_regressions.found PROPERTIES COST 100)
 # The examples are seeds, not regressions: each is a whole compile (the tf
 # designs take seconds), so the sanitizer pass leaves them to the Release one.
 set_tests_properties(fuzz_regressions.examples PROPERTIES LABELS "e2e" TIMEOUT 900)

@@ -3,6 +3,10 @@
 # XML and rendered to PNG by rsvg-convert (librsvg2-bin), and byte-identical
 # output across two processes. The sample report is the compile of
 # tests/unit/report/sample_report.h, written by report_sample_writer.
+# Label e2e: the Release pass only (the sanitizer pass does not build them).
+if(QLCC_SANITIZE)
+  return()
+endif()
 find_program(QLCC_SYSTEM_PYTHON python3 PATHS /usr/bin NO_DEFAULT_PATH)
 qlcc_require(QLCC_SYSTEM_PYTHON python3-jsonschema "/usr/bin/python3 (with python3-jsonschema)")
 find_program(QLCC_RSVG_CONVERT rsvg-convert)

@@ -16,14 +16,10 @@
 #include "compiler/qlc/adjoint_bandwidth.h"
 #include "compiler/spec/parse_spec.h"
 #include "compiler/spec/problem.h"
+#include "tests/unit/transfer_function_literal.h"
 
 namespace qlcc::design {
 namespace {
-
-lti::TransferFunction Tf(std::vector<double> num, std::vector<double> den) {
-  return lti::MakeTransferFunction(Eigen::Map<Eigen::VectorXd>(num.data(), num.size()),
-                                   Eigen::Map<Eigen::VectorXd>(den.data(), den.size()));
-}
 
 // Seed chapter 5, example 1 (E5.1): G_P = 1/(s^2 + 0.4 s + 1), OS <= 5 %,
 // ts <= 1 s, e_ss <= 1 %, unit steps of both signs. The controller structure

@@ -12,16 +12,12 @@
 #include "compiler/lti/numerical_error.h"
 #include "compiler/lti/state_space.h"
 #include "compiler/lti/transfer_function.h"
+#include "tests/unit/transfer_function_literal.h"
 
 namespace qlcc::design {
 namespace {
 
 using Complex = std::complex<double>;
-
-lti::TransferFunction Tf(std::vector<double> num, std::vector<double> den) {
-  return lti::MakeTransferFunction(Eigen::Map<Eigen::VectorXd>(num.data(), num.size()),
-                                   Eigen::Map<Eigen::VectorXd>(den.data(), den.size()));
-}
 
 Complex EvaluateZ(const lti::DiscreteStateSpace& d, Complex z) {
   const int n = d.order();

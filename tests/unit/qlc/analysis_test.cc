@@ -4,15 +4,10 @@
 
 #include <gtest/gtest.h>
 
+#include "tests/unit/transfer_function_literal.h"
+
 namespace qlcc::qlc {
 namespace {
-
-lti::TransferFunction Tf(std::initializer_list<double> num, std::initializer_list<double> den) {
-  lti::TransferFunction g;
-  g.num = Eigen::Map<const Eigen::VectorXd>(num.begin(), num.size());
-  g.den = Eigen::Map<const Eigen::VectorXd>(den.begin(), den.size());
-  return g;
-}
 
 TEST(Analysis, SeedLoopJsonRoundTrips) {
   Saturation sat;

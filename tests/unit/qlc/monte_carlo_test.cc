@@ -19,7 +19,7 @@ using lti::TransferFunction;
 
 // The seed's loop (qlc-theory.md sections 9 and 10).
 TransferFunction SeedPlant() { return MakeTransferFunction(Polynomial{{10.0}}, Polynomial{{1.0, 10.0, 0.0}}); }
-TransferFunction SeedController() { return lti::Constant(5.0); }
+TransferFunction SeedProportionalController() { return lti::Constant(5.0); }
 
 // Linear theory (qlc-theory.md section 2 with N = 1):
 // sigma_u = sigma_r ||F G_C / (1 + G_C G_P)||_2, sigma_e = sigma_r ||F / (1 + G_C G_P)||_2.
@@ -65,8 +65,8 @@ void ExpectAgreesWithLinearTheory(const TransferFunction& p, const TransferFunct
 
 TEST(MonteCarloTest, SeedLoopFarFromSaturationMatchesLinearH2Norms) {
   // sigma_u = 0.711 (qlc-theory.md section 9: "0.706 simulated vs 0.711 predicted").
-  EXPECT_NEAR(LinearSigmaU(SeedPlant(), SeedController(), 1.0), 0.711, 0.001);
-  ExpectAgreesWithLinearTheory(SeedPlant(), SeedController());
+  EXPECT_NEAR(LinearSigmaU(SeedPlant(), SeedProportionalController(), 1.0), 0.711, 0.001);
+  ExpectAgreesWithLinearTheory(SeedPlant(), SeedProportionalController());
 }
 
 TEST(MonteCarloTest, DynamicControllerWithFeedthroughMatchesLinearH2Norms) {
@@ -88,7 +88,7 @@ TEST(MonteCarloTest, SeedLoopSaturatedReproducesMeasuredFigures) {
   // 10000 time constants, asserted below 5 %); the assertion that matters is
   // the distance from the prediction (sigma_u > 1.3).
   MonteCarloOptions o = TestOptions(10000.0);
-  const MonteCarloResult mc = SimulateSaturatedLoop(SeedPlant(), SeedController(), {-1.0, 1.0},
+  const MonteCarloResult mc = SimulateSaturatedLoop(SeedPlant(), SeedProportionalController(), {-1.0, 1.0},
                                                     RandomSignal{1.0, 0.0, 1.0}, std::nullopt, o);
   EXPECT_NEAR(mc.sigma_u.mean, 1.55, 0.155);
   EXPECT_NEAR(mc.N_effective, 0.76, 0.05);
@@ -109,8 +109,10 @@ TEST(MonteCarloTest, SameSeedGivesIdenticalNumbersOtherSeedDoesNot) {
   o.horizon_time_constants = 200.0;
   o.step_fraction = 0.1;
   const RandomSignal r{1.0, 0.0, 1.0};
-  const MonteCarloResult a = SimulateSaturatedLoop(SeedPlant(), SeedController(), {-1, 1}, r, std::nullopt, o);
-  const MonteCarloResult b = SimulateSaturatedLoop(SeedPlant(), SeedController(), {-1, 1}, r, std::nullopt, o);
+  const MonteCarloResult a =
+      SimulateSaturatedLoop(SeedPlant(), SeedProportionalController(), {-1, 1}, r, std::nullopt, o);
+  const MonteCarloResult b =
+      SimulateSaturatedLoop(SeedPlant(), SeedProportionalController(), {-1, 1}, r, std::nullopt, o);
   EXPECT_EQ(a.sigma_u.mean, b.sigma_u.mean);
   EXPECT_EQ(a.sigma_u.half_width_95, b.sigma_u.half_width_95);
   EXPECT_EQ(a.mu_u.mean, b.mu_u.mean);
@@ -119,7 +121,8 @@ TEST(MonteCarloTest, SameSeedGivesIdenticalNumbersOtherSeedDoesNot) {
   EXPECT_EQ(a.u_histogram_counts, b.u_histogram_counts);
   EXPECT_EQ(a.seed, o.seed);
   o.seed += 1;
-  const MonteCarloResult c = SimulateSaturatedLoop(SeedPlant(), SeedController(), {-1, 1}, r, std::nullopt, o);
+  const MonteCarloResult c =
+      SimulateSaturatedLoop(SeedPlant(), SeedProportionalController(), {-1, 1}, r, std::nullopt, o);
   EXPECT_NE(a.sigma_u.mean, c.sigma_u.mean);
 }
 
@@ -142,7 +145,7 @@ TEST(MonteCarloTest, ConstantDisturbanceOnIntegratingPlantIsRejected) {
   // u = 5 e, mu_e = -mu_d / 5.
   const double mu_d = 0.2;
   const MonteCarloResult mc =
-      SimulateSaturatedLoop(SeedPlant(), SeedController(), {-100.0, 100.0}, RandomSignal{1.0, 0.0, 1.0},
+      SimulateSaturatedLoop(SeedPlant(), SeedProportionalController(), {-100.0, 100.0}, RandomSignal{1.0, 0.0, 1.0},
                             RandomSignal{0.0, mu_d, 2.0}, TestOptions());
   EXPECT_NEAR(mc.mu_u.mean, -mu_d, 3.0 * mc.mu_u.half_width_95 + 1e-9);
   EXPECT_NEAR(mc.mu_e.mean, -mu_d / 5.0, 3.0 * mc.mu_e.half_width_95 + 1e-9);
@@ -153,7 +156,7 @@ TEST(MonteCarloTest, AsymmetricSaturationGivesNegativeMeanEffort) {
   // N = 0.309): the lower limit is the tighter, so u is pushed below zero on
   // average. With the integrating plant the mean of v = sat(u) must vanish,
   // which forces E[u] < 0; and u = 5 e makes mu_e = mu_u / 5 sample by sample.
-  const MonteCarloResult mc = SimulateSaturatedLoop(SeedPlant(), SeedController(), {-0.5, 1.5},
+  const MonteCarloResult mc = SimulateSaturatedLoop(SeedPlant(), SeedProportionalController(), {-0.5, 1.5},
                                                     RandomSignal{1.0, 0.0, 1.0}, std::nullopt, TestOptions());
   EXPECT_LT(mc.mu_u.mean + mc.mu_u.half_width_95, 0.0);
   EXPECT_NEAR(mc.mu_e.mean, mc.mu_u.mean / 5.0, 1e-9);

@@ -11,16 +11,10 @@
 
 #include "compiler/lti/numerical_error.h"
 #include "compiler/qlc/stochastic_linearization.h"
+#include "tests/unit/transfer_function_literal.h"
 
 namespace qlcc::qlc {
 namespace {
-
-lti::TransferFunction Tf(std::initializer_list<double> num, std::initializer_list<double> den) {
-  lti::TransferFunction g;
-  g.num = Eigen::Map<const Eigen::VectorXd>(num.begin(), num.size());
-  g.den = Eigen::Map<const Eigen::VectorXd>(den.begin(), den.size());
-  return g;
-}
 
 const lti::TransferFunction kSeedPlant = Tf({10.0}, {1.0, 10.0, 0.0});  // 10/(s(s+10))
 const lti::TransferFunction kSeedController = Tf({5.0}, {1.0});

@@ -5,13 +5,12 @@
 
 #include <gtest/gtest.h>
 
+#include "compiler/lti/non_finite.h"
 #include "compiler/lti/numerical_error.h"
 #include "compiler/lti/polynomial.h"
 
 namespace qlcc::qlc {
 namespace {
-
-constexpr double kInf = std::numeric_limits<double>::infinity();
 
 lti::DcGain Dc(std::initializer_list<double> num, std::initializer_list<double> den) {
   lti::Polynomial n(static_cast<Eigen::Index>(num.size())), d(static_cast<Eigen::Index>(den.size()));

@@ -24,7 +24,7 @@ namespace qlcc {
 namespace {
 
 // The seed's maglev (qlc-theory.md section 8): kL = L0 h0 = 2.7636 * 0.02.
-NonlinearPlantSpec Maglev() {
+NonlinearPlantSpec MaglevEquations() {
   NonlinearPlantSpec spec;
   spec.states = {"h", "w", "i"};
   spec.input = "v";
@@ -93,7 +93,7 @@ TEST(CompiledExpression, DivisionByZeroIsNotFiniteAndUnknownSymbolThrows) {
 }
 
 TEST(NonlinearPlant, MaglevOperatingPointAndLinearization) {
-  const LinearizationResult result = LinearizeNonlinearPlant(Maglev());
+  const LinearizationResult result = LinearizeNonlinearPlant(MaglevEquations());
   ASSERT_TRUE(result.linearization.has_value()) << Messages(result.diagnostics);
   const Linearization& lin = *result.linearization;
   // Equilibrium: w = 0, kL i^2 / (m h^2) = g -> i = h sqrt(g m / kL) = 0.02 A
@@ -153,7 +153,7 @@ TEST(NonlinearPlant, MaglevOperatingPointAndLinearization) {
 }
 
 TEST(NonlinearPlant, ToJsonNamesTheOperatingPointAndJacobians) {
-  const LinearizationResult result = LinearizeNonlinearPlant(Maglev());
+  const LinearizationResult result = LinearizeNonlinearPlant(MaglevEquations());
   ASSERT_TRUE(result.linearization.has_value());
   const nlohmann::json j = ToJson(*result.linearization);
   EXPECT_EQ(j["operating_point"]["values"]["h"].get<double>(), 0.02);
@@ -165,7 +165,7 @@ TEST(NonlinearPlant, ToJsonNamesTheOperatingPointAndJacobians) {
 }
 
 TEST(NonlinearPlant, OutputScaleScalesOnlyTheOutput) {
-  NonlinearPlantSpec spec = Maglev();
+  NonlinearPlantSpec spec = MaglevEquations();
   spec.output_scale = 1000.0;
   const LinearizationResult result = LinearizeNonlinearPlant(spec);
   ASSERT_TRUE(result.linearization.has_value());
@@ -176,7 +176,7 @@ TEST(NonlinearPlant, OutputScaleScalesOnlyTheOutput) {
 
 TEST(NonlinearPlant, GivenInputSolvesTheStates) {
   // Give v = 1.2 instead of h: i = v / R, then h = i sqrt(kL / (g m)).
-  NonlinearPlantSpec spec = Maglev();
+  NonlinearPlantSpec spec = MaglevEquations();
   spec.operating_point = {{"v", 1.2}};
   const LinearizationResult result = LinearizeNonlinearPlant(spec);
   ASSERT_TRUE(result.linearization.has_value()) << Messages(result.diagnostics);
@@ -232,7 +232,7 @@ Diagnostics Check(const NonlinearPlantSpec& spec) {
 }
 
 TEST(NonlinearPlantDiagnostics, UnknownSymbolWithColumn) {
-  NonlinearPlantSpec spec = Maglev();
+  NonlinearPlantSpec spec = MaglevEquations();
   spec.parameters.pop_back();  // no g
   const Diagnostics ds = Check(spec);
   const Diagnostic* d = Find(ds, "unknown-symbol");
@@ -254,7 +254,7 @@ TEST(NonlinearPlantDiagnostics, SyntaxErrorsWithColumn) {
            {"g - 1.2.3*i", "column 5"},             // malformed number
            {"g - foo(i)", "column 5"},              // unknown function
        }) {
-    NonlinearPlantSpec spec = Maglev();
+    NonlinearPlantSpec spec = MaglevEquations();
     spec.equations[1] = c.text;
     const Diagnostics ds = Check(spec);
     ASSERT_EQ(ds.items().size(), 1u) << Messages(ds);
@@ -264,7 +264,7 @@ TEST(NonlinearPlantDiagnostics, SyntaxErrorsWithColumn) {
 }
 
 TEST(NonlinearPlantDiagnostics, MissingEquationAndCount) {
-  NonlinearPlantSpec spec = Maglev();
+  NonlinearPlantSpec spec = MaglevEquations();
   spec.equations[2] = "";
   const Diagnostics ds = Check(spec);
   ASSERT_NE(Find(ds, "missing-equation"), nullptr);
@@ -275,7 +275,7 @@ TEST(NonlinearPlantDiagnostics, MissingEquationAndCount) {
 }
 
 TEST(NonlinearPlantDiagnostics, EquationArrayPointers) {
-  NonlinearPlantSpec spec = Maglev();
+  NonlinearPlantSpec spec = MaglevEquations();
   spec.equations[2] = "(v - R*i)/L +";
   spec.equations_keyed_by_state = false;
   const LinearizationResult result = LinearizeNonlinearPlant(spec);
@@ -284,7 +284,7 @@ TEST(NonlinearPlantDiagnostics, EquationArrayPointers) {
 }
 
 TEST(NonlinearPlantDiagnostics, NotFiniteAtTheOperatingPoint) {
-  NonlinearPlantSpec spec = Maglev();
+  NonlinearPlantSpec spec = MaglevEquations();
   spec.operating_point = {{"h", 0.0}};  // (i/h)^2 divides by zero whatever i
   const Diagnostics ds = Check(spec);
   const Diagnostic* d = Find(ds, "not-finite");
@@ -310,7 +310,7 @@ TEST(NonlinearPlantDiagnostics, JacobianNotFinite) {
 
 TEST(NonlinearPlantDiagnostics, NoEquilibrium) {
   // w' = g + i^2 > 0 for every real i.
-  NonlinearPlantSpec spec = Maglev();
+  NonlinearPlantSpec spec = MaglevEquations();
   spec.equations[1] = "g + kL*(i/h)^2/m";
   const Diagnostics ds = Check(spec);
   const Diagnostic* d = Find(ds, "no-equilibrium");
@@ -335,7 +335,7 @@ TEST(NonlinearPlantDiagnostics, SingularJacobian) {
 }
 
 TEST(NonlinearPlantDiagnostics, OperatingPointCountAndNames) {
-  NonlinearPlantSpec spec = Maglev();
+  NonlinearPlantSpec spec = MaglevEquations();
   spec.operating_point = {{"h", 0.02}, {"v", 1.2}};
   EXPECT_NE(Find(Check(spec), "operating-point-count"), nullptr);
   spec.operating_point = {};
@@ -348,13 +348,13 @@ TEST(NonlinearPlantDiagnostics, OperatingPointCountAndNames) {
 }
 
 TEST(NonlinearPlantDiagnostics, NamesAndOutput) {
-  NonlinearPlantSpec spec = Maglev();
+  NonlinearPlantSpec spec = MaglevEquations();
   spec.parameters.push_back({"h", 1.0});
   EXPECT_NE(Find(Check(spec), "duplicate-name"), nullptr);
-  spec = Maglev();
+  spec = MaglevEquations();
   spec.states[1] = "Pi";
   EXPECT_NE(Find(Check(spec), "bad-name"), nullptr);
-  spec = Maglev();
+  spec = MaglevEquations();
   spec.output = "g*2";
   const Diagnostics ds = Check(spec);
   const Diagnostic* d = Find(ds, "output-constant");

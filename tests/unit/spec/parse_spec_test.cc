@@ -9,7 +9,7 @@ namespace {
 using nlohmann::ordered_json;
 
 // The spec of the brief (dsl-spec/README.md), as a document to mutate.
-ordered_json Maglev() {
+ordered_json MaglevDocument() {
   return ordered_json::parse(R"({
     "qlcc": 1,
     "name": "maglev",
@@ -36,7 +36,7 @@ std::vector<std::pair<std::string, std::string>> Errors(const ParseResult& r) {
 using Errs = std::vector<std::pair<std::string, std::string>>;
 
 TEST(ParseSpec, ReadsTheMaglevSpec) {
-  ParseResult r = Parse(Maglev());
+  ParseResult r = Parse(MaglevDocument());
   ASSERT_TRUE(r.spec.has_value()) << Render("maglev.json", r.diagnostics);
   EXPECT_TRUE(r.diagnostics.items().empty());
   const Spec& s = *r.spec;
@@ -64,7 +64,7 @@ TEST(ParseSpec, ReadsTheMaglevSpec) {
 }
 
 TEST(ParseSpec, CollectsEveryErrorOfTheSpec) {
-  ordered_json j = Maglev();
+  ordered_json j = MaglevDocument();
   j["actuator"]["saturation"]["min"] = 20;         // min >= max
   j["specs"]["settling_time_s"] = -1;               // not positive
   j["implementation"]["prefix"] = "int";            // a C keyword
@@ -76,7 +76,7 @@ TEST(ParseSpec, CollectsEveryErrorOfTheSpec) {
 }
 
 TEST(ParseSpec, UnknownKeysGetADidYouMeanHint) {
-  ordered_json j = Maglev();
+  ordered_json j = MaglevDocument();
   j["specs"].erase("overshoot_pct");
   j["specs"]["overshot_pct"] = 5;
   j["colour"] = "red";
@@ -87,14 +87,14 @@ TEST(ParseSpec, UnknownKeysGetADidYouMeanHint) {
 }
 
 TEST(ParseSpec, RejectsWrongTypesMissingFieldsAndNonFiniteNumbers) {
-  ordered_json j = Maglev();
+  ordered_json j = MaglevDocument();
   j["reference"]["step"]["max"] = "0.001";
   j["implementation"].erase("sample_time_s");
   ParseResult r = Parse(j);
   EXPECT_EQ(Errors(r), (Errs{{"/reference/step/max", "type"},
                              {"/implementation", "missing-field"}}));
   // strtod reads 1e999 as infinity; the spec must not accept it, and says where.
-  std::string text = Maglev().dump();
+  std::string text = MaglevDocument().dump();
   text.replace(text.find("-980"), 4, "1e999");
   ParseResult inf = ParseSpec(text);
   EXPECT_EQ(Errors(inf), (Errs{{"/plant/tf/den/2", "non-finite"}}));
@@ -102,22 +102,22 @@ TEST(ParseSpec, RejectsWrongTypesMissingFieldsAndNonFiniteNumbers) {
 }
 
 TEST(ParseSpec, RejectsBadTransferFunctions) {
-  ordered_json improper = Maglev();
+  ordered_json improper = MaglevDocument();
   improper["plant"]["tf"] = {{"num", {1, 2, 3}}, {"den", {1, 2}}};
   EXPECT_EQ(Errors(Parse(improper)), (Errs{{"/plant/tf/num", "improper"}}));
-  ordered_json leading = Maglev();
+  ordered_json leading = MaglevDocument();
   leading["plant"]["tf"]["den"] = {0, 1, 2};
   EXPECT_EQ(Errors(Parse(leading)), (Errs{{"/plant/tf/den/0", "leading-zero"}}));
-  ordered_json zero = Maglev();
+  ordered_json zero = MaglevDocument();
   zero["plant"]["tf"]["den"] = {0};
   EXPECT_EQ(Errors(Parse(zero)), (Errs{{"/plant/tf/den", "zero-polynomial"}}));
-  ordered_json empty = Maglev();
+  ordered_json empty = MaglevDocument();
   empty["plant"]["tf"]["num"] = ordered_json::array();
   EXPECT_EQ(Errors(Parse(empty)), (Errs{{"/plant/tf/num", "empty"}}));
 }
 
 TEST(ParseSpec, ReadsZpkAndChecksConjugatePairs) {
-  ordered_json j = Maglev();
+  ordered_json j = MaglevDocument();
   j["plant"] = {{"zpk", {{"zeros", {-1}}, {"poles", {-2, {-1, 3}, {-1, -3}}}, {"gain", 4}}}};
   ParseResult r = Parse(j);
   ASSERT_TRUE(r.spec.has_value()) << Render("s", r.diagnostics);
@@ -137,7 +137,7 @@ TEST(ParseSpec, ReadsZpkAndChecksConjugatePairs) {
 }
 
 TEST(ParseSpec, ReadsStateSpaceAndChecksShapes) {
-  ordered_json j = Maglev();
+  ordered_json j = MaglevDocument();
   j["plant"] = {{"ss", {{"A", {{0, 1}, {-2, -3}}}, {"B", {{0}, {1}}}, {"C", {{1, 0}}}}}};
   ParseResult r = Parse(j);
   ASSERT_TRUE(r.spec.has_value()) << Render("s", r.diagnostics);
@@ -152,7 +152,7 @@ TEST(ParseSpec, ReadsStateSpaceAndChecksShapes) {
 }
 
 TEST(ParseSpec, ReadsTheStructureOfANonlinearPlant) {
-  ordered_json j = Maglev();
+  ordered_json j = MaglevDocument();
   j["plant"] = ordered_json::parse(R"({"nonlinear": {
       "states": ["h", "v", "i"], "input": "u", "output": "h",
       "parameters": {"m": 0.00564, "g": 9.8, "R": 60},
@@ -186,7 +186,7 @@ TEST(ParseSpec, ReadsTheStructureOfANonlinearPlant) {
 }
 
 TEST(ParseSpec, PlantNeedsExactlyOneForm) {
-  ordered_json j = Maglev();
+  ordered_json j = MaglevDocument();
   j["plant"]["zpk"] = {{"poles", {-1}}, {"gain", 1}};
   EXPECT_EQ(Errors(Parse(j)), (Errs{{"/plant/zpk", "exclusive"}}));
   j["plant"] = ordered_json::object();
@@ -194,7 +194,7 @@ TEST(ParseSpec, PlantNeedsExactlyOneForm) {
 }
 
 TEST(ParseSpec, SaturationMustStraddleZero) {
-  ordered_json j = Maglev();
+  ordered_json j = MaglevDocument();
   j["actuator"]["saturation"] = {{"min", 0}, {"max", 12}};
   EXPECT_EQ(Errors(Parse(j)), (Errs{{"/actuator/saturation/min", "range"}}));
   j["actuator"]["saturation"] = {{"min", -3}, {"max", -1}};
@@ -202,7 +202,7 @@ TEST(ParseSpec, SaturationMustStraddleZero) {
 }
 
 TEST(ParseSpec, ReferenceForms) {
-  ordered_json j = Maglev();
+  ordered_json j = MaglevDocument();
   j["reference"] = {{"step", {{"max", 2}, {"min", -1}}}};
   ParseResult step = Parse(j);
   ASSERT_TRUE(step.spec.has_value());
@@ -219,7 +219,7 @@ TEST(ParseSpec, ReferenceForms) {
 }
 
 TEST(ParseSpec, NoReferenceNeedsADisturbance) {
-  ordered_json j = Maglev();
+  ordered_json j = MaglevDocument();
   j.erase("reference");
   EXPECT_EQ(Errors(Parse(j)), (Errs{{"", "missing-field"}}));
   j["disturbance"] = {{"random", {{"sigma", 1}, {"bandwidth", 2}, {"mean", 0.5}}}};
@@ -230,7 +230,7 @@ TEST(ParseSpec, NoReferenceNeedsADisturbance) {
 }
 
 TEST(ParseSpec, ControllerArchitectures) {
-  ordered_json j = Maglev();
+  ordered_json j = MaglevDocument();
   j["controller"] = {{"architecture", "tf"}, {"tf", {{"num", {22, 200}}, {"den", {0.1, 1}}}}};
   ParseResult tf = Parse(j);
   ASSERT_TRUE(tf.spec.has_value()) << Render("s", tf.diagnostics);
@@ -253,7 +253,7 @@ TEST(ParseSpec, ControllerArchitectures) {
 }
 
 TEST(ParseSpec, ImplementationChecks) {
-  ordered_json j = Maglev();
+  ordered_json j = MaglevDocument();
   j["implementation"] = {{"sample_time_s", 0}, {"numeric", "q32"}, {"prefix", "_x"},
                          {"y_range", {1, -1}}, {"force", "yes"}};
   EXPECT_EQ(Errors(Parse(j)), (Errs{{"/implementation/sample_time_s", "range"},
@@ -268,7 +268,7 @@ TEST(ParseSpec, ImplementationChecks) {
 }
 
 TEST(ParseSpec, NameAndVersion) {
-  ordered_json j = Maglev();
+  ordered_json j = MaglevDocument();
   j["name"] = "../maglev";
   j["qlcc"] = 2;
   EXPECT_EQ(Errors(Parse(j)), (Errs{{"/qlcc", "version"}, {"/name", "name"}}));
