@@ -1,6 +1,8 @@
 // The qlcc command: dispatch to a subcommand (command.h), and the outer
 // guard that turns any escaped failure into a message and an exit code
 // instead of a crash.
+#include <malloc.h>
+
 #include <exception>
 #include <iostream>
 #include <string>
@@ -91,11 +93,22 @@ int Dispatch(const std::vector<std::string>& args, CommandIo& io) {
   return command->run(rest, io);
 }
 
+// A verification run allocates its trajectories (several MB for a fast
+// sample rate) and frees them; by default glibc returns such blocks to the
+// kernel at once and the next run faults the pages in again, which was most
+// of a compile's system time. Blocks up to 256 MiB come from the heap
+// instead, and up to 1 GiB of free heap is kept for reuse.
+void KeepFreedMemoryForReuse() {
+  mallopt(M_MMAP_THRESHOLD, 256 << 20);
+  mallopt(M_TRIM_THRESHOLD, 1 << 30);
+}
+
 }  // namespace
 }  // namespace qlcc::cli
 
 int main(int argc, char** argv) {
   using namespace qlcc::cli;
+  KeepFreedMemoryForReuse();
   std::vector<std::string> args(argv + 1, argv + argc);
   CommandIo io{std::cout, std::cerr};
   int code = kExitInternal;
