@@ -33,9 +33,9 @@ endif()
 if(QLCC_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
-  # The sanitizers' instrumentation makes GCC's -Wmaybe-uninitialized report
+  # With the sanitizers' instrumentation, GCC's -Wmaybe-uninitialized reports
   # variables that are initialized (in std::regex and std::function among
-  # others); GCC's manual warns of it. The Release build keeps the warning.
+  # others). The Release build keeps the warning.
   if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
     add_compile_options(-Wno-maybe-uninitialized)
   endif()

@@ -1,8 +1,9 @@
 # The two commands of the README: `make run` and `make test`. Each installs what
 # is missing (Debian packages), configures, builds, then runs.
 #   make run    compile the maglev example into C and a report in out/maglev
-#   make test   build and run every test with ctest, then the whole suite
-#               again under ASan+UBSan (build-asan)
+#   make test   build and run every test with ctest, then the unit,
+#               adversarial, fuzz and sanitize tests again under ASan+UBSan
+#               (build-asan, clang)
 #   make test-release / make test-sanitize  one of the two alone
 #   make bench  build and run the benchmarks (Google Benchmark, callgrind)
 #   make fuzz   run the libFuzzer target for FUZZ_SECONDS (default 600)
@@ -71,7 +72,13 @@ test-release: build
 # with the sanitizers in about half the time GCC takes (7.6 against 13.3 min
 # on the 2-core machine), and the Release build is GCC's, so both compilers'
 # warnings are seen.
+# A $(ASAN_BUILD) configured with another compiler is removed first: CMake
+# would otherwise drop the cache, and with it QLCC_SANITIZE, on the switch.
 test-sanitize: setup
+	@if [ -f $(ASAN_BUILD)/CMakeCache.txt ] && \
+	    ! grep -q '^CMAKE_CXX_COMPILER:[A-Z]*=.*clang++' $(ASAN_BUILD)/CMakeCache.txt; then \
+	  echo "qlcc: $(ASAN_BUILD) was configured with another compiler: removing it"; rm -rf $(ASAN_BUILD); \
+	fi
 	cmake -S . -B $(ASAN_BUILD) -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=RelWithDebInfo \
 	  "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -g1" "-DCMAKE_C_FLAGS_RELWITHDEBINFO=-O1 -g1" -DQLCC_SANITIZE=ON $(CMAKE_FLAGS)
 	$(SANITIZER_ENV) cmake --build $(ASAN_BUILD) -j $(JOBS)

@@ -1,9 +1,12 @@
 #pragma once
-// The subcommands of `qlcc`, one file each (check_command.cc, later
-// analyze_command.cc and compile_command.cc). A command file registers itself
+// The subcommands of `qlcc`, one file each (check_command.cc,
+// analyze_command.cc, compile_command.cc). A command file registers itself
 // at static initialization, so adding a command touches no other file:
 //
-//   namespace { const bool kRegistered = qlcc::cli::RegisterCommand({...}); }
+//   namespace { const bool kCheckRegistered = qlcc::cli::RegisterCommand({...}); }
+//
+// with a name of its own: the cli sources are compiled in unity batches, where
+// two files' anonymous namespaces are one.
 //
 // (The cli sources are compiled straight into the executable, not into a
 // static library, so the registration is never dropped by the linker.)

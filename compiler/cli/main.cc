@@ -95,9 +95,9 @@ int Dispatch(const std::vector<std::string>& args, CommandIo& io) {
 
 // A verification run allocates its trajectories (several MB for a fast
 // sample rate) and frees them; by default glibc returns such blocks to the
-// kernel at once and the next run faults the pages in again, which was most
-// of a compile's system time. Blocks up to 256 MiB come from the heap
-// instead, and up to 1 GiB of free heap is kept for reuse.
+// kernel at once and the next run faults the pages in again: those page
+// faults would be most of a compile's system time. Blocks up to 256 MiB come
+// from the heap instead, and up to 1 GiB of free heap is kept for reuse.
 void KeepFreedMemoryForReuse() {
   mallopt(M_MMAP_THRESHOLD, 256 << 20);
   mallopt(M_TRIM_THRESHOLD, 1 << 30);

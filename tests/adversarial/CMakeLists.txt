@@ -27,6 +27,7 @@ foreach(case_file IN LISTS adversarial_cases)
             --source-dir ${PROJECT_SOURCE_DIR}
             --time-scale ${QLCC_ADVERSARIAL_TIME_SCALE})
   # The case's time bound is its cost: ctest starts the slow cases first.
+  set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${case_file})
   file(READ ${case_file} case_json)
   string(JSON case_seconds ERROR_VARIABLE case_has_no_bound GET "${case_json}" expect seconds)
   if(case_has_no_bound)

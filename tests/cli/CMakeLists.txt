@@ -66,6 +66,6 @@ add_test(NAME check_mutations
   COMMAND ${QLCC_DEBIAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_mutations_test.py
           ${PROJECT_SOURCE_DIR} $<TARGET_FILE:qlcc> ${check_mutation_count})
 set_tests_properties(spec_schema PROPERTIES LABELS e2e)
-# COST: ctest starts the longest tests first, so that none of them is left
-# running alone at the end of a parallel run.
+# COST: ctest starts the tests in descending cost, so that no long test is
+# left running alone at the end of a parallel run.
 set_tests_properties(check_mutations PROPERTIES LABELS adversarial COST 300)

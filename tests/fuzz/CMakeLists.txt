@@ -29,7 +29,9 @@ add_test(NAME fuzz_regressions.golden_bad
 add_test(NAME fuzz_regressions.examples
   COMMAND fuzz_replay_corpus --max-seconds ${replay_bound} --suffix .json ${PROJECT_SOURCE_DIR}/examples)
 set_tests_properties(fuzz_regressions.found fuzz_regressions.golden_bad PROPERTIES LABELS "fuzz" TIMEOUT 900)
-# The longest test of the sanitizer pass: started first (ctest's COST).
+# One of the longest tests of the sanitizer pass: started early (ctest runs
+# the tests in descending COST; a cost set here stays fixed, ctest learns the
+# others' from earlier runs in the same build folder).
 set_tests_properties(fuzz_regressions.found PROPERTIES COST 100)
 # The examples are seeds, not regressions: each is a whole compile (the tf
 # designs take seconds), so the sanitizer pass leaves them to the Release one.
