@@ -11,7 +11,7 @@
 # Debian packages the build and the tests need. `setup` installs the missing ones.
 PACKAGES := cmake g++ clang pkg-config libeigen3-dev libfmt-dev nlohmann-json3-dev \
   coinor-libipopt-dev libgtest-dev libkainjow-mustache-dev libslicot-dev liblapack-dev \
-  libginac-dev libplplot-dev librsvg2-bin python3-jsonschema valgrind \
+  libginac-dev libplplot-dev librsvg2-bin python3-jsonschema python3-numpy python3-scipy valgrind \
   libbenchmark-dev gcc-arm-none-eabi libnewlib-arm-none-eabi qemu-system-arm \
   libclang-rt-14-dev
 

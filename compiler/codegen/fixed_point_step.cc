@@ -56,6 +56,7 @@ int64_t FixedPointStep::Step(int64_t r_raw, int64_t y_raw) {
   operands_[n + 2] = 0;
   bool sat = false;
   const int64_t u = EvalRow(fx_.u_row, operands_, &sat);
+  last_u_raw_ = u;
   const int64_t v = u < fx_.u_min_raw ? fx_.u_min_raw : (u > fx_.u_max_raw ? fx_.u_max_raw : u);
   operands_[n + 2] = v;
   for (size_t i = 0; i < n; ++i) {

@@ -33,6 +33,8 @@ class FixedPointStep {
   const std::vector<int64_t>& state() const { return x_; }
   // Stores of a state that saturated since construction (a bound was wrong).
   int state_saturations() const { return state_saturations_; }
+  // u of the last Step, raw, before the clamp to the limits.
+  int64_t last_u_raw() const { return last_u_raw_; }
 
  private:
   int64_t EvalRow(const FixedRow& row, const std::vector<int64_t>& operands, bool* saturated) const;
@@ -40,6 +42,7 @@ class FixedPointStep {
   const FixedPointRealization& fx_;
   std::vector<int64_t> x_, next_, operands_;
   int state_saturations_ = 0;
+  int64_t last_u_raw_ = 0;
 };
 
 }  // namespace qlcc::codegen

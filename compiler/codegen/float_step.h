@@ -49,6 +49,7 @@ class FloatStateSpaceStep {
     for (size_t j = 0; j < n; ++j) u += cc_[j] * x_[j];
     u += dr_ * r;
     u += dy_ * y;
+    last_u_ = u;
     const T v = u < u_min_ ? u_min_ : (u > u_max_ ? u_max_ : u);
     for (size_t i = 0; i < n; ++i) {
       T acc = T(0);
@@ -63,12 +64,15 @@ class FloatStateSpaceStep {
   }
 
   const std::vector<T>& state() const { return x_; }
+  // u of the last Step, before the clamp to the limits.
+  T last_u() const { return last_u_; }
 
  private:
   int n_;
   std::vector<T> ac_, br_, by_, bv_, cc_, init_;
   T dr_ = T(0), dy_ = T(0), u_min_, u_max_;
   std::vector<T> x_, next_;
+  T last_u_ = T(0);
 };
 
 }  // namespace qlcc::codegen

@@ -96,7 +96,7 @@ std::string CheckPrefix(const std::string& name) {
   return "";
 }
 
-CodegenResult GenerateCode(const CodegenInput& input, const CodegenOptions& options) {
+CodegenResult RealizeCode(const CodegenInput& input, const CodegenOptions& options) {
   CodegenResult result;
   Diagnostics& diags = result.diagnostics;
   const DiscreteController& c = input.controller;
@@ -177,9 +177,16 @@ CodegenResult GenerateCode(const CodegenInput& input, const CodegenOptions& opti
                 fmt::format("{} controller not emitted: {}", NumericName(numeric), result.loop->failure),
                 numeric == Numeric::kQ15 ? "try numeric \"q31\" or a floating-point type"
                                          : "try a floating-point type, or narrow the declared ranges");
-    return result;
   }
+  return result;
+}
 
+void EmitCode(const CodegenInput& input, CodegenResult& result, const CodegenOptions& options) {
+  if (result.diagnostics.HasErrors()) return;
+  const DiscreteController& c = input.controller;
+  const ImplementationSpec& impl = *input.spec.implementation;
+  const Numeric numeric = impl.numeric;
+  const SignalRanges ranges = ResolveSignalRanges(input.spec.implementation, input.spec.reference, c.limits);
   ViewModelInput vm;
   vm.controller = &c;
   vm.prefix = impl.prefix;
@@ -203,6 +210,11 @@ CodegenResult GenerateCode(const CodegenInput& input, const CodegenOptions& opti
     result.files[name] = entry.render ? RenderTemplate(entry.source, *source, result.view_model) : *source;
   }
   result.files["codegen-model.json"] = result.view_model.dump(2) + "\n";
+}
+
+CodegenResult GenerateCode(const CodegenInput& input, const CodegenOptions& options) {
+  CodegenResult result = RealizeCode(input, options);
+  EmitCode(input, result, options);
   return result;
 }
 

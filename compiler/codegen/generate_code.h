@@ -75,7 +75,14 @@ struct CodegenResult {
   std::optional<TargetSize> target_size;
 };
 
+// RealizeCode then EmitCode.
 CodegenResult GenerateCode(const CodegenInput& input, const CodegenOptions& options = {});
+// The checks and the realization in the numeric type (fixed-point formats,
+// the quantized loop's figures), no files: what verification of the shipped
+// arithmetic needs (shipped_controller.h) before anything is emitted.
+CodegenResult RealizeCode(const CodegenInput& input, const CodegenOptions& options = {});
+// The files of a realization without errors (nothing when it has errors).
+void EmitCode(const CodegenInput& input, CodegenResult& result, const CodegenOptions& options = {});
 
 // "" when `name` can be the prefix of the emitted symbols, else why not:
 // qlcc::CheckCPrefix (spec/c_identifier.h), at most 20 characters (so that

@@ -109,13 +109,6 @@ QuantizedLoopReport CheckQuantizedLoop(const ClosedLoopRunner& runner,
         "the closed loop with the quantized coefficients is unstable (spectral radius {:.9g}, "
         "{:.9g} with the float64 coefficients)",
         report.spectral_radius_quantized, report.spectral_radius_reference);
-  } else if (!(report.worst_u_deviation <= report.u_deviation_limit)) {
-    report.passed = false;
-    report.failure = fmt::format(
-        "the quantized loop's command deviates by {:.6g} from the float64 loop ('{}', sample {}), "
-        "more than {:.6g} ({:g} % of the actuator range)",
-        report.worst_u_deviation, report.worst_run, report.worst_step, report.u_deviation_limit,
-        100.0 * options.max_u_deviation_fraction);
   } else if (report.state_saturations > 0) {
     report.passed = false;
     report.failure = fmt::format(

@@ -56,7 +56,9 @@ ClosedLoopRunner MakeDiscretePlantRunner(DiscretePlant plant, std::vector<LoopSc
 std::vector<LoopScenario> DefaultLoopScenarios(const Reference& reference, int steps);
 
 struct QuantizedLoopOptions {
-  // Fail when |u - u_float64| exceeds this fraction of (u_max - u_min).
+  // The reference the deviation |u - u_float64| is stated against, as a
+  // fraction of (u_max - u_min). A figure of the report, not a pass
+  // criterion: the shipped loop is judged by its own step figures.
   double max_u_deviation_fraction = 0.05;
 };
 
@@ -79,7 +81,8 @@ struct QuantizedLoopReport {
 double ClosedLoopSpectralRadius(const DiscretePlant& plant, const DiscreteController& c);
 
 // Runs `reference` and `candidate` through the runner and compares their u;
-// checks the poles when a plant is given. `state_saturations` is read after
+// checks the poles when a plant is given. Fails when the quantized poles are
+// unstable or a state store saturated. `state_saturations` is read after
 // the runs (fixed point), may be null.
 QuantizedLoopReport CheckQuantizedLoop(const ClosedLoopRunner& runner,
                                        const ControllerCallable& reference,

@@ -40,6 +40,7 @@ TfRealization RealizeAt(const TfGainContext& ctx, double K, double* crossover) {
   const double wc = Crossover(ctx, K);
   if (crossover != nullptr) *crossover = wc;
   if (ro.prewarp_frequency == 0.0) ro.prewarp_frequency = wc;
+  ro.rest_u_per_y = ctx.rest_u_per_y;
   return RealizeTfController(lti::Scale(ctx.structure, K), ctx.prefilter.tf, ctx.T, ctx.saturation,
                              ro);
 }
@@ -178,6 +179,7 @@ TfGainContext MakeTfGainContext(const lti::TransferFunction& plant, const lti::T
   ctx.reference_class.bandwidth = ctx.prototype.omega_a;
   ctx.loop = qlc::BuildQuasilinearLoop(plant, structure, ctx.reference_class, std::nullopt);
   ctx.P0 = qlc::DcGainValue(lti::ComputeDcGain(plant));
+  ctx.rest_u_per_y = std::isfinite(ctx.P0) && ctx.P0 != 0.0 ? 1.0 / ctx.P0 : 0.0;
   ctx.C0 = qlc::DcGainValue(lti::ComputeDcGain(structure));
   ctx.search_verify = options.verify;
   ctx.search_verify.keep_trajectories = false;

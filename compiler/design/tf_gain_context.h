@@ -37,6 +37,7 @@ struct TfGainContext {
   RandomSignal reference_class{};
   qlc::QuasilinearLoop loop{};
   double P0 = 0.0, C0 = 0.0;  // +-inf for free integrators
+  double rest_u_per_y = 0.0;  // 1 / P0, 0 for an integrating plant
   verify::VerifyOptions search_verify{};
   // The predicates below are pure in K; each result is kept, so that a K the
   // grid, a bisection and the final checks all ask about is computed once.

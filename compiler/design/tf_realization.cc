@@ -271,12 +271,19 @@ TfRealization RealizeTfController(const lti::TransferFunction& controller,
     c.By.tail(nk) -= L * c.Dy;
     c.Bv.tail(nk) = L;
   }
-  // At rest with r = y0: the pre-filter holds its steady state for y0, the
-  // controller (e = 0) is at zero.
+  // At rest with r = y0: the pre-filter holds its steady state for y0; the
+  // controller (e = 0) holds the plant's rest input y0 / P(0) along its
+  // integrator (the null vector of I - A_k, x = A_k x, C_k x = u), or sits at
+  // zero when it has none.
   c.init_per_y = Eigen::VectorXd::Zero(n);
   if (nf > 0) {
     c.init_per_y.head(nf) =
         lti::LuSolve(Eigen::MatrixXd(Eigen::MatrixXd::Identity(nf, nf) - f.A), Eigen::VectorXd(f.B.col(0)));
+  }
+  if (nk > 0 && options.rest_u_per_y != 0.0) {
+    const Eigen::MatrixXd null = lti::FullPivLuKernel(Eigen::MatrixXd(Eigen::MatrixXd::Identity(nk, nk) - k.A));
+    if (null.cols() >= 1 && std::abs((k.C * null.col(0))(0)) > 0.0)
+      c.init_per_y.tail(nk) = null.col(0) * (options.rest_u_per_y / (k.C * null.col(0))(0));
   }
   for (int i = 0; i < nf; ++i) c.state_names.push_back(fmt::format("prefilter_{}", i));
   for (int i = 0; i < nk; ++i) c.state_names.push_back(fmt::format("controller_{}", i));

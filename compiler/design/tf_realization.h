@@ -70,6 +70,10 @@ struct TfRealizationOptions {
   // Back-calculation eigenvalue frequency (rad/s); 0 = prewarp_frequency, or
   // 1/(10 T) when that is 0 too.
   double anti_windup_frequency = 0.0;
+  // The plant's input per unit output at rest, 1 / P(0) (0 when the plant
+  // has an integrator): a controller with an integrator starts holding it, so
+  // that a start at rest away from the origin is bumpless.
+  double rest_u_per_y = 0.0;
 };
 
 struct TfRealization {

@@ -8,6 +8,9 @@
 #include <nlohmann/json.hpp>
 
 #include "compiler/codegen/generate_code.h"
+#include "compiler/codegen/manifest.h"
+#include "compiler/codegen/shipped_controller.h"
+#include "compiler/codegen/word_length_diagnosis.h"
 #include "compiler/design/baselines.h"
 #include "compiler/design/design_controller.h"
 #include "compiler/design/tf_loci.h"
@@ -163,7 +166,8 @@ std::string JoinFailures(const verify::Verification& v) {
   return s;
 }
 
-PipelineFailure VerificationFailure(const design::DesignResult& d, const std::optional<verify::NonlinearCheck>& nl) {
+PipelineFailure VerificationFailure(const design::DesignResult& d, const std::optional<verify::NonlinearCheck>& nl,
+                                    const report::CompileResults& results) {
   std::string why = d.reason;
   if (why.empty() && d.verification) why = JoinFailures(*d.verification);
   if (nl && !nl->meets_specs()) {
@@ -171,47 +175,173 @@ PipelineFailure VerificationFailure(const design::DesignResult& d, const std::op
     if (n.empty() && nl->verification) n = JoinFailures(*nl->verification);
     why += (why.empty() ? "" : "; ") + std::string("on the nonlinear model: ") + n;
   }
-  return Failure(PipelineStage::kVerification, "/specs", "verification-failed",
-                 "the simulated saturated loop misses the specs: " + why,
-                 "relax the specs (a slower settling time, more overshoot) or widen the actuator limits; "
-                 "--force emits the C anyway");
+  const std::string arithmetic = codegen::NumericName(results.problem->spec.implementation->numeric);
+  if (results.shipped && !results.shipped->meets_specs)
+    why += (why.empty() ? "" : "; ") +
+           fmt::format("in the emitted {} arithmetic: {}", arithmetic, JoinFailures(*results.shipped));
+  if (!results.shipped_error.empty())
+    why +=
+        (why.empty() ? "" : "; ") + fmt::format("in the emitted {} arithmetic: {}", arithmetic, results.shipped_error);
+  const bool arithmetic_only =
+      d.feasible && (!nl || nl->meets_specs()) && results.shipped_reference && results.shipped_reference->meets_specs;
+  std::string hint;
+  if (arithmetic_only) {
+    hint = fmt::format("the float64 update meets every spec and the {} C does not", arithmetic);
+    if (results.word_length && !results.word_length->signals.empty()) {
+      const codegen::SignalResolution& worst = results.word_length->signals.front();
+      hint += fmt::format(
+          ": {} lacks resolution (LSB {:.3g} moves y by up to {:.3g}, the spec needs {:.3g}: {} more fraction "
+          "bits, a {}-bit word)",
+          worst.signal, worst.lsb, worst.y_bound, results.word_length->needed, worst.extra_bits,
+          results.word_length->needed_word_bits);
+    }
+    hint += results.numeric_that_meets.empty()
+                ? "; no other numeric type met the specs either"
+                : fmt::format("; numeric \"{}\" meets every spec", results.numeric_that_meets);
+    hint += "; --force emits the C anyway";
+  } else {
+    hint =
+        "relax the specs (a slower settling time, more overshoot) or widen the actuator limits; --force emits "
+        "the C anyway";
+  }
+  return Failure(PipelineStage::kVerification, arithmetic_only ? "/implementation/numeric" : "/specs",
+                 "verification-failed", "the simulated saturated loop misses the specs: " + why, hint);
 }
 
-void Generate(const Problem& problem, const design::DesignResult& d, const CompileOptions& options, bool forced,
-              ProgressSink* progress, CompileRun& run) {
-  report::CompileResults& results = run.results;
+// The verification of the loop the C runs: the emitted arithmetic, over the
+// step ladder, the transition between the extremes, a bumpless start at the
+// largest step and the hold of every run, on the plant's own simulator (the
+// nonlinear equations when given). Same run length as the design's.
+verify::VerifyOptions ShippedOptions(const Problem& problem, const design::DesignResult& d) {
   const Spec& spec = problem.spec;
-  Report(progress, "codegen");
+  verify::VerifyOptions o = verify::VerifyOptionsForController(spec.controller);
+  // On the nonlinear model the effort margin is spent (verify/nonlinear_check.h).
+  if (spec.plant.kind == PlantSpec::Kind::kNonlinear) o.effort_margin = 0.0;
+  if (d.verification) o.duration_s = d.verification->duration_s;
+  const double hi = spec.reference.step_max;
+  const double lo = spec.reference.step_min.value_or(-hi);
+  o.transition = verify::VerifyOptions::Transition{lo, hi};
+  o.bumpless_level = hi;
+  o.check_hold = true;
+  return o;
+}
+
+// The shipped loop of realization `cg` in `numeric`; throws NumericalError
+// when a run diverges.
+verify::Verification VerifyRealization(const Problem& problem, const design::DesignResult& d,
+                                       const codegen::CodegenResult& cg, Numeric numeric, bool keep_trajectories) {
+  const codegen::FixedPointRealization* fixed = cg.fixed_point ? &*cg.fixed_point : nullptr;
+  const std::unique_ptr<ControllerImplementation> shipped = codegen::ShippedController(*d.controller, numeric, fixed);
+  const DiscreteController coefficients = codegen::ShippedCoefficients(*d.controller, numeric, fixed);
+  verify::VerifyOptions o = ShippedOptions(problem, d);
+  o.keep_trajectories = keep_trajectories;
+  const std::unique_ptr<verify::PlantSimulator> plant = MakePlantFactory(problem)();
+  return verify::VerifyDesign(*plant, problem.plant_ss, coefficients, *shipped,
+                              verify::StepLadder(problem.spec.reference), problem.spec.specs, o);
+}
+
+codegen::CodegenInput MakeCodegenInput(const Problem& problem, const design::DesignResult& d,
+                                       const CompileOptions& options, bool forced);
+
+// A fixed-point loop that misses the specs where the float64 update meets
+// them: which signal lacks resolution, and the first wider numeric type
+// whose shipped loop meets every spec.
+void DiagnoseArithmetic(const Problem& problem, const design::DesignResult& d, const CompileOptions& options,
+                        report::CompileResults& results) {
+  const Spec& spec = problem.spec;
+  const Numeric numeric = spec.implementation->numeric;
+  if (!IsFixedPoint(numeric) || !results.codegen->fixed_point) return;
+  const double needed = 0.25 * spec.specs.steady_state_error.value_or(0.01) * verify::SmallestStep(spec.reference);
+  results.word_length =
+      codegen::DiagnoseWordLength(ZohPlant(problem, d.controller->sample_time),
+                                  codegen::ShippedCoefficients(*d.controller, numeric, &*results.codegen->fixed_point),
+                                  *results.codegen->fixed_point, needed);
+  std::vector<Numeric> wider = {Numeric::kFloat32, Numeric::kFloat64};
+  if (numeric == Numeric::kQ15) wider.insert(wider.begin(), Numeric::kQ31);
+  for (Numeric candidate : wider) {
+    Problem alternative = problem;
+    alternative.spec.implementation->numeric = candidate;
+    const codegen::CodegenResult cg = codegen::RealizeCode(MakeCodegenInput(alternative, d, options, false));
+    if (cg.diagnostics.HasErrors()) continue;
+    try {
+      if (VerifyRealization(alternative, d, cg, candidate, false).meets_specs) {
+        results.numeric_that_meets = codegen::NumericName(candidate);
+        return;
+      }
+    } catch (const NumericalError&) {
+    }
+  }
+}
+
+void VerifyShipped(const Problem& problem, const design::DesignResult& d, const CompileOptions& options,
+                   report::CompileResults& results) {
+  const Numeric numeric = problem.spec.implementation->numeric;
+  try {
+    results.shipped = VerifyRealization(problem, d, *results.codegen, numeric, true);
+  } catch (const NumericalError& e) {
+    results.shipped_error = e.what();
+  }
+  if (numeric == Numeric::kFloat64) return;
+  // The same verification of the float64 update: the reference beside the
+  // shipped loop, and what tells an arithmetic failure from a design's.
+  try {
+    verify::VerifyOptions o = ShippedOptions(problem, d);
+    o.keep_trajectories = false;
+    const std::unique_ptr<verify::PlantSimulator> plant = MakePlantFactory(problem)();
+    results.shipped_reference = verify::VerifyDesign(*plant, problem.plant_ss, *d.controller,
+                                                     verify::StepLadder(problem.spec.reference), problem.spec.specs, o);
+  } catch (const NumericalError&) {
+  }
+  const bool shipped_ok = results.shipped && results.shipped->meets_specs;
+  if (!shipped_ok && results.shipped_reference && results.shipped_reference->meets_specs)
+    DiagnoseArithmetic(problem, d, options, results);
+}
+
+codegen::CodegenInput MakeCodegenInput(const Problem& problem, const design::DesignResult& d,
+                                       const CompileOptions& options, bool forced) {
   codegen::CodegenInput input;
   input.controller = *d.controller;
-  input.spec = spec;
+  input.spec = problem.spec;
   input.spec_text = CanonicalSpecText(options.spec_text);
   input.plant = ZohPlant(problem, d.controller->sample_time);
-  input.runner = MakeSimulatorLoopRunner(MakePlantFactory(problem), d.controller->sample_time,
-                                         codegen::DefaultLoopScenarios(spec.reference, codegen::CodegenOptions{}.loop_steps));
+  input.runner = MakeSimulatorLoopRunner(
+      MakePlantFactory(problem), d.controller->sample_time,
+      codegen::DefaultLoopScenarios(problem.spec.reference, codegen::CodegenOptions{}.loop_steps));
   input.forced = forced;
-  results.codegen = codegen::GenerateCode(input);
-  if (results.codegen->diagnostics.HasErrors()) {
-    std::string message;
-    const Diagnostic* first = nullptr;
-    for (const Diagnostic& dg : results.codegen->diagnostics.items()) {
-      if (dg.severity != Severity::kError) continue;
-      message += (message.empty() ? "" : "; ") + dg.message;
-      if (!first) first = &dg;
-    }
-    if (!results.failure)
-      results.failure = Failure(PipelineStage::kCodegen, first->pointer, first->code, message, first->hint);
-    run.diagnostics.Append(results.codegen->diagnostics);
-    run.verified = false;
-    results.forced = false;
-    return;
+  return input;
+}
+
+// The realization in the numeric type; false (with the failure recorded)
+// when code generation refuses it.
+bool Realize(const codegen::CodegenInput& input, ProgressSink* progress, CompileRun& run) {
+  report::CompileResults& results = run.results;
+  Report(progress, "codegen");
+  results.codegen = codegen::RealizeCode(input);
+  if (!results.codegen->diagnostics.HasErrors()) return true;
+  std::string message;
+  const Diagnostic* first = nullptr;
+  for (const Diagnostic& dg : results.codegen->diagnostics.items()) {
+    if (dg.severity != Severity::kError) continue;
+    message += (message.empty() ? "" : "; ") + dg.message;
+    if (!first) first = &dg;
   }
+  if (!results.failure)
+    results.failure = Failure(PipelineStage::kCodegen, first->pointer, first->code, message, first->hint);
+  run.diagnostics.Append(results.codegen->diagnostics);
+  return false;
+}
+
+void Emit(const Problem& problem, codegen::CodegenInput input, const CompileOptions& options, bool forced,
+          CompileRun& run, ProgressSink* progress) {
+  report::CompileResults& results = run.results;
+  input.forced = forced;
+  codegen::EmitCode(input, *results.codegen);
   results.code_emitted = true;
   results.forced = forced;
   if (options.measure_target_size) {
     Report(progress, "target size");
-    results.codegen->target_size = codegen::MeasureCortexM4Size(results.codegen->files, spec.implementation->prefix,
-                                                                options.target_size);
+    results.codegen->target_size =
+        codegen::MeasureCortexM4Size(results.codegen->files, problem.spec.implementation->prefix, options.target_size);
   }
 }
 
@@ -281,13 +411,27 @@ CompileRun RunCompilePipeline(const Problem& problem, const CompileOptions& opti
       Report(progress, "baselines");
       results.baselines = design::MeasureBaselines(problem, d);
     }
-    if (!verified) {
-      results.failure = VerificationFailure(d, results.nonlinear);
+    // The arithmetic that ships, verified before anything is emitted.
+    const codegen::CodegenInput input = MakeCodegenInput(problem, d, options, !verified);
+    bool realized = false;
+    if (verified || force) {
+      realized = Realize(input, progress, run);
+      if (realized) {
+        Report(progress, "shipped arithmetic");
+        VerifyShipped(problem, d, options, results);
+        if (!results.shipped || !results.shipped->meets_specs) verified = false;
+      } else {
+        verified = false;
+      }
+    }
+    if (!verified && !results.failure) {
+      results.failure = VerificationFailure(d, results.nonlinear, results);
       run.diagnostics.Add(results.failure->diagnostic);
     }
     run.verified = verified;
-    // Fail closed: C only for a verified design, unless forced.
-    if (verified || force) Generate(problem, d, options, !verified, progress, run);
+    // Fail closed: C only for a design verified in its own arithmetic,
+    // unless forced.
+    if (realized && (verified || force)) Emit(problem, input, options, !verified, run, progress);
   }
 
   Report(progress, "report");

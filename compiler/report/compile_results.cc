@@ -24,6 +24,7 @@ const char* VerdictKindName(VerdictKind kind) {
 
 const verify::Verification* CompileResults::verdict_verification() const {
   if (!design) return nullptr;
+  if (shipped) return &*shipped;
   if (nonlinear && nonlinear->verification) return &*nonlinear->verification;
   return design->verification ? &*design->verification : nullptr;
 }
@@ -31,8 +32,9 @@ const verify::Verification* CompileResults::verdict_verification() const {
 bool CompileResults::meets_specs() const {
   if (!design || !design->verification) return false;
   const bool linear = design->verification->meets_specs;
-  if (!nonlinear) return linear;
-  return linear && nonlinear->meets_specs();
+  const bool emitted = shipped && shipped->meets_specs && shipped_error.empty();
+  if (!nonlinear) return linear && emitted;
+  return linear && emitted && nonlinear->meets_specs();
 }
 
 VerdictKind CompileResults::verdict_kind() const {

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "compiler/codegen/generate_code.h"
+#include "compiler/codegen/word_length_diagnosis.h"
 #include "compiler/design/baselines.h"
 #include "compiler/design/design_controller.h"
 #include "compiler/design/tf_loci.h"
@@ -51,12 +52,24 @@ struct CompileResults {
   // (its locus says why no K works).
   std::optional<design::TfLoci> tf_loci;
   std::optional<codegen::CodegenResult> codegen;
+  // The loop the C runs: its arithmetic, the step ladder, the transition,
+  // the bumpless start, the holds (driver's VerifyShipped); or why it could
+  // not be simulated to the end.
+  std::optional<verify::Verification> shipped;
+  std::string shipped_error;
+  // The same verification of the float64 update, when the C is not float64.
+  std::optional<verify::Verification> shipped_reference;
+  // A fixed-point loop that failed where the float64 update passes: the
+  // signal that lacks resolution, and the first wider type that meets.
+  std::optional<codegen::WordLengthDiagnosis> word_length;
+  std::string numeric_that_meets;
   bool code_emitted = false;
   bool forced = false;
   std::optional<PipelineFailure> failure;
 
-  // The verification the verdict reads: on the nonlinear model when the
-  // plant is given by equations and that run exists, else the linear one.
+  // The verification the verdict reads: the shipped loop's when it ran,
+  // else on the nonlinear model when the plant is given by equations and
+  // that run exists, else the linear one.
   const verify::Verification* verdict_verification() const;
   bool meets_specs() const;
   VerdictKind verdict_kind() const;

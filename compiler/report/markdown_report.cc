@@ -143,13 +143,18 @@ class Writer {
     for (const json& r : runs) {
       const json& cs = Get(r, "checks");
       if (!cs.is_array()) continue;
-      const std::string step = r.contains("step") ? " (r0 = " + r["step"].dump() + ")" : "";
+      const std::string step = RunLabel(r);
       for (const json& c : cs) {
         const json& metric = Get(c, "metric");
         out.push_back({Text(metric) + step, &c, metric.is_string() ? Get(r, metric.get<std::string>().c_str()) : json()});
       }
     }
     return out;
+  }
+  // " (r0 = 2)" for a step from rest, " (-2 -> 2)" for the transition.
+  static std::string RunLabel(const json& r) {
+    if (Get(r, "kind") == "transition") return " (" + Get(r, "from").dump() + " -> " + Get(r, "to").dump() + ")";
+    return r.contains("step") ? " (r0 = " + r["step"].dump() + ")" : "";
   }
   // The quasilinear solution the design uses, or null.
   const json& SelectedSolution() const {
@@ -535,15 +540,65 @@ class Writer {
     }
     const json& steps = Get(v, "runs");
     if (steps.is_array() && !steps.empty()) {
-      out_ << "\nPer simulated step:\n\n";
-      Header({"r0", "overshoot (%)", "settling (s)", "rise (s)", "e_ss", "max abs u", "saturated fraction"});
-      for (const json& s : steps)
-        Row({Num(s, "step"), Num(s, "overshoot_pct"), Num(s, "settling_time_s"), Num(s, "rise_time_s"),
-             Num(s, "steady_state_error"), Num(s, "max_abs_u"), Num(s, "saturated_fraction")});
+      out_ << "\nPer simulated run (the ladder of declared steps from rest, then the transition between the "
+              "extremes: settled at the most negative step, then r steps to the largest; the transition is a "
+              "larger step than any declared one, so its actuator may saturate, and its overshoot, settling, rise "
+              "and error must still meet the specs). The hold is the second half of each run: a limit cycle "
+              "there fails the run when y moves by more than a quarter of the steady-state error tolerance of "
+              "the step, or u by more than 1 % of the actuator range:\n\n";
+      Header({"run", "overshoot (%)", "settling (s)", "rise (s)", "e_ss", "max abs u", "saturated fraction",
+              "hold: y p-p", "hold: u p-p", "limit cycle", "met"});
+      for (const json& s : steps) {
+        const json& h = Get(s, "hold");
+        const std::string cycle =
+            Get(h, "limit_cycle") == true
+                ? (Get(h, "period_s").is_number() ? "yes, period " + Num(h, "period_s") + " s" : std::string("yes"))
+                : std::string("no");
+        Row({Get(s, "kind") == "transition" ? Num(s, "from") + " -> " + Num(s, "to") : Num(s, "step"),
+             Num(s, "overshoot_pct"), Num(s, "settling_time_s"), Num(s, "rise_time_s"), Num(s, "steady_state_error"),
+             Num(s, "max_abs_u"), Num(s, "saturated_fraction"), Num(h, "peak_to_peak_y"), Num(h, "peak_to_peak_u"),
+             cycle, YesNo(Get(s, "meets_specs"))});
+      }
     }
+    const json& bumpless = Get(v, "bumpless_start");
+    if (bumpless.is_object()) {
+      if (bumpless.contains("not_run")) {
+        out_ << "\nBumpless start: not run (" << Text(Get(bumpless, "not_run")) << ").\n";
+      } else {
+        out_ << "\nBumpless start: the plant at rest at y = " << Num(bumpless, "level")
+             << ", the controller initialized there and r held: y moves by at most " << Num(bumpless, "peak_deviation")
+             << " (the settling band allows " << Num(bumpless, "limit") << "); met: " << YesNo(Get(bumpless, "met"))
+             << ".\n";
+      }
+    }
+    ShippedArithmetic(v);
     NonlinearModel(v);
     Plot("step_response.svg");
     Plot("control_effort.svg");
+  }
+
+  // Which arithmetic the runs above are in, and the float64 loops beside.
+  void ShippedArithmetic(const json& v) {
+    if (Get(v, "shipped") != true) {
+      out_ << "\nThese runs are of the float64 design loop: the emitted arithmetic was not simulated (see the "
+              "failure above).\n";
+      return;
+    }
+    out_ << "\nThe runs above are of the loop the emitted C runs: its controller in " << Text(Get(v, "arithmetic"))
+         << " (the bit-exact model of the C";
+    if (Get(v, "arithmetic") != "float64") out_ << ", command resolution " << Num(v, "command_resolution");
+    out_ << "), in closed loop with the plant.";
+    const json& ref = Get(v, "float64_reference");
+    if (ref.is_object()) {
+      out_ << " The same runs with the float64 update, for reference:\n\n";
+      Header({"figure", "float64 update", Text(Get(v, "arithmetic")) + " (shipped)"});
+      for (const char* key :
+           {"overshoot_pct", "settling_time_s", "rise_time_s", "steady_state_error", "max_abs_u", "saturated_fraction"})
+        Row({key, Num(ref, key), Num(v, key)});
+      Row({"meets specs", YesNo(Get(ref, "meets_specs")), YesNo(Get(v, "meets_specs"))});
+    } else {
+      out_ << "\n";
+    }
   }
 
   // When the plant was given as equations, the runs above are on the
@@ -552,11 +607,11 @@ class Writer {
   void NonlinearModel(const json& v) {
     const json& nl = Get(v, "nonlinear");
     if (Get(v, "plant_model") != "nonlinear" || !nl.is_object()) return;
-    const json& lin = Get(v, "linear_model");
+    const json& lin = Get(v, "design_loop");
     out_ << "\n### On the nonlinear model\n\n"
             "The figures above are simulated on the nonlinear equations of the plant (adaptive "
-            "Runge-Kutta, the sampled controller and the saturation as in the C); the linearized "
-            "model's figures stand beside them.\n\n";
+            "Runge-Kutta, the sampled controller and the saturation as in the C); the float64 design loop on "
+            "the linearized model, at the extreme steps, stands beside them.\n\n";
     Header({"figure", "linearized model", "nonlinear model"});
     for (const char* key : {"overshoot_pct", "settling_time_s", "rise_time_s", "steady_state_error",
                             "max_abs_u", "saturated_fraction"})

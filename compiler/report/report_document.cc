@@ -328,6 +328,9 @@ struct StepFigures {
 };
 
 // The worst case over the runs.
+// The worst response over every run; the worst effort over the declared
+// steps (the transition between the extremes is a larger step, and may
+// saturate: its own row says how much).
 StepFigures WorstFigures(const verify::Verification& v) {
   StepFigures f;
   for (const verify::StepRun& r : v.runs) {
@@ -335,6 +338,7 @@ StepFigures WorstFigures(const verify::Verification& v) {
     f.settling_time_s = std::max(f.settling_time_s, r.response.settling_time_s);
     f.rise_time_s = std::max(f.rise_time_s, r.response.rise_time_s);
     f.steady_state_error = std::max(f.steady_state_error, r.response.steady_state_error);
+    if (r.kind != verify::StepRun::Kind::kStep) continue;
     f.max_abs_u = std::max(f.max_abs_u, r.effort.max_abs_u);
     f.saturated_fraction = std::max(f.saturated_fraction, r.effort.saturated_fraction);
   }
@@ -523,13 +527,30 @@ json DesignJson(const CompileResults& run) {
 // ---------------------------------------------------------------------------
 // verification
 
+json HoldJson(const verify::HoldFigures& h) {
+  return {{"start_s", h.start_s},
+          {"end_s", h.end_s},
+          {"peak_to_peak_u", Num(h.peak_to_peak_u)},
+          {"peak_to_peak_y", Num(h.peak_to_peak_y)},
+          {"period_s", h.period_s > 0.0 ? Num(h.period_s) : json(nullptr)},
+          {"limit_cycle", h.limit_cycle},
+          {"y_tolerance", Num(h.y_tolerance)},
+          {"u_tolerance", Num(h.u_tolerance)},
+          {"met", h.met}};
+}
+
 json RunJson(const verify::StepRun& r) {
   json checks = json::array();
   for (const verify::SpecCheck& c : r.checks) {
     // The checked value is the run's own figure of that name.
     checks.push_back({{"metric", verify::MetricKey(c.metric)}, {"limit", Num(c.limit)}, {"met", c.pass}, {"margin", Num(c.margin)}});
   }
-  return {{"step", r.step},
+  return {{"kind", r.kind == verify::StepRun::Kind::kTransition ? "transition" : "step"},
+          {"from", r.from},
+          {"to", r.from + r.step},
+          {"step_time_s", r.step_time_s},
+          {"step", r.step},
+          {"hold", HoldJson(r.hold)},
           {"overshoot_pct", Num(r.response.overshoot_pct)},
           {"settling_time_s", Num(r.response.settling_time_s)},
           {"settled", r.response.settled},
@@ -567,6 +588,16 @@ json VerificationRunsJson(const verify::Verification& v, const char* plant_integ
   json j;
   PutFigures(WorstFigures(v), j);
   j["meets_specs"] = v.meets_specs;
+  j["arithmetic"] = v.arithmetic;
+  j["command_resolution"] = Num(v.command_resolution);
+  if (v.bumpless) {
+    const verify::BumplessStart& b = *v.bumpless;
+    j["bumpless_start"] = {{"level", b.level},         {"peak_deviation", Num(b.peak_deviation)},
+                           {"limit", Num(b.limit)},    {"first_u", Num(b.first_u)},
+                           {"hold", HoldJson(b.hold)}, {"met", b.met}};
+  } else if (!v.bumpless_note.empty()) {
+    j["bumpless_start"] = {{"not_run", v.bumpless_note}};
+  }
   json runs = json::array();
   for (const verify::StepRun& r : v.runs) runs.push_back(RunJson(r));
   j["runs"] = runs;
@@ -610,9 +641,11 @@ json StepLimitJson(const verify::LargestStepResult& r) {
           {"evaluations", r.evaluations}};
 }
 
+// Over the declared steps (the transition may saturate: WorstFigures).
 double PeakLimitUsage(const verify::Verification& v) {
   double usage = 0.0;
-  for (const verify::StepRun& r : v.runs) usage = std::max(usage, r.effort.limit_usage);
+  for (const verify::StepRun& r : v.runs)
+    if (r.kind == verify::StepRun::Kind::kStep) usage = std::max(usage, r.effort.limit_usage);
   return usage;
 }
 
@@ -621,25 +654,58 @@ json VerificationJson(const CompileResults& run) {
   if (!d.verification) return nullptr;
   const verify::Verification& linear = *d.verification;
   const verify::Verification* main = run.verdict_verification();
+  const bool nonlinear_plant = run.problem->spec.plant.kind == PlantSpec::Kind::kNonlinear;
   json v;
-  if (run.nonlinear) {
+  if (run.shipped) {
+    v = VerificationRunsJson(*run.shipped, nonlinear_plant ? kNonlinearIntegration : kExactZoh);
+    v["plant_model"] = nonlinear_plant ? "nonlinear" : "linear";
+    // The design search's own loop, where it is a different one: the
+    // linearized model of a nonlinear plant (else float64_reference, or the
+    // shipped runs themselves for float64 C, cover it).
+    if (nonlinear_plant) v["design_loop"] = VerificationRunsJson(linear, kExactZoh);
+    if (run.shipped_reference)
+      v["float64_reference"] =
+          VerificationRunsJson(*run.shipped_reference, nonlinear_plant ? kNonlinearIntegration : kExactZoh);
+  } else if (run.nonlinear) {
     const verify::NonlinearCheck& nl = *run.nonlinear;
     v = VerificationRunsJson(*main, nl.verification ? kNonlinearIntegration : kExactZoh);
     v["plant_model"] = nl.verification ? "nonlinear" : "linearized (the nonlinear run failed)";
-    json linear_model = VerificationRunsJson(linear, kExactZoh);
-    v["linear_model"] = linear_model;
+    v["design_loop"] = VerificationRunsJson(linear, kExactZoh);
+  } else {
+    v = VerificationRunsJson(linear, kExactZoh);
+    v["plant_model"] = nonlinear_plant ? "linearized" : "linear";
+  }
+  if (!run.shipped_error.empty()) v["failures"].push_back("emitted arithmetic: " + run.shipped_error);
+  v["shipped"] = run.shipped.has_value();
+  if (run.word_length) {
+    const codegen::WordLengthDiagnosis& w = *run.word_length;
+    json signals = json::array();
+    for (const codegen::SignalResolution& r : w.signals)
+      signals.push_back({{"signal", r.signal},
+                         {"lsb", Num(r.lsb)},
+                         {"gain_to_y", Num(r.gain_to_y)},
+                         {"y_bound", Num(r.y_bound)},
+                         {"extra_bits", r.extra_bits}});
+    v["word_length"] = {
+        {"needed_y_resolution", Num(w.needed)},
+        {"word_bits", w.word_bits},
+        {"needed_word_bits", w.needed_word_bits},
+        {"signals", signals},
+        {"numeric_that_meets", run.numeric_that_meets.empty() ? json(nullptr) : json(run.numeric_that_meets)}};
+  }
+  if (run.nonlinear) {
+    const verify::NonlinearCheck& nl = *run.nonlinear;
     json nonlinear = {{"error", nl.error.empty() ? json(nullptr) : json(nl.error)},
                       {"effort_margin_note",
                        "on the nonlinear model the verdict needs u inside the limits (margin 0): the spec's effort "
                        "margin is the reserve, chosen on the linear model, for exactly this model error"}};
+    if (nl.verification)
+      nonlinear["float64_extreme_steps"] = VerificationRunsJson(*nl.verification, kNonlinearIntegration);
     if (nl.largest_steps)
       nonlinear["largest_passing_steps"] = {{"positive", StepLimitJson(nl.largest_steps->positive)},
                                             {"negative", StepLimitJson(nl.largest_steps->negative)}};
     v["nonlinear"] = nonlinear;
     if (!nl.error.empty()) v["failures"].push_back("nonlinear model: " + nl.error);
-  } else {
-    v = VerificationRunsJson(linear, kExactZoh);
-    v["plant_model"] = run.problem->spec.plant.kind == PlantSpec::Kind::kNonlinear ? "linearized" : "linear";
   }
   v["meets_specs"] = run.meets_specs();
   v["require_unsaturated"] = main->require_unsaturated;
@@ -806,8 +872,12 @@ PlotData BuildPlotData(const CompileResults& run) {
     StepPlotData step;
     step.u_min = run.problem->spec.saturation.min;
     step.u_max = run.problem->spec.saturation.max;
+    // The extreme steps: the ladder's smaller ones are scaled copies to the eye.
+    const double hi = run.problem->spec.reference.step_max;
+    const double lo = run.problem->spec.reference.step_min.value_or(-hi);
     for (const verify::StepRun& r : v->runs)
-      if (r.trajectory) step.steps.push_back(PlotTrajectory(*r.trajectory, r.step, kPlotPoints));
+      if (r.trajectory && r.kind == verify::StepRun::Kind::kStep && (r.step == hi || r.step == lo))
+        step.steps.push_back(PlotTrajectory(*r.trajectory, r.step, kPlotPoints));
     if (!step.steps.empty()) plots.step = step;
   }
   if (run.tf_loci) {

@@ -103,7 +103,7 @@ std::optional<Reference> ParseReference(SpecFieldReader& r, const SpecJson& j) {
   }
   const std::string ps = p + "/step";
   const SpecJson& step = j.at("step");
-  if (!r.Object(step, ps, {"max", "min"}, "reference.step")) return std::nullopt;
+  if (!r.Object(step, ps, {"max", "min", "smallest"}, "reference.step")) return std::nullopt;
   bool ok = true;
   auto max = r.RequiredNumber(step, ps, "max");
   ok = max && r.CheckPositive(*max, ps + "/max", "the largest step max");
@@ -113,10 +113,25 @@ std::optional<Reference> ParseReference(SpecFieldReader& r, const SpecJson& j) {
   } else if (step.contains("min")) {
     ok = false;
   }
+  auto smallest = r.OptionalNumber(step, ps, "smallest");
+  if (smallest) {
+    ok = r.CheckPositive(*smallest, ps + "/smallest", "the smallest step") && ok;
+    const double largest = max ? std::max(*max, min ? -*min : *max) : 0.0;
+    if (ok && *smallest > largest) {
+      r.Error(ps + "/smallest", "range",
+              fmt::format("the smallest step to track, {}, is larger than the largest step, {}",
+                          FormatNumber(*smallest), FormatNumber(largest)),
+              "give a magnitude not larger than max (and -min)");
+      ok = false;
+    }
+  } else if (step.contains("smallest")) {
+    ok = false;
+  }
   if (!ok) return std::nullopt;
   ref.kind = Reference::Kind::kStep;
   ref.step_max = *max;
   ref.step_min = min;
+  ref.step_smallest = smallest;
   return ref;
 }
 

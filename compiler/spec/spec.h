@@ -70,6 +70,8 @@ struct Reference {
   Kind kind = Kind::kStep;
   double step_max = 0.0;                // largest step to track (kStep), > 0
   std::optional<double> step_min;       // most negative step (default -step_max)
+  // The smallest step magnitude that must be tracked (default step_max / 100).
+  std::optional<double> step_smallest;
   RandomSignal random;                  // kRandom
 };
 

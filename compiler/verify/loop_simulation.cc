@@ -10,11 +10,9 @@
 
 namespace qlcc::verify {
 
-LoopTrajectory SimulateSampledLoop(PlantSimulator& plant,
-                                   const DiscreteController& controller,
-                                   const LoopScenario& scenario,
-                                   const LoopSimulationOptions& options) {
-  const double T = controller.sample_time;
+LoopTrajectory SimulateSampledLoop(PlantSimulator& plant, ControllerImplementation& controller, double sample_time,
+                                   const LoopScenario& scenario, const LoopSimulationOptions& options) {
+  const double T = sample_time;
   if (!(T > 0.0) || !std::isfinite(T)) {
     throw NumericalError(fmt::format("verification: the controller's sample time is {} s", T),
                          "discretize the controller at a positive sample time");
@@ -31,9 +29,13 @@ LoopTrajectory SimulateSampledLoop(PlantSimulator& plant,
   LoopTrajectory tr;
   tr.sample_time = T;
   plant.Reset();
+  if (scenario.rest_output != 0.0 && !plant.ResetToOutput(plant.Output() + scenario.rest_output)) {
+    throw NumericalError(fmt::format("verification: the plant cannot rest at output {}", scenario.rest_output),
+                         "start the run at the operating point");
+  }
   tr.y0 = plant.Output();
-  const double r = tr.y0 + scenario.reference_step;
-  ControllerState state = InitControllerState(controller, tr.y0);
+  const long switch_sample = std::lround(scenario.step_time_s / T);
+  controller.Init(tr.y0);
 
   for (std::vector<double>* at_samples : {&tr.t, &tr.r, &tr.y, &tr.u, &tr.v}) at_samples->reserve(samples);
   tr.t_fine.reserve(samples * sub + 1);
@@ -43,7 +45,8 @@ LoopTrajectory SimulateSampledLoop(PlantSimulator& plant,
   tr.y_fine.push_back(tr.y0);
   for (long k = 0; k < samples; ++k) {
     const double y = plant.Output();
-    const ControllerStep step = ControllerUpdate(controller, &state, r, y);
+    const double r = tr.y0 + (k < switch_sample ? scenario.initial_reference : scenario.reference_step);
+    const ControllerStep step = controller.Step(r, y);
     tr.t.push_back(k * T);
     tr.r.push_back(r);
     tr.y.push_back(y);
@@ -72,6 +75,16 @@ LoopTrajectory SimulateSampledLoop(PlantSimulator& plant,
     }
   }
   return tr;
+}
+
+}  // namespace qlcc::verify
+
+namespace qlcc::verify {
+
+LoopTrajectory SimulateSampledLoop(PlantSimulator& plant, const DiscreteController& controller,
+                                   const LoopScenario& scenario, const LoopSimulationOptions& options) {
+  Float64Implementation implementation(controller);
+  return SimulateSampledLoop(plant, implementation, controller.sample_time, scenario, options);
 }
 
 }  // namespace qlcc::verify

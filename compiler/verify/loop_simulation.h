@@ -7,13 +7,16 @@
 //   on [t_k, t_k + T): plant input v_k + d(t), integrated in `sub_steps`
 //                     equal sub-steps with d held over each sub-step
 //
-// The loop starts at rest: plant Reset(), y0 = its output, controller state
-// InitControllerState(y0), r = y0 + reference_step from t = 0 on.
+// The loop starts at rest: plant Reset() (or, for a bumpless start away from
+// the origin, at rest at y0 + rest_output), y0 = its output, controller
+// Init(y0); r = y0 + initial_reference for t < step_time_s, then
+// y0 + reference_step (a plain step: step_time_s = 0).
 // The plant output is recorded at every sub-step (the fine grid) so that an
 // overshoot between samples is not missed.
 #include <cstdint>
 #include <vector>
 
+#include "compiler/controller/controller_implementation.h"
 #include "compiler/controller/discrete_controller.h"
 #include "compiler/spec/spec.h"
 #include "compiler/verify/plant_simulator.h"
@@ -31,8 +34,11 @@ struct LoadDisturbance {
 };
 
 struct LoopScenario {
-  double reference_step = 0.0;  // r = y0 + reference_step for t >= 0
-  double duration_s = 0.0;      // number of samples: round(duration_s / T), at least 1
+  double reference_step = 0.0;     // r = y0 + reference_step for t >= step_time_s
+  double initial_reference = 0.0;  // r = y0 + initial_reference for t < step_time_s
+  double step_time_s = 0.0;        // a sample time: the switch is at sample round(step_time_s / T)
+  double rest_output = 0.0;        // != 0: the plant starts at rest at this output (ResetToOutput)
+  double duration_s = 0.0;         // number of samples: round(duration_s / T), at least 1
   LoadDisturbance disturbance;
 };
 
@@ -51,8 +57,12 @@ struct LoopTrajectory {
   std::vector<double> t_fine, y_fine, d_fine;
 };
 
-// Throws NumericalError when the sample time is not positive, and when the
-// simulated output becomes non-finite (a diverging loop).
+// Throws NumericalError when the sample time is not positive, when the
+// simulated output becomes non-finite (a diverging loop), and when the plant
+// cannot rest at scenario.rest_output.
+LoopTrajectory SimulateSampledLoop(PlantSimulator& plant, ControllerImplementation& controller, double sample_time,
+                                   const LoopScenario& scenario, const LoopSimulationOptions& options = {});
+// The float64 update of `controller` (Float64Implementation).
 LoopTrajectory SimulateSampledLoop(PlantSimulator& plant,
                                    const DiscreteController& controller,
                                    const LoopScenario& scenario,

@@ -1,9 +1,11 @@
 #include "compiler/verify/plant_simulator.h"
 
 #include <cassert>
+#include <cmath>
 
 #include <fmt/format.h>
 
+#include "compiler/lti/dense_decompositions.h"
 #include "compiler/lti/numerical_error.h"
 
 namespace qlcc::verify {
@@ -26,6 +28,20 @@ LinearPlantSimulator::LinearPlantSimulator(const lti::StateSpace& plant) : plant
 }
 
 void LinearPlantSimulator::Reset() { x_ = Eigen::VectorXd::Zero(plant_.order()); }
+
+bool LinearPlantSimulator::ResetToOutput(double y) {
+  const Eigen::Index n = plant_.order();
+  Eigen::MatrixXd lhs = Eigen::MatrixXd::Zero(n + 1, n + 1);
+  lhs.topLeftCorner(n, n) = plant_.A;
+  lhs.topRightCorner(n, 1) = plant_.B.col(0);
+  lhs.bottomLeftCorner(1, n) = plant_.C.row(0);
+  Eigen::VectorXd rhs = Eigen::VectorXd::Zero(n + 1);
+  rhs(n) = y;
+  const Eigen::VectorXd rest = lti::SvdSolve(lhs, rhs).x;
+  if (!rest.allFinite() || (lhs * rest - rhs).norm() > 1e-9 * (1.0 + std::abs(y))) return false;
+  x_ = rest.head(n);
+  return true;
+}
 
 // 0.0 + the dot product: what Eigen computes for the 1 x n by n x 1 product
 // (C x)(0, 0), without allocating the 1 x 1 result.

@@ -27,6 +27,10 @@ class PlantSimulator {
   // model, the operating point of a nonlinear one).
   virtual void Reset() = 0;
   virtual double Output() const = 0;
+  // To the rest state (an equilibrium under a constant input) whose output
+  // is y; false, state unchanged, when the simulator has none or cannot
+  // find it. The default: no such state.
+  virtual bool ResetToOutput(double /*y*/) { return false; }
   // Integrates over [t, t + dt] with `input` constant; dt > 0.
   virtual void Advance(double input, double dt) = 0;
 };
@@ -40,6 +44,10 @@ class LinearPlantSimulator final : public PlantSimulator {
   explicit LinearPlantSimulator(const lti::StateSpace& plant);
   void Reset() override;
   double Output() const override;
+  // x with A x + B u = 0 and C x = y for some constant u: the least-squares
+  // solution of [A B; C 0] [x; u] = [0; y], accepted when its residual is
+  // within 1e-9 (1 + |y|).
+  bool ResetToOutput(double y) override;
   void Advance(double input, double dt) override;
   const Eigen::VectorXd& state() const { return x_; }
 

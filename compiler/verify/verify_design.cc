@@ -8,6 +8,7 @@
 #include <fmt/format.h>
 
 #include "compiler/lti/non_finite.h"
+#include "compiler/lti/numerical_error.h"
 
 namespace qlcc::verify {
 
@@ -57,12 +58,96 @@ std::vector<double> StepsToVerify(const Reference& reference) {
   return {reference.step_max, reference.step_min.value_or(-reference.step_max)};
 }
 
+double SmallestStep(const Reference& reference) { return reference.step_smallest.value_or(reference.step_max / 100.0); }
+
+std::vector<double> StepLadder(const Reference& reference) {
+  const double smallest = SmallestStep(reference);
+  const double hi = reference.step_max;
+  const double lo = reference.step_min.value_or(-hi);
+  std::vector<double> ladder;
+  // The extremes always; the others not below `smallest`, not beyond their
+  // extreme, no repeats.
+  auto add = [&](double s, double extreme) {
+    if (s != extreme && (std::abs(s) < smallest * (1.0 - 1e-12) || std::abs(s) > std::abs(extreme))) return;
+    for (double t : ladder)
+      if (std::abs(s - t) <= 1e-12 * std::abs(t)) return;
+    ladder.push_back(s);
+  };
+  for (double s : {hi, hi / 10.0, smallest}) add(s, hi);
+  for (double s : {lo, lo / 10.0, -smallest}) add(s, lo);
+  return ladder;
+}
+
+namespace {
+
+double HoldYTolerance(const PerformanceSpecs& specs, double step);
+
+// The figures of the segment of `tr` that starts at sample `first` (r steps
+// by `step` from the level y0 + from there), checked against the specs.
+StepRun MeasureRun(const LoopTrajectory& tr, long first, double from, double step, const PerformanceSpecs& specs,
+                   const VerifyOptions& options, bool check_effort, double resolution, const Saturation& limits) {
+  StepRun run;
+  run.from = from;
+  run.step = step;
+  run.step_time_s = first * tr.sample_time;
+  const std::size_t sub_steps = (tr.t_fine.size() - 1) / tr.t.size();
+  const auto fine_first = static_cast<std::ptrdiff_t>(static_cast<std::size_t>(first) * sub_steps);
+  if (first == 0) {
+    run.response = ComputeStepResponseMetrics(tr.t_fine, tr.y_fine, tr.y0, step, options.metrics);
+  } else {
+    std::vector<double> t(tr.t_fine.begin() + fine_first, tr.t_fine.end());
+    const std::vector<double> y(tr.y_fine.begin() + fine_first, tr.y_fine.end());
+    for (double& ti : t) ti -= run.step_time_s;
+    run.response = ComputeStepResponseMetrics(t, y, tr.y0 + from, step, options.metrics);
+  }
+  // The effort of the segment: a transition's own, from its step on.
+  run.effort = first == 0 ? ComputeEffortMetrics(tr.u, limits)
+                          : ComputeEffortMetrics(std::vector<double>(tr.u.begin() + first, tr.u.end()), limits);
+  run.hold =
+      AnalyzeHold(tr.t, tr.u, tr.t_fine, tr.y_fine, run.step_time_s, resolution, limits, HoldYTolerance(specs, step));
+  if (specs.overshoot_pct)
+    run.checks.push_back(Check(Metric::kOvershoot, run.response.overshoot_pct, *specs.overshoot_pct));
+  if (specs.settling_time_s)
+    run.checks.push_back(Check(Metric::kSettlingTime, run.response.settling_time_s, *specs.settling_time_s));
+  if (specs.rise_time_s) run.checks.push_back(Check(Metric::kRiseTime, run.response.rise_time_s, *specs.rise_time_s));
+  if (specs.steady_state_error)
+    run.checks.push_back(Check(Metric::kSteadyStateError, run.response.steady_state_error, *specs.steady_state_error));
+  if (check_effort && options.require_unsaturated) {
+    run.checks.push_back(Check(Metric::kSaturatedFraction, run.effort.saturated_fraction, 0.0));
+    run.checks.push_back(Check(Metric::kLimitUsage, run.effort.limit_usage, 1.0 - options.effort_margin));
+  }
+  return run;
+}
+
+// A quarter of the steady-state error tolerance (default 1 %) of the step.
+double HoldYTolerance(const PerformanceSpecs& specs, double step) {
+  return 0.25 * specs.steady_state_error.value_or(0.01) * std::abs(step);
+}
+
+std::string RunName(const StepRun& run) {
+  if (run.kind == StepRun::Kind::kTransition)
+    return fmt::format("transition {:g} -> {:g}", run.from, run.from + run.step);
+  return fmt::format("step {:g}", run.step);
+}
+
+}  // namespace
+
 Verification VerifyDesign(PlantSimulator& plant, const lti::StateSpace& plant_model,
                           const DiscreteController& controller,
                           const std::vector<double>& steps, const PerformanceSpecs& specs,
                           const VerifyOptions& options) {
+  Float64Implementation implementation(controller);
+  return VerifyDesign(plant, plant_model, controller, implementation, steps, specs, options);
+}
+
+Verification VerifyDesign(PlantSimulator& plant, const lti::StateSpace& plant_model,
+                          const DiscreteController& controller, ControllerImplementation& implementation,
+                          const std::vector<double>& steps, const PerformanceSpecs& specs,
+                          const VerifyOptions& options) {
   assert(!steps.empty());
   Verification ver;
+  ver.arithmetic = implementation.Arithmetic();
+  ver.command_resolution = implementation.CommandResolution();
   ver.sample_time = controller.sample_time;
   ver.sampled_loop = AnalyzeSampledLoop(plant_model, controller, options.sampled_loop);
   ver.duration_s = options.duration_s > 0.0
@@ -75,43 +160,81 @@ Verification VerifyDesign(PlantSimulator& plant, const lti::StateSpace& plant_mo
     ver.failures.push_back(fmt::format(
         "sampled loop: unstable, max |closed-loop pole| = {:.6g} >= 1", ver.sampled_loop.max_pole_modulus));
   }
+  const double T = controller.sample_time;
+  const double resolution = ver.command_resolution;
 
   bool all_runs = true;
-  for (double step : steps) {
-    assert(step != 0.0);
-    StepRun run;
-    run.step = step;
-    LoopScenario scenario;
-    scenario.reference_step = step;
-    scenario.duration_s = ver.duration_s;
-    LoopTrajectory tr = SimulateSampledLoop(plant, controller, scenario, options.simulation);
-    run.response = ComputeStepResponseMetrics(tr.t_fine, tr.y_fine, tr.y0, step, options.metrics);
-    run.effort = ComputeEffortMetrics(tr.u, controller.limits);
-    if (specs.overshoot_pct)
-      run.checks.push_back(Check(Metric::kOvershoot, run.response.overshoot_pct, *specs.overshoot_pct));
-    if (specs.settling_time_s)
-      run.checks.push_back(
-          Check(Metric::kSettlingTime, run.response.settling_time_s, *specs.settling_time_s));
-    if (specs.rise_time_s)
-      run.checks.push_back(Check(Metric::kRiseTime, run.response.rise_time_s, *specs.rise_time_s));
-    if (specs.steady_state_error)
-      run.checks.push_back(Check(Metric::kSteadyStateError, run.response.steady_state_error,
-                                 *specs.steady_state_error));
-    if (options.require_unsaturated) {
-      run.checks.push_back(Check(Metric::kSaturatedFraction, run.effort.saturated_fraction, 0.0));
-      run.checks.push_back(
-          Check(Metric::kLimitUsage, run.effort.limit_usage, 1.0 - options.effort_margin));
-    }
+  auto judge = [&](StepRun run, LoopTrajectory tr) {
     run.meets_specs = true;
     for (const SpecCheck& c : run.checks) {
       if (c.pass) continue;
       run.meets_specs = false;
       ver.failures.push_back(
-          fmt::format("step {:g}: {} = {:.6g} exceeds {:.6g}", step, MetricKey(c.metric), c.value, c.limit));
+          fmt::format("{}: {} = {:.6g} exceeds {:.6g}", RunName(run), MetricKey(c.metric), c.value, c.limit));
+    }
+    if (options.check_hold && !run.hold.met) {
+      run.meets_specs = false;
+      ver.failures.push_back(fmt::format(
+          "{}: a limit cycle in the hold from {:.6g} s: y peak-to-peak {:.6g} (at most {:.3g}), u peak-to-peak "
+          "{:.6g} (at most {:.3g}){}",
+          RunName(run), run.hold.start_s, run.hold.peak_to_peak_y, run.hold.y_tolerance, run.hold.peak_to_peak_u,
+          run.hold.u_tolerance,
+          run.hold.period_s > 0.0 ? fmt::format(", period {:.6g} s", run.hold.period_s) : std::string()));
     }
     all_runs = all_runs && run.meets_specs;
     if (options.keep_trajectories) run.trajectory = std::move(tr);
     ver.runs.push_back(std::move(run));
+  };
+
+  for (double step : steps) {
+    assert(step != 0.0);
+    LoopScenario scenario;
+    scenario.reference_step = step;
+    scenario.duration_s = ver.duration_s;
+    LoopTrajectory tr = SimulateSampledLoop(plant, implementation, T, scenario, options.simulation);
+    StepRun run = MeasureRun(tr, 0, 0.0, step, specs, options, true, resolution, controller.limits);
+    judge(std::move(run), std::move(tr));
+  }
+
+  if (options.transition && options.transition->to != options.transition->from) {
+    LoopScenario scenario;
+    scenario.initial_reference = options.transition->from;
+    scenario.reference_step = options.transition->to;
+    const long first = std::max(1L, std::lround(ver.duration_s / T));
+    scenario.step_time_s = first * T;
+    scenario.duration_s = 2.0 * first * T;
+    LoopTrajectory tr = SimulateSampledLoop(plant, implementation, T, scenario, options.simulation);
+    StepRun run = MeasureRun(tr, first, options.transition->from, options.transition->to - options.transition->from,
+                             specs, options, false, resolution, controller.limits);
+    run.kind = StepRun::Kind::kTransition;
+    judge(std::move(run), std::move(tr));
+  }
+
+  bool bumpless_ok = true;
+  if (options.bumpless_level && *options.bumpless_level != 0.0) {
+    LoopScenario scenario;
+    scenario.rest_output = *options.bumpless_level;
+    scenario.duration_s = ver.duration_s;
+    try {
+      const LoopTrajectory tr = SimulateSampledLoop(plant, implementation, T, scenario, options.simulation);
+      BumplessStart b;
+      b.level = *options.bumpless_level;
+      for (double y : tr.y_fine) b.peak_deviation = std::max(b.peak_deviation, std::abs(y - tr.y0));
+      b.limit = options.metrics.settling_band * std::abs(b.level);
+      b.first_u = tr.u.empty() ? 0.0 : tr.u.front();
+      b.hold = AnalyzeHold(tr.t, tr.u, tr.t_fine, tr.y_fine, 0.0, resolution, controller.limits,
+                           HoldYTolerance(specs, b.level));
+      b.met = b.peak_deviation <= b.limit && !(options.check_hold && !b.hold.met);
+      if (!b.met) {
+        bumpless_ok = false;
+        ver.failures.push_back(fmt::format(
+            "bumpless start at {:g}: y moves by {:.6g} (the settling band is {:.6g}){}", b.level, b.peak_deviation,
+            b.limit, !b.hold.met ? fmt::format(", u keeps cycling by {:.6g}", b.hold.peak_to_peak_u) : ""));
+      }
+      ver.bumpless = b;
+    } catch (const NumericalError& e) {
+      ver.bumpless_note = e.what();
+    }
   }
 
   if (options.disturbance && options.disturbance->kind != LoadDisturbance::Kind::kNone) {
@@ -121,7 +244,7 @@ Verification VerifyDesign(PlantSimulator& plant, const lti::StateSpace& plant_mo
     scenario.reference_step = 0.0;
     scenario.duration_s = ver.duration_s;
     scenario.disturbance = *options.disturbance;
-    LoopTrajectory tr = SimulateSampledLoop(plant, controller, scenario, options.simulation);
+    LoopTrajectory tr = SimulateSampledLoop(plant, implementation, T, scenario, options.simulation);
     double sum_sq = 0.0, final_sum = 0.0;
     int final_count = 0;
     const double t_window =
@@ -145,7 +268,7 @@ Verification VerifyDesign(PlantSimulator& plant, const lti::StateSpace& plant_mo
     ver.disturbance = std::move(dr);
   }
 
-  ver.meets_specs = all_runs && ver.sampled_loop.stable;
+  ver.meets_specs = all_runs && bumpless_ok && ver.sampled_loop.stable;
   return ver;
 }
 

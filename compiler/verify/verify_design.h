@@ -6,9 +6,17 @@
 // re-check of verify/sampled_loop_analysis.h.
 //
 // Verdict meets_specs = every run meets every given spec
-//                       AND, when require_unsaturated, every run keeps u inside the limits
+//                       AND, when require_unsaturated, every step run keeps u inside the limits
 //                           (saturated fraction 0 and limit usage <= 1 - effort_margin)
+//                       AND, with check_hold, no run ends in a limit cycle (verify/hold_analysis.h)
+//                       AND the bumpless start, when run, stays inside the settling band
 //                       AND the sampled linear loop is stable (max |pole| < 1).
+// The runs: one per step, each from rest; with a transition, one run that
+// settles at `from` and then steps to `to` (a step of to - from, larger than
+// any declared step: its performance is checked, the actuator may saturate);
+// with a bumpless level, the loop started at rest there with r held.
+// The controller is run through a ControllerImplementation, so the same
+// verification judges the float64 design and the arithmetic that ships.
 // A declared load disturbance is simulated in its own run (loop at rest,
 // r = y0) and reported (peak deviation); no spec of the language bounds it,
 // so it does not enter the verdict.
@@ -16,10 +24,12 @@
 #include <string>
 #include <vector>
 
+#include "compiler/controller/controller_implementation.h"
 #include "compiler/controller/discrete_controller.h"
 #include "compiler/lti/state_space.h"
 #include "compiler/spec/spec.h"
 #include "compiler/verify/loop_simulation.h"
+#include "compiler/verify/hold_analysis.h"
 #include "compiler/verify/plant_simulator.h"
 #include "compiler/verify/sampled_loop_analysis.h"
 #include "compiler/verify/step_metrics.h"
@@ -42,14 +52,31 @@ struct VerifyOptions {
   SampledLoopOptions sampled_loop;
   std::optional<LoadDisturbance> disturbance;
   bool keep_trajectories = true;  // for the report's plots
+  // The extreme-to-extreme transition (levels relative to the rest output).
+  struct Transition {
+    double from = 0.0, to = 0.0;
+  };
+  std::optional<Transition> transition;
+  // A bumpless start at rest at this output (relative to the rest output).
+  std::optional<double> bumpless_level;
+  // A limit cycle in the hold of a run fails the verdict.
+  bool check_hold = false;
 };
 
 // Options for a controller spec: "inactive" requires unsaturated runs with
 // its effort_margin; "boost" accepts saturation.
 VerifyOptions VerifyOptionsForController(const ControllerSpec& controller);
 
-// The steps a reference asks to verify: {step_max, step_min (default -step_max)}.
+// The extreme steps a reference declares: {step_max, step_min (default
+// -step_max)}; what the design searches verify.
 std::vector<double> StepsToVerify(const Reference& reference);
+// The smallest step magnitude that must be tracked: reference.step.smallest,
+// default step_max / 100.
+double SmallestStep(const Reference& reference);
+// The declared envelope, largest first: step_max, step_max / 10, smallest,
+// then step_min, step_min / 10, -smallest, leaving out those smaller in
+// magnitude than `smallest` and repeats.
+std::vector<double> StepLadder(const Reference& reference);
 
 // What a check measures, each a figure of a simulated step run.
 enum class Metric { kOvershoot, kSettlingTime, kRiseTime, kSteadyStateError, kSaturatedFraction, kLimitUsage };
@@ -66,12 +93,26 @@ struct SpecCheck {
 };
 
 struct StepRun {
-  double step = 0.0;
+  enum class Kind { kStep, kTransition };
+  Kind kind = Kind::kStep;
+  double from = 0.0;             // the level the step starts from (0 for a step from rest)
+  double step_time_s = 0.0;      // when r steps (0 for a step from rest); the figures are timed from it
+  double step = 0.0;             // the change of r
   StepResponseMetrics response;  // on the fine grid of the plant output
   EffortMetrics effort;          // on the samples of u
   std::vector<SpecCheck> checks;
+  HoldFigures hold;
   bool meets_specs = false;
   std::optional<LoopTrajectory> trajectory;
+};
+
+struct BumplessStart {
+  double level = 0.0;
+  double peak_deviation = 0.0;  // max |y - level| on the fine grid
+  double limit = 0.0;           // the settling band around the level
+  double first_u = 0.0;         // the command of the first sample
+  HoldFigures hold;
+  bool met = false;
 };
 
 struct DisturbanceRun {
@@ -85,7 +126,11 @@ struct DisturbanceRun {
 };
 
 struct Verification {
+  std::string arithmetic = "float64";  // of the controller simulated (ControllerImplementation)
+  double command_resolution = 0.0;
   std::vector<StepRun> runs;
+  std::optional<BumplessStart> bumpless;
+  std::string bumpless_note;  // why a requested bumpless start was not run
   std::optional<DisturbanceRun> disturbance;
   SampledLoopAnalysis sampled_loop;
   double sample_time = 0.0;
@@ -101,6 +146,13 @@ struct Verification {
 // `steps` must be non-empty and non-zero (asserted).
 Verification VerifyDesign(PlantSimulator& plant, const lti::StateSpace& plant_model,
                           const DiscreteController& controller,
+                          const std::vector<double>& steps, const PerformanceSpecs& specs,
+                          const VerifyOptions& options = {});
+// `implementation` is what runs in the loop; `coefficients` (the
+// controller's, rounded as the implementation stores them) give the sampled
+// loop's poles and margins, and the limits.
+Verification VerifyDesign(PlantSimulator& plant, const lti::StateSpace& plant_model,
+                          const DiscreteController& coefficients, ControllerImplementation& implementation,
                           const std::vector<double>& steps, const PerformanceSpecs& specs,
                           const VerifyOptions& options = {});
 // A linear plant, simulated exactly (LinearPlantSimulator).

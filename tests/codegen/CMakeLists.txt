@@ -35,16 +35,19 @@ gtest_discover_tests(codegen_target_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOU
 # The maglev example and its variants, each compiled once per run by the
 # pipeline qlcc compile runs (example_fixture.cc) into ${fixture_dir}/<name>/:
 # the fixture every test below reads (and tests/compile's variant checks).
+# SPEC+force: a spec whose emitted arithmetic misses the specs (the q15
+# maglev loops, tests/compile/failing/), compiled with --force so that its C
+# is still checked bit for bit against the compiler's model and on the target.
 set(fixture_dir ${CMAKE_CURRENT_BINARY_DIR}/variants)
 set(QLCC_MAGLEV_VARIANTS_DIR ${fixture_dir} CACHE INTERNAL "the maglev variants fixture's folder")
 set(variants
   "maglev=examples/maglev/maglev.json"
   "maglev-servo-float32=tests/compile/cases/maglev-servo-float32.json"
   "maglev-servo-float64=tests/compile/cases/maglev-servo-float64.json"
-  "maglev-servo-q15=tests/compile/cases/maglev-servo-q15.json"
+  "maglev-servo-q15=tests/compile/failing/maglev-servo-q15.json+force"
   "maglev-adrc-float32=tests/compile/cases/maglev-adrc-float32.json"
   "maglev-adrc-float64=tests/compile/cases/maglev-adrc-float64.json"
-  "maglev-adrc-q15=tests/compile/cases/maglev-adrc-q15.json"
+  "maglev-adrc-q15=tests/compile/failing/maglev-adrc-q15.json+force"
   "maglev-adrc-q31=tests/compile/cases/maglev-adrc-q31.json")
 add_executable(qlcc_example_fixture example_fixture.cc)
 target_link_libraries(qlcc_example_fixture PRIVATE qlcc::driver GTest::gtest)

@@ -40,7 +40,10 @@ int main(int argc, char** argv) {
     const auto eq = arg.find('=');
     if (eq == std::string::npos) return Fail("not NAME=SPEC: " + arg);
     const std::string name = arg.substr(0, eq);
-    const fs::path spec_path = fs::path(QLCC_SOURCE_DIR) / arg.substr(eq + 1);
+    std::string spec_arg = arg.substr(eq + 1);
+    const bool force = spec_arg.size() > 6 && spec_arg.ends_with("+force");
+    if (force) spec_arg.resize(spec_arg.size() - 6);
+    const fs::path spec_path = fs::path(QLCC_SOURCE_DIR) / spec_arg;
     const std::string text = Read(spec_path);
     const ParseResult parsed = ParseSpec(text);
     if (!parsed.spec) return Fail(spec_path.string() + " does not parse");
@@ -50,9 +53,12 @@ int main(int argc, char** argv) {
     driver::CompileOptions options;
     options.spec_file = spec_path.filename().string();
     options.spec_text = text;
+    options.force = force;
     const driver::CompileRun run = driver::RunCompilePipeline(problem, options);
-    if (run.exit_code() != 0 || !run.results.code_emitted)
-      return Fail(spec_path.string() + ": the compile did not meet its specs (exit " +
+    if (run.exit_code() != (force ? 1 : 0) || !run.results.code_emitted)
+      return Fail(spec_path.string() +
+                  (force ? ": the forced compile did not emit C after failing verification (exit "
+                         : ": the compile did not meet its specs (exit ") +
                   std::to_string(run.exit_code()) + ")");
     const fs::path dir = out / name;
     fs::remove_all(dir);
@@ -74,7 +80,7 @@ int main(int argc, char** argv) {
         {"actuator_range", problem.spec.saturation.max - problem.spec.saturation.min},
         {"worst_u_deviation", c.generated.loop ? c.generated.loop->worst_u_deviation : 0.0}};
     Write(dir / "b2b" / "expected.json", expected.dump() + "\n");
-    std::printf("[ fixture ] %-22s %s: %zu files, %zu replay samples\n", name.c_str(), arg.substr(eq + 1).c_str(),
+    std::printf("[ fixture ] %-22s %s: %zu files, %zu replay samples\n", name.c_str(), spec_arg.c_str(),
                 run.files.size(), c.expected.size());
   }
   return 0;

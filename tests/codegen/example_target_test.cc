@@ -276,14 +276,15 @@ TEST_P(MaglevOnCortexM4, ReplayMatchesTheHostBuild) {
 
 INSTANTIATE_TEST_SUITE_P(
     ServoAndAdrc, MaglevOnCortexM4,
-    ::testing::Values(ExampleCase{"servo_float32", "tests/compile/cases/maglev-servo-float32.json", "maglev-servo-float32"},
-                      ExampleCase{"servo_float64", "tests/compile/cases/maglev-servo-float64.json", "maglev-servo-float64"},
-                      ExampleCase{"servo_q15", "tests/compile/cases/maglev-servo-q15.json", "maglev-servo-q15"},
-                      ExampleCase{"servo_q31", "examples/maglev/maglev.json", "maglev"},
-                      ExampleCase{"adrc_float32", "tests/compile/cases/maglev-adrc-float32.json", "maglev-adrc-float32"},
-                      ExampleCase{"adrc_float64", "tests/compile/cases/maglev-adrc-float64.json", "maglev-adrc-float64"},
-                      ExampleCase{"adrc_q15", "tests/compile/cases/maglev-adrc-q15.json", "maglev-adrc-q15"},
-                      ExampleCase{"adrc_q31", "tests/compile/cases/maglev-adrc-q31.json", "maglev-adrc-q31"}),
+    ::testing::Values(
+        ExampleCase{"servo_float32", "tests/compile/cases/maglev-servo-float32.json", "maglev-servo-float32"},
+        ExampleCase{"servo_float64", "tests/compile/cases/maglev-servo-float64.json", "maglev-servo-float64"},
+        ExampleCase{"servo_q15", "tests/compile/failing/maglev-servo-q15.json", "maglev-servo-q15"},
+        ExampleCase{"servo_q31", "examples/maglev/maglev.json", "maglev"},
+        ExampleCase{"adrc_float32", "tests/compile/cases/maglev-adrc-float32.json", "maglev-adrc-float32"},
+        ExampleCase{"adrc_float64", "tests/compile/cases/maglev-adrc-float64.json", "maglev-adrc-float64"},
+        ExampleCase{"adrc_q15", "tests/compile/failing/maglev-adrc-q15.json", "maglev-adrc-q15"},
+        ExampleCase{"adrc_q31", "tests/compile/cases/maglev-adrc-q31.json", "maglev-adrc-q31"}),
     [](const ::testing::TestParamInfo<ExampleCase>& info) { return std::string(info.param.name); });
 
 // The multiply-accumulates and rows one step of the emitted C performs,
@@ -390,10 +391,11 @@ TEST_P(MaglevReportFigures, EqualWhatThisTestMeasures) {
 
 INSTANTIATE_TEST_SUITE_P(
     ServoAndAdrc, MaglevReportFigures,
-    ::testing::Values(ExampleCase{"servo_q31", "examples/maglev/maglev.json", "maglev"},
-                      ExampleCase{"servo_float32", "tests/compile/cases/maglev-servo-float32.json", "maglev-servo-float32"},
-                      ExampleCase{"adrc_q15", "tests/compile/cases/maglev-adrc-q15.json", "maglev-adrc-q15"},
-                      ExampleCase{"adrc_float64", "tests/compile/cases/maglev-adrc-float64.json", "maglev-adrc-float64"}),
+    ::testing::Values(
+        ExampleCase{"servo_q31", "examples/maglev/maglev.json", "maglev"},
+        ExampleCase{"servo_float32", "tests/compile/cases/maglev-servo-float32.json", "maglev-servo-float32"},
+        ExampleCase{"adrc_q15", "tests/compile/failing/maglev-adrc-q15.json", "maglev-adrc-q15"},
+        ExampleCase{"adrc_float64", "tests/compile/cases/maglev-adrc-float64.json", "maglev-adrc-float64"}),
     [](const ::testing::TestParamInfo<ExampleCase>& info) { return std::string(info.param.name); });
 
 // Without the cross compiler on PATH the report says so, and the compile

@@ -51,15 +51,20 @@ set(golden_cases
   "seed-tf-e52-alpha5=examples/seed/tf-e52-alpha5.json"
   "seed-tf-e512-alpha25=examples/seed/tf-e512-alpha25.json"
   "seed-tf-e513=examples/seed/tf-e513.json"
-  # The ADRC in q15 with the default y range [-5, 5]: one bit short, the
-  # quantized loop deviates beyond 5 % of the actuator range and codegen
-  # refuses it (cases/maglev-adrc-q15.json declares [-2.5, 2.5] and passes).
+  # The maglev servo and ADRC in q15: the float64 update meets every spec, the
+  # q15 C does not (limit cycles, overshoot, small steps lost): exit 1, the
+  # report names the state that lacks resolution, the word length it needs
+  # and q31, which meets every spec. The wide-range one declares y in [-5, 5].
+  "maglev-adrc-q15=tests/compile/failing/maglev-adrc-q15.json"
+  "maglev-servo-q15=tests/compile/failing/maglev-servo-q15.json"
   "maglev-adrc-q15-wide-range=tests/compile/failing/maglev-adrc-q15-wide-range.json")
 foreach(entry IN LISTS golden_cases)
   string(REPLACE "=" ";" pair ${entry})
   list(GET pair 0 case)
   list(GET pair 1 spec)
   qlcc_compile_test(golden.${case} golden golden ${qlcc} ${src} ${case} ${spec} ${work}/golden)
+  # Its output folder, read by tests/independent.
+  set_tests_properties(compile.golden.${case} PROPERTIES FIXTURES_SETUP golden_${case})
 endforeach()
 
 # The variants read the maglev variants fixture (tests/codegen/CMakeLists.txt):
@@ -78,9 +83,9 @@ if(DEFINED QLCC_MAGLEV_VARIANTS_DIR)
 endif()
 
 # One compile per architecture and numeric type through the binary, in both
-# passes (the sanitizer pass's end-to-end compiles): servo q31, ADRC q15, tf
+# passes (the sanitizer pass's end-to-end compiles): servo q31, ADRC q31, tf
 # float64, fixed float32.
-foreach(entry IN ITEMS "servo-q31=examples/maglev/maglev.json" "adrc-q15=tests/compile/cases/maglev-adrc-q15.json"
+foreach(entry IN ITEMS "servo-q31=examples/maglev/maglev.json" "adrc-q31=tests/compile/cases/maglev-adrc-q31.json"
                        "tf-float64=tests/compile/sanitize/tf-float64.json"
                        "fixed-float32=tests/compile/sanitize/fixed-float32.json")
   string(REPLACE "=" ";" pair ${entry})

@@ -343,8 +343,13 @@ def variant(out, src, spec, gcc):
         fail("report says meets_specs %s" % v["meets_specs"])
     margin = r["spec"]["controller"]["effort_margin"]
     usage = v["effort"]["peak_limit_usage"]
-    # The same figure from the runs themselves (limit usage of each step).
-    runs_usage = max(run["limit_usage"] for run in v["runs"])
+    # The same figure from the runs themselves (limit usage of each declared
+    # step; the transition between the extremes may saturate).
+    runs_usage = max(run["limit_usage"] for run in v["runs"] if run["kind"] == "step")
+    kinds = [run["kind"] for run in v["runs"]]
+    if kinds.count("step") < 4 or kinds.count("transition") != 1 or v["arithmetic"] != r["codegen"]["numeric"]:
+        fail("the verification is not of the step ladder and the transition in the emitted arithmetic: %s, %s"
+             % (kinds, v["arithmetic"]))
     if abs(usage - runs_usage) > 1e-12 or not (0 < usage <= 1 - margin):
         fail("peak limit usage %s (runs: %s) not inside 1 - effort_margin = %s" % (usage, runs_usage, 1 - margin))
     if v["saturated_fraction"] != 0:

@@ -104,14 +104,16 @@ TEST(GenerateCode, Q15RefusesRangesThatDoNotFit) {
   EXPECT_FALSE(GenerateCode(in).diagnostics.HasErrors());
 }
 
-TEST(GenerateCode, QuantizedLoopThatFailsIsNotEmitted) {
-  CodegenOptions options;
-  options.loop.max_u_deviation_fraction = 1e-9;  // q15 cannot follow float64 this closely
-  const auto r = GenerateCode(TestInput(AdrcFirstOrder(), "adrc", Numeric::kQ15), options);
-  ASSERT_TRUE(r.diagnostics.HasErrors());
-  EXPECT_TRUE(r.files.empty());
-  EXPECT_EQ(r.diagnostics.items().front().code, "quantized-loop-fails");
-  EXPECT_NE(r.diagnostics.items().front().message.find("deviates by"), std::string::npos);
+// The deviation from the float64 loop is a figure, not a verdict: the
+// shipped loop is judged by its own step figures (driver verification), so a
+// q15 loop that follows float64 only to 1e-3 is realized and emitted.
+TEST(GenerateCode, CommandDeviationIsReportedNotJudged) {
+  const auto r = GenerateCode(TestInput(AdrcFirstOrder(), "adrc", Numeric::kQ15));
+  ASSERT_FALSE(r.diagnostics.HasErrors());
+  ASSERT_TRUE(r.loop.has_value());
+  EXPECT_GT(r.loop->worst_u_deviation, 0.0);
+  EXPECT_TRUE(r.loop->passed);
+  EXPECT_FALSE(r.files.empty());
 }
 
 TEST(GenerateCode, FixedPointNeedsTheLoop) {

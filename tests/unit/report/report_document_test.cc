@@ -37,18 +37,21 @@ TEST(ReportDocument, VerdictKindOfEachOutcome) {
   EXPECT_EQ(BuildReportDocument(missed)["verdict"]["kind"], "not_found");
 }
 
-// The worst case over the step runs is the verification's figure, and each
-// run keeps its own.
+// The verification is the shipped loop's (the emitted arithmetic, over the
+// ladder and the transition); the worst case over the declared steps is the
+// verification's effort figure, and each run keeps its own.
 TEST(ReportDocument, VerificationFiguresAreTheWorstRun) {
   const CompileResults& r = testing::GoodSample().run.results;
   const json& v = testing::GoodSample().document["verification"];
-  ASSERT_EQ(v["runs"].size(), r.design->verification->runs.size());
+  ASSERT_TRUE(r.shipped.has_value());
+  EXPECT_EQ(v["arithmetic"], "q31");
+  ASSERT_EQ(v["runs"].size(), r.shipped->runs.size());
   double worst_u = 0.0;
   for (std::size_t i = 0; i < v["runs"].size(); ++i) {
-    const verify::StepRun& run = r.design->verification->runs[i];
+    const verify::StepRun& run = r.shipped->runs[i];
     EXPECT_EQ(v["runs"][i]["max_abs_u"].get<double>(), run.effort.max_abs_u);
     EXPECT_EQ(v["runs"][i]["step"].get<double>(), run.step);
-    worst_u = std::max(worst_u, run.effort.max_abs_u);
+    if (run.kind == verify::StepRun::Kind::kStep) worst_u = std::max(worst_u, run.effort.max_abs_u);
   }
   EXPECT_EQ(v["max_abs_u"].get<double>(), worst_u);
   EXPECT_EQ(v["meets_specs"], true);
@@ -58,7 +61,7 @@ TEST(ReportDocument, VerificationFiguresAreTheWorstRun) {
 // it appears (a run that never settles), never null.
 TEST(ReportDocument, NonFiniteFiguresAreStrings) {
   CompileResults r = testing::GoodSample().run.results;
-  r.design->verification->runs[0].response.settling_time_s = std::numeric_limits<double>::infinity();
+  r.shipped->runs[0].response.settling_time_s = std::numeric_limits<double>::infinity();
   const json doc = BuildReportDocument(r);
   EXPECT_EQ(doc["verification"]["runs"][0]["settling_time_s"], "inf");
   EXPECT_EQ(doc["verification"]["settling_time_s"], "inf");
@@ -70,8 +73,9 @@ TEST(ReportDocument, FixedPointSignalsCarryTheirFormat) {
   const codegen::FixedPointRealization& f = *testing::GoodSample().run.results.codegen->fixed_point;
   ASSERT_EQ(fx["signals"].size(), 3u);
   EXPECT_EQ(fx["signals"][0]["name"], "r");
-  // q15: a 16-bit word, 15 bits after the sign; Q(15 - f).f.
-  EXPECT_EQ(fx["signals"][0]["q_format"], "Q" + std::to_string(15 - f.r.frac_bits) + "." + std::to_string(f.r.frac_bits));
+  // A word of W bits, W - 1 after the sign; Q(W - 1 - f).f.
+  EXPECT_EQ(fx["signals"][0]["q_format"],
+            "Q" + std::to_string(f.word_bits - 1 - f.r.frac_bits) + "." + std::to_string(f.r.frac_bits));
   EXPECT_EQ(fx["states"].size(), f.states.size());
   EXPECT_FALSE(testing::GoodSample().document["codegen"].contains("q_formats"));
 }
@@ -144,7 +148,9 @@ TEST(ReportDocument, EachFigureOnce) {
       if (std::abs(x - std::stod(fmt::format("{:.6g}", x))) == 0.0) return;
       std::string p = std::regex_replace(path, std::regex("/[0-9]+/(re|im)$"), "/$1");  // a pair, once
       p = std::regex_replace(p, std::regex("/(achieved_|requested_)"), "/");         // exact placement
-      if (p.rfind("/verification/runs/", 0) == 0 || p.rfind("/design/predicted/", 0) == 0 ||
+      // Runs of either sign share figures; so do the float64 reference's.
+      if (p.rfind("/verification/runs/", 0) == 0 || p.rfind("/verification/float64_reference/", 0) == 0 ||
+          p.rfind("/verification/design_loop/", 0) == 0 || p.rfind("/design/predicted/", 0) == 0 ||
           p.rfind("/design/controller/", 0) == 0)
         return;
       where[x].insert(p);

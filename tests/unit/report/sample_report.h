@@ -2,7 +2,7 @@
 // The report tests' sample: a real compile, through the pipeline qlcc compile
 // runs (driver::RunCompilePipeline), of a servo for G_P = 1/(s^2 + 0.4 s + 1)
 // (qlc-theory.md section 3: P0 = 1, hi = 5, e_ss* = 1 % gives the bound 5.05)
-// in q15, with a fixed PI as its baseline; and the same spec with a step of 6,
+// in q31, with a fixed PI as its baseline; and the same spec with a step of 6,
 // beyond that bound. Each is compiled once per test process.
 //
 // The loci plots of a tf design are drawn from the seed's PI structure
@@ -31,7 +31,7 @@ inline std::string SampleSpecText(double step) {
          std::to_string(step) + R"(}},
     "specs": {"overshoot_pct": 10, "settling_time_s": 6, "steady_state_error": 0.01},
     "controller": {"architecture": "servo"},
-    "implementation": {"sample_time_s": 0.01, "numeric": "q15", "prefix": "servo"},
+    "implementation": {"sample_time_s": 0.01, "numeric": "q31", "prefix": "servo"},
     "baselines": [{"name": "PI 2 + 1/s", "note": "a fixed PI | same plant", "tf": {"num": [2, 1], "den": [1, 0]}}]})";
 }
 

@@ -1,0 +1,473 @@
+#!/usr/bin/python3
+"""Independent check of a qlcc compile output folder: does the shipped C, in
+closed loop, reproduce the figures the report states for its verification runs?
+
+    shipped_loop_check.py SPEC DIR [--gcc gcc]
+
+SPEC is the spec `qlcc compile SPEC -o DIR` was given; DIR holds report.json,
+report.md, <prefix>.c/.h (qlcc_fixed.h in fixed point). Prints one line per
+failed comparison ("FAIL: ..."), then "N passed, M failed"; exit 1 on failure.
+"SKIP: reason" and exit 0 when out of scope: a nonlinear plant
+(report.json verification.plant_model != "linear") or no C in DIR.
+
+What is independent of qlcc:
+  - the plant: read from SPEC (tf, zpk or ss), discretized by scipy.signal's
+    cont2discrete (ZOH) at h = T / sub_steps (verification.simulation);
+  - the controller: the emitted C itself, built by gcc
+    (-std=c99 -O2 -fPIC -shared -ffp-contract=off) and called through ctypes
+    with <prefix>_init(&s, y0) and u = <prefix>_step(&s, r, y), as firmware does;
+  - the loop: u_k from (r_k, y(kT)), held over the sample (ZOH), y recorded
+    at every sub-step (the fine grid t = j h, j = 0 .. N sub_steps);
+  - the metrics: re-implemented here from the conventions stated in
+    compiler/verify/step_metrics.h (MATLAB stepinfo's); no qlcc code is run.
+Only report.json's design.controller (Ac, Br, By, Bv, Cc, Dr, Dy, init_per_y)
+is replayed in float64 on the same scipy plant, for diagnostics only: when a
+figure differs, the figure of that replay and max |y_C - y_replay| / |step| are
+printed beside it, so that a settling time that jumps because the response
+grazes the 2 % band (tiny trajectory difference) is told from a loop that
+really differs (a trajectory difference of the order of the band).
+
+Runs (report.json verification.runs; RUN_KINDS maps a kind to its reference):
+  "step" (or no "kind"): from rest, r = step; figures with y0 = 0.
+  "transition": from rest, r = from for t < step_time_s, then to; figures of
+      t >= step_time_s, times from step_time_s, y0 = from, step = to - from;
+      the run lasts step_time_s + duration_s.
+  "hold" {start_s, end_s, peak_to_peak_u, peak_to_peak_y}: peak-to-peak of u
+      over the samples and of y over the fine grid in [start_s, end_s].
+Each run's checks and meets_specs are recomputed from the shipped loop's
+figures against the spec's specs (and, unless intent is "boost", no sample
+on a limit and limit usage <= 1 - effort_margin), then verification.meets_specs.
+
+Fixed point (q15/q31): inputs are converted as the emitted header tells the
+firmware user, raw = round(value * 2^f) saturated to the integer type; the
+rounding is C99 round() (half away from zero), the one `lround()` gives; ties
+have probability zero for a simulated measurement. u = raw_u * 2^-f_u.
+
+Tolerances: |mine - report| <= max(rel |report|, rel scale), where scale is
+the figure's natural scale (1 for the fractions of the step: final value,
+steady-state error; 100 for overshoot in percent; the actuator range hi - lo
+for u; the run's duration for times; 1 for limit usage and the saturated
+fraction). The `rel scale` floor is there for figures that are ~0 (a
+steady-state error of 7e-15, no overshoot, no saturation), where a relative
+test is meaningless: in float64 it is 1e-9 of the step for the steady-state
+error. rel by numeric type:
+  float64  1e-9: the C is the compiler's update bit for bit (same sum order)
+           and the plants differ only by rounding in the discretization
+           (measured: at most 0.6 % of the tolerance);
+  float32  1e-4, not 1e-6: the float32 states reach ~7e3 (xhat2 of the
+           maglev servo) while u ~ 1, so float32 rounding (6e-8 relative)
+           moves u by ~4e-5 and y by 4e-6 to 1.2e-5 of the step against the
+           float64 loop; the ADRC's settling time then moves by 1.1e-5 s
+           (1.3e-4 relative, 24 % of this tolerance). 1e-4 of the scale is the
+           bound the project's own back-to-back test uses for float32 (README);
+  q15/q31  report.md's %.5g: half a unit in the 5th significant digit of the
+           figure's scale (5e-5 scale), or of the figure itself when larger,
+           or the quantum of y (u) in the figure's unit when coarser: the
+           report judges the float64 loop, so the shipped fixed-point loop can
+           only be expected to agree to what report.md prints.
+Effort figures: the report's are of the unsaturated command u; the C returns
+v = sat(u) only, so the report's figures are clamped to the limits first
+(identical while the run never saturates) and saturated_fraction counts the
+samples where v sits on a limit.
+"""
+import argparse
+import ctypes
+import json
+import math
+import os
+import re
+import subprocess
+import sys
+import tempfile
+
+import numpy as np
+from scipy import signal
+
+REPORT_MD_DIGITS = 5  # report.md prints figures with %.5g
+CONTROLLER_DEFAULTS = {"intent": "inactive", "effort_margin": 0.1}  # dsl-spec/README.md
+
+
+# ---------------------------------------------------------------- the plant
+def plant_state_space(plant):
+    """(A, B, C, D) of the spec's linear plant (dsl-spec/README.md `plant`)."""
+    if "tf" in plant:
+        return signal.tf2ss(plant["tf"]["num"], plant["tf"]["den"])
+    if "zpk" in plant:
+        z = plant["zpk"]
+        as_complex = lambda v: complex(v[0], v[1]) if isinstance(v, list) else complex(v)
+        zeros = [as_complex(v) for v in z.get("zeros", [])]
+        poles = [as_complex(v) for v in z["poles"]]
+        num, den = signal.zpk2tf(zeros, poles, z["gain"])
+        return signal.tf2ss(np.real(num), np.real(den))
+    if "ss" in plant:
+        s = plant["ss"]
+        return (np.array(s["A"], float), np.array(s["B"], float), np.array(s["C"], float),
+                np.array(s.get("D", [[0.0]]), float))
+    raise ValueError("plant form not linear: %s" % sorted(plant))
+
+
+class DiscretePlant:
+    def __init__(self, plant, h):
+        ad, bd, cd, dd, _ = signal.cont2discrete(plant_state_space(plant), h, method="zoh")
+        self.ad, self.bd = ad, bd[:, 0]
+        self.cd, self.dd = cd[0], float(dd[0, 0])
+
+
+# ------------------------------------------------------- the emitted C (ctypes)
+class EmittedController:
+    """The shipped <prefix>.c, built by gcc, called in real units."""
+
+    def __init__(self, folder, prefix, gcc, tmp):
+        header = open(os.path.join(folder, prefix + ".h")).read()
+        m = re.search(r"(\w+)\s+%s_step\s*\(\s*%s_state_t\s*\*\s*\w+\s*,\s*(\w+)\s+\w+\s*,\s*(\w+)\s+\w+\s*\)"
+                      % (prefix, prefix), header)
+        if not m:
+            raise RuntimeError("no %s_step declaration in %s.h" % (prefix, prefix))
+        self.c_type = m.group(1)
+        ctype = {"double": ctypes.c_double, "float": ctypes.c_float,
+                 "int16_t": ctypes.c_int16, "int32_t": ctypes.c_int32}[self.c_type]
+        self.fixed = self.c_type.startswith("int")
+        if self.fixed:
+            bits = lambda sig: int(re.search(r"#define\s+%s_%s_FRAC_BITS\s+(\d+)" % (prefix.upper(), sig),
+                                             header).group(1))
+            self.frac = {s: bits(s.upper()) for s in ("r", "y", "u")}
+            width = 16 if self.c_type == "int16_t" else 32
+            self.raw_min, self.raw_max = -(1 << (width - 1)), (1 << (width - 1)) - 1
+        helper = os.path.join(tmp, "state_size.c")
+        with open(helper, "w") as f:
+            f.write('#include <stddef.h>\n#include "%s.h"\nsize_t indep_state_size(void) '
+                    '{ return sizeof(%s_state_t); }\n' % (prefix, prefix))
+        lib = os.path.join(tmp, "lib%s.so" % prefix)
+        build = subprocess.run([gcc, "-std=c99", "-O2", "-fPIC", "-shared", "-ffp-contract=off", "-I", folder,
+                                "-o", lib, os.path.join(folder, prefix + ".c"), helper, "-lm"],
+                               capture_output=True, text=True)
+        if build.returncode:
+            raise RuntimeError("gcc could not build %s.c:\n%s" % (prefix, build.stderr))
+        self.lib = ctypes.CDLL(lib)
+        self.lib.indep_state_size.restype = ctypes.c_size_t
+        self.state = ctypes.create_string_buffer(self.lib.indep_state_size())
+        self._init = getattr(self.lib, prefix + "_init")
+        self._init.argtypes, self._init.restype = [ctypes.c_void_p, ctype], None
+        self._step = getattr(self.lib, prefix + "_step")
+        self._step.argtypes, self._step.restype = [ctypes.c_void_p, ctype, ctype], ctype
+
+    def to_raw(self, value, sig):
+        if not self.fixed:
+            return value
+        x = value * 2.0 ** self.frac[sig]
+        x = math.copysign(math.floor(abs(x) + 0.5), x)  # C99 round(): half away from zero
+        return int(min(max(x, self.raw_min), self.raw_max))
+
+    def start(self, y0):
+        ctypes.memset(self.state, 0, len(self.state))
+        self._init(self.state, self.to_raw(y0, "y"))
+
+    def step(self, r, y):
+        u = self._step(self.state, self.to_raw(r, "r"), self.to_raw(y, "y"))
+        return u * 2.0 ** -self.frac["u"] if self.fixed else float(u)
+
+
+class DesignReplay:
+    """report.json design.controller in float64 (diagnostics only)."""
+
+    def __init__(self, c, lo, hi):
+        self.c, self.lo, self.hi = {k: np.array(v, float) for k, v in c.items() if k != "state_names"}, lo, hi
+
+    def start(self, y0):
+        self.x = self.c["init_per_y"] * y0
+
+    def step(self, r, y):
+        c = self.c
+        v = min(max(float(c["Cc"] @ self.x + c["Dr"] * r + c["Dy"] * y), self.lo), self.hi)
+        self.x = c["Ac"] @ self.x + c["Br"] * r + c["By"] * y + c["Bv"] * v
+        return v
+
+
+# ------------------------------------------------------------ the run kinds
+# Each kind maps a report run to: r_k as a function of the sample time, the
+# run's length, and the segment the figures are of (start, y0, step).
+def step_kind(run, duration):
+    return dict(reference=lambda t: run["step"], length=duration, t0=0.0, y0=0.0, step=run["step"],
+                duration=duration, label="step %g" % run["step"])
+
+
+def transition_kind(run, duration):
+    t_step, a, b = run["step_time_s"], run["from"], run["to"]
+    return dict(reference=lambda t: a if t < t_step else b, length=t_step + duration, t0=t_step, y0=a,
+                step=b - a, duration=duration, label="%g -> %g at %g s" % (a, b, t_step))
+
+
+RUN_KINDS = {"step": step_kind, "transition": transition_kind}
+
+
+def simulate(ctrl, plant, T, sub, n_samples, reference):
+    """Closed loop from rest: returns (t_fine, y_fine, t_samples, u_samples)."""
+    x = np.zeros(plant.ad.shape[0])
+    ctrl.start(0.0)
+    y_fine, u_samples = [float(plant.cd @ x)], []
+    for k in range(n_samples):
+        y = float(plant.cd @ x)  # the measurement at kT (D = 0: strictly proper, checked)
+        u = ctrl.step(reference(k * T), y)
+        u_samples.append(u)
+        for _ in range(sub):
+            x = plant.ad @ x + plant.bd * u
+            y_fine.append(float(plant.cd @ x + plant.dd * u))
+    h = T / sub
+    return np.arange(n_samples * sub + 1) * h, np.array(y_fine), np.arange(n_samples) * T, np.array(u_samples)
+
+
+# ---------------------------------------------------------------- the metrics
+def crossing(t, y, i, level):
+    """Time y crosses `level` between samples i-1 and i, interpolated."""
+    if i == 0 or y[i] == y[i - 1]:
+        return t[i]
+    return t[i - 1] + (level - y[i - 1]) / (y[i] - y[i - 1]) * (t[i] - t[i - 1])
+
+
+def step_metrics(t, y, y0, step, duration):
+    """The conventions of compiler/verify/step_metrics.h, on the fine grid (t from 0)."""
+    yn = (y - y0) / step
+    window = t >= t[-1] - 0.1 * duration - 1e-12 * duration
+    yf = float(np.mean(yn[window]))
+    peak = float(np.max(yn))
+    out = dict(final_value=yf, overshoot_pct=100.0 * max(0.0, peak - yf) / abs(yf),
+               steady_state_error=abs(1.0 - yf), peak_time_s=float(t[np.argmax(yn)]))
+    band = 0.02 * abs(yf)
+    outside = np.nonzero(np.abs(yn - yf) > band)[0]
+    if len(outside) == 0:
+        out.update(settled=True, settling_time_s=float(t[0]))
+    elif outside[-1] == len(yn) - 1:
+        out.update(settled=False, settling_time_s=math.inf)
+    else:
+        i = outside[-1] + 1
+        level = yf + band if yn[i - 1] > yf else yf - band
+        out.update(settled=True, settling_time_s=crossing(t, yn, i, level))
+    rise = []
+    for frac in (0.1, 0.9):
+        level = frac * yf
+        hit = np.nonzero(yn >= level)[0] if yf > 0 else np.nonzero(yn <= level)[0]
+        rise.append(crossing(t, yn, hit[0], level) if len(hit) else math.inf)
+    out["rise_time_s"] = rise[1] - rise[0]
+    return out
+
+
+def effort_metrics(u, lo, hi):
+    return dict(max_abs_u=float(np.max(np.abs(u))), min_u=float(np.min(u)), max_u=float(np.max(u)),
+                saturated_fraction=float(np.mean((u <= lo) | (u >= hi))),
+                limit_usage=max(float(np.max(u)) / hi, float(np.min(u)) / lo))
+
+
+# ---------------------------------------------------------------- the check
+class Checker:
+    def __init__(self):
+        self.passed, self.failed = 0, 0
+
+    def fail(self, msg):
+        self.failed += 1
+        print("FAIL: " + msg)
+
+    def ok(self):
+        self.passed += 1
+
+
+# Relative tolerance of a figure, by numeric type (the module docstring says why).
+RELATIVE = {"float64": 1e-9, "float32": 1e-4, "q15": 0.5e-4, "q31": 0.5e-4}
+
+
+def tolerance(numeric, ref, scale, quantum):
+    """Allowed |mine - report| for a figure `ref` whose natural scale is `scale`."""
+    rel = RELATIVE[numeric]
+    if not math.isfinite(ref):  # "inf" (not settled, never risen): only inf agrees
+        return 0.0
+    tol = max(rel * abs(ref), rel * scale)
+    if numeric in ("q15", "q31"):  # half a unit in the last digit report.md prints, or the quantum
+        digit = 0.5 * 10.0 ** (math.floor(math.log10(abs(ref))) - (REPORT_MD_DIGITS - 1)) if ref else 0.0
+        tol = max(rel * scale, digit, quantum)
+    return tol
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("spec")
+    ap.add_argument("dir")
+    ap.add_argument("--gcc", default="gcc")
+    args = ap.parse_args()
+    spec = json.load(open(args.spec))
+    if not os.path.isfile(os.path.join(args.dir, "report.json")):
+        failed = args.dir.rstrip("/") + ".failed"
+        if os.path.isfile(os.path.join(failed, "report.json")):
+            print("SKIP: the compile failed verification (%s): no C was emitted" % failed)
+            return 0
+        print("FAIL: no report.json in %s" % args.dir)
+        return 1
+    report = json.load(open(os.path.join(args.dir, "report.json")))
+    ver = report["verification"]
+    if ver.get("plant_model") != "linear":
+        print("SKIP: verification.plant_model is %r, not linear" % ver.get("plant_model"))
+        return 0
+    impl = spec["implementation"]
+    prefix, T = impl["prefix"], impl["sample_time_s"]
+    numeric = impl.get("numeric", "float64")
+    if not (report.get("codegen", {}).get("emitted")
+            and os.path.exists(os.path.join(args.dir, prefix + ".c"))):
+        print("SKIP: no C emitted in %s" % args.dir)
+        return 0
+    lo, hi = spec["actuator"]["saturation"]["min"], spec["actuator"]["saturation"]["max"]
+    ctl_spec = dict(CONTROLLER_DEFAULTS, **spec["controller"])
+    sim = ver["simulation"]
+    sub = int(sim["sub_steps"])
+    plant = DiscretePlant(spec["plant"], T / sub)
+    if plant.dd != 0.0:
+        print("SKIP: the plant is biproper (D = %g): y(kT) depends on u_k, a loop this check does not model"
+              % plant.dd)
+        return 0
+    chk = Checker()
+    with tempfile.TemporaryDirectory(prefix="shipped_loop_") as tmp:
+        try:
+            ctrl = EmittedController(args.dir, prefix, args.gcc, tmp)
+        except (RuntimeError, OSError, KeyError, AttributeError) as e:
+            print("FAIL: the emitted C: %s\n0 passed, 1 failed" % e)
+            return 1
+        if ctrl.c_type != {"float64": "double", "float32": "float", "q15": "int16_t",
+                           "q31": "int32_t"}[numeric]:
+            chk.fail("%s.h steps in %s, the spec says %s" % (prefix, ctrl.c_type, numeric))
+        else:
+            chk.ok()
+        replay = DesignReplay(report["design"]["controller"], lo, hi)
+        verdicts = []
+        for index, run in enumerate(ver["runs"]):
+            verdicts.append(check_run(chk, index, run, ctrl, replay, plant, T, sub, sim, spec, ctl_spec,
+                                      numeric, lo, hi))
+        bumpless = ver.get("bumpless_start", {})
+        if "met" in bumpless:
+            # Not re-simulated (it needs the plant's rest away from the
+            # origin): its verdict enters the loop's as the report states it.
+            verdicts.append(bumpless["met"])
+        if "meets_specs" in ver:
+            if ver["meets_specs"] == all(verdicts):
+                chk.ok()
+            else:
+                chk.fail("verification.meets_specs %s, the shipped loop's runs give %s"
+                         % (ver["meets_specs"], all(verdicts)))
+    print("%d passed, %d failed" % (chk.passed, chk.failed))
+    return 1 if chk.failed else 0
+
+
+def check_run(chk, index, run, ctrl, replay, plant, T, sub, sim, spec, ctl_spec, numeric, lo, hi):
+    kind = run.get("kind", "step")
+    if kind not in RUN_KINDS:
+        chk.fail("run %d: unknown kind %r" % (index, kind))
+        return False
+    setup = RUN_KINDS[kind](run, run.get("duration_s", sim["duration_s"]))
+    name = "run %d (%s %s)" % (index, kind, run.get("name", setup["label"]))
+    n = int(round(setup["length"] / T))
+    traj = {}
+    for who, c in (("C", ctrl), ("replay", replay)):
+        t, y, ts, u = simulate(c, plant, T, sub, n, setup["reference"])
+        seg, seg_u = t >= setup["t0"] - 1e-9 * T, ts >= setup["t0"] - 1e-9 * T
+        fig = step_metrics(t[seg] - setup["t0"], y[seg], setup["y0"], setup["step"], setup["duration"])
+        fig.update(effort_metrics(u[seg_u], lo, hi))
+        traj[who] = dict(t=t, y=y, ts=ts, u=u, fig=fig)
+    mine, other = traj["C"]["fig"], traj["replay"]["fig"]
+    dy = float(np.max(np.abs(traj["C"]["y"] - traj["replay"]["y"]))) / abs(setup["step"])
+    du = float(np.max(np.abs(traj["C"]["u"] - traj["replay"]["u"])))
+    step = abs(setup["step"])
+    qy = 2.0 ** -ctrl.frac["y"] / step if ctrl.fixed else 0.0
+    qu = 2.0 ** -ctrl.frac["u"] if ctrl.fixed else 0.0
+    # A fixed-point loop in a limit cycle is sensitive to the last bit of the
+    # plant's state: a plant discretized by another implementation (1e-15
+    # apart) shifts the cycle's phase, so the figures it touches agree only to
+    # within the cycle's own amplitude (y) and period (times), as the report
+    # states them in the run's hold.
+    hold = run.get("hold", {})
+    cycling = ctrl.fixed and hold.get("limit_cycle") is True
+    cy = float(hold["peak_to_peak_y"]) / step if cycling else 0.0
+    ct = float(hold["period_s"]) if cycling and hold.get("period_s") is not None else 0.0
+    scales = {  # figure -> (scale, fixed-point quantum in the figure's unit)
+        "final_value": (1.0, qy + cy), "steady_state_error": (1.0, qy + cy),
+        "overshoot_pct": (100.0, 100 * (qy + cy)),
+        "settling_time_s": (setup["duration"], ct), "rise_time_s": (setup["duration"], ct),
+        "peak_time_s": (setup["duration"], ct),
+        "max_abs_u": (hi - lo, qu), "min_u": (hi - lo, qu), "max_u": (hi - lo, qu),
+        "limit_usage": (1.0, qu / min(hi, -lo)), "saturated_fraction": (1.0, 1.0 / n)}
+    reported = {k: float(run[k]) for k in scales if k in run}  # float(): the report writes inf as "inf"
+    if "min_u" in run and "max_u" in run and not lo <= run["min_u"] <= run["max_u"] <= hi:
+        # The report's u is before the saturation, the C returns v = sat(u): clamp the report's.
+        reported["min_u"], reported["max_u"] = max(run["min_u"], lo), min(run["max_u"], hi)
+        reported["max_abs_u"] = max(-reported["min_u"], reported["max_u"])
+        reported["limit_usage"] = max(reported["max_u"] / hi, reported["min_u"] / lo)
+    agree = lambda a, ref, tol: math.isinf(ref) and math.isinf(a) or abs(a - ref) <= tol
+    for k, ref in sorted(reported.items()):
+        scale, quantum = scales[k]
+        tol = tolerance(numeric, ref, scale, quantum)
+        if agree(mine[k], ref, tol):
+            chk.ok()
+        else:
+            chk.fail("%s: %s = %.17g, report %.17g (|diff| %.3g > tol %.3g); replay of design.controller "
+                     "%.17g; max |y_C - y_replay| / |step| = %.3g (2 %% band %.3g), max |u_C - u_replay| = %.3g"
+                     % (name, k, mine[k], ref, abs(mine[k] - ref), tol, other[k], dy,
+                        0.02 * abs(mine["final_value"]), du))
+        if not agree(other[k], ref, tolerance("float64", ref, scale, 0.0)):
+            print("NOTE: %s: the float64 replay of design.controller gives %s = %.17g, report %.17g: the "
+                  "diagnostics' reference is not the reported loop" % (name, k, other[k], ref))
+    if "settled" in run:
+        if run["settled"] == mine["settled"]:
+            chk.ok()
+        else:
+            chk.fail("%s: settled %s, report %s" % (name, mine["settled"], run["settled"]))
+    if "hold" in run:
+        check_hold(chk, name, run["hold"], traj["C"], numeric, hi - lo, step, qu, qy * step)
+    met = recompute_checks(mine, spec.get("specs", {}), ctl_spec, run.get("kind", "step"))
+    if "hold" in run:
+        # Its peak-to-peak figures were checked above; the verdict on them is
+        # the report's stated rule (hold.met).
+        met["hold"] = run["hold"]["met"]
+    for c in run.get("checks", []):
+        if c["metric"] in met and met[c["metric"]] != c["met"]:
+            chk.fail("%s: check %s met=%s in the report, %s for the shipped loop (%s = %.6g, limit %g)"
+                     % (name, c["metric"], c["met"], met[c["metric"]], c["metric"], mine[c["metric"]],
+                        c["limit"]))
+    verdict = all(met.values())
+    if run.get("meets_specs", verdict) == verdict:
+        chk.ok()
+    else:
+        chk.fail("%s: meets_specs %s in the report, %s for the shipped loop (%s)"
+                 % (name, run["meets_specs"], verdict, ", ".join(k for k, v in met.items() if not v)))
+    return verdict
+
+
+def check_hold(chk, name, hold, tr, numeric, u_scale, y_scale, qu, qy):
+    a, b = hold["start_s"], hold["end_s"]
+    eps = 1e-9 * (b - a + 1.0)
+    u = tr["u"][(tr["ts"] >= a - eps) & (tr["ts"] <= b + eps)]
+    y = tr["y"][(tr["t"] >= a - eps) & (tr["t"] <= b + eps)]
+    for key, values, scale, quantum in (("peak_to_peak_u", u, u_scale, qu), ("peak_to_peak_y", y, y_scale, qy)):
+        if key not in hold:
+            continue
+        mine = float(np.ptp(values)) if len(values) else 0.0
+        tol = tolerance(numeric, hold[key], scale, quantum)
+        if numeric in ("q15", "q31") and hold.get("limit_cycle") is True:
+            tol = max(tol, 0.5 * float(hold[key]))  # the cycle's peak depends on its phase (check_run)
+        if abs(mine - hold[key]) <= tol:
+            chk.ok()
+        else:
+            chk.fail("%s: hold [%g, %g] %s = %.17g, report %.17g (|diff| %.3g > tol %.3g)"
+                     % (name, a, b, key, mine, hold[key], abs(mine - hold[key]), tol))
+
+
+def recompute_checks(fig, specs, ctl, kind):
+    """metric -> met, against the spec (dsl-spec/README.md `specs`, `controller`).
+    The transition between the extremes is a larger step than any declared
+    one: its response is judged, its actuator may saturate (dsl-spec/README.md)."""
+    met = {}
+    for key in ("overshoot_pct", "settling_time_s", "rise_time_s", "steady_state_error"):
+        if key in specs:
+            met[key] = fig[key] <= specs[key] and (key != "settling_time_s" or fig["settled"])
+    if ctl["intent"] != "boost" and kind == "step":
+        met["saturated_fraction"] = fig["saturated_fraction"] <= 0.0
+        met["limit_usage"] = fig["limit_usage"] <= 1.0 - ctl["effort_margin"]
+    return met
+
+
+if __name__ == "__main__":
+    sys.exit(main())
