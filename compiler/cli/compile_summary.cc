@@ -21,15 +21,20 @@ const char* ArchitectureLabel(Architecture a) {
   return "servo";
 }
 
-// One line per verified step for the summary.
+// One line per verified run for the summary.
 void PrintVerification(const verify::Verification& v, bool verbose, std::ostream& out) {
   for (const verify::StepRun& r : v.runs) {
+    const std::string name = r.kind == verify::StepRun::Kind::kTransition
+                                 ? fmt::format("transition {:+g} -> {:+g}", r.from, r.from + r.step)
+                                 : fmt::format("step {:+g}", r.step);
     out << fmt::format(
-        "  step {:+g}: overshoot {} %, settling {} s, rise {} s, steady-state error {}, "
-        "u in [{}, {}] (limit usage {}){}\n",
-        r.step, HumanNumber(r.response.overshoot_pct), HumanNumber(r.response.settling_time_s),
+        "  {}: overshoot {} %, settling {} s, rise {} s, steady-state error {}, "
+        "u in [{}, {}] (limit usage {}){}{}\n",
+        name, HumanNumber(r.response.overshoot_pct), HumanNumber(r.response.settling_time_s),
         HumanNumber(r.response.rise_time_s), HumanNumber(r.response.steady_state_error), HumanNumber(r.effort.min_u),
-        HumanNumber(r.effort.max_u), HumanNumber(r.effort.limit_usage), r.meets_specs ? "" : "  -- misses a spec");
+        HumanNumber(r.effort.max_u), HumanNumber(r.effort.limit_usage),
+        r.hold.limit_cycle ? fmt::format(", limit cycle of y {} peak to peak", HumanNumber(r.hold.peak_to_peak_y)) : "",
+        r.meets_specs ? "" : "  -- misses a spec");
     if (verbose) {
       for (const verify::SpecCheck& c : r.checks)
         out << fmt::format("    {:<20} {:>12} vs limit {:<12} {}\n", verify::MetricKey(c.metric), HumanNumber(c.value),
@@ -45,11 +50,13 @@ void PrintSuccess(const std::string& path, const driver::CompileRun& run, const 
   const report::CompileResults& r = run.results;
   const Spec& spec = r.problem->spec;
   const verify::Verification& v = *r.verdict_verification();
-  out << fmt::format("{}: {} design meets every spec in simulation of the saturated loop{}\n", path,
-                     ArchitectureLabel(spec.controller.architecture), r.nonlinear ? " (nonlinear model)" : "");
+  out << fmt::format("{}: {} design meets every spec in simulation of the saturated loop of the emitted {} C{}\n", path,
+                     ArchitectureLabel(spec.controller.architecture), v.arithmetic,
+                     r.nonlinear ? " (nonlinear model)" : "");
   PrintVerification(v, verbose, out);
-  double usage = 0.0;
-  for (const auto& s : v.runs) usage = std::max(usage, s.effort.limit_usage);
+  double usage = 0.0;  // over the declared steps: the transition may saturate
+  for (const auto& s : v.runs)
+    if (s.kind == verify::StepRun::Kind::kStep) usage = std::max(usage, s.effort.limit_usage);
   if (r.nonlinear) {
     out << fmt::format(
         "  peak use of the limits {} on the nonlinear model (inside the limits required; "

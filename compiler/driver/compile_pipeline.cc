@@ -17,6 +17,7 @@
 #include "compiler/driver/simulator_loop_runner.h"
 #include "compiler/lti/discretize.h"
 #include "compiler/lti/numerical_error.h"
+#include "compiler/lti/state_space.h"
 #include "compiler/qlc/monte_carlo.h"
 #include "compiler/report/report_document.h"
 #include "compiler/report/theory_page.h"
@@ -24,6 +25,7 @@
 #include "compiler/spec/nonlinear_plant.h"
 #include "compiler/verify/nonlinear_check.h"
 #include "compiler/verify/nonlinear_plant_simulator.h"
+#include "compiler/verify/recovery_limits.h"
 #include "compiler/verify/sampled_monte_carlo.h"
 #include "compiler/verify/verify_design.h"
 
@@ -273,6 +275,27 @@ void DiagnoseArithmetic(const Problem& problem, const design::DesignResult& d, c
   }
 }
 
+// For a plant that is not asymptotically stable, how large an upset the
+// saturated shipped loop recovers from (verify/recovery_limits.h): pulses of
+// one sample, ten samples and the loop's time constant, initial deviations.
+void MeasureRecovery(const Problem& problem, const design::DesignResult& d, report::CompileResults& results) {
+  if (lti::IsHurwitz(problem.plant_ss.A) || !results.codegen) return;
+  const Spec& spec = problem.spec;
+  const Numeric numeric = spec.implementation->numeric;
+  const codegen::FixedPointRealization* fixed = results.codegen->fixed_point ? &*results.codegen->fixed_point : nullptr;
+  const std::unique_ptr<ControllerImplementation> shipped = codegen::ShippedController(*d.controller, numeric, fixed);
+  const double T = d.controller->sample_time;
+  verify::RecoveryOptions o;
+  o.pulse_durations_s = {T, 10.0 * T};
+  const double tau = LoopTimeConstant(d);
+  if (tau > 10.0 * T) o.pulse_durations_s.push_back(std::round(tau / T) * T);
+  o.run_s = results.shipped->duration_s;
+  o.band = verify::StepMetricsOptions{}.settling_band * spec.reference.step_max;
+  o.pulse_scale = spec.saturation.max - spec.saturation.min;
+  o.deviation_scale = spec.reference.step_max;
+  results.recovery = verify::MeasureRecoveryLimits(MakePlantFactory(problem), *shipped, T, o);
+}
+
 void VerifyShipped(const Problem& problem, const design::DesignResult& d, const CompileOptions& options,
                    report::CompileResults& results) {
   const Numeric numeric = problem.spec.implementation->numeric;
@@ -281,6 +304,7 @@ void VerifyShipped(const Problem& problem, const design::DesignResult& d, const 
   } catch (const NumericalError& e) {
     results.shipped_error = e.what();
   }
+  if (results.shipped) MeasureRecovery(problem, d, results);
   if (numeric == Numeric::kFloat64) return;
   // The same verification of the float64 update: the reference beside the
   // shipped loop, and what tells an arithmetic failure from a design's.

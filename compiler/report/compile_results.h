@@ -16,6 +16,7 @@
 #include "compiler/spec/diagnostic.h"
 #include "compiler/spec/problem.h"
 #include "compiler/verify/nonlinear_check.h"
+#include "compiler/verify/recovery_limits.h"
 #include "compiler/verify/verify_design.h"
 
 namespace qlcc::report {
@@ -62,6 +63,9 @@ struct CompileResults {
   // A fixed-point loop that failed where the float64 update passes: the
   // signal that lacks resolution, and the first wider type that meets.
   std::optional<codegen::WordLengthDiagnosis> word_length;
+  // For a plant that is not asymptotically stable: the upsets the shipped
+  // loop recovers from.
+  std::optional<verify::RecoveryLimits> recovery;
   std::string numeric_that_meets;
   bool code_emitted = false;
   bool forced = false;

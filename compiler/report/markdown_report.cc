@@ -226,6 +226,35 @@ class Writer {
     std::string emitted = YesNo(Get(v, "code_emitted"), "not generated");
     if (Get(v, "forced") == true) emitted += " (forced despite failed verification)";
     Row({"Was C code emitted?", emitted});
+    Recovery();
+  }
+
+  // The local stability of a loop around a plant that is not asymptotically
+  // stable: the saturated loop holds it only inside a bounded region.
+  void Recovery() {
+    const json& rc = At(r_, "/verification/recovery");
+    if (!rc.is_object()) return;
+    out_ << "\nThe plant is not asymptotically stable, so the saturated loop is only locally stable. It recovers "
+            "(y back inside +-"
+         << Num(rc, "band") << " of the operating point within " << Num(rc, "run_s")
+         << " s, simulated in the emitted arithmetic) from these upsets (pulse sizes in the plant input's units, "
+            "deviations in the output's):\n\n";
+    Header({"upset", "largest recovered", "smallest not recovered"});
+    const json& pulses = Get(rc, "pulses");
+    if (pulses.is_array())
+      for (const json& p : pulses)
+        Row({"load pulse at the plant input for " + Num(p, "duration_s") + " s", Num(p, "largest_recovered"),
+             Num(p, "smallest_failed")});
+    const json& dev = Get(rc, "initial_deviation");
+    for (const char* side : {"positive", "negative"}) {
+      const json& b = Get(dev, side);
+      if (b.is_object())
+        Row({std::string("initial deviation of y, ") + side, Num(b, "largest_recovered"), Num(b, "smallest_failed")});
+    }
+    if (dev.contains("not_measured"))
+      out_ << "\nInitial deviation: not measured (" << Text(Get(dev, "not_measured")) << ").\n";
+    const json& mc = At(r_, "/quasilinear/monte_carlo_note");
+    if (mc.is_string()) out_ << "\nThe Monte Carlo of the random reference class: " << Text(mc) << ".\n";
   }
 
   void Spec() {

@@ -677,6 +677,31 @@ json VerificationJson(const CompileResults& run) {
   }
   if (!run.shipped_error.empty()) v["failures"].push_back("emitted arithmetic: " + run.shipped_error);
   v["shipped"] = run.shipped.has_value();
+  if (run.recovery) {
+    const verify::RecoveryLimits& rl = *run.recovery;
+    auto bound = [](const verify::RecoveryBound& b) {
+      return json{{"largest_recovered", Num(b.largest_recovered)}, {"smallest_failed", Num(b.smallest_failed)}};
+    };
+    json pulses = json::array();
+    for (const verify::PulseRecovery& p : rl.pulses) {
+      json pj = bound(p.size);
+      pj["duration_s"] = p.duration_s;
+      pulses.push_back(pj);
+    }
+    json r = {{"pulses", pulses},
+              {"band", Num(rl.band)},
+              {"run_s", rl.run_s},
+              {"criterion",
+               "from rest, a load pulse at the plant input (or the plant released from rest at a "
+               "deviation, the controller at the operating point); recovered when y ends (the last "
+               "10 % of the run) inside the band around the operating point; bisection on a log scale"}};
+    if (rl.deviation_positive && rl.deviation_negative)
+      r["initial_deviation"] = {{"positive", bound(*rl.deviation_positive)},
+                                {"negative", bound(*rl.deviation_negative)}};
+    else
+      r["initial_deviation"] = {{"not_measured", rl.deviation_note}};
+    v["recovery"] = r;
+  }
   if (run.word_length) {
     const codegen::WordLengthDiagnosis& w = *run.word_length;
     json signals = json::array();

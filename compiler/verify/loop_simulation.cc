@@ -29,11 +29,12 @@ LoopTrajectory SimulateSampledLoop(PlantSimulator& plant, ControllerImplementati
   LoopTrajectory tr;
   tr.sample_time = T;
   plant.Reset();
-  if (scenario.rest_output != 0.0 && !plant.ResetToOutput(plant.Output() + scenario.rest_output)) {
+  const double origin = plant.Output();
+  if (scenario.rest_output != 0.0 && !plant.ResetToOutput(origin + scenario.rest_output)) {
     throw NumericalError(fmt::format("verification: the plant cannot rest at output {}", scenario.rest_output),
                          "start the run at the operating point");
   }
-  tr.y0 = plant.Output();
+  tr.y0 = scenario.displaced_start ? origin : plant.Output();
   const long switch_sample = std::lround(scenario.step_time_s / T);
   controller.Init(tr.y0);
 
@@ -42,7 +43,7 @@ LoopTrajectory SimulateSampledLoop(PlantSimulator& plant, ControllerImplementati
   tr.y_fine.reserve(samples * sub + 1);
   tr.d_fine.reserve(samples * sub);
   tr.t_fine.push_back(0.0);
-  tr.y_fine.push_back(tr.y0);
+  tr.y_fine.push_back(plant.Output());
   for (long k = 0; k < samples; ++k) {
     const double y = plant.Output();
     const double r = tr.y0 + (k < switch_sample ? scenario.initial_reference : scenario.reference_step);
@@ -58,7 +59,7 @@ LoopTrajectory SimulateSampledLoop(PlantSimulator& plant, ControllerImplementati
       if (dist.kind == LoadDisturbance::Kind::kStep) {
         // Times are index * dt exactly; a step starting inside a sub-step
         // takes effect at the next one.
-        d = (index * dt >= dist.start_s) ? dist.step : 0.0;
+        d = (index * dt >= dist.start_s && index * dt < dist.end_s) ? dist.step : 0.0;
       } else if (noise) {
         d = noise->Value();
         noise->Advance();

@@ -14,6 +14,7 @@
 // The plant output is recorded at every sub-step (the fine grid) so that an
 // overshoot between samples is not missed.
 #include <cstdint>
+#include <limits>
 #include <vector>
 
 #include "compiler/controller/controller_implementation.h"
@@ -27,8 +28,9 @@ namespace qlcc::verify {
 struct LoadDisturbance {
   enum class Kind { kNone, kStep, kRandom };
   Kind kind = Kind::kNone;
-  double step = 0.0;        // kStep: d = step for t >= start_s
+  double step = 0.0;        // kStep: d = step for start_s <= t < end_s
   double start_s = 0.0;     // kStep
+  double end_s = std::numeric_limits<double>::infinity();  // kStep: a pulse when finite
   RandomSignal random;      // kRandom: coloured Gaussian (verify/colored_noise.h)
   std::uint64_t seed = 20261212;  // kRandom
 };
@@ -38,6 +40,10 @@ struct LoopScenario {
   double initial_reference = 0.0;  // r = y0 + initial_reference for t < step_time_s
   double step_time_s = 0.0;        // a sample time: the switch is at sample round(step_time_s / T)
   double rest_output = 0.0;        // != 0: the plant starts at rest at this output (ResetToOutput)
+  // With rest_output: the loop (the controller's init, r) stays at the
+  // origin's output, so the plant starts displaced from where the loop holds
+  // it (an initial deviation), instead of a bumpless start at rest_output.
+  bool displaced_start = false;
   double duration_s = 0.0;         // number of samples: round(duration_s / T), at least 1
   LoadDisturbance disturbance;
 };

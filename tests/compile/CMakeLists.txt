@@ -57,6 +57,13 @@ set(golden_cases
   # and q31, which meets every spec. The wide-range one declares y in [-5, 5].
   "maglev-adrc-q15=tests/compile/failing/maglev-adrc-q15.json"
   "maglev-servo-q15=tests/compile/failing/maglev-servo-q15.json"
+  # A slow first-order process (600 s, 1 s samples) and a DC motor servo in
+  # q15: the integrator's Q format cannot resolve the small steps (the
+  # process's 0.02 step gives u == 0, its 0.2 step ends 6.8 % off; the
+  # motor's small steps end 3-15 % off in a limit cycle): exit 1 naming the
+  # integrator and the word it needs; q31 meets every spec.
+  "slow-process-q15=tests/compile/failing/slow-process-q15.json"
+  "dc-motor-small-steps-q15=tests/compile/failing/dc-motor-small-steps-q15.json"
   "maglev-adrc-q15-wide-range=tests/compile/failing/maglev-adrc-q15-wide-range.json")
 foreach(entry IN LISTS golden_cases)
   string(REPLACE "=" ";" pair ${entry})

@@ -101,6 +101,19 @@ TEST(ParseSpec, RejectsWrongTypesMissingFieldsAndNonFiniteNumbers) {
   EXPECT_NE(inf.diagnostics.items()[0].message.find("line 1"), std::string::npos);
 }
 
+// reference.step.smallest: a positive magnitude not above the largest step.
+TEST(ParseSpec, SmallestStepIsAPositiveMagnitudeWithinTheSteps) {
+  ordered_json j = MaglevDocument();
+  j["reference"]["step"]["smallest"] = 0.0001;
+  ParseResult ok = Parse(j);
+  ASSERT_TRUE(ok.spec.has_value());
+  EXPECT_EQ(ok.spec->reference.step_smallest, 0.0001);
+  j["reference"]["step"]["smallest"] = 0.002;  // max is 0.001
+  EXPECT_EQ(Errors(Parse(j)), (Errs{{"/reference/step/smallest", "range"}}));
+  j["reference"]["step"]["smallest"] = -0.1;
+  EXPECT_EQ(Errors(Parse(j)).front().first, "/reference/step/smallest");
+}
+
 TEST(ParseSpec, RejectsBadTransferFunctions) {
   ordered_json improper = MaglevDocument();
   improper["plant"]["tf"] = {{"num", {1, 2, 3}}, {"den", {1, 2}}};

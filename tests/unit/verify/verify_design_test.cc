@@ -8,7 +8,9 @@
 
 #include <gtest/gtest.h>
 
+#include "compiler/verify/hold_analysis.h"
 #include "compiler/verify/loop_simulation.h"
+#include "compiler/verify/recovery_limits.h"
 #include "compiler/verify/sampled_loop_analysis.h"
 
 namespace qlcc::verify {
@@ -255,6 +257,128 @@ TEST(VerifyDesignTest, RandomLoadDisturbanceIsDeterministic) {
   EXPECT_GT(a.disturbance->rms_deviation, 0.0);
   EXPECT_EQ(a.disturbance->peak_deviation, b.disturbance->peak_deviation);
   EXPECT_EQ(a.disturbance->rms_deviation, b.disturbance->rms_deviation);
+}
+
+// The declared envelope: max, max/10, smallest of each sign, nothing below
+// smallest, nothing beyond the extremes, no repeats.
+TEST(StepLadder, LargestTenthAndSmallestOfEachSign) {
+  Reference r;
+  r.kind = Reference::Kind::kStep;
+  r.step_max = 2.0;
+  EXPECT_EQ(StepLadder(r), (std::vector<double>{2.0, 0.2, 0.02, -2.0, -0.2, -0.02}));
+  EXPECT_EQ(SmallestStep(r), 0.02);
+  r.step_min = -0.5;
+  r.step_smallest = 0.1;
+  // min / 10 = -0.05 is below the smallest step.
+  EXPECT_EQ(StepLadder(r), (std::vector<double>{2.0, 0.2, 0.1, -0.5, -0.1}));
+  r.step_smallest = 1.0;  // beyond |min|: the extreme alone on that side
+  EXPECT_EQ(StepLadder(r), (std::vector<double>{2.0, 1.0, -0.5}));
+}
+
+// A sustained oscillation of u is a limit cycle with its period; a decaying
+// transient is not, nor is a dither of one command step.
+TEST(HoldAnalysis, SustainedOscillationDecayAndDither) {
+  const Saturation limits{-1.0, 1.0};
+  const double T = 0.01, period = 0.37;
+  std::vector<double> t, sine, decay, dither;
+  for (int k = 0; k <= 4000; ++k) {
+    t.push_back(k * T);
+    sine.push_back(0.2 * std::sin(2.0 * std::numbers::pi * k * T / period));
+    decay.push_back(0.5 * std::exp(-k * T / 1.0));  // 40 s = 40 time constants
+    dither.push_back((k % 3 == 0) ? 1e-3 : 0.0);
+  }
+  const HoldFigures cycle = AnalyzeHold(t, sine, t, sine, 0.0, 1e-4, limits, 1e-3);
+  EXPECT_TRUE(cycle.limit_cycle);
+  EXPECT_FALSE(cycle.met);  // y moves by 0.4 against 1e-3
+  EXPECT_NEAR(cycle.peak_to_peak_u, 0.4, 1e-3);
+  EXPECT_NEAR(cycle.period_s, period, T);  // crossings are on the sample grid
+  EXPECT_EQ(cycle.start_s, 20.0);
+  EXPECT_FALSE(AnalyzeHold(t, decay, t, decay, 0.0, 0.0, limits, 1e-3).limit_cycle);
+  // One command step of 1e-3: within two steps of the arithmetic.
+  EXPECT_FALSE(AnalyzeHold(t, dither, t, dither, 0.0, 1e-3, limits, 1e-3).limit_cycle);
+  EXPECT_TRUE(AnalyzeHold(t, dither, t, dither, 0.0, 1e-4, limits, 1e-3).limit_cycle);
+}
+
+// The plant b / (s + a) at rest at y holds x = y with u = a y / b.
+TEST(LinearPlantSimulator, RestsAtAnOutput) {
+  LinearPlantSimulator p(FirstOrderPlant());
+  ASSERT_TRUE(p.ResetToOutput(1.5));
+  EXPECT_NEAR(p.Output(), 1.5, 1e-15);
+  p.Advance(kA * 1.5 / kB, 0.3);
+  EXPECT_NEAR(p.Output(), 1.5, 1e-12);
+}
+
+// The hand PI starts with its integrator at 0: at rest at y = 1 the plant
+// needs u = a / b = 0.5, so the loop bumps; with x0 = u / Ki per unit y it
+// does not.
+TEST(VerifyDesign, BumplessStartFindsAMissingRestInput) {
+  VerifyOptions o;
+  o.require_unsaturated = false;
+  o.bumpless_level = 1.0;
+  o.duration_s = 20.0;
+  const Verification bump = VerifyDesign(FirstOrderPlant(), HandPi({-5.0, 5.0}), {1.0}, {}, o);
+  ASSERT_TRUE(bump.bumpless.has_value());
+  EXPECT_FALSE(bump.bumpless->met);
+  EXPECT_FALSE(bump.meets_specs);
+  EXPECT_NEAR(bump.bumpless->first_u, 0.0, 1e-15);
+  DiscreteController held = HandPi({-5.0, 5.0});
+  held.init_per_y = Eigen::VectorXd::Constant(1, (kA / kB) / kKi);
+  const Verification smooth = VerifyDesign(FirstOrderPlant(), held, {1.0}, {}, o);
+  ASSERT_TRUE(smooth.bumpless.has_value());
+  EXPECT_TRUE(smooth.bumpless->met);
+  EXPECT_NEAR(smooth.bumpless->first_u, kA / kB, 1e-12);
+  EXPECT_LT(smooth.bumpless->peak_deviation, 1e-12);
+}
+
+// The transition settles at `from`, then steps to `to`: its figures are those
+// of a step of to - from timed from the switch. For this linear loop without
+// saturation it is the step run from rest, shifted.
+TEST(VerifyDesign, TransitionIsAStepFromTheSettledLevel) {
+  VerifyOptions o;
+  o.require_unsaturated = false;
+  o.duration_s = 30.0;
+  o.transition = VerifyOptions::Transition{-0.5, 0.5};
+  const Verification v = VerifyDesign(FirstOrderPlant(), HandPi({-100.0, 100.0}), {1.0}, {}, o);
+  ASSERT_EQ(v.runs.size(), 2u);
+  const StepRun& step = v.runs[0];
+  const StepRun& tr = v.runs[1];
+  EXPECT_EQ(tr.kind, StepRun::Kind::kTransition);
+  EXPECT_EQ(tr.step, 1.0);
+  EXPECT_NEAR(tr.step_time_s, 30.0, 1e-12);
+  EXPECT_NEAR(tr.response.overshoot_pct, step.response.overshoot_pct, 1e-6);
+  EXPECT_NEAR(tr.response.settling_time_s, step.response.settling_time_s, 1e-6);
+}
+
+// x' = x + u with u = sat(-3 y) in [-1, 1]: the saturated loop's region of
+// attraction is |x| < 1 (at x = 1 the saturated u = -1 only balances the
+// plant), so the largest initial deviation it recovers from is 1, up to the
+// sampling (T = 1 ms).
+TEST(RecoveryLimits, UnstableFirstOrderPlantRecoversInsideItsRegion) {
+  lti::StateSpace p;
+  p.A = Eigen::MatrixXd::Constant(1, 1, 1.0);
+  p.B = Eigen::MatrixXd::Constant(1, 1, 1.0);
+  p.C = Eigen::MatrixXd::Constant(1, 1, 1.0);
+  p.D = Eigen::MatrixXd::Zero(1, 1);
+  const DiscreteController c = StaticGain(3.0, 1e-3, {-1.0, 1.0});
+  Float64Implementation impl(c);
+  RecoveryOptions o;
+  o.run_s = 15.0;
+  o.band = 0.02;
+  o.deviation_scale = 1.0;
+  o.pulse_scale = 2.0;
+  o.pulse_durations_s = {1.0};
+  o.sub_steps = 1;
+  const RecoveryLimits r =
+      MeasureRecoveryLimits([&] { return std::make_unique<LinearPlantSimulator>(p); }, impl, c.sample_time, o);
+  ASSERT_TRUE(r.deviation_positive && r.deviation_negative);
+  EXPECT_NEAR(r.deviation_positive->largest_recovered, 1.0, 5e-3);
+  EXPECT_NEAR(r.deviation_negative->largest_recovered, 1.0, 5e-3);
+  EXPECT_GT(r.deviation_positive->smallest_failed, r.deviation_positive->largest_recovered);
+  // A pulse d = 1 for 1 s from rest: x' = -2x + 1 until u saturates at x = 1/3
+  // (t = ln(3)/2 = 0.549 s), then x' = x, so x(1 s) = e^0.451 / 3 = 0.52 < 1
+  // and the loop recovers after the pulse: the bound lies above 1.
+  ASSERT_EQ(r.pulses.size(), 1u);
+  EXPECT_GT(r.pulses[0].size.largest_recovered, 1.0);
 }
 
 }  // namespace

@@ -16,12 +16,7 @@ static const double seed_e513_pi_br[4] = { 0.00027444317238803817, 0.05508291148
 static const double seed_e513_pi_by[4] = { 0.0, 0.0, -0.033429965876119745, -0.03882804585209456,  };
 static const double seed_e513_pi_bv[4] = { 0.0, 0.0, -0.04821814205949131, 0.01701241774796763,  };
 static const double seed_e513_pi_cc[4] = { 0.1956011388622056, 0.0, 0.3115551218964794, 0.0015577825405523457,  };
-static const double seed_e513_pi_init_per_y[4] = {
-    10.000000000000048,
-    10.622787347285785,
-    3.162270625171045,
-    9.486811875513085,
-};
+static const double seed_e513_pi_init_per_y[4] = { 10.000000000000048, 10.622787347285785, 3.162270625171045, 9.486811875513085,  };
 static const double seed_e513_pi_dr = 0.0;
 static const double seed_e513_pi_dy = -1.9560113886220558;
 
