@@ -43,8 +43,8 @@ struct CodegenInput {
   // verification stage's simulator (takes precedence over the plant's).
   std::optional<DiscretePlant> plant;
   ClosedLoopRunner runner;
-  // The design failed verification and the user forced emission: the first
-  // line of every C file says so.
+  // The design, or its shipped arithmetic, failed verification and the user
+  // forced emission: the first line of every C file says so.
   bool forced = false;
 };
 

@@ -1,5 +1,6 @@
 #include "compiler/codegen/shipped_controller.h"
 
+#include <algorithm>
 #include <cassert>
 #include <cmath>
 #include <limits>

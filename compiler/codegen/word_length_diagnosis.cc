@@ -7,7 +7,8 @@
 namespace qlcc::codegen {
 namespace {
 
-// sum_k |c A^k b| until the tail is negligible (or +inf when it grows).
+// sum_k |c A^k b| for a stable A, until the state is negligible (+inf when
+// the sum overflows, or has not converged after kMaxSteps).
 double OutputPeakGain(const Eigen::MatrixXd& A, const Eigen::VectorXd& b, const Eigen::RowVectorXd& c) {
   Eigen::VectorXd x = b;
   Eigen::VectorXd next(x.size());
@@ -20,6 +21,7 @@ double OutputPeakGain(const Eigen::MatrixXd& A, const Eigen::VectorXd& b, const 
     if (k > 100 && x.norm() <= 1e-14 * (b.norm() + 1e-300)) break;
     next.noalias() = A * x;
     x.swap(next);
+    if (k == kMaxSteps - 1) return std::numeric_limits<double>::infinity();
   }
   return sum;
 }
@@ -38,6 +40,8 @@ WordLengthDiagnosis DiagnoseWordLength(const DiscretePlant& p, const DiscreteCon
   Eigen::RowVectorXd out = Eigen::RowVectorXd::Zero(np + nc);
   out.head(np) = p.C;
 
+  // A loop at or beyond the unit circle has no finite l1 gain.
+  const bool stable = ClosedLoopSpectralRadius(p, c) < 1.0 - 1e-9;
   WordLengthDiagnosis d;
   d.needed = needed;
   d.word_bits = fixed.word_bits;
@@ -45,7 +49,7 @@ WordLengthDiagnosis DiagnoseWordLength(const DiscretePlant& p, const DiscreteCon
     SignalResolution s;
     s.signal = name;
     s.lsb = std::ldexp(1.0, -frac_bits);
-    s.gain_to_y = OutputPeakGain(A, injection, out);
+    s.gain_to_y = stable ? OutputPeakGain(A, injection, out) : std::numeric_limits<double>::infinity();
     s.y_bound = s.gain_to_y * s.lsb / 2.0;
     if (needed > 0.0 && s.y_bound > needed)
       s.extra_bits = std::isfinite(s.y_bound) ? static_cast<int>(std::ceil(std::log2(s.y_bound / needed))) : 99;

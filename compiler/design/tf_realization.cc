@@ -282,7 +282,8 @@ TfRealization RealizeTfController(const lti::TransferFunction& controller,
   }
   if (nk > 0 && options.rest_u_per_y != 0.0) {
     const Eigen::MatrixXd null = lti::FullPivLuKernel(Eigen::MatrixXd(Eigen::MatrixXd::Identity(nk, nk) - k.A));
-    if (null.cols() >= 1 && std::abs((k.C * null.col(0))(0)) > 0.0)
+    // C_k must see the integrator (relative to the sizes, not to 0).
+    if (null.cols() >= 1 && std::abs((k.C * null.col(0))(0)) > 1e-12 * k.C.norm() * null.col(0).norm())
       c.init_per_y.tail(nk) = null.col(0) * (options.rest_u_per_y / (k.C * null.col(0))(0));
   }
   for (int i = 0; i < nf; ++i) c.state_names.push_back(fmt::format("prefilter_{}", i));

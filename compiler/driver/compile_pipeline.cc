@@ -245,9 +245,9 @@ verify::Verification VerifyRealization(const Problem& problem, const design::Des
 codegen::CodegenInput MakeCodegenInput(const Problem& problem, const design::DesignResult& d,
                                        const CompileOptions& options, bool forced);
 
-// A fixed-point loop that misses the specs where the float64 update meets
-// them: which signal lacks resolution, and the first wider numeric type
-// whose shipped loop meets every spec.
+// A loop that misses the specs in its arithmetic where the float64 update
+// meets them: for fixed point, which signal lacks resolution; for every
+// type, the first wider one whose shipped loop meets every spec.
 void DiagnoseArithmetic(const Problem& problem, const design::DesignResult& d, const CompileOptions& options,
                         report::CompileResults& results) {
   const Spec& spec = problem.spec;
@@ -435,27 +435,42 @@ CompileRun RunCompilePipeline(const Problem& problem, const CompileOptions& opti
       Report(progress, "baselines");
       results.baselines = design::MeasureBaselines(problem, d);
     }
+    // A design that failed says so first, whatever code generation does
+    // after it under --force.
+    if (!verified) {
+      results.failure = VerificationFailure(d, results.nonlinear, results);
+      run.diagnostics.Add(results.failure->diagnostic);
+    }
     // The arithmetic that ships, verified before anything is emitted.
-    const codegen::CodegenInput input = MakeCodegenInput(problem, d, options, !verified);
+    std::optional<codegen::CodegenInput> input;
     bool realized = false;
     if (verified || force) {
-      realized = Realize(input, progress, run);
+      try {
+        input = MakeCodegenInput(problem, d, options, !verified);
+        realized = Realize(*input, progress, run);
+      } catch (const NumericalError& e) {
+        if (!results.failure)
+          results.failure =
+              Failure(PipelineStage::kCodegen, "/implementation", "codegen-numerical", e.what(), e.hint());
+        run.diagnostics.Add(results.failure->diagnostic);
+      }
       if (realized) {
         Report(progress, "shipped arithmetic");
         VerifyShipped(problem, d, options, results);
-        if (!results.shipped || !results.shipped->meets_specs) verified = false;
-      } else {
-        verified = false;
       }
-    }
-    if (!verified && !results.failure) {
-      results.failure = VerificationFailure(d, results.nonlinear, results);
-      run.diagnostics.Add(results.failure->diagnostic);
+      const bool shipped_ok = results.shipped && results.shipped->meets_specs && results.shipped_error.empty();
+      if (verified && !shipped_ok) {
+        verified = false;
+        if (!results.failure) {
+          results.failure = VerificationFailure(d, results.nonlinear, results);
+          run.diagnostics.Add(results.failure->diagnostic);
+        }
+      }
     }
     run.verified = verified;
     // Fail closed: C only for a design verified in its own arithmetic,
     // unless forced.
-    if (realized && (verified || force)) Emit(problem, input, options, !verified, run, progress);
+    if (realized && (verified || force)) Emit(problem, *input, options, !verified, run, progress);
   }
 
   Report(progress, "report");

@@ -624,7 +624,7 @@ class Writer {
       for (const char* key :
            {"overshoot_pct", "settling_time_s", "rise_time_s", "steady_state_error", "max_abs_u", "saturated_fraction"})
         Row({key, Num(ref, key), Num(v, key)});
-      Row({"meets specs", YesNo(Get(ref, "meets_specs")), YesNo(Get(v, "meets_specs"))});
+      Row({"meets specs", YesNo(Get(ref, "meets_specs")), YesNo(Get(v, "shipped_meets_specs"))});
     } else {
       out_ << "\n";
     }

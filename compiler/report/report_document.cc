@@ -327,7 +327,6 @@ struct StepFigures {
          saturated_fraction = 0;
 };
 
-// The worst case over the runs.
 // The worst response over every run; the worst effort over the declared
 // steps (the transition between the extremes is a larger step, and may
 // saturate: its own row says how much).
@@ -659,6 +658,14 @@ json VerificationJson(const CompileResults& run) {
   if (run.shipped) {
     v = VerificationRunsJson(*run.shipped, nonlinear_plant ? kNonlinearIntegration : kExactZoh);
     v["plant_model"] = nonlinear_plant ? "nonlinear" : "linear";
+    v["shipped_meets_specs"] = run.shipped->meets_specs;
+    // The verdict also needs the design loop and the nonlinear model's runs:
+    // their failures are listed with the shipped loop's.
+    if (!linear.meets_specs)
+      for (const std::string& f : linear.failures) v["failures"].push_back("design loop: " + f);
+    if (run.nonlinear && run.nonlinear->verification && !run.nonlinear->verification->meets_specs)
+      for (const std::string& f : run.nonlinear->verification->failures)
+        v["failures"].push_back("nonlinear model, float64 update: " + f);
     // The design search's own loop, where it is a different one: the
     // linearized model of a nonlinear plant (else float64_reference, or the
     // shipped runs themselves for float64 C, cover it).

@@ -121,7 +121,7 @@ std::optional<Reference> ParseReference(SpecFieldReader& r, const SpecJson& j) {
       r.Error(ps + "/smallest", "range",
               fmt::format("the smallest step to track, {}, is larger than the largest step, {}",
                           FormatNumber(*smallest), FormatNumber(largest)),
-              "give a magnitude not larger than max (and -min)");
+              "give a magnitude not larger than the larger of max and -min");
       ok = false;
     }
   } else if (step.contains("smallest")) {

@@ -30,11 +30,13 @@ HoldFigures AnalyzeHold(const std::vector<double>& t, const std::vector<double>&
   h.peak_to_peak_y = PeakToPeak(t_fine, y_fine, h.start_s, h.end_s);
   const double early = PeakToPeak(t, u, h.start_s, third_quarter);
   const double late = PeakToPeak(t, u, third_quarter, h.end_s);
-  h.tolerance_u = 2.0 * command_resolution + 1e-9 * (limits.max - limits.min);
-  h.limit_cycle = late > h.tolerance_u && late > 0.5 * early;
+  h.dither_u = 2.0 * command_resolution + 1e-9 * (limits.max - limits.min);
+  h.limit_cycle = late > h.dither_u && late > 0.5 * early;
   h.y_tolerance = y_tolerance;
-  h.u_tolerance = h.tolerance_u + 0.01 * (limits.max - limits.min);
-  h.met = !h.limit_cycle || (h.peak_to_peak_y <= h.y_tolerance && h.peak_to_peak_u <= h.u_tolerance);
+  h.u_tolerance = h.dither_u + 0.01 * (limits.max - limits.min);
+  const double late_y = PeakToPeak(t_fine, y_fine, third_quarter, h.end_s);
+  h.met = late_y <= h.y_tolerance &&
+          (!h.limit_cycle || (h.peak_to_peak_y <= h.y_tolerance && h.peak_to_peak_u <= h.u_tolerance));
 
   // Upward crossings of the mean, with a hysteresis of half the tolerance.
   double sum = 0.0;
@@ -42,7 +44,7 @@ HoldFigures AnalyzeHold(const std::vector<double>& t, const std::vector<double>&
   for (std::size_t i = 0; i < t.size(); ++i)
     if (t[i] >= h.start_s) sum += u[i], ++count;
   const double mean = count ? sum / count : 0.0;
-  const double band = 0.5 * h.tolerance_u;
+  const double band = 0.5 * h.dither_u;
   bool below = false;
   double first = 0.0, last = 0.0;
   int crossings = 0;

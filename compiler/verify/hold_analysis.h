@@ -13,10 +13,11 @@
 // quarter, the run being at least 20 of its time constants long).
 // The period is the mean spacing of u's upward crossings of its mean over
 // the hold (0 when it crosses fewer than twice).
-// A limit cycle fails the hold when it matters to the loop: y moves by more
-// than y_tolerance peak to peak (the caller's: a quarter of the steady-state
-// error tolerance times the step, the resolution the spec needs), or u by
-// more than u_tolerance (1 % of the actuator range beyond the dither).
+// The hold fails when y moves over the last quarter by more than y_tolerance
+// peak to peak (the caller's: a quarter of the steady-state error tolerance
+// times the step, the resolution the spec needs), whatever u does, or when a
+// limit cycle moves u by more than u_tolerance (1 % of the actuator range
+// beyond the dither).
 #include <vector>
 
 #include "compiler/spec/spec.h"
@@ -28,7 +29,7 @@ struct HoldFigures {
   double peak_to_peak_u = 0.0;
   double peak_to_peak_y = 0.0;
   double period_s = 0.0;
-  double tolerance_u = 0.0;  // the p2p(u) a limit cycle must exceed
+  double dither_u = 0.0;  // the p2p(u) a limit cycle must exceed
   bool limit_cycle = false;
   double y_tolerance = 0.0, u_tolerance = 0.0;
   bool met = true;  // no limit cycle, or one within both tolerances

@@ -36,6 +36,11 @@ LoopTrajectory SimulateSampledLoop(PlantSimulator& plant, ControllerImplementati
   }
   tr.y0 = scenario.displaced_start ? origin : plant.Output();
   const long switch_sample = std::lround(scenario.step_time_s / T);
+  // The sub-steps [first, last) a step disturbance acts on (integers, so that
+  // a pulse of one sample lasts exactly `sub` sub-steps).
+  const long first_disturbed = static_cast<long>(std::ceil(dist.start_s / dt - 1e-9));
+  const long last_disturbed =
+      std::isfinite(dist.end_s) ? std::lround(dist.end_s / dt) : std::numeric_limits<long>::max();
   controller.Init(tr.y0);
 
   for (std::vector<double>* at_samples : {&tr.t, &tr.r, &tr.y, &tr.u, &tr.v}) at_samples->reserve(samples);
@@ -57,9 +62,9 @@ LoopTrajectory SimulateSampledLoop(PlantSimulator& plant, ControllerImplementati
       const long index = k * sub + j;  // sub-step [index dt, (index + 1) dt)
       double d = 0.0;
       if (dist.kind == LoadDisturbance::Kind::kStep) {
-        // Times are index * dt exactly; a step starting inside a sub-step
-        // takes effect at the next one.
-        d = (index * dt >= dist.start_s && index * dt < dist.end_s) ? dist.step : 0.0;
+        // On the sub-step grid: a step starting inside a sub-step takes
+        // effect at the next one; a pulse ends at the sub-step nearest end_s.
+        d = (index >= first_disturbed && index < last_disturbed) ? dist.step : 0.0;
       } else if (noise) {
         d = noise->Value();
         noise->Advance();

@@ -38,7 +38,8 @@ bool LinearPlantSimulator::ResetToOutput(double y) {
   Eigen::VectorXd rhs = Eigen::VectorXd::Zero(n + 1);
   rhs(n) = y;
   const Eigen::VectorXd rest = lti::SvdSolve(lhs, rhs).x;
-  if (!rest.allFinite() || (lhs * rest - rhs).norm() > 1e-9 * (1.0 + std::abs(y))) return false;
+  // A residual at the rounding level of the product, relative to its size.
+  if (!rest.allFinite() || (lhs * rest - rhs).norm() > 1e-10 * (lhs.norm() * rest.norm() + std::abs(y))) return false;
   x_ = rest.head(n);
   return true;
 }

@@ -46,7 +46,7 @@ class LinearPlantSimulator final : public PlantSimulator {
   double Output() const override;
   // x with A x + B u = 0 and C x = y for some constant u: the least-squares
   // solution of [A B; C 0] [x; u] = [0; y], accepted when its residual is
-  // within 1e-9 (1 + |y|).
+  // within 1e-10 (|M| |[x; u]| + |y|), M the matrix.
   bool ResetToOutput(double y) override;
   void Advance(double input, double dt) override;
   const Eigen::VectorXd& state() const { return x_; }

@@ -78,9 +78,11 @@ std::vector<double> StepLadder(const Reference& reference) {
   return ladder;
 }
 
-namespace {
+double OutputResolutionNeeded(const PerformanceSpecs& specs, double step) {
+  return 0.25 * specs.steady_state_error.value_or(0.01) * std::abs(step);
+}
 
-double HoldYTolerance(const PerformanceSpecs& specs, double step);
+namespace {
 
 // The figures of the segment of `tr` that starts at sample `first` (r steps
 // by `step` from the level y0 + from there), checked against the specs.
@@ -103,8 +105,8 @@ StepRun MeasureRun(const LoopTrajectory& tr, long first, double from, double ste
   // The effort of the segment: a transition's own, from its step on.
   run.effort = first == 0 ? ComputeEffortMetrics(tr.u, limits)
                           : ComputeEffortMetrics(std::vector<double>(tr.u.begin() + first, tr.u.end()), limits);
-  run.hold =
-      AnalyzeHold(tr.t, tr.u, tr.t_fine, tr.y_fine, run.step_time_s, resolution, limits, HoldYTolerance(specs, step));
+  run.hold = AnalyzeHold(tr.t, tr.u, tr.t_fine, tr.y_fine, run.step_time_s, resolution, limits,
+                         OutputResolutionNeeded(specs, step));
   if (specs.overshoot_pct)
     run.checks.push_back(Check(Metric::kOvershoot, run.response.overshoot_pct, *specs.overshoot_pct));
   if (specs.settling_time_s)
@@ -117,11 +119,6 @@ StepRun MeasureRun(const LoopTrajectory& tr, long first, double from, double ste
     run.checks.push_back(Check(Metric::kLimitUsage, run.effort.limit_usage, 1.0 - options.effort_margin));
   }
   return run;
-}
-
-// A quarter of the steady-state error tolerance (default 1 %) of the step.
-double HoldYTolerance(const PerformanceSpecs& specs, double step) {
-  return 0.25 * specs.steady_state_error.value_or(0.01) * std::abs(step);
 }
 
 std::string RunName(const StepRun& run) {
@@ -212,28 +209,38 @@ Verification VerifyDesign(PlantSimulator& plant, const lti::StateSpace& plant_mo
 
   bool bumpless_ok = true;
   if (options.bumpless_level && *options.bumpless_level != 0.0) {
-    LoopScenario scenario;
-    scenario.rest_output = *options.bumpless_level;
-    scenario.duration_s = ver.duration_s;
-    try {
-      const LoopTrajectory tr = SimulateSampledLoop(plant, implementation, T, scenario, options.simulation);
+    const double level = *options.bumpless_level;
+    plant.Reset();
+    if (!plant.ResetToOutput(plant.Output() + level)) {
+      ver.bumpless_note = fmt::format("the plant's simulator has no rest state with output {:g}", level);
+    } else {
+      LoopScenario scenario;
+      scenario.rest_output = level;
+      scenario.duration_s = ver.duration_s;
       BumplessStart b;
-      b.level = *options.bumpless_level;
-      for (double y : tr.y_fine) b.peak_deviation = std::max(b.peak_deviation, std::abs(y - tr.y0));
-      b.limit = options.metrics.settling_band * std::abs(b.level);
-      b.first_u = tr.u.empty() ? 0.0 : tr.u.front();
-      b.hold = AnalyzeHold(tr.t, tr.u, tr.t_fine, tr.y_fine, 0.0, resolution, controller.limits,
-                           HoldYTolerance(specs, b.level));
-      b.met = b.peak_deviation <= b.limit && !(options.check_hold && !b.hold.met);
+      b.level = level;
+      b.limit = options.metrics.settling_band * std::abs(level);
+      std::string why;
+      try {
+        const LoopTrajectory tr = SimulateSampledLoop(plant, implementation, T, scenario, options.simulation);
+        for (double y : tr.y_fine) b.peak_deviation = std::max(b.peak_deviation, std::abs(y - tr.y0));
+        b.first_u = tr.u.empty() ? 0.0 : tr.u.front();
+        b.hold = AnalyzeHold(tr.t, tr.u, tr.t_fine, tr.y_fine, 0.0, resolution, controller.limits,
+                             OutputResolutionNeeded(specs, level));
+        b.met = b.peak_deviation <= b.limit && !(options.check_hold && !b.hold.met);
+        if (!b.met)
+          why = fmt::format("y moves by {:.6g} (the settling band is {:.6g}){}", b.peak_deviation, b.limit,
+                            !b.hold.met ? fmt::format(", u keeps cycling by {:.6g}", b.hold.peak_to_peak_u) : "");
+      } catch (const NumericalError& e) {
+        b.peak_deviation = kInf;
+        b.met = false;
+        why = e.what();
+      }
       if (!b.met) {
         bumpless_ok = false;
-        ver.failures.push_back(fmt::format(
-            "bumpless start at {:g}: y moves by {:.6g} (the settling band is {:.6g}){}", b.level, b.peak_deviation,
-            b.limit, !b.hold.met ? fmt::format(", u keeps cycling by {:.6g}", b.hold.peak_to_peak_u) : ""));
+        ver.failures.push_back(fmt::format("bumpless start at {:g}: {}", level, why));
       }
       ver.bumpless = b;
-    } catch (const NumericalError& e) {
-      ver.bumpless_note = e.what();
     }
   }
 

@@ -77,6 +77,10 @@ double SmallestStep(const Reference& reference);
 // then step_min, step_min / 10, -smallest, leaving out those smaller in
 // magnitude than `smallest` and repeats.
 std::vector<double> StepLadder(const Reference& reference);
+// The output resolution the specs need for a step: a quarter of the
+// steady-state error tolerance (default 1 %) times its size. A limit cycle in
+// the hold may move y by this much.
+double OutputResolutionNeeded(const PerformanceSpecs& specs, double step);
 
 // What a check measures, each a figure of a simulated step run.
 enum class Metric { kOvershoot, kSettlingTime, kRiseTime, kSteadyStateError, kSaturatedFraction, kLimitUsage };

@@ -32,11 +32,16 @@ Runs (report.json verification.runs; RUN_KINDS maps a kind to its reference):
   "transition": from rest, r = from for t < step_time_s, then to; figures of
       t >= step_time_s, times from step_time_s, y0 = from, step = to - from;
       the run lasts step_time_s + duration_s.
-  "hold" {start_s, end_s, peak_to_peak_u, peak_to_peak_y}: peak-to-peak of u
-      over the samples and of y over the fine grid in [start_s, end_s].
+  "hold" {start_s, end_s, peak_to_peak_u, peak_to_peak_y, limit_cycle, met}:
+      peak-to-peak of u over the samples and of y over the fine grid in
+      [start_s, end_s], and the hold rule (hold_verdict) recomputed from the
+      C's trajectory.
+  verification.bumpless_start: re-simulated from the scipy plant's rest state
+      at the level, the C started there, r held.
 Each run's checks and meets_specs are recomputed from the shipped loop's
-figures against the spec's specs (and, unless intent is "boost", no sample
-on a limit and limit usage <= 1 - effort_margin), then verification.meets_specs.
+figures against the spec's specs (and, for a step from rest unless intent is
+"boost", no sample on a limit and limit usage <= 1 - effort_margin), then
+verification.shipped_meets_specs.
 
 Fixed point (q15/q31): inputs are converted as the emitted header tells the
 firmware user, raw = round(value * 2^f) saturated to the integer type; the
@@ -62,9 +67,12 @@ error. rel by numeric type:
            bound the project's own back-to-back test uses for float32 (README);
   q15/q31  report.md's %.5g: half a unit in the 5th significant digit of the
            figure's scale (5e-5 scale), or of the figure itself when larger,
-           or the quantum of y (u) in the figure's unit when coarser: the
-           report judges the float64 loop, so the shipped fixed-point loop can
-           only be expected to agree to what report.md prints.
+           or the quantum of y (u) in the figure's unit when coarser. The C is
+           the compiler's model bit for bit, but the scipy plant differs from
+           qlcc's by rounding (1e-15), and a fixed-point loop turns such a
+           difference into a different rounding of y now and then: figures
+           agree to what report.md prints, and a loop in a limit cycle to the
+           cycle's amplitude and period (check_run).
 Effort figures: the report's are of the unsaturated command u; the C returns
 v = sat(u) only, so the report's figures are clamped to the limits first
 (identical while the run never saturates) and saturated_fraction counts the
@@ -111,6 +119,19 @@ class DiscretePlant:
         ad, bd, cd, dd, _ = signal.cont2discrete(plant_state_space(plant), h, method="zoh")
         self.ad, self.bd = ad, bd[:, 0]
         self.cd, self.dd = cd[0], float(dd[0, 0])
+
+    def rest(self, y):
+        """The state at rest with output y under a constant input:
+        [Ad - I, Bd; C, 0] [x; u] = [0; y] (least squares, checked)."""
+        n = self.ad.shape[0]
+        m = np.zeros((n + 1, n + 1))
+        m[:n, :n], m[:n, n], m[n, :n] = self.ad - np.eye(n), self.bd, self.cd
+        rhs = np.zeros(n + 1)
+        rhs[n] = y
+        z = np.linalg.lstsq(m, rhs, rcond=None)[0]
+        if np.linalg.norm(m @ z - rhs) > 1e-9 * (1.0 + abs(y)):
+            return None
+        return z[:n]
 
 
 # ------------------------------------------------------- the emitted C (ctypes)
@@ -200,10 +221,11 @@ def transition_kind(run, duration):
 RUN_KINDS = {"step": step_kind, "transition": transition_kind}
 
 
-def simulate(ctrl, plant, T, sub, n_samples, reference):
-    """Closed loop from rest: returns (t_fine, y_fine, t_samples, u_samples)."""
-    x = np.zeros(plant.ad.shape[0])
-    ctrl.start(0.0)
+def simulate(ctrl, plant, T, sub, n_samples, reference, x0=None):
+    """Closed loop from rest (at the origin, or at the state x0 with the
+    controller started at its output): (t_fine, y_fine, t_samples, u_samples)."""
+    x = np.zeros(plant.ad.shape[0]) if x0 is None else np.array(x0, float)
+    ctrl.start(float(plant.cd @ x))
     y_fine, u_samples = [float(plant.cd @ x)], []
     for k in range(n_samples):
         y = float(plant.cd @ x)  # the measurement at kT (D = 0: strictly proper, checked)
@@ -338,17 +360,15 @@ def main():
         for index, run in enumerate(ver["runs"]):
             verdicts.append(check_run(chk, index, run, ctrl, replay, plant, T, sub, sim, spec, ctl_spec,
                                       numeric, lo, hi))
-        bumpless = ver.get("bumpless_start", {})
-        if "met" in bumpless:
-            # Not re-simulated (it needs the plant's rest away from the
-            # origin): its verdict enters the loop's as the report states it.
-            verdicts.append(bumpless["met"])
-        if "meets_specs" in ver:
-            if ver["meets_specs"] == all(verdicts):
+        bumpless = check_bumpless(chk, ver, ctrl, plant, T, sub, spec, numeric, lo, hi)
+        if bumpless is not None:
+            verdicts.append(bumpless)
+        if "shipped_meets_specs" in ver or "meets_specs" in ver:
+            key = "shipped_meets_specs" if "shipped_meets_specs" in ver else "meets_specs"
+            if ver[key] == all(verdicts):
                 chk.ok()
             else:
-                chk.fail("verification.meets_specs %s, the shipped loop's runs give %s"
-                         % (ver["meets_specs"], all(verdicts)))
+                chk.fail("verification.%s %s, the shipped loop's runs give %s" % (key, ver[key], all(verdicts)))
     print("%d passed, %d failed" % (chk.passed, chk.failed))
     return 1 if chk.failed else 0
 
@@ -415,13 +435,14 @@ def check_run(chk, index, run, ctrl, replay, plant, T, sub, sim, spec, ctl_spec,
             chk.ok()
         else:
             chk.fail("%s: settled %s, report %s" % (name, mine["settled"], run["settled"]))
+    y_tolerance = output_resolution_needed(spec, step)
     if "hold" in run:
-        check_hold(chk, name, run["hold"], traj["C"], numeric, hi - lo, step, qu, qy * step)
+        check_hold(chk, name, run["hold"], traj["C"], numeric, hi - lo, step, qu, qy * step,
+                   command_resolution(numeric, ctrl, lo, hi), y_tolerance)
     met = recompute_checks(mine, spec.get("specs", {}), ctl_spec, run.get("kind", "step"))
     if "hold" in run:
-        # Its peak-to-peak figures were checked above; the verdict on them is
-        # the report's stated rule (hold.met).
-        met["hold"] = run["hold"]["met"]
+        met["hold"] = hold_verdict(traj["C"], run["hold"]["start_s"], run["hold"]["end_s"],
+                                   command_resolution(numeric, ctrl, lo, hi), hi - lo, y_tolerance)[1]
     for c in run.get("checks", []):
         if c["metric"] in met and met[c["metric"]] != c["met"]:
             chk.fail("%s: check %s met=%s in the report, %s for the shipped loop (%s = %.6g, limit %g)"
@@ -436,8 +457,31 @@ def check_run(chk, index, run, ctrl, replay, plant, T, sub, sim, spec, ctl_spec,
     return verdict
 
 
-def check_hold(chk, name, hold, tr, numeric, u_scale, y_scale, qu, qy):
+def hold_verdict(tr, a, b, resolution, u_range, y_tolerance):
+    """The hold rule of report.md (compiler/verify/hold_analysis.h states it):
+    (limit_cycle, met) from the C's own trajectory over [a, b]."""
+    eps = 1e-9 * (b - a + 1.0)
+    mid = a + 0.5 * (b - a)
+    ptp = lambda v, t, lo, hi: float(np.ptp(v[(t >= lo - eps) & (t <= hi + eps)])) if len(v) else 0.0
+    early, late = ptp(tr["u"], tr["ts"], a, mid), ptp(tr["u"], tr["ts"], mid, b)
+    dither = 2.0 * resolution + 1e-9 * u_range
+    cycle = late > dither and late > 0.5 * early
+    late_y, all_y, all_u = ptp(tr["y"], tr["t"], mid, b), ptp(tr["y"], tr["t"], a, b), ptp(tr["u"], tr["ts"], a, b)
+    met = late_y <= y_tolerance and (not cycle or (all_y <= y_tolerance and all_u <= dither + 0.01 * u_range))
+    return cycle, met
+
+
+def check_hold(chk, name, hold, tr, numeric, u_scale, y_scale, qu, qy, resolution=None, y_tolerance=None):
     a, b = hold["start_s"], hold["end_s"]
+    if resolution is not None and "met" in hold:
+        cycle, met = hold_verdict(tr, a, b, resolution, u_scale, y_tolerance)
+        # A cycling fixed-point loop's phase is not reproducible (check_run):
+        # its verdict is compared, its flag only where the loop is at rest.
+        if met == hold["met"] and (cycle == hold["limit_cycle"] or numeric in ("q15", "q31")):
+            chk.ok()
+        else:
+            chk.fail("%s: hold limit_cycle %s met %s in the report, %s %s for the C" %
+                     (name, hold["limit_cycle"], hold["met"], cycle, met))
     eps = 1e-9 * (b - a + 1.0)
     u = tr["u"][(tr["ts"] >= a - eps) & (tr["ts"] <= b + eps)]
     y = tr["y"][(tr["t"] >= a - eps) & (tr["t"] <= b + eps)]
@@ -453,6 +497,49 @@ def check_hold(chk, name, hold, tr, numeric, u_scale, y_scale, qu, qy):
         else:
             chk.fail("%s: hold [%g, %g] %s = %.17g, report %.17g (|diff| %.3g > tol %.3g)"
                      % (name, a, b, key, mine, hold[key], abs(mine - hold[key]), tol))
+
+
+def output_resolution_needed(spec, step):
+    """A quarter of the steady-state error tolerance (default 1 %) of the step (dsl-spec/README.md)."""
+    return 0.25 * spec.get("specs", {}).get("steady_state_error", 0.01) * abs(step)
+
+
+def command_resolution(numeric, ctrl, lo, hi):
+    """The step between neighbouring commands: u's LSB, float32's spacing at the larger limit, 0."""
+    if ctrl.fixed:
+        return 2.0 ** -ctrl.frac["u"]
+    return float(np.finfo(np.float32).eps) * max(abs(lo), abs(hi)) if numeric == "float32" else 0.0
+
+
+def check_bumpless(chk, ver, ctrl, plant, T, sub, spec, numeric, lo, hi):
+    """The plant at rest at y = level, the C started there, r held: y must stay
+    inside the settling band (2 % of the level) and the hold rule hold."""
+    b = ver.get("bumpless_start", {})
+    if "level" not in b:
+        return None
+    level = float(b["level"])
+    x0 = plant.rest(level)
+    if x0 is None:
+        chk.fail("bumpless start: the scipy plant has no rest at %g, the report ran one" % level)
+        return False
+    n = int(round(float(ver["simulation"]["duration_s"]) / T))
+    t, y, ts, u = simulate(ctrl, plant, T, sub, n, lambda _t: level, x0)
+    peak = float(np.max(np.abs(y - level)))
+    tol = tolerance(numeric, float(b["peak_deviation"]), abs(level), 2.0 ** -ctrl.frac["y"] if ctrl.fixed else 0.0)
+    tol = max(tol, 1e-12 * abs(level))  # a deviation at the rounding level of the rest state
+    if abs(peak - float(b["peak_deviation"])) <= tol:
+        chk.ok()
+    else:
+        chk.fail("bumpless start at %g: peak deviation %.17g, report %.17g (tol %.3g)"
+                 % (level, peak, float(b["peak_deviation"]), tol))
+    hold_met = hold_verdict(dict(t=t, y=y, ts=ts, u=u), 0.5 * t[-1], t[-1], command_resolution(numeric, ctrl, lo, hi),
+                            hi - lo, output_resolution_needed(spec, level))[1]
+    met = peak <= 0.02 * abs(level) and hold_met
+    if met == b["met"]:
+        chk.ok()
+    else:
+        chk.fail("bumpless start at %g: met %s in the report, %s for the C" % (level, b["met"], met))
+    return met
 
 
 def recompute_checks(fig, specs, ctl, kind):

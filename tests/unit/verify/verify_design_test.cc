@@ -284,7 +284,9 @@ TEST(HoldAnalysis, SustainedOscillationDecayAndDither) {
   for (int k = 0; k <= 4000; ++k) {
     t.push_back(k * T);
     sine.push_back(0.2 * std::sin(2.0 * std::numbers::pi * k * T / period));
-    decay.push_back(0.5 * std::exp(-k * T / 1.0));  // 40 s = 40 time constants
+    // tau = 5 s: over the hold [20, 40] s u still moves by 8e-3, then 1e-3,
+    // a ratio of e^-2 between the quarters: converging, not cycling.
+    decay.push_back(0.5 * std::exp(-k * T / 5.0));
     dither.push_back((k % 3 == 0) ? 1e-3 : 0.0);
   }
   const HoldFigures cycle = AnalyzeHold(t, sine, t, sine, 0.0, 1e-4, limits, 1e-3);
@@ -293,7 +295,9 @@ TEST(HoldAnalysis, SustainedOscillationDecayAndDither) {
   EXPECT_NEAR(cycle.peak_to_peak_u, 0.4, 1e-3);
   EXPECT_NEAR(cycle.period_s, period, T);  // crossings are on the sample grid
   EXPECT_EQ(cycle.start_s, 20.0);
-  EXPECT_FALSE(AnalyzeHold(t, decay, t, decay, 0.0, 0.0, limits, 1e-3).limit_cycle);
+  const HoldFigures decaying = AnalyzeHold(t, decay, t, decay, 0.0, 0.0, limits, 1e-3);
+  EXPECT_GT(decaying.peak_to_peak_u, 100.0 * decaying.dither_u);
+  EXPECT_FALSE(decaying.limit_cycle);
   // One command step of 1e-3: within two steps of the arithmetic.
   EXPECT_FALSE(AnalyzeHold(t, dither, t, dither, 0.0, 1e-3, limits, 1e-3).limit_cycle);
   EXPECT_TRUE(AnalyzeHold(t, dither, t, dither, 0.0, 1e-4, limits, 1e-3).limit_cycle);
