@@ -5,7 +5,9 @@
 // the compiler's loop scenarios recorded on the plant sampled exactly). The
 // emitted C, built strictly with gcc and clang, replays those scenarios:
 //   float64  equals the design stage's update to 1e-9 relative, per sample;
-//   float32  within 1e-4 of the actuator range of the float64 loop;
+//   float32  bit-identical to the C++ float32 model (codegen/float_step.h,
+//            the arithmetic the verdict simulates), and within 1e-4 of the
+//            actuator range of the float64 loop;
 //   q15/q31  bit-identical to the C++ fixed-point model, and within the
 //            worst deviation from float64 the codegen report states;
 // and the fixed-point states stay bounded at the extreme declared inputs.
@@ -84,6 +86,9 @@ TEST_P(MaglevBackToBack, EmittedCReproducesTheCompilersLoop) {
       case Numeric::kFloat64:
         break;  // per sample above
       case Numeric::kFloat32:
+        // The verdict is the float32 model's (codegen/float_step.h): the C
+        // must be it bit for bit on the same inputs.
+        EXPECT_EQ(dev.worst_model, 0.0) << GetParam() << " with " << cc << ": not bit-identical to the float32 model";
         EXPECT_LE(dev.worst_reference, 1e-4 * f.actuator_range) << GetParam() << " with " << cc;
         break;
       case Numeric::kQ15:
