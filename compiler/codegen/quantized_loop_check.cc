@@ -57,7 +57,7 @@ std::vector<LoopScenario> DefaultLoopScenarios(const Reference& reference, int s
           {"step of 1 % of the largest reference", 0.0, 0.01 * hi, steps}};
 }
 
-double ClosedLoopSpectralRadius(const DiscretePlant& p, const DiscreteController& c) {
+Eigen::MatrixXd ClosedLoopMatrix(const DiscretePlant& p, const DiscreteController& c) {
   const Eigen::Index np = p.A.rows();
   const Eigen::Index nc = c.order();
   Eigen::MatrixXd A(np + nc, np + nc);
@@ -66,6 +66,11 @@ double ClosedLoopSpectralRadius(const DiscretePlant& p, const DiscreteController
   A.topRightCorner(np, nc) = p.B * c.Cc;
   A.bottomLeftCorner(nc, np) = (c.By + c.Bv * c.Dy) * p.C;
   A.bottomRightCorner(nc, nc) = c.Ac + c.Bv * c.Cc;
+  return A;
+}
+
+double ClosedLoopSpectralRadius(const DiscretePlant& p, const DiscreteController& c) {
+  const Eigen::MatrixXd A = ClosedLoopMatrix(p, c);
   if (A.rows() == 0) return 0.0;
   return lti::SchurEigenvalues(A).cwiseAbs().maxCoeff();
 }

@@ -77,7 +77,12 @@ struct QuantizedLoopReport {
   double spectral_radius_quantized = 0.0;  // closed loop, the C's coefficients
 };
 
-// Spectral radius of the unsaturated closed loop (v = u) of plant and controller.
+// The unsaturated closed loop (v = u, r = 0) of plant and controller, state
+// z = [x_plant; x_controller]:
+//   [A + B Dy C,        B Cc      ]
+//   [(By + Bv Dy) C,    Ac + Bv Cc]
+Eigen::MatrixXd ClosedLoopMatrix(const DiscretePlant& plant, const DiscreteController& c);
+// Spectral radius of ClosedLoopMatrix.
 double ClosedLoopSpectralRadius(const DiscretePlant& plant, const DiscreteController& c);
 
 // Runs `reference` and `candidate` through the runner and compares their u;

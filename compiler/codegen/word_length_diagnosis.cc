@@ -32,11 +32,7 @@ WordLengthDiagnosis DiagnoseWordLength(const DiscretePlant& p, const DiscreteCon
                                        const FixedPointRealization& fixed, double needed) {
   const Eigen::Index np = p.A.rows();
   const Eigen::Index nc = c.order();
-  Eigen::MatrixXd A(np + nc, np + nc);
-  A.topLeftCorner(np, np) = p.A + p.B * c.Dy * p.C;
-  A.topRightCorner(np, nc) = p.B * c.Cc;
-  A.bottomLeftCorner(nc, np) = (c.By + c.Bv * c.Dy) * p.C;
-  A.bottomRightCorner(nc, nc) = c.Ac + c.Bv * c.Cc;
+  const Eigen::MatrixXd A = ClosedLoopMatrix(p, c);
   Eigen::RowVectorXd out = Eigen::RowVectorXd::Zero(np + nc);
   out.head(np) = p.C;
 

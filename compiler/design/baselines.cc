@@ -4,7 +4,7 @@
 #include <cmath>
 
 #include "compiler/design/adrc_design.h"
-#include "compiler/lti/dense_decompositions.h"
+#include "compiler/design/integrator_rest_state.h"
 #include "compiler/lti/discretize.h"
 #include "compiler/lti/numerical_error.h"
 #include "compiler/verify/verify_design.h"
@@ -58,13 +58,8 @@ DiscreteController UnityFeedbackController(const lti::TransferFunction& gc, doub
   c.Cc = d.C.row(0);
   c.Dr = d.D(0, 0);
   c.Dy = -d.D(0, 0);
-  // Rest: e = 0, x = Ad x, Cc x = u0: x along the null vector of I - Ad.
-  const Eigen::MatrixXd I_A = Eigen::MatrixXd::Identity(d.order(), d.order()) - d.A;
-  const Eigen::MatrixXd null = lti::FullPivLuKernel(I_A);
-  c.init_per_y = Eigen::VectorXd::Zero(d.order());
-  if (null.cols() >= 1 && std::abs((c.Cc * null.col(0))(0)) > 0.0) {
-    c.init_per_y = null.col(0) * (rest_u_per_y / (c.Cc * null.col(0))(0));
-  }
+  // Rest: e = 0, x = Ad x, Cc x = u0.
+  c.init_per_y = IntegratorRestState(d.A, c.Cc, rest_u_per_y);
   for (int i = 0; i < d.order(); ++i) c.state_names.push_back("x" + std::to_string(i + 1));
   return c;
 }

@@ -9,6 +9,7 @@
 
 #include <fmt/format.h>
 
+#include "compiler/design/integrator_rest_state.h"
 #include "compiler/lti/dense_decompositions.h"
 #include "compiler/lti/eigenvalues.h"
 #include "compiler/lti/numerical_error.h"
@@ -280,12 +281,7 @@ TfRealization RealizeTfController(const lti::TransferFunction& controller,
     c.init_per_y.head(nf) =
         lti::LuSolve(Eigen::MatrixXd(Eigen::MatrixXd::Identity(nf, nf) - f.A), Eigen::VectorXd(f.B.col(0)));
   }
-  if (nk > 0 && options.rest_u_per_y != 0.0) {
-    const Eigen::MatrixXd null = lti::FullPivLuKernel(Eigen::MatrixXd(Eigen::MatrixXd::Identity(nk, nk) - k.A));
-    // C_k must see the integrator (relative to the sizes, not to 0).
-    if (null.cols() >= 1 && std::abs((k.C * null.col(0))(0)) > 1e-12 * k.C.norm() * null.col(0).norm())
-      c.init_per_y.tail(nk) = null.col(0) * (options.rest_u_per_y / (k.C * null.col(0))(0));
-  }
+  if (nk > 0) c.init_per_y.tail(nk) = IntegratorRestState(k.A, k.C.row(0), options.rest_u_per_y);
   for (int i = 0; i < nf; ++i) c.state_names.push_back(fmt::format("prefilter_{}", i));
   for (int i = 0; i < nk; ++i) c.state_names.push_back(fmt::format("controller_{}", i));
   return out;

@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include "tests/unit/static_gain_controller.h"
+
 namespace qlcc::codegen {
 namespace {
 
@@ -15,15 +17,7 @@ TEST(WordLengthDiagnosis, GeometricSeriesOfAFirstOrderLoop) {
   constexpr double a = 0.9, b = 0.1, k = 2.0;  // a - b k = 0.7
   DiscretePlant plant{Eigen::MatrixXd::Constant(1, 1, a), Eigen::VectorXd::Constant(1, b),
                       Eigen::RowVectorXd::Constant(1, 1.0)};
-  DiscreteController c;
-  c.sample_time = 1.0;
-  c.Ac.resize(0, 0);
-  c.Br.resize(0);
-  c.By.resize(0);
-  c.Bv.resize(0);
-  c.Cc.resize(0);
-  c.Dr = k;
-  c.Dy = -k;
+  const DiscreteController c = qlcc::StaticGain(k, 1.0, {-1e9, 1e9});
   FixedPointRealization fx;
   fx.word_bits = 16;
   fx.y.frac_bits = 14;

@@ -12,6 +12,7 @@
 #include "compiler/verify/loop_simulation.h"
 #include "compiler/verify/recovery_limits.h"
 #include "compiler/verify/sampled_loop_analysis.h"
+#include "tests/unit/static_gain_controller.h"
 
 namespace qlcc::verify {
 namespace {
@@ -41,21 +42,6 @@ DiscreteController HandPi(Saturation limits) {
   c.Dy = -kKp;
   c.limits = limits;
   c.state_names = {"integral"};
-  return c;
-}
-
-// Static gain u = K (r - y): a controller without states.
-DiscreteController StaticGain(double k, double T, Saturation limits) {
-  DiscreteController c;
-  c.sample_time = T;
-  c.Ac.resize(0, 0);
-  c.Br.resize(0);
-  c.By.resize(0);
-  c.Bv.resize(0);
-  c.Cc.resize(0);
-  c.Dr = k;
-  c.Dy = -k;
-  c.limits = limits;
   return c;
 }
 
