@@ -252,13 +252,15 @@ void DiagnoseArithmetic(const Problem& problem, const design::DesignResult& d, c
                         report::CompileResults& results) {
   const Spec& spec = problem.spec;
   const Numeric numeric = spec.implementation->numeric;
-  if (!IsFixedPoint(numeric) || !results.codegen->fixed_point) return;
-  const double needed = 0.25 * spec.specs.steady_state_error.value_or(0.01) * verify::SmallestStep(spec.reference);
-  results.word_length =
-      codegen::DiagnoseWordLength(ZohPlant(problem, d.controller->sample_time),
-                                  codegen::ShippedCoefficients(*d.controller, numeric, &*results.codegen->fixed_point),
-                                  *results.codegen->fixed_point, needed);
-  std::vector<Numeric> wider = {Numeric::kFloat32, Numeric::kFloat64};
+  if (IsFixedPoint(numeric) && results.codegen->fixed_point) {
+    const double needed = verify::OutputResolutionNeeded(spec.specs, verify::SmallestStep(spec.reference));
+    results.word_length = codegen::DiagnoseWordLength(
+        ZohPlant(problem, d.controller->sample_time),
+        codegen::ShippedCoefficients(*d.controller, numeric, &*results.codegen->fixed_point),
+        *results.codegen->fixed_point, needed);
+  }
+  std::vector<Numeric> wider = {Numeric::kFloat64};
+  if (IsFixedPoint(numeric)) wider.insert(wider.begin(), Numeric::kFloat32);
   if (numeric == Numeric::kQ15) wider.insert(wider.begin(), Numeric::kQ31);
   for (Numeric candidate : wider) {
     Problem alternative = problem;
