@@ -44,7 +44,12 @@ void DesignAdrcArchitecture(const Problem& problem, const DesignOptions& options
   const lti::DiscreteStateSpace plant_zoh = lti::DiscretizeZoh(problem.plant_ss, T);
   r->speed_meaning = "wc / wn (wc = speed x dominant wn, rad/s)";
   const double ratio0 = problem.spec.controller.observer_bandwidth_ratio;
+  const Judge judge(problem, plant_zoh, r->reference_class);
   std::string notes;
+  struct Closest {
+    double ratio, speed;
+  };
+  std::optional<Closest> best;
   // The observer ratio is grown (kObserverRatioGrowth) only when the search at the given one
   // finds no design that meets the specs; the report says so.
   for (double ratio = ratio0; ratio <= kMaxObserverRatio; ratio *= kObserverRatioGrowth) {
@@ -58,7 +63,7 @@ void DesignAdrcArchitecture(const Problem& problem, const DesignOptions& options
         [&](double s) {
           try {
             const AdrcDesign d = family.Build(s);
-            return Check(problem, d.controller, plant_zoh, r->reference_class, steps).candidate;
+            return judge(d.controller);
           } catch (const NumericalError& e) {
             // DesignAdrc throws when the loop with the real plant is unstable:
             // for an unstable plant that happens when wc is too small.
@@ -69,8 +74,12 @@ void DesignAdrcArchitecture(const Problem& problem, const DesignOptions& options
     r->evaluations += found.evaluations;
     r->limiting_constraint = found.limiting.Describe();
     if (!found.found) {
-      notes += fmt::format("observer ratio {:.4g}: no admissible wc (violated: {}); ", ratio,
-                           found.limiting.Describe());
+      notes += fmt::format(
+          "observer ratio {:.4g}: no wc meets every spec inside the limits (the constraint that "
+          "binds: {}); ",
+          ratio, found.limiting.Describe());
+      // The closest design of the first ratio is the one reported when no ratio finds one.
+      if (!best) best = Closest{ratio, found.closest};
       continue;
     }
     r->speed = found.speed;
@@ -78,9 +87,8 @@ void DesignAdrcArchitecture(const Problem& problem, const DesignOptions& options
     Finish(problem, r->adrc()->controller, plant_zoh, steps, r);
     if (!r->feasible) {
       const std::string missed = Failures(*r->verification);
-      const std::optional<double> slower = SlowerSpeedMeetingSpecs(
-          problem, found.speed, so.min, [&](double s) { return family.Build(s).controller; },
-          plant_zoh, r->reference_class, steps);
+      const std::optional<double> slower =
+          SlowerSpeedMeetingSpecs(judge, found.speed, so.min, [&](double s) { return family.Build(s).controller; });
       if (slower) {
         r->reason.clear();
         r->speed = *slower;
@@ -103,6 +111,20 @@ void DesignAdrcArchitecture(const Problem& problem, const DesignOptions& options
     }
     notes += fmt::format("observer ratio {:.4g}: {}; ", ratio, r->reason);
   }
+  if (!r->controller && best) {
+    // The closest design found, verified in full so that the report shows
+    // its figures against the specs.
+    try {
+      AdrcFamily family{problem, r->pair, T, best->ratio};
+      r->observer_ratio = best->ratio;
+      r->speed = best->speed;
+      r->architecture_design = family.Build(best->speed);
+      Finish(problem, r->adrc()->controller, plant_zoh, steps, r);
+      if (r->feasible) return;
+    } catch (const NumericalError&) {
+    }
+  }
+  r->feasible = false;
   r->reason = "no ADRC design meets the specs inside the limits: " + notes;
 }
 

@@ -17,17 +17,30 @@ constexpr double kBackOffFactor = 0.9;
 
 }  // namespace
 
-verify::VerifyOptions SearchVerifyOptions(const ControllerSpec& controller) {
-  verify::VerifyOptions o = verify::VerifyOptionsForController(controller);
+PerformanceSpecs WithSlack(const PerformanceSpecs& specs) {
+  PerformanceSpecs s = specs;
+  const double keep = 1.0 - kSpecSlack;
+  if (s.overshoot_pct) *s.overshoot_pct *= keep;
+  if (s.settling_time_s) *s.settling_time_s *= keep;
+  if (s.rise_time_s) *s.rise_time_s *= keep;
+  if (s.steady_state_error) *s.steady_state_error *= keep;
+  return s;
+}
+
+verify::VerifyOptions SearchVerifyOptions(const Problem& problem) {
+  verify::VerifyOptions o = verify::VerifyOptionsForController(problem.spec.controller);
   o.keep_trajectories = false;
   o.simulation.sub_steps = 2;
   o.sampled_loop.frequency_points = 200;
+  const double hi = problem.spec.reference.step_max;
+  o.transition = verify::VerifyOptions::Transition{problem.spec.reference.step_min.value_or(-hi), hi};
   return o;
 }
 
-// Effort inside the limits with the margin, for every run.
+// Effort inside the limits with the margin, for every step run.
 bool EffortInside(const verify::Verification& v, double margin) {
   for (const verify::StepRun& run : v.runs) {
+    if (run.kind != verify::StepRun::Kind::kStep) continue;
     if (run.effort.saturated_fraction > 0.0 || run.effort.limit_usage > 1.0 - margin) return false;
   }
   return true;
@@ -51,28 +64,47 @@ double MaxPoleModulus(const Eigen::VectorXcd& p) {
   return m;
 }
 
-Evaluated Check(const Problem& problem, const DiscreteController& c,
-                const lti::DiscreteStateSpace& plant_zoh, const RandomSignal& ref,
-                const std::vector<double>& steps) {
-  Evaluated e;
-  const ControllerSpec& cs = problem.spec.controller;
-  if (!lti::IsSchur(SampledClosedLoop(plant_zoh, c, 1.0).A)) {
-    e.candidate = {false, true, Constraint::kStability, ""};
-    return e;
+Judge::Judge(const Problem& problem, const lti::DiscreteStateSpace& plant_zoh, const RandomSignal& reference_class)
+    : problem_(problem),
+      plant_zoh_(plant_zoh),
+      reference_class_(reference_class),
+      plant_(verify::MakePlantFactory(problem)),
+      options_(SearchVerifyOptions(problem)),
+      ladder_(verify::StepLadder(problem.spec.reference)),
+      specs_(WithSlack(problem.spec.specs)) {}
+
+SpeedCandidate Judge::operator()(const DiscreteController& c) const {
+  const ControllerSpec& cs = problem_.spec.controller;
+  if (!lti::IsSchur(SampledClosedLoop(plant_zoh_, c, 1.0).A)) return {false, true, Constraint::kStability, ""};
+  if (cs.intent == Intent::kInactive && cs.n_min &&
+      SolveSampledQuasilinearGain(plant_zoh_, c, reference_class_, problem_.plant_dc).principal.N < *cs.n_min) {
+    return {false, true, Constraint::kQuasilinearGain, ""};
   }
-  e.ql = SolveSampledQuasilinearGain(plant_zoh, c, ref, problem.plant_dc);
-  if (e.ql->principal.N < cs.n_min) {
-    e.candidate = {false, true, Constraint::kQuasilinearGain, ""};
-    return e;
+  verify::Verification v;
+  try {
+    const std::unique_ptr<verify::PlantSimulator> plant = plant_();
+    v = verify::VerifyDesign(*plant, problem_.plant_ss, c, ladder_, specs_, options_);
+  } catch (const NumericalError& e) {
+    // A run that leaves the equations' domain or diverges: too fast.
+    return {false, true, Constraint::kNumerical, e.what()};
   }
-  const verify::Verification v =
-      verify::VerifyDesign(problem.plant_ss, c, steps, problem.spec.specs, SearchVerifyOptions(cs));
-  if (!EffortInside(v, cs.effort_margin)) {
-    e.candidate = {false, true, Constraint::kEffort, ""};
-    return e;
+  if (!v.sampled_loop.stable) return {false, true, Constraint::kStability, ""};
+  if (options_.require_unsaturated && !EffortInside(v, options_.effort_margin))
+    return {false, true, Constraint::kEffort, ""};
+  std::string slow;
+  for (const verify::StepRun& run : v.runs) {
+    for (const verify::SpecCheck& check : run.checks) {
+      if (check.pass) continue;
+      const std::string key = verify::MetricKey(check.metric);
+      if (check.metric == verify::Metric::kOvershoot || !std::isfinite(check.value) ||
+          run.effort.saturated_fraction > 0.0) {
+        return {false, true, Constraint::kSimulatedSpecs, key};
+      }
+      if (slow.find(key) == std::string::npos) slow += (slow.empty() ? "" : ", ") + key;
+    }
   }
-  e.candidate = {true, true, Constraint::kStability, ""};
-  return e;
+  if (!slow.empty()) return {false, false, Constraint::kSimulatedSpecs, slow + " (too slow)"};
+  return {true, true, Constraint::kStability, ""};
 }
 
 void Finish(const Problem& problem, const DiscreteController& c,
@@ -85,29 +117,20 @@ void Finish(const Problem& problem, const DiscreteController& c,
   r->feasible = r->verification->meets_specs;
   if (!r->feasible) {
     r->reason = fmt::format(
-        "at the fastest speed that keeps the effort inside the limits (limited by {}) the "
-        "simulated loop misses the specs: {}; fastest settling time reached inside the limits: "
-        "{:.6g} s",
+        "at the fastest speed the search accepted (limited by {}) the full verification misses the specs: {}; "
+        "its settling time: {:.6g} s",
         r->limiting_constraint, Failures(*r->verification), WorstSettling(*r->verification));
   }
 }
 
-// When the fastest admissible speed misses a spec (e.g. the overshoot of a
-// non-minimum-phase loop grows with speed), slower speeds are tried in
-// geometric steps for the fastest one that meets every spec while staying
-// admissible. Returns that speed, or nullopt.
-std::optional<double> SlowerSpeedMeetingSpecs(
-    const Problem& problem, double fastest, double slowest,
-    const std::function<DiscreteController(double)>& build,
-    const lti::DiscreteStateSpace& plant_zoh, const RandomSignal& ref,
-    const std::vector<double>& steps) {
+// When the fastest accepted speed misses a spec in the full verification
+// (its finer grid and run length differ from the search's), slower speeds are
+// tried in geometric steps for the fastest one the judge accepts.
+std::optional<double> SlowerSpeedMeetingSpecs(const Judge& judge, double fastest, double slowest,
+                                              const std::function<DiscreteController(double)>& build) {
   for (double s = fastest * kBackOffFactor; s >= slowest; s *= kBackOffFactor) {
     try {
-      const DiscreteController c = build(s);
-      if (!Check(problem, c, plant_zoh, ref, steps).candidate.admissible) continue;
-      const verify::Verification v = verify::VerifyDesign(
-          problem.plant_ss, c, steps, problem.spec.specs, SearchVerifyOptions(problem.spec.controller));
-      if (v.meets_specs) return s;
+      if (judge(build(s)).admissible) return s;
     } catch (const NumericalError&) {
       continue;
     }

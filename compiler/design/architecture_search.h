@@ -12,6 +12,7 @@
 #include "compiler/design/speed_search.h"
 #include "compiler/lti/discretize.h"
 #include "compiler/spec/problem.h"
+#include "compiler/verify/plant_factory.h"
 
 namespace qlcc::design {
 
@@ -20,36 +21,62 @@ void DesignServoArchitecture(const Problem& problem, const DesignOptions& option
 void DesignAdrcArchitecture(const Problem& problem, const DesignOptions& options, const std::vector<double>& steps,
                             DesignResult* r);
 
-// The search's verification options: no trajectories, two fine points per
-// sample and a coarse frequency grid (only the effort and the specs are read).
-verify::VerifyOptions SearchVerifyOptions(const ControllerSpec& controller);
-// Every run keeps u inside the limits with the margin.
+// The share of each spec the search keeps in reserve: a candidate is
+// accepted only when it meets every spec tightened by this fraction, so that
+// the final verification (and the shipped arithmetic's) never fails on the
+// edge.
+inline constexpr double kSpecSlack = 0.02;
+
+// The specs tightened by kSpecSlack (overshoot, settling and rise times,
+// steady-state error each times 1 - kSpecSlack).
+PerformanceSpecs WithSlack(const PerformanceSpecs& specs);
+
+// The search's verification options: the step ladder's runs and the
+// extreme-to-extreme transition (the runs the shipped loop is verified on),
+// no trajectories, two fine points per sample and a coarse frequency grid
+// (only the effort and the specs are read).
+verify::VerifyOptions SearchVerifyOptions(const Problem& problem);
+// Every step run (not the transition, where the actuator may saturate) keeps
+// u inside the limits with the margin.
 bool EffortInside(const verify::Verification& v, double margin);
 // The verification's failures in one line.
 std::string Failures(const verify::Verification& v);
 double WorstSettling(const verify::Verification& v);
 double MaxPoleModulus(const Eigen::VectorXcd& p);
 
-struct Evaluated {
-  SpeedCandidate candidate;
-  std::optional<SampledQuasilinearResult> ql;
-};
+// The judge of every candidate of both architectures, by the real loop: the
+// sampled loop is stable; when the spec sets n_min (intent inactive), the
+// principal quasilinear N >= n_min for the reference class; the saturated
+// sampled loop on the plant's own simulator (the nonlinear equations when
+// given) over the step ladder and the transition meets every spec with
+// kSpecSlack and (intent inactive) keeps the step runs' effort inside the
+// limits with the margin. A miss says which way to move: instability, effort,
+// overshoot, a diverging run or a run that saturated while missing a spec
+// mean too fast; a missed settling, rise time or steady-state error too slow.
+class Judge {
+ public:
+  // The arguments must outlive the judge.
+  Judge(const Problem& problem, const lti::DiscreteStateSpace& plant_zoh, const RandomSignal& reference_class);
+  SpeedCandidate operator()(const DiscreteController& c) const;
 
-// The three admissibility checks of both architectures: the sampled loop is
-// stable, the principal quasilinear N >= n_min for the reference class, and
-// the simulated effort inside the limits with the margin.
-Evaluated Check(const Problem& problem, const DiscreteController& c, const lti::DiscreteStateSpace& plant_zoh,
-                const RandomSignal& ref, const std::vector<double>& steps);
+ private:
+  const Problem& problem_;
+  const lti::DiscreteStateSpace& plant_zoh_;
+  const RandomSignal& reference_class_;
+  verify::PlantFactory plant_;
+  verify::VerifyOptions options_;
+  std::vector<double> ladder_;
+  PerformanceSpecs specs_;
+};
 
 // The chosen controller, its quasilinear solution and full verification.
 void Finish(const Problem& problem, const DiscreteController& c, const lti::DiscreteStateSpace& plant_zoh,
             const std::vector<double>& steps, DesignResult* r);
 
-// When the fastest admissible speed misses a spec, slower speeds in steps of
-// kBackOffFactor for the fastest admissible one that meets every spec.
-std::optional<double> SlowerSpeedMeetingSpecs(const Problem& problem, double fastest, double slowest,
-                                              const std::function<DiscreteController(double)>& build,
-                                              const lti::DiscreteStateSpace& plant_zoh, const RandomSignal& ref,
-                                              const std::vector<double>& steps);
+// When the fastest accepted speed misses a spec in the full verification,
+// slower speeds in steps of kBackOffFactor for the fastest one the judge
+// accepts.
+std::optional<double> SlowerSpeedMeetingSpecs(const Judge& judge, double fastest, double slowest,
+                                              const std::function<DiscreteController(double)>& build);
 
 }  // namespace qlcc::design

@@ -73,7 +73,7 @@ struct DesignResult {
   std::optional<SampledQuasilinearResult> quasilinear;
   std::optional<verify::Verification> verification;
   double effort_margin = 0.0;
-  double n_min = 0.0;
+  std::optional<double> n_min;
 };
 
 }  // namespace qlcc::design

@@ -24,18 +24,56 @@ constexpr double kBoostTolerance = 1e-10;
 // search stops at 1 % of the scale, the inactive one at speed_search.h's 0.2 %.
 constexpr double kBoostedScaleTolerance = 1e-2;
 
+// The shape of the servo's poles, apart from their common scale.
+struct ServoShape {
+  DominantPair pair;
+  PoleSelectionOptions poles;
+  double observer_ratio = 4.0;
+  std::string Describe() const {
+    return fmt::format("dominant zeta {:.3g}, extra poles at {:.3g} wn, observer poles {:.3g} x the controller's",
+                       pair.zeta, poles.far_pole_ratio, observer_ratio);
+  }
+};
+
+// The shapes searched when the specs' own misses a spec at every scale: a
+// near critically damped pair (less overshoot at a given speed, what a
+// right-half-plane zero or a lightly damped plant needs), extra poles
+// nearer the pair, a slower observer (less effort at the first sample) and a
+// faster one (less observer lag in the loop).
+constexpr double kDampedZeta = 0.95;
+constexpr double kNearFarPoleRatio = 1.5;
+constexpr double kSlowObserverFactor = 0.5;
+constexpr double kFastObserverFactor = 2.0;
+
+std::vector<ServoShape> ServoShapes(const DominantPair& pair, const DesignOptions& options) {
+  const ServoShape own{pair, options.poles, options.servo_observer_ratio};
+  std::vector<ServoShape> shapes = {own};
+  ServoShape damped = own;
+  damped.pair.zeta = std::max(pair.zeta, kDampedZeta);
+  if (damped.pair.zeta != pair.zeta) shapes.push_back(damped);
+  ServoShape near = damped;
+  near.poles.far_pole_ratio = kNearFarPoleRatio;
+  shapes.push_back(near);
+  ServoShape slow = own;
+  slow.observer_ratio *= kSlowObserverFactor;
+  shapes.push_back(slow);
+  ServoShape fast = own;
+  fast.observer_ratio *= kFastObserverFactor;
+  shapes.push_back(fast);
+  return shapes;
+}
+
 struct ServoFamily {
   const Problem& problem;
   const DesignOptions& options;
-  DominantPair pair;
+  ServoShape shape;
   double sample_time;
   double gain_boost = 1.0;
 
   ServoDesign Build(double scale) const {
     const int n = problem.plant_ss.order();
-    const Eigen::VectorXcd poles = SelectClosedLoopPoles(pair, scale, n + 1, options.poles);
-    const Eigen::VectorXcd obs =
-        options.servo_observer_ratio * SelectClosedLoopPoles(pair, scale, n, options.poles);
+    const Eigen::VectorXcd poles = SelectClosedLoopPoles(shape.pair, scale, n + 1, shape.poles);
+    const Eigen::VectorXcd obs = shape.observer_ratio * SelectClosedLoopPoles(shape.pair, scale, n, shape.poles);
     ServoOptions so = options.servo;
     so.gain_boost = gain_boost;
     return DesignServo(problem.plant_ss, sample_time, problem.spec.saturation, poles, obs, so);
@@ -43,8 +81,10 @@ struct ServoFamily {
   // Largest |pole| at scale 1 (the observer's fastest).
   double FastestPoleAtUnitScale() const {
     const int n = problem.plant_ss.order();
-    return options.servo_observer_ratio *
-           MaxPoleModulus(SelectClosedLoopPoles(pair, 1.0, std::max(n, 2), options.poles));
+    return shape.observer_ratio * MaxPoleModulus(SelectClosedLoopPoles(shape.pair, 1.0, std::max(n, 2), shape.poles));
+  }
+  double MaxScale(const DesignOptions& o) const {
+    return o.max_pole_times_sample / (sample_time * FastestPoleAtUnitScale());
   }
 };
 
@@ -95,32 +135,12 @@ double BoostFixedPoint(ServoFamily& family, double scale, const lti::DiscreteSta
 void DesignBoostedServo(const Problem& problem, ServoFamily& family,
                         const lti::DiscreteStateSpace& plant_zoh, double max_scale,
                         const std::vector<double>& steps, DesignResult* r) {
-  const ControllerSpec& cs = problem.spec.controller;
+  const Judge judge(problem, plant_zoh, r->reference_class);
   const auto evaluate = [&](double scale) -> SpeedCandidate {
     try {
       const double boost = BoostFixedPoint(family, scale, plant_zoh, r->reference_class, problem.plant_dc);
       family.gain_boost = boost;
-      const ServoDesign d = family.Build(scale);
-      if (!lti::IsSchur(SampledClosedLoop(plant_zoh, d.controller, 1.0).A)) {
-        return SpeedCandidate{false, true, Constraint::kStability, ""};
-      }
-      const verify::Verification v =
-          verify::VerifyDesign(problem.plant_ss, d.controller, steps, problem.spec.specs, SearchVerifyOptions(cs));
-      if (v.meets_specs) return SpeedCandidate{true, true, Constraint::kStability, ""};
-      if (!v.sampled_loop.stable) return SpeedCandidate{false, true, Constraint::kStability, ""};
-      for (const verify::StepRun& run : v.runs) {
-        for (const verify::SpecCheck& c : run.checks) {
-          if (!c.pass && (c.metric == verify::Metric::kOvershoot || !std::isfinite(c.value))) {
-            return SpeedCandidate{false, true, Constraint::kSimulatedSpecs, verify::MetricKey(c.metric)};
-          }
-        }
-      }
-      std::string slow;
-      for (const verify::StepRun& run : v.runs)
-        for (const verify::SpecCheck& c : run.checks)
-          if (!c.pass && slow.find(verify::MetricKey(c.metric)) == std::string::npos)
-            slow += (slow.empty() ? "" : ", ") + std::string(verify::MetricKey(c.metric));
-      return SpeedCandidate{false, false, Constraint::kSimulatedSpecs, slow + " (too slow)"};
+      return judge(family.Build(scale).controller);
     } catch (const NumericalError& e) {
       return SpeedCandidate{false, true, Constraint::kNumerical, e.what()};
     }
@@ -132,7 +152,7 @@ void DesignBoostedServo(const Problem& problem, ServoFamily& family,
   so.rel_tol = kBoostedScaleTolerance;
   const SpeedSearchResult found = SearchFastestSpeed(evaluate, so);
   r->evaluations = found.evaluations;
-  const double scale = found.found ? found.speed : so.initial;
+  const double scale = found.found ? found.speed : found.closest;
   r->speed = scale;
   r->limiting_constraint =
       found.found ? found.limiting.Describe() + " (intent boost: saturation accepted, gains boosted by 1/N)"
@@ -150,65 +170,130 @@ void DesignBoostedServo(const Problem& problem, ServoFamily& family,
   } else if (!r->feasible) {
     r->reason = fmt::format(
         "intent boost: no pole scale in [{:.4g}, {:.4g}] gives a boosted servo whose simulated saturated loop "
-        "meets every spec (last violation: {}); at the specs' own poles (scale {:.4g}): {}",
+        "meets every spec (last violation: {}); the closest, at scale {:.4g}: {}",
         so.min, so.max, found.limiting.Describe(), scale, Failures(*r->verification));
   }
 }
 
-}  // namespace
-
-void DesignServoArchitecture(const Problem& problem, const DesignOptions& options,
-                             const std::vector<double>& steps, DesignResult* r) {
-  const double T = problem.spec.implementation->sample_time_s;
-  ServoFamily family{problem, options, r->pair, T};
-  const lti::DiscreteStateSpace plant_zoh = lti::DiscretizeZoh(problem.plant_ss, T);
-  r->speed_meaning = "scale of every pole (dominant wn x scale)";
-  const double max_scale = options.max_pole_times_sample / (T * family.FastestPoleAtUnitScale());
-
-  if (problem.spec.controller.intent == Intent::kBoost) {
-    DesignBoostedServo(problem, family, plant_zoh, max_scale, steps, r);
-    return;
-  }
-
+// The fastest scale of one shape whose design the judge accepts, verified in
+// full (with the slower back-off when the full verification misses); without
+// one, the closest design. Writes the design into r.
+void SearchShape(const Problem& problem, ServoFamily& family, const lti::DiscreteStateSpace& plant_zoh,
+                 const std::vector<double>& steps, const Judge& judge, DesignResult* r) {
   SpeedSearchOptions so;
+  const double max_scale = family.MaxScale(family.options);
   so.initial = std::min(1.0, max_scale);
   so.max = max_scale;
   so.min = std::min(so.initial, kSlowestPoleScale);
   const SpeedSearchResult found = SearchFastestSpeed(
       [&](double s) {
         try {
-          const ServoDesign d = family.Build(s);
-          return Check(problem, d.controller, plant_zoh, r->reference_class, steps).candidate;
+          return judge(family.Build(s).controller);
         } catch (const NumericalError& e) {
           return SpeedCandidate{false, true, Constraint::kNumerical, e.what()};
         }
       },
       so);
-  r->evaluations = found.evaluations;
+  r->evaluations += found.evaluations;
   r->limiting_constraint = found.limiting.Describe();
+  const double scale = found.found ? found.speed : found.closest;
+  r->speed = scale;
+  r->observer_ratio = family.shape.observer_ratio;
+  r->far_pole_ratio = family.shape.poles.far_pole_ratio;
+  r->pair = family.shape.pair;
   if (!found.found) {
-    r->reason = fmt::format(
-        "no pole scale in [{:.4g}, {:.4g}] keeps the servo inside the limits (violated: {})",
+    const std::string why = fmt::format(
+        "no pole scale in [{:.4g}, {:.4g}] gives a servo whose simulated saturated loop meets every spec inside "
+        "the limits (the constraint that binds: {})",
         so.min, so.max, found.limiting.Describe());
+    try {
+      r->architecture_design = family.Build(scale);
+      Finish(problem, r->servo()->controller, plant_zoh, steps, r);
+    } catch (const NumericalError&) {
+      // No design at any scale (e.g. the sampled plant is not controllable):
+      // nothing to report but the reason.
+      r->architecture_design = std::monostate{};
+      r->controller.reset();
+      r->quasilinear.reset();
+      r->verification.reset();
+      r->feasible = false;
+      r->reason = why;
+      return;
+    }
+
+    // The closest design is still verified in full: it may meet every spec
+    // without the search's slack, and the shipped loop's verification has
+    // the last word.
+    if (r->feasible) return;
+    r->reason = fmt::format("{}; the closest, at scale {:.4g}: {}", why, scale, Failures(*r->verification));
     return;
   }
-  r->speed = found.speed;
-  r->architecture_design = family.Build(found.speed);
+  r->architecture_design = family.Build(scale);
   Finish(problem, r->servo()->controller, plant_zoh, steps, r);
   if (!r->feasible) {
-    const std::optional<double> slower = SlowerSpeedMeetingSpecs(
-        problem, found.speed, so.min,
-        [&](double s) { return family.Build(s).controller; }, plant_zoh, r->reference_class,
-        steps);
+    const std::optional<double> slower =
+        SlowerSpeedMeetingSpecs(judge, found.speed, so.min, [&](double s) { return family.Build(s).controller; });
     if (slower) {
-      r->limiting_constraint = "specs (the faster admissible designs miss one: " +
-                               Failures(*r->verification) + ")";
+      r->limiting_constraint = "specs (the faster designs miss one: " + Failures(*r->verification) + ")";
       r->reason.clear();
       r->speed = *slower;
       r->architecture_design = family.Build(*slower);
       Finish(problem, r->servo()->controller, plant_zoh, steps, r);
     }
   }
+}
+
+}  // namespace
+
+void DesignServoArchitecture(const Problem& problem, const DesignOptions& options, const std::vector<double>& steps,
+                             DesignResult* r) {
+  const double T = problem.spec.implementation->sample_time_s;
+  const lti::DiscreteStateSpace plant_zoh = lti::DiscretizeZoh(problem.plant_ss, T);
+  r->speed_meaning = "scale of every pole (dominant wn x scale)";
+  const std::vector<ServoShape> shapes = ServoShapes(r->pair, options);
+
+  if (problem.spec.controller.intent == Intent::kBoost) {
+    ServoFamily family{problem, options, shapes.front(), T};
+    DesignBoostedServo(problem, family, plant_zoh, family.MaxScale(options), steps, r);
+    return;
+  }
+
+  // The specs' own shape first; when its design misses, every other shape,
+  // and the one whose design meets every spec with the shortest settling
+  // time wins (the first shape's closest design is reported when none does).
+  const Judge judge(problem, plant_zoh, r->reference_class);
+  ServoFamily own{problem, options, shapes.front(), T};
+  SearchShape(problem, own, plant_zoh, steps, judge, r);
+  if (r->feasible) return;
+  std::optional<DesignResult> best;
+  std::string best_shape, tried;
+  for (std::size_t i = 1; i < shapes.size(); ++i) {
+    DesignResult candidate = *r;
+    candidate.reason.clear();
+    ServoFamily family{problem, options, shapes[i], T};
+    try {
+      SearchShape(problem, family, plant_zoh, steps, judge, &candidate);
+    } catch (const NumericalError& e) {
+      tried += fmt::format("; {}: {}", shapes[i].Describe(), e.what());
+      continue;
+    }
+    r->evaluations = candidate.evaluations;
+    if (!candidate.feasible) {
+      tried += fmt::format("; {}: {}", shapes[i].Describe(), candidate.reason);
+      continue;
+    }
+    if (!best || WorstSettling(*candidate.verification) < WorstSettling(*best->verification)) {
+      best = candidate;
+      best_shape = shapes[i].Describe();
+    }
+  }
+  if (best) {
+    best->evaluations = r->evaluations;
+    best->limiting_constraint += " (pole shape: " + best_shape + ")";
+    *r = std::move(*best);
+    return;
+  }
+  r->reason += "; the other pole shapes tried" + tried;
 }
 
 }  // namespace qlcc::design

@@ -4,13 +4,26 @@
 #include <cmath>
 
 namespace qlcc::design {
+namespace {
+
+// A gap between a too-slow and a too-fast speed a factor of 2 apart is
+// bisected this many times (to a factor of 2^(1/64), about 1 %).
+constexpr int kGapBisections = 6;
+
+}  // namespace
 
 SpeedSearchResult SearchFastestSpeed(const std::function<SpeedCandidate(double)>& evaluate,
                                      const SpeedSearchOptions& options) {
   SpeedSearchResult result;
+  double fastest_too_slow = 0.0;
+  double slowest = 0.0;
   auto eval = [&](double s) {
     ++result.evaluations;
-    return evaluate(s);
+    SpeedCandidate c = evaluate(s);
+    if (!c.admissible && !c.too_fast) fastest_too_slow = std::max(fastest_too_slow, s);
+    slowest = slowest == 0.0 ? s : std::min(slowest, s);
+    result.closest = fastest_too_slow > 0.0 ? fastest_too_slow : slowest;
+    return c;
   };
   double s = std::clamp(options.initial, options.min, options.max);
   SpeedCandidate c = eval(s);
@@ -33,13 +46,24 @@ SpeedSearchResult SearchFastestSpeed(const std::function<SpeedCandidate(double)>
       break;
     }
     const bool was_too_fast = c.too_fast;
+    const double previous = s;
     s = next;
     c = eval(s);
     if (!c.admissible && c.too_fast != was_too_fast) {
-      // Too slow below, too fast above: no admissible speed in between at
-      // this resolution; report the later violation.
-      result.limiting = c;
-      return result;
+      // Too slow at one end, too fast at the other: bisect the gap (the
+      // admissible speeds, if any, are a narrow band inside it).
+      double slow = was_too_fast ? s : previous, fast = was_too_fast ? previous : s;
+      for (int i = 0; i < kGapBisections && !c.admissible; ++i) {
+        s = std::sqrt(slow * fast);
+        c = eval(s);
+        if (c.admissible) break;
+        (c.too_fast ? fast : slow) = s;
+      }
+      if (!c.admissible) {
+        result.limiting = c;
+        return result;
+      }
+      break;
     }
   }
   // 2. Expand.

@@ -1,12 +1,13 @@
 #pragma once
 // Search of the fastest admissible speed of a design family: one
 // speed parameter s (a multiple of the closed-loop poles, or ADRC's wc), an
-// evaluation that says whether the design at s is admissible (effort inside
-// the limits, quasilinear N >= n_min, stable, inside the sampling range) and,
-// when it is not, whether s was too fast or too slow.
+// evaluation that says whether the design at s is admissible (the simulated
+// loop meets the specs, its effort inside the limits, stable) and, when it is
+// not, whether s was too fast or too slow.
 //
 //   1. from s0, step by factors of 2 (down when too fast, up when too slow)
-//      to the first admissible s;
+//      to the first admissible s; when one step crosses from too slow to too
+//      fast, the gap between them is bisected for an admissible s;
 //   2. double s while admissible, to the first inadmissible one (or s_max);
 //   3. bisect (geometric mean) between the last admissible and the first
 //      inadmissible s until they differ by rel_tol.
@@ -40,6 +41,10 @@ struct SpeedSearchResult {
   double speed = 0.0;
   SpeedCandidate limiting;  // the violation above `speed` (or below the range)
   int evaluations = 0;
+  // Without an admissible speed: the fastest evaluated one that was too slow
+  // (inside every too-fast constraint, missing a time spec), else the slowest
+  // evaluated; the design reported as the best found.
+  double closest = 0.0;
 };
 
 SpeedSearchResult SearchFastestSpeed(const std::function<SpeedCandidate(double)>& evaluate,

@@ -22,9 +22,8 @@
 #include "compiler/report/report_document.h"
 #include "compiler/report/theory_page.h"
 #include "compiler/report/write_report.h"
-#include "compiler/spec/nonlinear_plant.h"
 #include "compiler/verify/nonlinear_check.h"
-#include "compiler/verify/nonlinear_plant_simulator.h"
+#include "compiler/verify/plant_factory.h"
 #include "compiler/verify/recovery_limits.h"
 #include "compiler/verify/sampled_monte_carlo.h"
 #include "compiler/verify/verify_design.h"
@@ -102,19 +101,7 @@ void RunMonteCarlo(const Problem& problem, const design::DesignResult& d, double
   }
 }
 
-// The simulator the quantized loop is re-verified on: the nonlinear
-// equations when the plant is given by them, else the exact ZOH plant.
-PlantFactory MakePlantFactory(const Problem& problem) {
-  if (problem.spec.plant.kind == PlantSpec::Kind::kNonlinear) {
-    const LinearizationResult lin = LinearizeNonlinearPlant(*problem.spec.plant.nonlinear);
-    if (lin.linearization) {
-      auto model = std::make_shared<Linearization>(*lin.linearization);
-      return [model] { return std::make_unique<verify::NonlinearPlantSimulator>(*model); };
-    }
-  }
-  const lti::StateSpace plant = problem.plant_ss;
-  return [plant] { return std::make_unique<verify::LinearPlantSimulator>(plant); };
-}
+using verify::MakePlantFactory;
 
 codegen::DiscretePlant ZohPlant(const Problem& problem, double T) {
   const lti::DiscreteStateSpace zoh = lti::DiscretizeZoh(problem.plant_ss, T);

@@ -17,11 +17,11 @@
 #include <vector>
 
 #include "compiler/codegen/quantized_loop_check.h"
-#include "compiler/verify/plant_simulator.h"
+#include "compiler/verify/plant_factory.h"
 
 namespace qlcc::driver {
 
-using PlantFactory = std::function<std::unique_ptr<verify::PlantSimulator>()>;
+using verify::PlantFactory;
 
 codegen::ClosedLoopRunner MakeSimulatorLoopRunner(PlantFactory make_plant, double sample_time,
                                                   std::vector<codegen::LoopScenario> scenarios);

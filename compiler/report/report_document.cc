@@ -91,7 +91,7 @@ json SpecEcho(const Spec& spec, const std::string& spec_file) {
   const ControllerSpec& c = spec.controller;
   json controller = {{"architecture", ArchitectureKeyword(c.architecture)},
                      {"intent", IntentKeyword(c.intent)},
-                     {"n_min", c.n_min},
+                     {"n_min", c.n_min ? json(*c.n_min) : json(nullptr)},
                      {"effort_margin", c.effort_margin}};
   if (c.architecture == Architecture::kAdrc) {
     controller["observer_bandwidth_ratio"] = c.observer_bandwidth_ratio;

@@ -88,9 +88,9 @@ enum class Architecture { kFixed, kTf, kServo, kAdrc };
 // "adrc"), as controller.architecture spells it (spec_keywords.cc).
 const char* ArchitectureKeyword(Architecture architecture);
 
-// What the design may do with the saturation: keep it inactive (N >= n_min
-// and the simulated effort inside the limits) or accept it and boost the
-// gains by 1/N (qlc-theory.md section 6).
+// What the design may do with the saturation: keep it inactive (the
+// simulated effort inside the limits, and N >= n_min when n_min is given) or
+// accept it and boost the gains by 1/N (qlc-theory.md section 6).
 enum class Intent { kInactive, kBoost };
 // "inactive", "boost" (spec_keywords.cc).
 const char* IntentKeyword(Intent intent);
@@ -102,7 +102,10 @@ struct ControllerSpec {
   std::optional<double> b0;                 // default: plant high-frequency gain
   double observer_bandwidth_ratio = 5.0;    // wo = ratio * wc
   Intent intent = Intent::kInactive;
-  double n_min = 0.99;
+  // Intent inactive: when given, the principal quasilinear gain N of every
+  // candidate must reach it (a stricter design); by default the simulated
+  // loop alone judges, and N is reported.
+  std::optional<double> n_min;
   double effort_margin = 0.1;  // simulated peak |u| stays within (1 - margin) of the limits
 };
 

@@ -42,9 +42,8 @@ RecoveryBound Bisect(const std::function<bool(double)>& recovers, double scale, 
 
 }  // namespace
 
-RecoveryLimits MeasureRecoveryLimits(const std::function<std::unique_ptr<PlantSimulator>()>& make_plant,
-                                     ControllerImplementation& controller, double sample_time,
-                                     const RecoveryOptions& o) {
+RecoveryLimits MeasureRecoveryLimits(const PlantFactory& make_plant, ControllerImplementation& controller,
+                                     double sample_time, const RecoveryOptions& o) {
   RecoveryLimits limits;
   limits.band = o.band;
   limits.run_s = o.run_s;

@@ -10,14 +10,13 @@
 //     the largest deviation of each sign it recovers from.
 // Recovered = the run stays finite and ends (its last 10 %) inside the
 // settling band of the largest declared step around y0.
-#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include "compiler/controller/controller_implementation.h"
 #include "compiler/spec/spec.h"
-#include "compiler/verify/plant_simulator.h"
+#include "compiler/verify/plant_factory.h"
 
 namespace qlcc::verify {
 
@@ -50,8 +49,7 @@ struct RecoveryOptions {
   int sub_steps = 10;
 };
 
-RecoveryLimits MeasureRecoveryLimits(const std::function<std::unique_ptr<PlantSimulator>()>& make_plant,
-                                     ControllerImplementation& controller, double sample_time,
-                                     const RecoveryOptions& options);
+RecoveryLimits MeasureRecoveryLimits(const PlantFactory& make_plant, ControllerImplementation& controller,
+                                     double sample_time, const RecoveryOptions& options);
 
 }  // namespace qlcc::verify

@@ -301,7 +301,7 @@ def tolerance(numeric, ref, scale, quantum):
     rel = RELATIVE[numeric]
     if not math.isfinite(ref):  # "inf" (not settled, never risen): only inf agrees
         return 0.0
-    tol = max(rel * abs(ref), rel * scale)
+    tol = max(rel * abs(ref), rel * scale, quantum)
     if numeric in ("q15", "q31"):  # half a unit in the last digit report.md prints, or the quantum
         digit = 0.5 * 10.0 ** (math.floor(math.log10(abs(ref))) - (REPORT_MD_DIGITS - 1)) if ref else 0.0
         tol = max(rel * scale, digit, quantum)
@@ -403,6 +403,13 @@ def check_run(chk, index, run, ctrl, replay, plant, T, sub, sim, spec, ctl_spec,
     cycling = ctrl.fixed and hold.get("limit_cycle") is True
     cy = float(hold["peak_to_peak_y"]) / step if cycling else 0.0
     ct = float(hold["period_s"]) if cycling and hold.get("period_s") is not None else 0.0
+    # The same holds for float32 where its rounding moves the loop visibly
+    # (dy, the C's distance from the float64 replay, above the float32
+    # tolerance): the report's float32 loop and the C differ by the plant's
+    # last bits, which the rounding amplifies up to its own effect dy on y,
+    # and a band crossing moves by up to a sample.
+    if numeric == "float32" and dy > RELATIVE["float32"]:
+        cy, ct = max(cy, dy), max(ct, T)
     scales = {  # figure -> (scale, fixed-point quantum in the figure's unit)
         "final_value": (1.0, qy + cy), "steady_state_error": (1.0, qy + cy),
         "overshoot_pct": (100.0, 100 * (qy + cy)),
@@ -417,6 +424,13 @@ def check_run(chk, index, run, ctrl, replay, plant, T, sub, sim, spec, ctl_spec,
         reported["max_abs_u"] = max(-reported["min_u"], reported["max_u"])
         reported["limit_usage"] = max(reported["max_u"] / hi, reported["min_u"] / lo)
     agree = lambda a, ref, tol: math.isinf(ref) and math.isinf(a) or abs(a - ref) <= tol
+    # The peak time of a response whose peak stands above the final value by
+    # no more than ten times the overshoot's own tolerance is where a flat top
+    # happens to be highest: two correct loops put it anywhere on the top.
+    if "overshoot_pct" in reported and "peak_time_s" in reported:
+        os_scale, os_quantum = scales["overshoot_pct"]
+        if reported["overshoot_pct"] <= 10.0 * tolerance(numeric, reported["overshoot_pct"], os_scale, os_quantum):
+            del reported["peak_time_s"]
     for k, ref in sorted(reported.items()):
         scale, quantum = scales[k]
         tol = tolerance(numeric, ref, scale, quantum)

@@ -1,6 +1,8 @@
 #include "compiler/design/design_controller.h"
 
+#include <algorithm>
 #include <cmath>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -46,6 +48,63 @@ TEST(DesignController, MaglevAdrcMeetsTheSpecsWithoutSaturating) {
   // The initial kick of u is Dr r = k1 r / b0 = wc^3 r / b0: the effort bound
   // |wc^3 * 2 / b0| <= 0.9 * 1.2 caps wc (the search is limited by effort).
   EXPECT_LE(std::pow(r.adrc()->wc, 3) * 2.0 / 3473120.0, 0.9 * 1.2 + 1e-9);
+}
+
+// The worst settling time of the design's own verification.
+double WorstSettlingOf(const DesignResult& r) {
+  double ts = 0.0;
+  for (const verify::StepRun& run : r.verification->runs) ts = std::max(ts, run.response.settling_time_s);
+  return ts;
+}
+
+// A lightly damped plant 100/(s^2 + s + 100), steps of 0.5 within +-1,
+// settling 1 s: the quasilinear proxy with sigma = the largest step (N about
+// 0.8 near the fastest designs) would veto designs the saturated loop
+// handles inside the limits; the simulated loop judges, and a design meets.
+TEST(DesignController, LightlyDampedPlantMeetsTheSpecsInsideTheLimits) {
+  const auto g =
+      lti::MakeTransferFunction(Eigen::VectorXd::Constant(1, 100.0), (Eigen::VectorXd(3) << 1, 1, 100).finished());
+  const DesignResult r = DesignController(testing::MakeProblem(g, {-1, 1}, 0.5, 5.0, 1.0, 0.002, Architecture::kServo));
+  ASSERT_TRUE(r.feasible) << r.reason;
+  for (const verify::StepRun& run : r.verification->runs) {
+    EXPECT_LE(run.response.settling_time_s, 1.0);
+    EXPECT_LE(run.response.overshoot_pct, 5.0);
+    EXPECT_LE(run.effort.limit_usage, 0.9 + 1e-12);
+  }
+}
+
+// A right-half-plane zero, (1 - s)/((s + 1)(s + 2)), limits +-2, step 0.5,
+// settling 6 s: the specs' own pole shape misses at every scale (overshoot
+// against settling), a better damped shape meets.
+TEST(DesignController, NonMinimumPhasePlantMeetsWithABetterDampedShape) {
+  const auto g =
+      lti::MakeTransferFunction((Eigen::VectorXd(2) << -1, 1).finished(), (Eigen::VectorXd(3) << 1, 3, 2).finished());
+  const DesignResult r = DesignController(testing::MakeProblem(g, {-2, 2}, 0.5, 5.0, 6.0, 0.01, Architecture::kServo));
+  ASSERT_TRUE(r.feasible) << r.reason;
+  EXPECT_LE(WorstSettlingOf(r), 6.0);
+  EXPECT_NE(r.limiting_constraint.find("pole shape"), std::string::npos) << r.limiting_constraint;
+}
+
+// Tightening a spec down to what the looser design already achieved never
+// turns it into "not found": the search finds the fastest design whatever
+// the bound. Both architectures, on the maglev (settling 0.15 s) and the
+// lightly damped plant (settling 1 s).
+TEST(DesignController, TighteningASpecTheDesignAlreadyMeetsStillMeets) {
+  const auto resonant =
+      lti::MakeTransferFunction(Eigen::VectorXd::Constant(1, 100.0), (Eigen::VectorXd(3) << 1, 1, 100).finished());
+  const std::vector<Problem> problems = {
+      testing::MaglevProblem(Architecture::kServo), testing::MaglevProblem(Architecture::kAdrc),
+      testing::MakeProblem(resonant, {-1, 1}, 0.5, 5.0, 1.0, 0.002, Architecture::kServo)};
+  for (const Problem& loose : problems) {
+    const DesignResult a = DesignController(loose);
+    ASSERT_TRUE(a.feasible) << a.reason;
+    Problem tight = loose;
+    // 3 % above what the loose design reached: the search keeps 2 % slack.
+    tight.spec.specs.settling_time_s = 1.03 * WorstSettlingOf(a);
+    ASSERT_LT(*tight.spec.specs.settling_time_s, *loose.spec.specs.settling_time_s);
+    const DesignResult b = DesignController(tight);
+    EXPECT_TRUE(b.feasible) << ArchitectureKeyword(loose.spec.controller.architecture) << ": " << b.reason;
+  }
 }
 
 // The seed's problem as stated (metres, unit step, |u| <= 18): infeasible;
