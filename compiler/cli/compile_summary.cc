@@ -85,8 +85,8 @@ void PrintSuccess(const std::string& path, const driver::CompileRun& run, const 
 void PrintMissedSpecs(const std::string& path, const driver::CompileRun& run, bool verbose, std::ostream& out) {
   const report::CompileResults& r = run.results;
   if (!r.design || !r.design->verification) return;
-  out << fmt::format("{}: {} design does not meet the specs (simulated saturated loop):\n", path,
-                     ArchitectureLabel(r.problem->spec.controller.architecture));
+  out << fmt::format("{}: qlcc found no {} design that meets every spec; the closest (simulated saturated loop):\n",
+                     path, ArchitectureLabel(r.problem->spec.controller.architecture));
   PrintVerification(*r.verdict_verification(), verbose, out);
 }
 

@@ -73,23 +73,12 @@ Judge::Judge(const Problem& problem, const lti::DiscreteStateSpace& plant_zoh, c
       ladder_(verify::StepLadder(problem.spec.reference)),
       specs_(WithSlack(problem.spec.specs)) {}
 
-SpeedCandidate Judge::operator()(const DiscreteController& c) const {
-  const ControllerSpec& cs = problem_.spec.controller;
-  if (!lti::IsSchur(SampledClosedLoop(plant_zoh_, c, 1.0).A)) return {false, true, Constraint::kStability, ""};
-  if (cs.intent == Intent::kInactive && cs.n_min &&
-      SolveSampledQuasilinearGain(plant_zoh_, c, reference_class_, problem_.plant_dc).principal.N < *cs.n_min) {
-    return {false, true, Constraint::kQuasilinearGain, ""};
-  }
-  verify::Verification v;
-  try {
-    const std::unique_ptr<verify::PlantSimulator> plant = plant_();
-    v = verify::VerifyDesign(*plant, problem_.plant_ss, c, ladder_, specs_, options_);
-  } catch (const NumericalError& e) {
-    // A run that leaves the equations' domain or diverges: too fast.
-    return {false, true, Constraint::kNumerical, e.what()};
-  }
+namespace {
+
+// A verification's miss as the search's move (Judge, architecture_search.h).
+SpeedCandidate Classify(const verify::Verification& v, const verify::VerifyOptions& options) {
   if (!v.sampled_loop.stable) return {false, true, Constraint::kStability, ""};
-  if (options_.require_unsaturated && !EffortInside(v, options_.effort_margin))
+  if (options.require_unsaturated && !EffortInside(v, options.effort_margin))
     return {false, true, Constraint::kEffort, ""};
   std::string slow;
   for (const verify::StepRun& run : v.runs) {
@@ -105,6 +94,33 @@ SpeedCandidate Judge::operator()(const DiscreteController& c) const {
   }
   if (!slow.empty()) return {false, false, Constraint::kSimulatedSpecs, slow + " (too slow)"};
   return {true, true, Constraint::kStability, ""};
+}
+
+}  // namespace
+
+SpeedCandidate Judge::operator()(const DiscreteController& c) const {
+  const ControllerSpec& cs = problem_.spec.controller;
+  if (!lti::IsSchur(SampledClosedLoop(plant_zoh_, c, 1.0).A)) return {false, true, Constraint::kStability, ""};
+  if (cs.intent == Intent::kInactive && cs.n_min &&
+      SolveSampledQuasilinearGain(plant_zoh_, c, reference_class_, problem_.plant_dc).principal.N < *cs.n_min) {
+    return {false, true, Constraint::kQuasilinearGain, ""};
+  }
+  try {
+    // The linear model first (exact ZOH, cheap): over the whole ladder.
+    const SpeedCandidate linear =
+        Classify(verify::VerifyDesign(problem_.plant_ss, c, ladder_, specs_, options_), options_);
+    if (!linear.admissible || problem_.spec.plant.kind != PlantSpec::Kind::kNonlinear) return linear;
+    // The nonlinear equations for what leaves the linearization's
+    // neighbourhood: the extreme steps and the transition (the ladder's
+    // small steps stay where the linear model holds).
+    const std::unique_ptr<verify::PlantSimulator> plant = plant_();
+    return Classify(verify::VerifyDesign(*plant, problem_.plant_ss, c, verify::StepsToVerify(problem_.spec.reference),
+                                         specs_, options_),
+                    options_);
+  } catch (const NumericalError& e) {
+    // A run that leaves the equations' domain or diverges: too fast.
+    return {false, true, Constraint::kNumerical, e.what()};
+  }
 }
 
 void Finish(const Problem& problem, const DiscreteController& c,

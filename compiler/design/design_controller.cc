@@ -47,7 +47,39 @@ void DesignTfArchitecture(const Problem& problem, const std::vector<double>& ste
   r->architecture_design = std::move(d);
 }
 
+// The designed architectures other than the spec's own, and the servo's
+// boost intent when the spec asks for the inactive one.
+std::vector<std::pair<Architecture, Intent>> AlternativesTo(const ControllerSpec& c) {
+  std::vector<std::pair<Architecture, Intent>> out;
+  for (Architecture a : {Architecture::kServo, Architecture::kAdrc})
+    if (a != c.architecture) out.emplace_back(a, Intent::kInactive);
+  if (c.intent == Intent::kInactive && c.architecture != Architecture::kAdrc)
+    out.emplace_back(Architecture::kServo, Intent::kBoost);
+  return out;
+}
+
 }  // namespace
+
+std::vector<DesignResult::Alternative> DesignAlternatives(const Problem& problem, const DesignOptions& options) {
+  std::vector<DesignResult::Alternative> alternatives;
+  DesignOptions o = options;
+  o.design_alternatives = false;
+  for (const auto& [architecture, intent] : AlternativesTo(problem.spec.controller)) {
+    Problem p = problem;
+    p.spec.controller.architecture = architecture;
+    p.spec.controller.intent = intent;
+    const DesignResult d = DesignController(p, o);
+    DesignResult::Alternative alt{architecture, intent, d.feasible, 0.0, 0.0, d.reason};
+    if (d.verification) {
+      for (const verify::StepRun& run : d.verification->runs) {
+        alt.settling_time_s = std::max(alt.settling_time_s, run.response.settling_time_s);
+        alt.limit_usage = std::max(alt.limit_usage, run.effort.limit_usage);
+      }
+    }
+    alternatives.push_back(std::move(alt));
+  }
+  return alternatives;
+}
 
 DesignResult DesignController(const Problem& problem, const DesignOptions& options) {
   DesignResult r;
@@ -144,6 +176,11 @@ DesignResult DesignController(const Problem& problem, const DesignOptions& optio
     r.failure = r.controller ? DesignFailureCode::kMissesSpecs : DesignFailureCode::kNoAdmissibleDesign;
   if (!r.feasible && !r.reason.empty()) {
     r.diagnostics.Error("/specs", "design-failed", r.reason);
+  }
+  if (!r.feasible && options.design_alternatives &&
+      (r.failure == DesignFailureCode::kMissesSpecs || r.failure == DesignFailureCode::kNoAdmissibleDesign ||
+       r.failure == DesignFailureCode::kNumerical)) {
+    r.alternatives = DesignAlternatives(problem, options);
   }
   return r;
 }

@@ -31,4 +31,10 @@ namespace qlcc::design {
 
 DesignResult DesignController(const Problem& problem, const DesignOptions& options = {});
 
+// qlcc's other designed architectures for the same spec (servo, ADRC, and
+// the servo's boost intent when the spec's intent is inactive), each
+// designed and verified as DesignController does; what a failure names.
+// DesignController computes them itself when its design misses.
+std::vector<DesignResult::Alternative> DesignAlternatives(const Problem& problem, const DesignOptions& options = {});
+
 }  // namespace qlcc::design

@@ -3,6 +3,7 @@
 #include <optional>
 #include <string>
 #include <variant>
+#include <vector>
 
 #include "compiler/controller/discrete_controller.h"
 #include "compiler/design/adrc_design.h"
@@ -24,6 +25,8 @@ struct DesignOptions {
   ServoOptions servo;
   // The fastest continuous pole (observer) may reach |s| T <= this.
   double max_pole_times_sample = 1.0;
+  // A design that misses designs the alternatives (DesignResult::alternatives).
+  bool design_alternatives = true;
 };
 
 // Why the design stage gave no design, or one that misses a spec.
@@ -56,6 +59,18 @@ struct DesignResult {
   DominantPair pair;
   double far_pole_ratio = 0.0;
   double observer_ratio = 0.0;
+  // When the design misses: qlcc's other designed architectures (and the
+  // servo's boost intent) designed for the same spec, so that "not found"
+  // names one that meets.
+  struct Alternative {
+    Architecture architecture = Architecture::kServo;
+    Intent intent = Intent::kInactive;
+    bool meets_specs = false;      // in its own design verification (float64)
+    double settling_time_s = 0.0;  // worst over its runs
+    double limit_usage = 0.0;      // peak over its runs
+    std::string reason;            // why not, when it misses
+  };
+  std::vector<Alternative> alternatives;
   // The search.
   double speed = 0.0;
   std::string speed_meaning;   // "pole scale (x wn)" or "wc (rad/s) / wn"

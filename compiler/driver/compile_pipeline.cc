@@ -155,6 +155,34 @@ std::string JoinFailures(const verify::Verification& v) {
   return s;
 }
 
+// What to change when qlcc found no design: first an alternative of qlcc's
+// own that meets (another architecture, the boost intent), then its own
+// settings, then the specs and the limits.
+std::string WhatToChange(const Spec& spec, const design::DesignResult& d) {
+  std::vector<std::string> changes;
+  for (const design::DesignResult::Alternative& alt : d.alternatives) {
+    if (!alt.meets_specs) continue;
+    const bool same_architecture = alt.architecture == spec.controller.architecture;
+    changes.push_back(fmt::format(
+        "qlcc's {} meets every spec in its design verification (settling {} s, peak limit use {}): set {}",
+        same_architecture ? fmt::format("\"{}\" intent", IntentKeyword(alt.intent))
+                          : fmt::format("\"{}\" architecture", ArchitectureKeyword(alt.architecture)),
+        Human(alt.settling_time_s), Human(alt.limit_usage),
+        same_architecture ? fmt::format("controller.intent to \"{}\"", IntentKeyword(alt.intent))
+                          : fmt::format("controller.architecture to \"{}\"", ArchitectureKeyword(alt.architecture))));
+    break;
+  }
+  if (spec.controller.n_min)
+    changes.push_back("remove controller.n_min (a veto on the quasilinear gain beyond what the simulated loop needs)");
+  if (!d.limiting_constraint.empty()) changes.push_back("the constraint that binds is " + d.limiting_constraint);
+  changes.push_back(
+      "relax the specs (a slower settling time, more overshoot) or widen the actuator limits; --force emits the C "
+      "anyway");
+  std::string hint;
+  for (const std::string& c : changes) hint += (hint.empty() ? "" : "; ") + c;
+  return hint;
+}
+
 PipelineFailure VerificationFailure(const design::DesignResult& d, const std::optional<verify::NonlinearCheck>& nl,
                                     const report::CompileResults& results) {
   std::string why = d.reason;
@@ -189,12 +217,11 @@ PipelineFailure VerificationFailure(const design::DesignResult& d, const std::op
                 : fmt::format("; numeric \"{}\" meets every spec", results.numeric_that_meets);
     hint += "; --force emits the C anyway";
   } else {
-    hint =
-        "relax the specs (a slower settling time, more overshoot) or widen the actuator limits; --force emits "
-        "the C anyway";
+    hint = WhatToChange(results.problem->spec, d);
   }
-  return Failure(PipelineStage::kVerification, arithmetic_only ? "/implementation/numeric" : "/specs",
-                 "verification-failed", "the simulated saturated loop misses the specs: " + why, hint);
+  return Failure(
+      PipelineStage::kVerification, arithmetic_only ? "/implementation/numeric" : "/specs", "verification-failed",
+      "qlcc found no design that meets every spec (none is proven impossible); the closest misses: " + why, hint);
 }
 
 // The verification of the loop the C runs: the emitted arithmetic, over the
@@ -405,7 +432,7 @@ CompileRun RunCompilePipeline(const Problem& problem, const CompileOptions& opti
       failure.pointer = "/specs";
       failure.message = "no design was produced";
     }
-    if (failure.hint.empty()) failure.hint = "relax the specs (a slower settling time) or widen the actuator limits";
+    if (failure.hint.empty()) failure.hint = WhatToChange(spec, d);
     results.failure = PipelineFailure{PipelineStage::kDesign, failure};
     run.diagnostics.Add(failure);
   } else {
@@ -426,6 +453,8 @@ CompileRun RunCompilePipeline(const Problem& problem, const CompileOptions& opti
     }
     // A design that failed says so first, whatever code generation does
     // after it under --force.
+    if (!verified && d.feasible && d.alternatives.empty())
+      results.design->alternatives = design::DesignAlternatives(problem);
     if (!verified) {
       results.failure = VerificationFailure(d, results.nonlinear, results);
       run.diagnostics.Add(results.failure->diagnostic);
@@ -450,6 +479,9 @@ CompileRun RunCompilePipeline(const Problem& problem, const CompileOptions& opti
       const bool shipped_ok = results.shipped && results.shipped->meets_specs && results.shipped_error.empty();
       if (verified && !shipped_ok) {
         verified = false;
+        const bool arithmetic_only = results.shipped_reference && results.shipped_reference->meets_specs;
+        if (!arithmetic_only && d.alternatives.empty())
+          results.design->alternatives = design::DesignAlternatives(problem);
         if (!results.failure) {
           results.failure = VerificationFailure(d, results.nonlinear, results);
           run.diagnostics.Add(results.failure->diagnostic);

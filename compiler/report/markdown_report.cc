@@ -198,7 +198,8 @@ class Writer {
       return;
     }
     if (Get(v, "meets_specs") == false) {
-      out_ << "\n> **The design does not meet the specs** in simulation of the saturated loop:";
+      out_ << "\n> **qlcc found no design that meets every spec** (none is proven impossible); the closest, in "
+              "simulation of the saturated loop:";
       std::string failed;
       for (const Check& c : Checks(Get(r_, "verification")))
         if (Get(*c.check, "met") == false)
@@ -489,7 +490,17 @@ class Writer {
     out_ << " (" << Theory(section) << ").";
     if (const json& used = SelectedSolution(); used.is_object()) out_ << " Quasilinear gain used: N = " << Num(used, "N") << ".";
     if (const json& ts = At(d, "/controller/sample_time"); !ts.is_null()) out_ << " Sample time " << Num(ts) << " s.";
+    if (const json& c = At(d, "/search/limiting_constraint"); c.is_string() && !Text(c).empty())
+      out_ << " The search stopped at: " << Text(c) << ".";
     out_ << "\n";
+    const json& alternatives = Get(d, "alternatives");
+    if (alternatives.is_array() && !alternatives.empty()) {
+      out_ << "\nqlcc's other designs for the same spec (each verified in float64 as its own design):\n\n";
+      Header({"architecture", "intent", "meets every spec", "settling time (s)", "peak limit use", "why not"});
+      for (const json& a : alternatives)
+        Row({Text(Get(a, "architecture")), Text(Get(a, "intent")), YesNo(Get(a, "meets_specs")),
+             Num(a, "settling_time_s"), Num(a, "limit_usage"), Text(Get(a, "reason"))});
+    }
     const json& gains = Get(d, "gains");
     if (gains.is_object() && !gains.empty()) {
       out_ << "\n";

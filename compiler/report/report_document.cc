@@ -488,6 +488,18 @@ json DesignJson(const CompileResults& run) {
                  {"speed_meaning", d.speed_meaning},
                  {"limiting_constraint", d.limiting_constraint},
                  {"evaluations", d.evaluations}};
+  if (!d.alternatives.empty()) {
+    json alternatives = json::array();
+    for (const design::DesignResult::Alternative& a : d.alternatives) {
+      alternatives.push_back({{"architecture", ArchitectureKeyword(a.architecture)},
+                              {"intent", IntentKeyword(a.intent)},
+                              {"meets_specs", a.meets_specs},
+                              {"settling_time_s", Num(a.settling_time_s)},
+                              {"limit_usage", Num(a.limit_usage)},
+                              {"reason", a.reason}});
+    }
+    j["alternatives"] = alternatives;
+  }
   j["gains"] = Gains(d);
   if (d.servo()) {
     const design::ServoDesign& s = *d.servo();

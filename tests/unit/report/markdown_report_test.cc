@@ -74,8 +74,11 @@ TEST(MarkdownReport, FailedChecksComeFirst) {
   check["limit"] = 1.0;
   const std::string md = Markdown(failed);
   const auto lines = Lines(md);
-  EXPECT_EQ(lines[2].rfind("> **The design does not meet the specs** in simulation of the saturated loop: "
-                           "settling_time_s (r0 = 2.0) = ", 0), 0u) << lines[2];
+  EXPECT_EQ(lines[2].rfind("> **qlcc found no design that meets every spec** (none is proven impossible); the "
+                           "closest, in simulation of the saturated loop: settling_time_s (r0 = 2.0) = ",
+                           0),
+            0u)
+      << lines[2];
   EXPECT_NE(lines[2].find("(required 1)"), std::string::npos);
 }
 
