@@ -15,6 +15,8 @@ const char* ArchitectureLabel(Architecture a) {
   switch (a) {
     case Architecture::kServo: return "servo";
     case Architecture::kAdrc: return "ADRC";
+    case Architecture::kPid:
+      return "PID";
     case Architecture::kTf: return "tf (gain by the S-root locus)";
     case Architecture::kFixed: return "fixed-controller";
   }

@@ -14,8 +14,24 @@ namespace {
 // The slower speeds tried when the fastest admissible one misses a spec:
 // each 10 % slower than the last.
 constexpr double kBackOffFactor = 0.9;
+// The search's runs: this many times the settling-time spec (or ten rise
+// times), at least this many samples.
+constexpr double kSearchRunSettlingMultiple = 10.0;
+constexpr double kRiseTimeRunMultiple = 10.0;
+constexpr double kSearchRunSamples = 200.0;
 
 }  // namespace
+
+std::vector<double> SearchSteps(const Problem& problem) {
+  // A linear plant's unsaturated step runs scale with the step: the ladder's
+  // smaller steps have the largest ones' figures (overshoot, settling band
+  // and error are relative to the step), so the extremes judge them, unless
+  // saturation is accepted (intent boost) or the plant is nonlinear.
+  const bool linear_unsaturated =
+      problem.spec.plant.kind != PlantSpec::Kind::kNonlinear && problem.spec.controller.intent == Intent::kInactive;
+  return linear_unsaturated ? verify::StepsToVerify(problem.spec.reference)
+                            : verify::StepLadder(problem.spec.reference);
+}
 
 PerformanceSpecs WithSlack(const PerformanceSpecs& specs) {
   PerformanceSpecs s = specs;
@@ -32,6 +48,13 @@ verify::VerifyOptions SearchVerifyOptions(const Problem& problem) {
   o.keep_trajectories = false;
   o.simulation.sub_steps = 2;
   o.sampled_loop.frequency_points = 200;
+  // Runs of a fixed length: a slow candidate's long time constant would
+  // otherwise lengthen its own runs (20 tau) up to the sample cap. The final
+  // verification runs the automatic length.
+  const PerformanceSpecs& s = problem.spec.specs;
+  const double horizon = s.settling_time_s ? *s.settling_time_s : kRiseTimeRunMultiple * s.rise_time_s.value_or(1.0);
+  o.duration_s =
+      std::max(kSearchRunSettlingMultiple * horizon, kSearchRunSamples * problem.spec.implementation->sample_time_s);
   const double hi = problem.spec.reference.step_max;
   o.transition = verify::VerifyOptions::Transition{problem.spec.reference.step_min.value_or(-hi), hi};
   return o;
@@ -70,7 +93,7 @@ Judge::Judge(const Problem& problem, const lti::DiscreteStateSpace& plant_zoh, c
       reference_class_(reference_class),
       plant_(verify::MakePlantFactory(problem)),
       options_(SearchVerifyOptions(problem)),
-      ladder_(verify::StepLadder(problem.spec.reference)),
+      ladder_(SearchSteps(problem)),
       specs_(WithSlack(problem.spec.specs)) {}
 
 namespace {

@@ -1,6 +1,6 @@
 #pragma once
 // Internal to the design stage (design_controller.cc): the searches of the
-// servo (servo_search.cc) and ADRC (adrc_search.cc) architectures, and what
+// servo (servo_search.cc), ADRC (adrc_search.cc) and PID (pid_search.cc) architectures, and what
 // they share (architecture_search.cc). Each writes its result into the
 // DesignResult the dispatcher prepared (existence, reference class, pair).
 #include <functional>
@@ -20,12 +20,19 @@ void DesignServoArchitecture(const Problem& problem, const DesignOptions& option
                              DesignResult* r);
 void DesignAdrcArchitecture(const Problem& problem, const DesignOptions& options, const std::vector<double>& steps,
                             DesignResult* r);
+void DesignPidArchitecture(const Problem& problem, const DesignOptions& options, const std::vector<double>& steps,
+                           DesignResult* r);
 
 // The share of each spec the search keeps in reserve: a candidate is
 // accepted only when it meets every spec tightened by this fraction, so that
 // the final verification (and the shipped arithmetic's) never fails on the
 // edge.
 inline constexpr double kSpecSlack = 0.02;
+
+// The steps a search simulates: the step ladder (verify::StepLadder), or
+// only its extremes where the ladder's smaller steps are scaled copies of
+// them (a linear plant, intent inactive: every step run unsaturated).
+std::vector<double> SearchSteps(const Problem& problem);
 
 // The specs tightened by kSpecSlack (overshoot, settling and rise times,
 // steady-state error each times 1 - kSpecSlack).
@@ -44,11 +51,11 @@ std::string Failures(const verify::Verification& v);
 double WorstSettling(const verify::Verification& v);
 double MaxPoleModulus(const Eigen::VectorXcd& p);
 
-// The judge of every candidate of both architectures, by the real loop: the
+// The judge of every candidate of every architecture, by the real loop: the
 // sampled loop is stable; when the spec sets n_min (intent inactive), the
 // principal quasilinear N >= n_min for the reference class; the saturated
 // sampled loop on the plant's own simulator (the nonlinear equations when
-// given) over the step ladder and the transition meets every spec with
+// given) over the search's steps (SearchSteps) and the transition meets every spec with
 // kSpecSlack and (intent inactive) keeps the step runs' effort inside the
 // limits with the margin. A miss says which way to move: instability, effort,
 // overshoot, a diverging run or a run that saturated while missing a spec

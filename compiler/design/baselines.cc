@@ -84,14 +84,25 @@ BaselineRow MeasureAdrc(const Problem& problem, const BaselineSpec& b) {
 }
 
 BaselineRow MeasureArchitecture(const Problem& problem, const BaselineSpec& b, const DesignResult& main) {
+  const std::string prefix = b.note.empty() ? "" : b.note + "; ";
+  // The same design already made as one of the main design's alternatives.
+  for (const DesignResult::Alternative& a : main.alternatives) {
+    if (a.architecture == b.architecture && a.intent == Intent::kInactive && a.controller &&
+        problem.spec.controller.intent == Intent::kInactive) {
+      Problem p = problem;
+      p.spec.controller.architecture = b.architecture;
+      return Measure(b.name, prefix + "limited by " + a.limiting_constraint, p, *a.controller);
+    }
+  }
   std::optional<DesignResult> other;
   Problem p = problem;
   if (b.architecture != problem.spec.controller.architecture) {
     p.spec.controller.architecture = b.architecture;
-    other = DesignController(p);
+    DesignOptions o;
+    o.design_alternatives = false;
+    other = DesignController(p, o);
   }
   const DesignResult& r = other ? *other : main;
-  const std::string prefix = b.note.empty() ? "" : b.note + "; ";
   if (!r.controller) {
     BaselineRow row;
     row.name = b.name;
@@ -121,6 +132,19 @@ std::vector<BaselineRow> MeasureBaselines(const Problem& problem, const DesignRe
         rows.push_back(MeasureArchitecture(problem, b, main));
         break;
     }
+  }
+  // qlcc's own PID, in every table: what a plain tuned PID reaches on the
+  // same runs, beside the design.
+  const bool has_pid = std::any_of(problem.spec.baselines.begin(), problem.spec.baselines.end(), [](const auto& b) {
+    return b.kind == BaselineSpec::Kind::kArchitecture && b.architecture == Architecture::kPid;
+  });
+  if (!has_pid) {
+    BaselineSpec pid;
+    pid.kind = BaselineSpec::Kind::kArchitecture;
+    pid.architecture = Architecture::kPid;
+    pid.name = "qlcc PID";
+    pid.note = "always measured";
+    rows.push_back(MeasureArchitecture(problem, pid, main));
   }
   return rows;
 }

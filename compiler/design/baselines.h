@@ -13,6 +13,8 @@
 //                 wo = ratio wc, chosen without looking at the effort;
 //   architecture  qlcc's own design with that architecture (the main design
 //                 itself when it is the spec's architecture).
+// Every table ends with "qlcc PID" (the pid architecture's design) unless
+// the spec lists a pid row itself.
 // A loop that diverges is reported with stable = false and the figures absent.
 #include <string>
 #include <vector>

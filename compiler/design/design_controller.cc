@@ -51,7 +51,7 @@ void DesignTfArchitecture(const Problem& problem, const std::vector<double>& ste
 // boost intent when the spec asks for the inactive one.
 std::vector<std::pair<Architecture, Intent>> AlternativesTo(const ControllerSpec& c) {
   std::vector<std::pair<Architecture, Intent>> out;
-  for (Architecture a : {Architecture::kServo, Architecture::kAdrc})
+  for (Architecture a : {Architecture::kServo, Architecture::kAdrc, Architecture::kPid})
     if (a != c.architecture) out.emplace_back(a, Intent::kInactive);
   if (c.intent == Intent::kInactive && c.architecture != Architecture::kAdrc)
     out.emplace_back(Architecture::kServo, Intent::kBoost);
@@ -69,7 +69,8 @@ std::vector<DesignResult::Alternative> DesignAlternatives(const Problem& problem
     p.spec.controller.architecture = architecture;
     p.spec.controller.intent = intent;
     const DesignResult d = DesignController(p, o);
-    DesignResult::Alternative alt{architecture, intent, d.feasible, 0.0, 0.0, d.reason};
+    DesignResult::Alternative alt{architecture,          intent,      d.feasible, 0.0, 0.0, d.reason,
+                                  d.limiting_constraint, d.controller};
     if (d.verification) {
       for (const verify::StepRun& run : d.verification->runs) {
         alt.settling_time_s = std::max(alt.settling_time_s, run.response.settling_time_s);
@@ -125,8 +126,8 @@ DesignResult DesignController(const Problem& problem, const DesignOptions& optio
   }
   // A static plant has no poles to place (SelectClosedLoopPoles
   // threw std::invalid_argument on it, an internal error).
-  if ((spec.controller.architecture == Architecture::kServo ||
-       spec.controller.architecture == Architecture::kAdrc) &&
+  if ((spec.controller.architecture == Architecture::kServo || spec.controller.architecture == Architecture::kAdrc ||
+       spec.controller.architecture == Architecture::kPid) &&
       problem.plant_tf.den.size() < 2) {
     r.diagnostics.Error("/plant", "static-plant",
                         "the plant has no dynamics (order 0): the servo and ADRC designs need a "
@@ -160,6 +161,9 @@ DesignResult DesignController(const Problem& problem, const DesignOptions& optio
                                 "with saturation inactive");
         }
         DesignAdrcArchitecture(problem, options, steps, &r);
+        break;
+      case Architecture::kPid:
+        DesignPidArchitecture(problem, options, steps, &r);
         break;
       case Architecture::kTf:
       case Architecture::kFixed:

@@ -7,6 +7,7 @@
 
 #include "compiler/controller/discrete_controller.h"
 #include "compiler/design/adrc_design.h"
+#include "compiler/design/pid_design.h"
 #include "compiler/design/pole_selection.h"
 #include "compiler/design/sampled_quasilinear_gain.h"
 #include "compiler/design/servo_design.h"
@@ -69,6 +70,8 @@ struct DesignResult {
     double settling_time_s = 0.0;  // worst over its runs
     double limit_usage = 0.0;      // peak over its runs
     std::string reason;            // why not, when it misses
+    std::string limiting_constraint;               // where its search stopped
+    std::optional<DiscreteController> controller;  // its design, when it made one
   };
   std::vector<Alternative> alternatives;
   // The search.
@@ -78,8 +81,9 @@ struct DesignResult {
   int evaluations = 0;
   double gain_boost = 1.0;     // intent "boost": 1/N
   // The architecture's own design: none (the stage stopped before), the
-  // servo, the ADRC, or the tf gain design (tf and fixed).
-  std::variant<std::monostate, ServoDesign, AdrcDesign, TfGainDesign> architecture_design;
+  // servo, the ADRC, the tf gain design (tf and fixed) or the PID.
+  std::variant<std::monostate, ServoDesign, AdrcDesign, TfGainDesign, PidDesign> architecture_design;
+  const PidDesign* pid() const { return std::get_if<PidDesign>(&architecture_design); }
   const ServoDesign* servo() const { return std::get_if<ServoDesign>(&architecture_design); }
   const AdrcDesign* adrc() const { return std::get_if<AdrcDesign>(&architecture_design); }
   const TfGainDesign* tf() const { return std::get_if<TfGainDesign>(&architecture_design); }

@@ -439,7 +439,13 @@ CompileRun RunCompilePipeline(const Problem& problem, const CompileOptions& opti
     bool verified = d.feasible;
     Report(progress, "analysis");
     results.predicted = PredictUnsaturated(problem, d);
-    RunMonteCarlo(problem, d, options.monte_carlo_fraction, results);
+    // The Monte Carlo checks the quasilinear prediction of the design that
+    // ships; a design that misses (the closest found, often a slow loop whose
+    // time constants would set a long horizon) is not run.
+    if (d.feasible)
+      RunMonteCarlo(problem, d, options.monte_carlo_fraction, results);
+    else
+      results.monte_carlo_note = "not run: the design misses the specs";
     if (spec.plant.kind == PlantSpec::Kind::kNonlinear) {
       Report(progress, "nonlinear");
       results.nonlinear = verify::CheckOnNonlinearPlant(problem, *d.controller, d.existence.steps,
@@ -447,10 +453,8 @@ CompileRun RunCompilePipeline(const Problem& problem, const CompileOptions& opti
                                                         d.existence.exact_tracking_min);
       if (!results.nonlinear->meets_specs()) verified = false;
     }
-    if (!spec.baselines.empty()) {
-      Report(progress, "baselines");
-      results.baselines = design::MeasureBaselines(problem, d);
-    }
+    Report(progress, "baselines");
+    results.baselines = design::MeasureBaselines(problem, d);
     // A design that failed says so first, whatever code generation does
     // after it under --force.
     if (!verified && d.feasible && d.alternatives.empty())

@@ -487,7 +487,13 @@ class Writer {
     int section = arch == "servo" ? 6 : arch == "adrc" ? 7 : 2;
     out_ << "Architecture **" << arch << "**";
     if (Get(d, "intent").is_string()) out_ << ", intent **" << Text(Get(d, "intent")) << "**";
-    out_ << " (" << Theory(section) << ").";
+    if (arch == "pid") {
+      out_ << ": u = kp (b r - y) + integral + derivative, the integral xi+ = xi + (kp / ti) T (r - y) + (T / tt) "
+              "(v - u) with back-calculation from the applied command v = sat(u), the derivative of -y through the "
+              "filter Tf = td / n (backward difference); tuned on the simulated saturated sampled loop.";
+    } else {
+      out_ << " (" << Theory(section) << ").";
+    }
     if (const json& used = SelectedSolution(); used.is_object()) out_ << " Quasilinear gain used: N = " << Num(used, "N") << ".";
     if (const json& ts = At(d, "/controller/sample_time"); !ts.is_null()) out_ << " Sample time " << Num(ts) << " s.";
     if (const json& c = At(d, "/search/limiting_constraint"); c.is_string() && !Text(c).empty())

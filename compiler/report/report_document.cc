@@ -454,6 +454,14 @@ json Gains(const design::DesignResult& d) {
     g["wo"] = Num(d.adrc()->wo);
     for (Eigen::Index i = 0; i < d.adrc()->k.size(); ++i) g[fmt::format("k{}", i + 1)] = Num(d.adrc()->k(i));
     for (Eigen::Index i = 0; i < d.adrc()->L.size(); ++i) g[fmt::format("L{}", i + 1)] = Num(d.adrc()->L(i));
+  } else if (d.pid()) {
+    const design::PidGains& p = d.pid()->gains;
+    g["kp"] = Num(p.sign * p.kp);
+    g["ti"] = Num(p.ti);
+    g["td"] = Num(p.td);
+    g["b"] = Num(p.b);
+    g["n"] = Num(p.n);
+    g["tt"] = Num(p.tt);
   } else if (d.tf() && d.tf()->gain_designed && std::isfinite(d.tf()->K) && d.tf()->K > 0.0) {
     // The closest gain of a failed design under its own name.
     g[d.tf()->closest ? "K_closest" : "K"] = Num(d.tf()->K);

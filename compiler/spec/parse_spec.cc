@@ -179,13 +179,14 @@ std::optional<PerformanceSpecs> ParsePerformance(SpecFieldReader& r, const SpecJ
 
 // The spec keywords of the architectures, in the order of the messages.
 const std::vector<std::string>& ArchitectureNames() {
-  static const std::vector<std::string> names = {"fixed", "tf", "servo", "adrc"};
+  static const std::vector<std::string> names = {"fixed", "tf", "servo", "adrc", "pid"};
   return names;
 }
 
 std::optional<Architecture> ArchitectureFromName(SpecFieldReader& r, const std::string& name,
                                                  const std::string& pointer) {
-  for (Architecture a : {Architecture::kFixed, Architecture::kTf, Architecture::kServo, Architecture::kAdrc})
+  for (Architecture a :
+       {Architecture::kFixed, Architecture::kTf, Architecture::kServo, Architecture::kAdrc, Architecture::kPid})
     if (name == ArchitectureKeyword(a)) return a;
   const std::string close = ClosestMatch(name, ArchitectureNames());
   r.Error(pointer, "enum", fmt::format("unknown architecture \"{}\"", name),
@@ -204,7 +205,7 @@ std::optional<ControllerSpec> ParseController(SpecFieldReader& r, const SpecJson
   }
   ControllerSpec c;
   bool ok = true;
-  const SpecJson* arch = r.Required(j, p, "architecture", "\"fixed\", \"tf\", \"servo\" or \"adrc\"");
+  const SpecJson* arch = r.Required(j, p, "architecture", "\"fixed\", \"tf\", \"servo\", \"adrc\" or \"pid\"");
   std::optional<std::string> name;
   if (arch != nullptr) name = r.String(*arch, p + "/architecture");
   if (!name) return std::nullopt;
@@ -347,9 +348,9 @@ std::optional<BaselineSpec> ParseBaseline(SpecFieldReader& r, const SpecJson& j,
     b.kind = BaselineSpec::Kind::kArchitecture;
     auto s = r.String(j.at("architecture"), p + "/architecture");
     std::optional<Architecture> arch = s ? ArchitectureFromName(r, *s, p + "/architecture") : std::nullopt;
-    if (arch && *arch != Architecture::kServo && *arch != Architecture::kAdrc) {
+    if (arch && *arch != Architecture::kServo && *arch != Architecture::kAdrc && *arch != Architecture::kPid) {
       r.Error(p + "/architecture", "enum",
-              fmt::format("a baseline architecture is \"servo\" or \"adrc\", not \"{}\"", *s),
+              fmt::format("a baseline architecture is \"servo\", \"adrc\" or \"pid\", not \"{}\"", *s),
               "compare a given controller with \"tf\": {\"num\": [...], \"den\": [...]}");
       arch.reset();
     }

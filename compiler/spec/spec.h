@@ -83,9 +83,9 @@ struct PerformanceSpecs {
   bool any_transient() const { return overshoot_pct || settling_time_s || rise_time_s; }
 };
 
-enum class Architecture { kFixed, kTf, kServo, kAdrc };
+enum class Architecture { kFixed, kTf, kServo, kAdrc, kPid };
 // The spec language's keyword of an architecture ("fixed", "tf", "servo",
-// "adrc"), as controller.architecture spells it (spec_keywords.cc).
+// "adrc", "pid"), as controller.architecture spells it (spec_keywords.cc).
 const char* ArchitectureKeyword(Architecture architecture);
 
 // What the design may do with the saturation: keep it inactive (the

@@ -9,6 +9,8 @@ const char* ArchitectureKeyword(Architecture architecture) {
     case Architecture::kTf: return "tf";
     case Architecture::kServo: return "servo";
     case Architecture::kAdrc: return "adrc";
+    case Architecture::kPid:
+      return "pid";
   }
   return "?";
 }

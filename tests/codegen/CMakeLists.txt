@@ -48,7 +48,11 @@ set(variants
   "maglev-adrc-float32=tests/compile/cases/maglev-adrc-float32.json"
   "maglev-adrc-float64=tests/compile/cases/maglev-adrc-float64.json"
   "maglev-adrc-q15=tests/compile/failing/maglev-adrc-q15.json+force"
-  "maglev-adrc-q31=tests/compile/cases/maglev-adrc-q31.json")
+  "maglev-adrc-q31=tests/compile/cases/maglev-adrc-q31.json"
+  "maglev-pid-float32=tests/compile/cases/maglev-pid-float32.json"
+  "maglev-pid-float64=tests/compile/cases/maglev-pid-float64.json"
+  "maglev-pid-q15=tests/compile/failing/maglev-pid-q15.json+force"
+  "maglev-pid-q31=tests/compile/cases/maglev-pid-q31.json")
 add_executable(qlcc_example_fixture example_fixture.cc)
 target_link_libraries(qlcc_example_fixture PRIVATE qlcc::driver GTest::gtest)
 target_compile_definitions(qlcc_example_fixture PRIVATE

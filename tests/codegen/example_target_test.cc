@@ -275,7 +275,7 @@ TEST_P(MaglevOnCortexM4, ReplayMatchesTheHostBuild) {
 }
 
 INSTANTIATE_TEST_SUITE_P(
-    ServoAndAdrc, MaglevOnCortexM4,
+    ServoAdrcAndPid, MaglevOnCortexM4,
     ::testing::Values(
         ExampleCase{"servo_float32", "tests/compile/cases/maglev-servo-float32.json", "maglev-servo-float32"},
         ExampleCase{"servo_float64", "tests/compile/cases/maglev-servo-float64.json", "maglev-servo-float64"},
@@ -284,7 +284,11 @@ INSTANTIATE_TEST_SUITE_P(
         ExampleCase{"adrc_float32", "tests/compile/cases/maglev-adrc-float32.json", "maglev-adrc-float32"},
         ExampleCase{"adrc_float64", "tests/compile/cases/maglev-adrc-float64.json", "maglev-adrc-float64"},
         ExampleCase{"adrc_q15", "tests/compile/failing/maglev-adrc-q15.json", "maglev-adrc-q15"},
-        ExampleCase{"adrc_q31", "tests/compile/cases/maglev-adrc-q31.json", "maglev-adrc-q31"}),
+        ExampleCase{"adrc_q31", "tests/compile/cases/maglev-adrc-q31.json", "maglev-adrc-q31"},
+        ExampleCase{"pid_float32", "tests/compile/cases/maglev-pid-float32.json", "maglev-pid-float32"},
+        ExampleCase{"pid_float64", "tests/compile/cases/maglev-pid-float64.json", "maglev-pid-float64"},
+        ExampleCase{"pid_q15", "tests/compile/failing/maglev-pid-q15.json", "maglev-pid-q15"},
+        ExampleCase{"pid_q31", "tests/compile/cases/maglev-pid-q31.json", "maglev-pid-q31"}),
     [](const ::testing::TestParamInfo<ExampleCase>& info) { return std::string(info.param.name); });
 
 // The multiply-accumulates and rows one step of the emitted C performs,

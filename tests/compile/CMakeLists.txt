@@ -40,6 +40,8 @@ set(golden_cases
   "maglev=examples/maglev/maglev.json"
   "maglev-seed=examples/maglev/maglev-seed.json"
   "maglev-nonlinear=examples/maglev/maglev-nonlinear.json"
+  # The maglev with qlcc's PID in q31: meets every spec.
+  "maglev-pid-q31=tests/compile/cases/maglev-pid-q31.json"
   "seed-fixed-e52-alpha25=examples/seed/fixed-e52-alpha25.json"
   "seed-tf-e513-pi=examples/seed/tf-e513-pi.json"
   "seed-tf-e52-alpha25=examples/seed/tf-e52-alpha25.json"
@@ -64,7 +66,10 @@ set(golden_cases
   # integrator and the word it needs; q31 meets every spec.
   "slow-process-q15=tests/compile/failing/slow-process-q15.json"
   "dc-motor-small-steps-q15=tests/compile/failing/dc-motor-small-steps-q15.json"
-  "maglev-adrc-q15-wide-range=tests/compile/failing/maglev-adrc-q15-wide-range.json")
+  "maglev-adrc-q15-wide-range=tests/compile/failing/maglev-adrc-q15-wide-range.json"
+  # The maglev PID in q15: as the servo and ADRC, the integral lacks
+  # resolution (a limit cycle), q31 meets every spec.
+  "maglev-pid-q15=tests/compile/failing/maglev-pid-q15.json")
 foreach(entry IN LISTS golden_cases)
   string(REPLACE "=" ";" pair ${entry})
   list(GET pair 0 case)

@@ -116,16 +116,21 @@ def plant_state_space(plant):
 
 class DiscretePlant:
     def __init__(self, plant, h):
-        ad, bd, cd, dd, _ = signal.cont2discrete(plant_state_space(plant), h, method="zoh")
+        self.continuous = plant_state_space(plant)
+        ad, bd, cd, dd, _ = signal.cont2discrete(self.continuous, h, method="zoh")
         self.ad, self.bd = ad, bd[:, 0]
         self.cd, self.dd = cd[0], float(dd[0, 0])
 
     def rest(self, y):
         """The state at rest with output y under a constant input:
-        [Ad - I, Bd; C, 0] [x; u] = [0; y] (least squares, checked)."""
-        n = self.ad.shape[0]
+        [A, B; C, 0] [x; u] = [0; y] (least squares, checked), on the
+        continuous model: the ZOH keeps its equilibria, and the sampled form
+        [Ad - I, Bd; C, 0] is ill conditioned at short sample times (Ad - I is
+        of the order of T A)."""
+        a, b, c, _ = self.continuous
+        n = a.shape[0]
         m = np.zeros((n + 1, n + 1))
-        m[:n, :n], m[:n, n], m[n, :n] = self.ad - np.eye(n), self.bd, self.cd
+        m[:n, :n], m[:n, n], m[n, :n] = a, b[:, 0], c[0]
         rhs = np.zeros(n + 1)
         rhs[n] = y
         z = np.linalg.lstsq(m, rhs, rcond=None)[0]

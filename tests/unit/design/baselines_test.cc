@@ -49,7 +49,7 @@ TEST(Baselines, MaglevRowsMeasuredByTheSameSimulation) {
   const DesignResult main = DesignController(p);
   ASSERT_TRUE(main.controller.has_value()) << main.reason;
   const std::vector<BaselineRow> rows = MeasureBaselines(p, main);
-  ASSERT_EQ(rows.size(), 4u);
+  ASSERT_EQ(rows.size(), 5u);  // the four asked for, then qlcc's PID
   EXPECT_EQ(rows[0].name, "seed loop shaping");
   EXPECT_EQ(rows[0].note, "the seed's controller");
   // The Tustin controller's first output is D r with D = G_C(s = 2/T) (the
@@ -60,18 +60,30 @@ TEST(Baselines, MaglevRowsMeasuredByTheSameSimulation) {
     EXPECT_GE(rows[0].max_abs_u, first_u * (1 - 1e-9));
     EXPECT_GT(rows[0].saturated_fraction, 0.0);
   }
-  for (int i : {2, 3}) {
+  EXPECT_EQ(rows[4].name, "qlcc PID");
+  for (int i : {2, 3, 4}) {
     EXPECT_TRUE(rows[i].stable) << rows[i].name;
     EXPECT_TRUE(rows[i].meets_specs) << rows[i].name << ": " << rows[i].note;
     EXPECT_EQ(rows[i].saturated_fraction, 0.0);
     EXPECT_LE(rows[i].max_abs_u, 0.9 * 1.2 + 1e-12);
-    EXPECT_EQ(rows[i].note.rfind("limited by ", 0), 0u) << rows[i].note;
+    EXPECT_NE(rows[i].note.find("limited by "), std::string::npos) << rows[i].note;
   }
 }
 
-TEST(Baselines, NoneAskedNoneMeasured) {
-  const Problem p = testing::MaglevProblem(Architecture::kServo);
-  EXPECT_TRUE(MeasureBaselines(p, DesignResult{}).empty());
+// Without baselines in the spec the table still has qlcc's PID; a spec that
+// lists a pid row gets it once, under its own name.
+TEST(Baselines, ThePidRowIsAlwaysThereOnce) {
+  Problem p = testing::MaglevProblem(Architecture::kServo);
+  const std::vector<BaselineRow> rows = MeasureBaselines(p, DesignResult{});
+  ASSERT_EQ(rows.size(), 1u);
+  EXPECT_EQ(rows[0].name, "qlcc PID");
+  BaselineSpec pid;
+  pid.name = "my PID";
+  pid.architecture = Architecture::kPid;
+  p.spec.baselines = {pid};
+  const std::vector<BaselineRow> asked = MeasureBaselines(p, DesignResult{});
+  ASSERT_EQ(asked.size(), 1u);
+  EXPECT_EQ(asked[0].name, "my PID");
 }
 
 }  // namespace
