@@ -115,6 +115,7 @@ bench: setup
 	cmake --build build-bench -j $(JOBS) --target qlcc_bench qlcc
 	build-bench/bench/qlcc_bench
 	bench/maglev_steps.sh build-bench/compiler/qlcc build-bench/maglev-steps
+	python3 bench/design_suite.py build-bench/compiler/qlcc build-bench/design-suite --markdown build-bench/design-suite.md
 
 clean:
 	rm -rf $(BUILD) out
