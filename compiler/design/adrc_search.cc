@@ -50,6 +50,7 @@ void DesignAdrcArchitecture(const Problem& problem, const DesignOptions& options
     double ratio, speed;
   };
   std::optional<Closest> best;
+  std::optional<DesignResult> kept;
   // The observer ratio is grown (kObserverRatioGrowth) only when the search at the given one
   // finds no design that meets the specs; the report says so.
   for (double ratio = ratio0; ratio <= kMaxObserverRatio; ratio *= kObserverRatioGrowth) {
@@ -110,8 +111,14 @@ void DesignAdrcArchitecture(const Problem& problem, const DesignOptions& options
       return;
     }
     notes += fmt::format("observer ratio {:.4g}: {}; ", ratio, r->reason);
+    // The first ratio's design that misses is the one reported, with its
+    // own ratio, speed and constraint (the later ratios overwrite them).
+    if (!kept) kept = *r;
   }
-  if (!r->controller && best) {
+  if (kept) {
+    kept->evaluations = r->evaluations;
+    *r = std::move(*kept);
+  } else if (best) {
     // The closest design found, verified in full so that the report shows
     // its figures against the specs.
     try {
@@ -122,6 +129,10 @@ void DesignAdrcArchitecture(const Problem& problem, const DesignOptions& options
       Finish(problem, r->adrc()->controller, plant_zoh, steps, r);
       if (r->feasible) return;
     } catch (const NumericalError&) {
+      r->architecture_design = std::monostate{};
+      r->controller.reset();
+      r->quasilinear.reset();
+      r->verification.reset();
     }
   }
   r->feasible = false;

@@ -123,12 +123,12 @@ SpeedCandidate Classify(const verify::Verification& v, const verify::VerifyOptio
 
 SpeedCandidate Judge::operator()(const DiscreteController& c) const {
   const ControllerSpec& cs = problem_.spec.controller;
-  if (!lti::IsSchur(SampledClosedLoop(plant_zoh_, c, 1.0).A)) return {false, true, Constraint::kStability, ""};
-  if (cs.intent == Intent::kInactive && cs.n_min &&
-      SolveSampledQuasilinearGain(plant_zoh_, c, reference_class_, problem_.plant_dc).principal.N < *cs.n_min) {
-    return {false, true, Constraint::kQuasilinearGain, ""};
-  }
   try {
+    if (!lti::IsSchur(SampledClosedLoop(plant_zoh_, c, 1.0).A)) return {false, true, Constraint::kStability, ""};
+    if (cs.intent == Intent::kInactive && cs.n_min &&
+        SolveSampledQuasilinearGain(plant_zoh_, c, reference_class_, problem_.plant_dc).principal.N < *cs.n_min) {
+      return {false, true, Constraint::kQuasilinearGain, ""};
+    }
     // The linear model first (exact ZOH, cheap): over the whole ladder.
     const SpeedCandidate linear =
         Classify(verify::VerifyDesign(problem_.plant_ss, c, ladder_, specs_, options_), options_);
@@ -154,6 +154,13 @@ void Finish(const Problem& problem, const DiscreteController& c,
   r->verification = verify::VerifyDesign(problem.plant_ss, c, steps, problem.spec.specs,
                                          verify::VerifyOptionsForController(problem.spec.controller));
   r->feasible = r->verification->meets_specs;
+  const ControllerSpec& cs = problem.spec.controller;
+  if (r->feasible && cs.intent == Intent::kInactive && cs.n_min && r->quasilinear->principal.N < *cs.n_min) {
+    r->feasible = false;
+    r->reason = fmt::format("the quasilinear gain N = {:.6g} of the design is below controller.n_min = {:.6g}",
+                            r->quasilinear->principal.N, *cs.n_min);
+    return;
+  }
   if (!r->feasible) {
     r->reason = fmt::format(
         "at the fastest speed the search accepted (limited by {}) the full verification misses the specs: {}; "

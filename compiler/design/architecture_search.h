@@ -65,6 +65,10 @@ class Judge {
   // The arguments must outlive the judge.
   Judge(const Problem& problem, const lti::DiscreteStateSpace& plant_zoh, const RandomSignal& reference_class);
   SpeedCandidate operator()(const DiscreteController& c) const;
+  // What it simulates: the options, the steps and the tightened specs.
+  const verify::VerifyOptions& options() const { return options_; }
+  const std::vector<double>& steps() const { return ladder_; }
+  const PerformanceSpecs& specs() const { return specs_; }
 
  private:
   const Problem& problem_;

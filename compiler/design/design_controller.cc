@@ -124,13 +124,14 @@ DesignResult DesignController(const Problem& problem, const DesignOptions& optio
     r.reason = "no time spec";
     return r;
   }
-  // A static plant has no poles to place (SelectClosedLoopPoles
-  // threw std::invalid_argument on it, an internal error).
+  // A static plant has no poles to place: refused here with the reason
+  // (SelectClosedLoopPoles throws std::invalid_argument on it, an internal
+  // error).
   if ((spec.controller.architecture == Architecture::kServo || spec.controller.architecture == Architecture::kAdrc ||
        spec.controller.architecture == Architecture::kPid) &&
       problem.plant_tf.den.size() < 2) {
     r.diagnostics.Error("/plant", "static-plant",
-                        "the plant has no dynamics (order 0): the servo and ADRC designs need a "
+                        "the plant has no dynamics (order 0): the servo, ADRC and PID designs need a "
                         "plant of order 1 or more",
                         "model the actuator or sensor lag (e.g. den [tau, 1]), or use the \"tf\" "
                         "or \"fixed\" architecture");

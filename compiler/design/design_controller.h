@@ -8,19 +8,17 @@
 //      largest trackable steps.
 //   2. adjoint bandwidth Omega_a of the transient specs (qlc/adjoint_bandwidth.h):
 //      the reference class r ~ sigma_r F_Omega_a w, sigma_r = the largest |step|.
-//   3. the architecture: servo (servo_design.h) or ADRC (adrc_design.h), the
-//      speed searched (speed_search.h) for the fastest design that is
-//        (a) quasilinear-inactive: principal N >= n_min for the reference class
-//            (sampled_quasilinear_gain.h), and
-//        (b) inside the limits in the SIMULATED saturated sampled loop for steps
-//            of both signs, with margin effort_margin (verify/verify_design.h),
-//      and then (c) checked against every spec in that simulation. Intent
-//      "boost" (servo) instead accepts saturation: at each pole scale the
-//      gains are boosted by 1/N at the quasilinear solution of the boosted
-//      loop (fixed point b = 1/N(b), section 6), and the scale searched is
-//      the fastest whose simulated saturated loop meets every spec (an
-//      overshoot miss or instability: too fast; settling, rise or e_ss: too
-//      slow); none: the specs' own poles (scale 1), reported as failing.
+//   3. the architecture: servo (servo_design.h), ADRC (adrc_design.h) or
+//      PID (pid_design.h). The servo and ADRC search their speed
+//      (speed_search.h), the PID its gains, for the fastest design the judge
+//      accepts (architecture_search.h): the saturated sampled loop over the
+//      steps and the transition meets every spec with 2 % slack, the step
+//      runs inside the limits, and N >= n_min when the spec gives n_min.
+//      Intent "boost" (servo) instead accepts saturation: at each pole scale
+//      the gains are boosted by 1/N at the quasilinear solution of the
+//      boosted loop (fixed point b = 1/N(b), section 6). Without an accepted
+//      design, the closest one is reported as failing, and qlcc's other
+//      architectures are designed for the same spec (DesignAlternatives).
 //      `tf` and `fixed`: DesignTfGain / AnalyzeFixedController (tf_gain_design.h).
 //   4. the verification of the chosen design (compiler/verify).
 

@@ -12,8 +12,8 @@
 //   2. Each start scored by a continuous cost of its simulated loop: the
 //      worst settling (or rise) time over the spec, plus penalties for the
 //      overshoot, steady-state error and effort beyond their bounds (the
-//      specs tightened by the judge's slack); an unstable sampled loop costs
-//      more than any stable one.
+//      specs tightened by the judge's slack); a run that diverges costs more
+//      than any stable loop, an unstable sampled loop more still.
 //   3. Nelder-Mead in (log kp, log Ti, log Td, b) from the best starts, then
 //      the judge's verdict on the best point.
 #include <algorithm>
@@ -49,9 +49,14 @@ constexpr double kSimplexLogStep = 0.5;
 constexpr double kSimplexWeightStep = 0.25;
 // Costs: an unstable loop, a diverging or non-finite run; the weight of a
 // penalty per unit of relative excess.
-constexpr double kUnstableCost = 1e3;
-constexpr double kDivergedCost = 1e2;
+// In that order: an unstable loop costs more than a diverging run, which
+// costs more than any stable loop (whose cost is capped below both).
+constexpr double kUnstableCost = 1e9;
+constexpr double kDivergedCost = 1e8;
+constexpr double kMaxStableCost = 1e7;
 constexpr double kPenaltyWeight = 10.0;
+// The logarithms of kp, Ti and Td stay within +-kMaxLog (1e-30 to 1e30).
+constexpr double kMaxLog = 69.0;
 
 // The tuned parameters as the simplex sees them.
 struct PidPoint {
@@ -60,11 +65,14 @@ struct PidPoint {
 };
 
 PidGains ToGains(const PidPoint& p, double T) {
+  // The simplex moves freely in the logarithms: kept where exp() is a
+  // positive finite number.
+  const auto positive = [](double log_value) { return std::exp(std::clamp(log_value, -kMaxLog, kMaxLog)); };
   PidGains g;
   g.sign = p.sign;
-  g.kp = std::exp(p.log_kp);
-  g.ti = std::exp(p.log_ti);
-  g.td = std::exp(p.log_td);
+  g.kp = positive(p.log_kp);
+  g.ti = positive(p.log_ti);
+  g.td = positive(p.log_td);
   g.b = std::clamp(p.b, 0.0, 1.0);
   g.tt = PidTrackingTime(g.ti, g.td, T);
   return g;
@@ -72,13 +80,15 @@ PidGains ToGains(const PidPoint& p, double T) {
 
 class PidTuning {
  public:
-  PidTuning(const Problem& problem, const lti::DiscreteStateSpace& plant_zoh)
+  // The judge's runs, options and specs: the cost is measured on what the
+  // judge accepts by.
+  PidTuning(const Problem& problem, const lti::DiscreteStateSpace& plant_zoh, const Judge& judge)
       : problem_(problem),
         plant_zoh_(plant_zoh),
         T_(problem.spec.implementation->sample_time_s),
-        options_(SearchVerifyOptions(problem)),
-        ladder_(SearchSteps(problem)),
-        specs_(WithSlack(problem.spec.specs)) {
+        options_(judge.options()),
+        ladder_(judge.steps()),
+        specs_(judge.specs()) {
     try {
       rest_u_per_y_ = SampledRestPointPerUnitOutput(plant_zoh).u;
     } catch (const NumericalError&) {
@@ -119,7 +129,8 @@ class PidTuning {
         penalty += run.effort.saturated_fraction;
       }
     }
-    return time + kPenaltyWeight * penalty;
+    const double cost = time + kPenaltyWeight * penalty;
+    return std::isfinite(cost) ? std::min(cost, kMaxStableCost) : kDivergedCost;
   }
 
   int evaluations() const { return evaluations_; }
@@ -226,7 +237,8 @@ void DesignPidArchitecture(const Problem& problem, const DesignOptions& /*option
   const double T = problem.spec.implementation->sample_time_s;
   const lti::DiscreteStateSpace plant_zoh = lti::DiscretizeZoh(problem.plant_ss, T);
   r->speed_meaning = "PID tuned on the simulated loop (speed: kp)";
-  PidTuning tuning(problem, plant_zoh);
+  const Judge judge(problem, plant_zoh, r->reference_class);
+  PidTuning tuning(problem, plant_zoh, judge);
   std::vector<std::pair<PidPoint, double>> scored;
   for (const PidPoint& p : FrequencyResponseStarts(problem, r->pair.wn)) scored.emplace_back(p, tuning.Cost(p));
   if (scored.empty()) {
@@ -241,7 +253,6 @@ void DesignPidArchitecture(const Problem& problem, const DesignOptions& /*option
   }
   const PidGains gains = ToGains(best.first, T);
   const DiscreteController c = tuning.Build(best.first);
-  const Judge judge(problem, plant_zoh, r->reference_class);
   const SpeedCandidate verdict = judge(c);
   r->evaluations = tuning.evaluations() + 1;
   r->speed = gains.kp;
@@ -249,9 +260,16 @@ void DesignPidArchitecture(const Problem& problem, const DesignOptions& /*option
       verdict.admissible ? "the tuning's optimum (shortest settling time inside the specs)" : verdict.Describe();
   r->architecture_design = PidDesign{gains, c};
   Finish(problem, c, plant_zoh, steps, r);
-  if (!r->feasible) {
+  if (r->feasible) return;
+  const std::string missed = Failures(*r->verification);
+  if (missed.empty()) {
+    // The simulated loop meets the specs; Finish rejected it for n_min.
+    r->reason = "no PID tuning meets every spec inside the limits: " + r->reason;
+  } else if (verdict.admissible) {
+    r->reason = fmt::format("no PID tuning meets every spec inside the limits (the best found misses: {})", missed);
+  } else {
     r->reason = fmt::format("no PID tuning meets every spec inside the limits (the best found misses: {}; {})",
-                            verdict.Describe(), Failures(*r->verification));
+                            verdict.Describe(), missed);
   }
 }
 

@@ -263,7 +263,17 @@ void DesignServoArchitecture(const Problem& problem, const DesignOptions& option
   // time wins (the first shape's closest design is reported when none does).
   const Judge judge(problem, plant_zoh, r->reference_class);
   ServoFamily own{problem, options, shapes.front(), T};
-  SearchShape(problem, own, plant_zoh, steps, judge, r);
+  try {
+    SearchShape(problem, own, plant_zoh, steps, judge, r);
+  } catch (const NumericalError& e) {
+    // The other shapes may still design; this one reports the reason only.
+    r->architecture_design = std::monostate{};
+    r->controller.reset();
+    r->quasilinear.reset();
+    r->verification.reset();
+    r->feasible = false;
+    r->reason = e.what();
+  }
   if (r->feasible) return;
   std::optional<DesignResult> best;
   std::string best_shape, tried;

@@ -27,6 +27,10 @@ SpeedSearchResult SearchFastestSpeed(const std::function<SpeedCandidate(double)>
   };
   double s = std::clamp(options.initial, options.min, options.max);
   SpeedCandidate c = eval(s);
+  // A too-fast speed already evaluated above the admissible one phase 1
+  // finds, and its violation: phase 2 expands no further than it.
+  double ceiling = 0.0;
+  SpeedCandidate ceiling_violation;
   // 1. The first admissible speed.
   while (!c.admissible) {
     const double next = c.too_fast ? s / 2.0 : s * 2.0;
@@ -47,22 +51,28 @@ SpeedSearchResult SearchFastestSpeed(const std::function<SpeedCandidate(double)>
     }
     const bool was_too_fast = c.too_fast;
     const double previous = s;
+    const SpeedCandidate previous_candidate = c;
     s = next;
     c = eval(s);
     if (!c.admissible && c.too_fast != was_too_fast) {
       // Too slow at one end, too fast at the other: bisect the gap (the
       // admissible speeds, if any, are a narrow band inside it).
       double slow = was_too_fast ? s : previous, fast = was_too_fast ? previous : s;
+      ceiling_violation = was_too_fast ? previous_candidate : c;
       for (int i = 0; i < kGapBisections && !c.admissible; ++i) {
         s = std::sqrt(slow * fast);
         c = eval(s);
         if (c.admissible) break;
         (c.too_fast ? fast : slow) = s;
+        if (c.too_fast) ceiling_violation = c;
       }
       if (!c.admissible) {
-        result.limiting = c;
+        // The binding constraint is the too-fast side's (the too-slow side
+        // only says the specs need more speed).
+        result.limiting = ceiling_violation;
         return result;
       }
+      ceiling = fast;
       break;
     }
   }
@@ -75,6 +85,11 @@ SpeedSearchResult SearchFastestSpeed(const std::function<SpeedCandidate(double)>
       result.speed = lo;
       result.limiting = SpeedCandidate{false, true, Constraint::kSampleRate, ""};
       return result;
+    }
+    if (ceiling > 0.0 && 2.0 * lo >= ceiling) {
+      hi = ceiling;
+      hi_violation = ceiling_violation;
+      break;
     }
     const double next = std::min(2.0 * lo, options.max);
     const SpeedCandidate cn = eval(next);

@@ -453,12 +453,14 @@ CompileRun RunCompilePipeline(const Problem& problem, const CompileOptions& opti
                                                         d.existence.exact_tracking_min);
       if (!results.nonlinear->meets_specs()) verified = false;
     }
+    // qlcc's other designs when this one misses (before the baselines, which
+    // reuse the PID among them).
+    if (!verified && d.feasible && d.alternatives.empty())
+      results.design->alternatives = design::DesignAlternatives(problem);
     Report(progress, "baselines");
     results.baselines = design::MeasureBaselines(problem, d);
     // A design that failed says so first, whatever code generation does
     // after it under --force.
-    if (!verified && d.feasible && d.alternatives.empty())
-      results.design->alternatives = design::DesignAlternatives(problem);
     if (!verified) {
       results.failure = VerificationFailure(d, results.nonlinear, results);
       run.diagnostics.Add(results.failure->diagnostic);

@@ -2,10 +2,13 @@
 
 #include <algorithm>
 #include <cmath>
+#include <vector>
 
 #include <gtest/gtest.h>
 
 #include "compiler/design/design_controller.h"
+#include "compiler/lti/numerical_error.h"
+#include "compiler/verify/verify_design.h"
 #include "design_test_plants.h"
 
 namespace qlcc::design {
@@ -89,6 +92,62 @@ TEST(DesignPid, MaglevMeetsTheSpecsInsideTheLimits) {
     EXPECT_LE(run.response.settling_time_s, 0.15);
     EXPECT_LE(run.response.overshoot_pct, 5.0);
     EXPECT_EQ(run.effort.saturated_fraction, 0.0);
+  }
+}
+
+// "No controller exists" is said from the existence bound alone
+// (qlc-theory.md section 3): the steady state of a step r0 needs the input
+// r0 / P0, beyond the limits. A brute-force sweep of the PID (both signs,
+// kp over three decades, Ti over two, with and without derivative, b 0 and
+// 1) on the saturated sampled loop finds no design that meets the specs
+// there, while the design stage says proven infeasible. The two suite cases:
+// 1/(s+1) with a step of 2 and |u| <= 1 (needs u = 2), 1/(s-1) with a step of
+// 4 and |u| <= 3 (needs u = -4).
+TEST(ProvenInfeasible, NoPidOfABruteForceSweepMeetsBeyondTheBound) {
+  struct Case {
+    lti::TransferFunction plant;
+    Saturation limits;
+    double step;
+  };
+  const std::vector<Case> cases = {
+      {lti::MakeTransferFunction(Eigen::VectorXd::Constant(1, 1.0), (Eigen::VectorXd(2) << 1, 1).finished()),
+       {-1, 1},
+       2.0},
+      {lti::MakeTransferFunction(Eigen::VectorXd::Constant(1, 1.0), (Eigen::VectorXd(2) << 1, -1).finished()),
+       {-3, 3},
+       4.0}};
+  for (const Case& c : cases) {
+    const Problem p = testing::MakeProblem(c.plant, c.limits, c.step, 5.0, 2.0, 0.01, Architecture::kPid);
+    const DesignResult d = DesignController(p);
+    EXPECT_EQ(d.failure, DesignFailureCode::kInfeasible) << d.reason;
+    verify::VerifyOptions o;
+    o.require_unsaturated = false;  // any PID, saturating or not
+    o.keep_trajectories = false;
+    o.duration_s = 20.0;
+    int stable = 0;
+    for (double sign : {1.0, -1.0})
+      for (double kp = 0.1; kp <= 100.0; kp *= 2.0)
+        for (double ti = 0.1; ti <= 10.0; ti *= 2.0)
+          for (double td : {0.0, 0.1})
+            for (double b : {0.0, 1.0}) {
+              PidGains g;
+              g.sign = sign;
+              g.kp = kp;
+              g.ti = ti;
+              g.td = td;
+              g.b = b;
+              g.tt = PidTrackingTime(ti, td, 0.01);
+              const DiscreteController pid = RealizePid(g, 0.01, c.limits, 1.0 / p.plant_dc.value);
+              verify::Verification v;
+              try {
+                v = verify::VerifyDesign(p.plant_ss, pid, {c.step}, p.spec.specs, o);
+              } catch (const NumericalError&) {
+                continue;  // a diverging loop meets nothing
+              }
+              if (v.sampled_loop.stable) ++stable;
+              EXPECT_FALSE(v.meets_specs) << "sign " << sign << " kp " << kp << " ti " << ti << " td " << td;
+            }
+    EXPECT_GT(stable, 10);  // the sweep reaches stable loops: their failure is the bound's
   }
 }
 
