@@ -129,10 +129,7 @@ void DesignAdrcArchitecture(const Problem& problem, const DesignOptions& options
       Finish(problem, r->adrc()->controller, plant_zoh, steps, r);
       if (r->feasible) return;
     } catch (const NumericalError&) {
-      r->architecture_design = std::monostate{};
-      r->controller.reset();
-      r->quasilinear.reset();
-      r->verification.reset();
+      DiscardDesign(r, "");
     }
   }
   r->feasible = false;

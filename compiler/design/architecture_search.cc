@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
 #include <fmt/format.h>
 
@@ -144,6 +145,15 @@ SpeedCandidate Judge::operator()(const DiscreteController& c) const {
     // A run that leaves the equations' domain or diverges: too fast.
     return {false, true, Constraint::kNumerical, e.what()};
   }
+}
+
+void DiscardDesign(DesignResult* r, std::string reason) {
+  r->architecture_design = std::monostate{};
+  r->controller.reset();
+  r->quasilinear.reset();
+  r->verification.reset();
+  r->feasible = false;
+  r->reason = std::move(reason);
 }
 
 void Finish(const Problem& problem, const DiscreteController& c,

@@ -80,6 +80,10 @@ class Judge {
   PerformanceSpecs specs_;
 };
 
+// No design to report: the architecture's design, controller, quasilinear
+// solution and verification cleared, infeasible, with `reason`.
+void DiscardDesign(DesignResult* r, std::string reason);
+
 // The chosen controller, its quasilinear solution and full verification.
 void Finish(const Problem& problem, const DiscreteController& c, const lti::DiscreteStateSpace& plant_zoh,
             const std::vector<double>& steps, DesignResult* r);

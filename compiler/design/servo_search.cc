@@ -212,12 +212,7 @@ void SearchShape(const Problem& problem, ServoFamily& family, const lti::Discret
     } catch (const NumericalError&) {
       // No design at any scale (e.g. the sampled plant is not controllable):
       // nothing to report but the reason.
-      r->architecture_design = std::monostate{};
-      r->controller.reset();
-      r->quasilinear.reset();
-      r->verification.reset();
-      r->feasible = false;
-      r->reason = why;
+      DiscardDesign(r, why);
       return;
     }
 
@@ -267,12 +262,7 @@ void DesignServoArchitecture(const Problem& problem, const DesignOptions& option
     SearchShape(problem, own, plant_zoh, steps, judge, r);
   } catch (const NumericalError& e) {
     // The other shapes may still design; this one reports the reason only.
-    r->architecture_design = std::monostate{};
-    r->controller.reset();
-    r->quasilinear.reset();
-    r->verification.reset();
-    r->feasible = false;
-    r->reason = e.what();
+    DiscardDesign(r, e.what());
   }
   if (r->feasible) return;
   std::optional<DesignResult> best;
