@@ -14,6 +14,7 @@
 #include "compiler/cli/compile_summary.h"
 #include "compiler/cli/output_folder.h"
 #include "compiler/cli/progress_line.h"
+#include "compiler/cli/scratch_folder.h"
 #include "compiler/cli/spec_loading.h"
 #include "compiler/cli/stage_clock.h"
 #include "compiler/driver/compile_pipeline.h"
@@ -54,7 +55,8 @@ to DIR.failed/ and an earlier good DIR is left untouched.
 
 options:
   -o, --output DIR  the output folder (created; replaced only if it is empty or
-                    an earlier qlcc output, i.e. holds report.json)
+                    an earlier qlcc output: it holds the manifest .qlcc-output
+                    and nothing that the manifest does not list)
   --force           emit C even when the design fails verification (also:
                     "implementation": {"force": true}); the first line of every
                     C file says so, and the exit status is still 1
@@ -65,7 +67,9 @@ options:
 exit status: 0 the design meets every spec and DIR was written; 1 the spec is
 valid but no controller exists, the design fails verification or the
 quantized loop fails (see DIR.failed/report.md); 2 invalid spec, usage or
-output folder; 3 internal error (nothing written).
+output folder; 3 internal error, or a failed write (a full disk): nothing
+written, an earlier DIR unchanged. On SIGINT, SIGTERM or SIGHUP the
+temporary files are removed and DIR is unchanged.
 
 examples:
   qlcc compile examples/maglev/maglev.json -o out/maglev
@@ -123,8 +127,14 @@ int RunCompile(const std::vector<std::string>& args, CommandIo& io) {
     return kExitInvalid;
   }
   const std::string& path = a.spec_path;
-  const fs::path dir = fs::path(a.output).lexically_normal();
-  const fs::path failed_dir = dir.parent_path() / (dir.filename().string() + ".failed");
+  const OutputFolderPaths folders = ResolveOutputFolder(a.output);
+  if (!folders.error.empty()) {
+    io.err << "qlcc compile: error: " << folders.error << "\n"
+           << "qlcc compile: note: give a folder of its own, e.g. -o out/maglev\n";
+    return kExitInvalid;
+  }
+  const fs::path& dir = folders.dir;
+  const fs::path& failed_dir = folders.failed;
 
   ProgressLine progress("qlcc compile", !a.quiet);
   StageClock clock(a.verbose, progress);
@@ -134,12 +144,28 @@ int RunCompile(const std::vector<std::string>& args, CommandIo& io) {
     if (a.verbose) io.err << "qlcc compile: removed the stale " << stale << " of a killed run\n";
   }
   for (const fs::path& target : {dir, failed_dir}) {
-    if (const std::string why = CheckReplaceable(target); !why.empty()) {
+    std::string why = CheckOutsideOutput(path, target);
+    if (!why.empty()) {
+      clock.Flush(io.err);
+      io.err << fmt::format("qlcc compile: error: will not read the spec {}: {}\n", path, why)
+             << "qlcc compile: note: keep the spec outside the output folder, or choose another one with -o\n";
+      return kExitInvalid;
+    }
+    why = CheckReplaceable(target);
+    if (!why.empty()) {
       clock.Flush(io.err);
       io.err << fmt::format("qlcc compile: error: will not write {}: {}\n", target.string(), why)
              << "qlcc compile: note: choose another output folder with -o, or remove that one\n";
       return kExitInvalid;
     }
+  }
+  // The size measurement's temporary files live here, removed on a signal.
+  const ScratchFolder scratch;
+  if (!scratch.error().empty()) {
+    clock.Flush(io.err);
+    io.err << fmt::format("qlcc compile: error: cannot make a temporary folder: {}\n", scratch.error())
+           << "qlcc compile: note: set TMPDIR to a writable folder, or unset it to use /tmp\n";
+    return kExitInvalid;
   }
 
   clock.StageStarted("spec");
@@ -153,6 +179,7 @@ int RunCompile(const std::vector<std::string>& args, CommandIo& io) {
   options.force = a.force;
   options.spec_file = fs::path(path).filename().string();
   options.spec_text = loaded.text;
+  options.target_size.scratch_parent = scratch.path().string();
   const driver::CompileRun run = driver::RunCompilePipeline(*loaded.problem, options, &clock);
   Diagnostics diagnostics = loaded.diagnostics;
   diagnostics.Append(run.diagnostics);
@@ -172,7 +199,7 @@ int RunCompile(const std::vector<std::string>& args, CommandIo& io) {
   if (!written.ok) {
     io.err << "qlcc compile: error: " << written.error << "\n";
     if (!written.hint.empty()) io.err << "qlcc compile: note: " << written.hint << "\n";
-    return kExitInvalid;
+    return written.path_unusable ? kExitInvalid : kExitInternal;
   }
   const std::string shown = target.string();
   const report::CompileResults& r = run.results;
@@ -184,7 +211,7 @@ int RunCompile(const std::vector<std::string>& args, CommandIo& io) {
     } else {
       io.err << fmt::format("qlcc compile: {} failed; no C written. The report is in {}/report.md",
                             r.failure ? report::PipelineStageName(r.failure->stage) : "design", shown);
-      if (fs::exists(dir / "report.json")) io.err << fmt::format("; the earlier output {}/ is unchanged", dir.string());
+      if (fs::exists(dir / kManifestName)) io.err << fmt::format("; the earlier output {}/ is unchanged", dir.string());
       io.err << "\n";
     }
     if (!a.quiet) PrintMissedSpecs(path, run, a.verbose, io.out);

@@ -11,8 +11,10 @@
 #include <fmt/format.h>
 
 #include "compiler/cli/command.h"
+#include "compiler/cli/signal_cleanup.h"
 #include "compiler/lti/numerical_error.h"
 #include "compiler/lti/numerical_libraries.h"
+#include "compiler/report/svg_plot.h"
 #include "compiler/spec/spec_field_reader.h"
 
 namespace qlcc::cli {
@@ -108,6 +110,7 @@ void KeepFreedMemoryForReuse() {
 
 int main(int argc, char** argv) {
   using namespace qlcc::cli;
+  InstallSignalCleanup();  // first: before any thread exists
   KeepFreedMemoryForReuse();
   std::vector<std::string> args(argv + 1, argv + argc);
   CommandIo io{std::cout, std::cerr};
@@ -118,6 +121,10 @@ int main(int argc, char** argv) {
     std::cerr << "qlcc: error: " << e.what() << "\n";
     if (!e.hint().empty()) std::cerr << "qlcc: note: " << e.hint() << "\n";
     code = kExitInfeasible;
+  } catch (const qlcc::report::PlotDeviceError& e) {
+    std::cerr << "qlcc: error: " << e.what() << "\n"
+              << "qlcc: note: the report's plots need PLplot's svg driver; nothing was written\n";
+    code = kExitInternal;
   } catch (const std::exception& e) {
     std::cerr << "qlcc: internal error: " << e.what() << "\n"
               << "qlcc: note: this is a bug in qlcc, not in the spec; please report it with the spec\n";

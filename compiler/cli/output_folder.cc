@@ -1,9 +1,15 @@
 #include "compiler/cli/output_folder.h"
 
 #include <cerrno>
+#include <algorithm>
 #include <csignal>
 #include <cstdio>
 #include <cstring>
+#include <cctype>
+#include <cstdint>
+#include <optional>
+#include <random>
+#include <set>
 #include <system_error>
 
 #include <fcntl.h>
@@ -11,6 +17,8 @@
 #include <unistd.h>
 
 #include <fmt/format.h>
+
+#include "compiler/cli/signal_cleanup.h"
 
 namespace qlcc::cli {
 
@@ -32,8 +40,9 @@ fs::path ParentOf(const fs::path& dir) {
   return parent.empty() ? fs::path(".") : parent;
 }
 
+// out/maglev -> out/maglev<suffix>; maglev -> maglev<suffix> (no "./").
 fs::path Sibling(const fs::path& dir, const std::string& suffix) {
-  return ParentOf(dir) / (dir.filename().string() + suffix);
+  return dir.parent_path() / (dir.filename().string() + suffix);
 }
 
 bool FsyncPath(const fs::path& path, int flags) {
@@ -49,6 +58,7 @@ bool FsyncFolder(const fs::path& dir) { return FsyncPath(dir, O_RDONLY | O_DIREC
 // The whole content, then fsync, so that the rename publishes data that is
 // on disk (ext4 and others may otherwise reorder the rename before the data).
 bool WriteFileDurably(const fs::path& path, const std::string& content, std::string* error) {
+  const std::unique_lock<std::mutex> lock = LockAgainstSignalCleanup();
   const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0644);
   if (fd < 0) {
     *error = fmt::format("cannot create {}: {}", path.string(), Errno());
@@ -104,18 +114,121 @@ bool ProcessAlive(long pid) {
   return errno == EPERM;  // alive, owned by someone else
 }
 
-// The pid of a sibling named <base><marker><digits>, or -1.
-long PidSuffix(const std::string& name, const std::string& base, const std::string& marker) {
-  const std::string prefix = base + marker;
-  if (name.size() <= prefix.size() || name.compare(0, prefix.size(), prefix) != 0) return -1;
-  const std::string digits = name.substr(prefix.size());
-  if (digits.size() > 10) return -1;
-  for (char c : digits)
-    if (c < '0' || c > '9') return -1;
-  return std::stol(digits);
+constexpr const char* kManifestFormat = "qlcc output folder 1";
+constexpr const char* kTmpMarker = ".qlcc-tmp-";
+constexpr const char* kOldMarker = ".qlcc-old-";
+
+std::string ManifestText(const OutputFiles& files) {
+  std::set<std::string> names{kManifestName};
+  for (const auto& [name, content] : files) names.insert(name);
+  std::string text = std::string(kManifestFormat) + "\n";
+  for (const std::string& n : names) text += n + "\n";
+  return text;
+}
+
+// The names a manifest lists, or nullopt when `dir` has no readable,
+// well-formed manifest (a regular file, not a link, its first line the
+// format, at most 1 MiB).
+std::optional<std::set<std::string>> ReadManifest(const fs::path& dir) {
+  std::error_code ec;
+  const fs::path path = dir / kManifestName;
+  const fs::file_status st = fs::symlink_status(path, ec);
+  if (ec || !fs::is_regular_file(st)) return std::nullopt;
+  const std::uintmax_t size = fs::file_size(path, ec);
+  if (ec || size > (1u << 20)) return std::nullopt;
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC | O_NOFOLLOW);
+  if (fd < 0) return std::nullopt;
+  std::string text(size, '\0');
+  const ssize_t n = ::read(fd, text.data(), text.size());
+  ::close(fd);
+  if (n != static_cast<ssize_t>(size)) return std::nullopt;
+  std::set<std::string> names;
+  std::size_t start = 0;
+  bool first = true;
+  while (start < text.size()) {
+    std::size_t end = text.find('\n', start);
+    if (end == std::string::npos) return std::nullopt;  // every line ends
+    const std::string line = text.substr(start, end - start);
+    if (first) {
+      if (line != kManifestFormat) return std::nullopt;
+      first = false;
+    } else if (!line.empty()) {
+      names.insert(line);
+    }
+    start = end + 1;
+  }
+  if (first || !names.count(kManifestName)) return std::nullopt;
+  return names;
+}
+
+// "" when every entry of the existing folder `dir` is a regular file its
+// manifest lists (an empty folder too), else why not.
+std::string OwnershipProblem(const fs::path& dir) {
+  std::error_code ec;
+  fs::directory_iterator it(dir, ec);
+  if (ec) return fmt::format("it cannot be listed ({})", ec.message());
+  std::vector<std::string> entries;
+  for (const fs::directory_entry& e : it) entries.push_back(e.path().filename().string());
+  if (entries.empty()) return "";
+  const std::optional<std::set<std::string>> listed = ReadManifest(dir);
+  if (!listed) {
+    return fmt::format(
+        "it is a folder that qlcc did not write (it has no {} manifest), and replacing it "
+        "would delete its files",
+        kManifestName);
+  }
+  std::vector<std::string> foreign;
+  for (const std::string& name : entries) {
+    const fs::file_status st = fs::symlink_status(dir / name, ec);
+    if (ec || !fs::is_regular_file(st) || !listed->count(name)) foreign.push_back(name);
+  }
+  if (foreign.empty()) return "";
+  std::sort(foreign.begin(), foreign.end());
+  std::string shown;
+  for (std::size_t i = 0; i < foreign.size() && i < 3; ++i) shown += (i ? ", " : "") + foreign[i];
+  if (foreign.size() > 3) shown += fmt::format(" and {} more", foreign.size() - 3);
+  return fmt::format("it holds {} that qlcc did not write ({}), and replacing it would delete {}",
+                     foreign.size() == 1 ? "an entry" : "entries", shown, foreign.size() == 1 ? "it" : "them");
+}
+
+// A user's path problem (exit 2) rather than the system's (exit 3).
+bool IsPathErrno(int e) {
+  return e == EACCES || e == EPERM || e == EROFS || e == ENOTDIR || e == ENOENT || e == ENAMETOOLONG || e == ELOOP ||
+         e == EEXIST || e == EISDIR;
 }
 
 }  // namespace
+
+std::string TemporarySuffix() {
+  std::random_device device;
+  const std::uint64_t random = (static_cast<std::uint64_t>(device()) << 32) ^ device();
+  return fmt::format("{}-{:016x}", static_cast<long>(::getpid()), random);
+}
+
+bool IsDeadProcessSuffix(const std::string& suffix) {
+  const std::size_t dash = suffix.find('-');
+  if (dash == std::string::npos || dash == 0 || dash > 10) return false;
+  if (suffix.size() != dash + 1 + 16) return false;
+  for (std::size_t i = 0; i < dash; ++i)
+    if (suffix[i] < '0' || suffix[i] > '9') return false;
+  for (std::size_t i = dash + 1; i < suffix.size(); ++i)
+    if (!std::isxdigit(static_cast<unsigned char>(suffix[i])) || std::isupper(static_cast<unsigned char>(suffix[i])))
+      return false;
+  const long pid = std::stol(suffix.substr(0, dash));
+  return pid > 0 && pid != static_cast<long>(::getpid()) && !ProcessAlive(pid);
+}
+
+OutputFolderPaths ResolveOutputFolder(const std::string& name) {
+  OutputFolderPaths paths;
+  paths.dir = Normalize(name);
+  const std::string last = paths.dir.filename().string();
+  if (name.empty() || paths.dir.empty() || last.empty() || last == "." || last == "..") {
+    paths.error = fmt::format("'{}' cannot be the output folder: qlcc replaces the folder as a whole", name);
+    return paths;
+  }
+  paths.failed = Sibling(paths.dir, ".failed");
+  return paths;
+}
 
 std::string CheckReplaceable(const fs::path& dir_in) {
   const fs::path dir = Normalize(dir_in);
@@ -124,23 +237,44 @@ std::string CheckReplaceable(const fs::path& dir_in) {
   if (ec || !fs::exists(st)) return "";
   if (fs::is_symlink(st)) return "it is a symbolic link (qlcc replaces the folder itself; give the real path)";
   if (!fs::is_directory(st)) return "it exists and is not a folder";
-  if (fs::exists(dir / "report.json", ec)) return "";
-  if (fs::is_empty(dir, ec) && !ec) return "";
-  return "it is a folder that qlcc did not write (no report.json), and replacing it would delete its files";
+  return OwnershipProblem(dir);
+}
+
+std::string CheckOutsideOutput(const fs::path& input, const fs::path& dir) {
+  std::error_code ec;
+  const fs::path in = fs::weakly_canonical(fs::absolute(input, ec), ec);
+  if (ec) return "";
+  const fs::path out = fs::weakly_canonical(fs::absolute(Normalize(dir), ec), ec);
+  if (ec) return "";
+  auto i = in.begin();
+  for (auto o = out.begin(); o != out.end(); ++o, ++i) {
+    if (o->empty()) continue;  // a trailing separator
+    if (i == in.end() || *i != *o) return "";
+  }
+  return fmt::format("it is inside the output folder {}, which qlcc replaces as a whole", dir.string());
 }
 
 FolderWrite ReplaceFolder(const fs::path& dir_in, const OutputFiles& files, const ReplaceFolderOptions& options) {
   FolderWrite w;
   const fs::path dir = Normalize(dir_in);
-  if (dir.empty() || dir.filename() == "." || dir.filename() == "..") {
+  if (dir.empty() || dir.filename() == "." || dir.filename() == ".." || dir.filename().empty()) {
     w.error = fmt::format("'{}' cannot be the output folder", dir_in.string());
     w.hint = "give a folder name, e.g. -o out/maglev";
+    w.path_unusable = true;
     return w;
   }
   if (const std::string why = CheckReplaceable(dir); !why.empty()) {
     w.error = fmt::format("will not replace {}: {}", dir.string(), why);
     w.hint = "choose another output folder, or remove that one";
+    w.path_unusable = true;
     return w;
+  }
+  for (const auto& [name, content] : files) {
+    // Names come from the compiler, never from the spec; a path here is a bug.
+    if (name.empty() || name.find('/') != std::string::npos || name == "." || name == ".." || name == kManifestName) {
+      w.error = fmt::format("internal: bad output file name '{}'", name);
+      return w;
+    }
   }
   std::error_code ec;
   const fs::path parent = ParentOf(dir);
@@ -148,66 +282,85 @@ FolderWrite ReplaceFolder(const fs::path& dir_in, const OutputFiles& files, cons
   if (ec) {
     w.error = fmt::format("cannot create the folder {}: {}", parent.string(), ec.message());
     w.hint = "check the path and the permissions of the output folder's parent";
+    w.path_unusable = IsPathErrno(ec.value());
     return w;
   }
-  const std::string pid = std::to_string(static_cast<long>(::getpid()));
-  const fs::path tmp = Sibling(dir, ".tmp-" + pid);
-  RemoveQuietly(tmp);  // only this process could have made it
-  if (::mkdir(tmp.c_str(), 0755) != 0) {
-    w.error = fmt::format("cannot create the temporary folder {}: {}", tmp.string(), Errno());
-    w.hint = "check that the output folder's parent is writable";
-    return w;
+  const fs::path tmp = Sibling(dir, kTmpMarker + TemporarySuffix());
+  RemovedOnSignal tmp_cleanup;
+  {
+    std::unique_lock<std::mutex> lock = LockAgainstSignalCleanup();
+    if (::mkdir(tmp.c_str(), 0755) != 0) {
+      const int error = errno;
+      w.error = fmt::format("cannot create the temporary folder {}: {}", tmp.string(), std::strerror(error));
+      w.hint = "check that the output folder's parent is writable";
+      w.path_unusable = IsPathErrno(error);
+      return w;
+    }
+    tmp_cleanup.Register(tmp, lock);
   }
   auto fail = [&](std::string error) {
     RemoveQuietly(tmp);
     w.ok = false;
     w.error = std::move(error);
-    if (w.hint.empty()) w.hint = "check the free space and the permissions of the output folder";
+    if (w.hint.empty()) w.hint = "check the free space and the permissions of the output folder; nothing was changed";
     return w;
   };
-  // Step 1.
+  // Step 1: the manifest first, so that a killed run's temporary is owned
+  // (everything in it is listed) and can be cleaned by the next run.
+  std::string error;
+  if (!WriteFileDurably(tmp / kManifestName, ManifestText(files), &error)) return fail(error);
   for (const auto& [name, content] : files) {
-    // Names come from the compiler, never from the spec; a path here is a bug.
-    if (name.empty() || name.find('/') != std::string::npos || name == "." || name == "..") {
-      return fail(fmt::format("internal: bad output file name '{}'", name));
-    }
-    std::string error;
     if (!WriteFileDurably(tmp / name, content, &error)) return fail(error);
   }
   if (!FsyncFolder(tmp)) return fail(fmt::format("cannot flush {} to disk: {}", tmp.string(), Errno()));
 
+  // The renames below and the clean-up's registration are one step under
+  // the lock: a signal sees the folders before or after, never between.
+  std::unique_lock<std::mutex> lock = LockAgainstSignalCleanup();
   // Step 2.
   if (!fs::exists(fs::symlink_status(dir, ec))) {
     if (::rename(tmp.c_str(), dir.c_str()) != 0) {
-      return fail(fmt::format("cannot rename {} to {}: {}", tmp.string(), dir.string(), Errno()));
+      const std::string why = Errno();
+      lock.unlock();
+      return fail(fmt::format("cannot rename {} to {}: {}", tmp.string(), dir.string(), why));
     }
+    tmp_cleanup.Forget(lock);
+    lock.unlock();
     FsyncFolder(parent);
     w.ok = true;
     return w;
   }
-  // Step 3a.
+  // Step 3a. The temporary name now holds the old output: still removed on
+  // a signal, as it should be.
   bool unsupported = true;
   if (options.use_exchange && ExchangeNames(tmp, dir, &unsupported)) {
+    lock.unlock();
     FsyncFolder(parent);
-    RemoveQuietly(tmp);  // the old output
+    RemoveQuietly(tmp);
     w.ok = true;
     w.exchanged = true;
     return w;
   }
   if (!unsupported) {
-    return fail(fmt::format("cannot swap {} into place: {}", dir.string(), Errno()));
+    const std::string why = Errno();
+    lock.unlock();
+    return fail(fmt::format("cannot swap {} into place: {}", dir.string(), why));
   }
   // Step 3b.
-  const fs::path old = Sibling(dir, ".old-" + pid);
-  RemoveQuietly(old);
+  const fs::path old = Sibling(dir, kOldMarker + TemporarySuffix());
   if (::rename(dir.c_str(), old.c_str()) != 0) {
-    return fail(fmt::format("cannot move the old {} aside: {}", dir.string(), Errno()));
+    const std::string why = Errno();
+    lock.unlock();
+    return fail(fmt::format("cannot move the old {} aside: {}", dir.string(), why));
   }
   if (::rename(tmp.c_str(), dir.c_str()) != 0) {
-    const std::string error = Errno();
+    const std::string why = Errno();
     ::rename(old.c_str(), dir.c_str());  // put the old output back
-    return fail(fmt::format("cannot rename {} to {}: {}", tmp.string(), dir.string(), error));
+    lock.unlock();
+    return fail(fmt::format("cannot rename {} to {}: {}", tmp.string(), dir.string(), why));
   }
+  tmp_cleanup.Register(old, lock);
+  lock.unlock();
   FsyncFolder(parent);
   RemoveQuietly(old);
   w.ok = true;
@@ -219,7 +372,6 @@ std::vector<std::string> CleanStaleFolders(const fs::path& dir_in) {
   const fs::path dir = Normalize(dir_in);
   if (dir.empty()) return cleaned;
   const fs::path parent = ParentOf(dir);
-  const long self = static_cast<long>(::getpid());
   std::error_code ec;
   fs::directory_iterator it(parent, ec);
   if (ec) return cleaned;
@@ -228,10 +380,14 @@ std::vector<std::string> CleanStaleFolders(const fs::path& dir_in) {
   for (const fs::directory_entry& e : it) {
     const std::string name = e.path().filename().string();
     for (const std::string& b : {base, base + ".failed"}) {
-      const long tmp_pid = PidSuffix(name, b, ".tmp-");
-      if (tmp_pid > 0 && tmp_pid != self && !ProcessAlive(tmp_pid)) stale_tmp.push_back(e.path());
-      const long old_pid = PidSuffix(name, b, ".old-");
-      if (old_pid > 0 && old_pid != self && !ProcessAlive(old_pid)) stale_old.push_back(e.path());
+      for (const char* marker : {kTmpMarker, kOldMarker}) {
+        const std::string prefix = b + marker;
+        if (name.size() <= prefix.size() || name.compare(0, prefix.size(), prefix) != 0) continue;
+        if (!IsDeadProcessSuffix(name.substr(prefix.size()))) continue;
+        const fs::file_status st = fs::symlink_status(e.path(), ec);
+        if (ec || !fs::is_directory(st) || !OwnershipProblem(e.path()).empty()) continue;
+        (marker == kTmpMarker ? stale_tmp : stale_old).push_back(e.path());
+      }
     }
   }
   for (const fs::path& p : stale_tmp) {
@@ -239,9 +395,9 @@ std::vector<std::string> CleanStaleFolders(const fs::path& dir_in) {
     cleaned.push_back(p.string());
   }
   for (const fs::path& p : stale_old) {
-    // <base>.old-<pid> or <base>.failed.old-<pid>: the folder it was moved from.
+    // DIR.qlcc-old-... or DIR.failed.qlcc-old-...: the folder it was moved from.
     const std::string name = p.filename().string();
-    const fs::path home = parent / name.substr(0, name.rfind(".old-"));
+    const fs::path home = parent / name.substr(0, name.rfind(kOldMarker));
     if (!fs::exists(fs::symlink_status(home, ec)) && ::rename(p.c_str(), home.c_str()) == 0) {
       cleaned.push_back(p.string() + " (restored as " + home.string() + ")");
     } else {

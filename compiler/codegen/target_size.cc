@@ -48,8 +48,11 @@ std::string FindOnPath(const std::string& name) {
 // from the measurement whatever happens.
 class TempFolder {
  public:
-  TempFolder() {
-    std::string pattern = (fs::temp_directory_path() / "qlcc-size-XXXXXX").string();
+  explicit TempFolder(const std::string& parent) {
+    std::error_code ec;
+    const fs::path base = parent.empty() ? fs::temp_directory_path(ec) : fs::path(parent);
+    if (ec) return;
+    std::string pattern = (base / "qlcc-size-XXXXXX").string();
     if (mkdtemp(pattern.data()) != nullptr) path_ = pattern;
   }
   ~TempFolder() {
@@ -94,8 +97,17 @@ ToolRun Spawn(const std::vector<std::string>& argv, const fs::path& log, double 
   // children (cc1, as).
   posix_spawnattr_t attr;
   posix_spawnattr_init(&attr);
-  posix_spawnattr_setflags(&attr, POSIX_SPAWN_SETPGROUP);
+  // The tool starts with no signal blocked and the default actions (qlcc
+  // blocks SIGINT, SIGTERM and SIGHUP for its clean-up thread and ignores
+  // SIGXFSZ; a child would inherit both).
+  sigset_t none, defaults;
+  sigemptyset(&none);
+  sigemptyset(&defaults);
+  for (int sig : {SIGINT, SIGTERM, SIGHUP, SIGXFSZ}) sigaddset(&defaults, sig);
+  posix_spawnattr_setflags(&attr, POSIX_SPAWN_SETPGROUP | POSIX_SPAWN_SETSIGMASK | POSIX_SPAWN_SETSIGDEF);
   posix_spawnattr_setpgroup(&attr, 0);
+  posix_spawnattr_setsigmask(&attr, &none);
+  posix_spawnattr_setsigdefault(&attr, &defaults);
   pid_t pid = 0;
   const int rc = posix_spawn(&pid, args[0], &actions, &attr, args.data(), env.data());
   posix_spawn_file_actions_destroy(&actions);
@@ -171,7 +183,7 @@ TargetSize MeasureCortexM4Size(const std::map<std::string, std::string>& files, 
     result.reason = "not measured: no " + source + " was emitted";
     return result;
   }
-  TempFolder tmp;
+  TempFolder tmp(options.scratch_parent);
   if (tmp.path().empty()) {
     result.reason = "not measured: no temporary folder could be made";
     return result;

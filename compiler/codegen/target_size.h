@@ -27,6 +27,10 @@ struct TargetSizeOptions {
   std::string compiler = "arm-none-eabi-gcc";
   std::string size_tool = "arm-none-eabi-size";
   double timeout_seconds = 60.0;  // per tool run
+  // Where the temporary folder is made: "" for the system's temporary
+  // directory; the command line gives its own scratch folder, which it
+  // removes on a signal.
+  std::string scratch_parent;
 };
 
 struct TargetSize {

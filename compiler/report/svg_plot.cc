@@ -1,13 +1,12 @@
 #include "compiler/report/svg_plot.h"
 
 #include <plplot.h>
-#include <unistd.h>
+
+#include <cstdio>
 
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
-#include <filesystem>
-#include <fstream>
 #include <iterator>
 #include <mutex>
 #include <sstream>
@@ -169,56 +168,92 @@ Window ComputeWindow(const Figure& f, double plot_aspect) {
   return w;
 }
 
+// PLplot's SVG output, in memory: the driver writes to a memory stream that
+// plend1 closes, so a plot never touches the disk (no temporary file to leave
+// behind on a signal, nothing truncated by a full disk, no need for TMPDIR).
+// The file is published only by the output folder's checked writes.
+class SvgStream {
+ public:
+  SvgStream() {
+    file_ = open_memstream(&buffer_, &size_);
+    if (file_ == nullptr) throw PlotError("cannot open a memory stream for PLplot's output");
+  }
+  ~SvgStream() {
+    if (!closed_ && file_ != nullptr) std::fclose(file_);
+    std::free(buffer_);
+  }
+  SvgStream(const SvgStream&) = delete;
+  SvgStream& operator=(const SvgStream&) = delete;
+  FILE* file() const { return file_; }
+  // PLplot has closed the stream (plend1 fclose()s its output file).
+  void MarkClosed() { closed_ = true; }
+  std::string Text() const { return buffer_ != nullptr ? std::string(buffer_, size_) : std::string(); }
+
+ private:
+  FILE* file_ = nullptr;
+  char* buffer_ = nullptr;
+  std::size_t size_ = 0;
+  bool closed_ = false;
+};
+
 // Ends the stream and restores the caller's on every path.
 class StreamGuard {
  public:
-  StreamGuard() {
+  explicit StreamGuard(SvgStream& output) : output_(output) {
     plgstrm(&previous_);
     plmkstrm(&stream_);
     if (stream_ < 0) throw PlotError("PLplot: no free plot stream");
   }
-  void Init() { plinit(); }
+  void Init() {
+    plinit();
+    initialised_ = true;
+  }
   ~StreamGuard() {
     if (stream_ >= 0) {
       plend1();  // also frees a stream that was never initialised
       plsstrm(previous_);
     }
+    // An initialised stream's driver has closed its output file.
+    if (initialised_) output_.MarkClosed();
     plsabort(nullptr);
   }
   StreamGuard(const StreamGuard&) = delete;
   StreamGuard& operator=(const StreamGuard&) = delete;
 
  private:
+  SvgStream& output_;
   PLINT previous_ = 0;
   PLINT stream_ = -1;
+  bool initialised_ = false;
 };
 
-class TempFile {
- public:
-  TempFile() {
-    std::string pattern = (std::filesystem::temp_directory_path() / "qlcc-plot-XXXXXX").string();
-    std::vector<char> buf(pattern.begin(), pattern.end());
-    buf.push_back('\0');
-    int fd = mkstemp(buf.data());
-    if (fd < 0) throw PlotError("cannot create a temporary file for PLplot's output");
-    close(fd);
-    path_ = buf.data();
-  }
-  ~TempFile() {
-    std::error_code ec;
-    std::filesystem::remove(path_, ec);
-  }
-  const std::string& path() const { return path_; }
-  std::string Read() const {
-    std::ifstream in(path_, std::ios::binary);
-    std::ostringstream ss;
-    ss << in.rdbuf();
-    return ss.str();
-  }
-
- private:
-  std::string path_;
-};
+// PLplot's device "svg" must be loadable: when its driver is missing (a
+// PLPLOT_DRV_DIR that points elsewhere, the package not installed), plinit
+// would print an interactive device menu on stdout and read the answer from
+// stdin. The devices are listed first, and a missing one is an error.
+void RequireSvgDevice() {
+  const char** menu = nullptr;
+  const char** names = nullptr;
+  PLINT count = 64;
+  std::vector<const char*> menu_buf(count, nullptr), names_buf(count, nullptr);
+  menu = menu_buf.data();
+  names = names_buf.data();
+  // PLplot reports a missing drivers folder through its abort handler; the
+  // message below says it better than PLplot's own line on stderr would.
+  std::string ignored;
+  g_abort_message = &ignored;
+  plsabort(RecordAbort);
+  plgDevs(&menu, &names, &count);
+  plsabort(nullptr);
+  g_abort_message = nullptr;
+  for (PLINT i = 0; i < count; ++i)
+    if (names[i] != nullptr && std::string(names[i]) == "svg") return;
+  const char* dir = std::getenv("PLPLOT_DRV_DIR");
+  throw PlotDeviceError(fmt::format(
+      "PLplot has no \"svg\" device ({}); install libplplot17, or unset "
+      "PLPLOT_DRV_DIR",
+      dir != nullptr ? fmt::format("PLPLOT_DRV_DIR is {}", dir) : std::string("its drivers were not found")));
+}
 
 void DrawLegend(const Figure& f, const std::vector<int>& colors) {
   std::vector<PLINT> opt, text_colors, line_colors, line_styles, symbol_colors, symbol_numbers;
@@ -323,14 +358,15 @@ std::string RenderSvg(const Figure& f) {
   }
 
   std::lock_guard<std::mutex> lock(PlplotMutex());
-  TempFile file;
+  RequireSvgDevice();
+  SvgStream file;
   std::string abort_message;
   g_abort_message = &abort_message;
   {
-    StreamGuard stream;
+    StreamGuard stream(file);
     plsabort(RecordAbort);
     plsdev("svg");
-    plsfnam(file.path().c_str());
+    plsfile(file.file());
     plspage(0, 0, f.width_pt, f.height_pt, 0, 0);
     plscmap0n(kFirstSeries + kSeriesCount);
     plscol0(kBackground, 255, 255, 255);
@@ -399,10 +435,10 @@ std::string RenderSvg(const Figure& f) {
       plcol0(kAxis);
       DrawLegend(f, colors);
     }
-  }  // plend1: the SVG is complete on disk
+  }  // plend1: the SVG is complete, and its stream closed
   g_abort_message = nullptr;
   if (!abort_message.empty()) throw PlotError("PLplot: " + abort_message);
-  std::string svg = file.Read();
+  std::string svg = file.Text();
   if (svg.empty()) throw PlotError("PLplot wrote no SVG (is the svg driver installed? it ships in libplplot17)");
   return svg;
 }

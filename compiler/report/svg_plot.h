@@ -27,6 +27,13 @@ class PlotError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// PLplot cannot draw at all here (its svg driver is not installed or not
+// found): the installation's fault, reported as such, never with a prompt.
+class PlotDeviceError : public PlotError {
+ public:
+  using PlotError::PlotError;
+};
+
 enum class LineStyle { kSolid, kDashed, kDotted };
 enum class Marker { kNone, kCross, kCircle, kSquare, kTriangle, kDiamond };
 

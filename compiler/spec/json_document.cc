@@ -1,5 +1,6 @@
 #include "compiler/spec/json_document.h"
 
+#include <algorithm>
 #include <unordered_set>
 #include <vector>
 
@@ -198,7 +199,22 @@ JsonDocument ReadJsonDocument(const std::string& text) {
     doc.diagnostics.Error("", "json-syntax", std::string("JSON ") + e.what());
     return doc;
   }
-  if (ok && !builder.failed()) doc.json = std::move(builder.root());
+  if (!ok || builder.failed()) return doc;
+  // nlohmann's lexer ends the input at a NUL byte outside a string (inside
+  // one it is a syntax error), so that the bytes after it would be ignored
+  // unread: refused here, where it is.
+  if (const std::size_t nul = text.find('\0'); nul != std::string::npos) {
+    const std::size_t line = 1 + static_cast<std::size_t>(std::count(text.begin(), text.begin() + nul, '\n'));
+    const std::size_t line_start = text.rfind('\n', nul == 0 ? 0 : nul - 1);
+    const std::size_t column = line_start == std::string::npos || nul == 0 ? nul + 1 : nul - line_start;
+    doc.diagnostics.Error("", "json-syntax",
+                          fmt::format("the spec holds a NUL byte at line {}, column {} (byte {}); a spec is "
+                                      "JSON text",
+                                      line, column, nul),
+                          "check that SPEC is the right file, saved as UTF-8 text");
+    return doc;
+  }
+  doc.json = std::move(builder.root());
   return doc;
 }
 

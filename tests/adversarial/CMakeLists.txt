@@ -50,3 +50,12 @@ add_test(NAME adversarial.fail_closed
 # The SIGKILL protocol: 14 compiles killed at chosen points, in the Release
 # pass only (the sanitizer build adds nothing to a test of the file system).
 set_tests_properties(adversarial.fail_closed PROPERTIES LABELS "e2e" TIMEOUT 600)
+
+# Lose nothing: output-folder ownership, full disks (tmpfs, ulimit -f),
+# signals, inputs that are not regular files, a broken environment. Small
+# specs, so that the sanitizer build runs it too.
+add_test(NAME adversarial.filesystem
+  COMMAND ${QLCC_ADVERSARIAL_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/filesystem_test.py
+          --qlcc $<TARGET_FILE:qlcc> --work ${CMAKE_CURRENT_BINARY_DIR}/filesystem
+          --time-scale ${QLCC_ADVERSARIAL_TIME_SCALE})
+set_tests_properties(adversarial.filesystem PROPERTIES LABELS "adversarial" TIMEOUT 600 COST 20)

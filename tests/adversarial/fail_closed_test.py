@@ -7,12 +7,15 @@ earlier good output folder and never leaves C behind.
 1. kill: compile examples/maglev/maglev.json into DIR/out (the earlier good
    output), then compile a different spec (prefix "maglev_b") into the same
    folder and SIGKILL it: at fixed fractions of an uninterrupted run's
-   duration, and as soon as the temporary folder DIR/out.tmp-<pid> appears
+   duration, and as soon as the temporary folder DIR/out.qlcc-tmp-<pid>-<hex> appears
    (the write itself). After every kill DIR/out must be byte-identical to the
    earlier output, or (killed after the final rename) byte-identical to the
    new spec's complete output -- never a mixture, never missing. A last
    uninterrupted run must succeed and remove what the killed runs left
-   (out.tmp-* siblings).
+   (out.qlcc-tmp-* siblings).
+   SIGTERM, SIGINT and SIGHUP, during the design and during the write: the
+   process dies by the signal and leaves no temporary (output folder, or its
+   scratch folder in TMPDIR) behind.
 2. --oom (not under ASan, which reserves terabytes of address space): the
    same compile under address-space limits from 24 MB up, so that an
    allocation fails somewhere in the pipeline. Every run must exit 0 or 3;
@@ -52,6 +55,15 @@ def c_files_outside(work, allowed):
             continue
         found += [os.path.join(root, n) for n in names if n.endswith((".c", ".h"))]
     return found
+
+
+def temporary_of(work, pid):
+    """The output temporary DIR/out.qlcc-tmp-<pid>-<16 hex> of process pid, or None."""
+    prefix = "out.qlcc-tmp-%d-" % pid
+    for n in os.listdir(work):
+        if n.startswith(prefix):
+            return os.path.join(work, n)
+    return None
 
 
 def main():
@@ -113,7 +125,7 @@ def main():
             failures.append("%s: DIR/out is neither the earlier nor the new output: %s" %
                             (label, sorted((now or {}).keys())))
         stray = c_files_outside(a.work, out)
-        stray = [s for s in stray if "/ref_b/" not in s and ".tmp-" not in s]
+        stray = [s for s in stray if "/ref_b/" not in s and ".qlcc-tmp-" not in s]
         if stray:
             failures.append("%s: C files outside DIR/out: %s" % (label, stray))
         print("%-34s %s" % (label, state))
@@ -132,11 +144,11 @@ def main():
     for wait_for_file in (False, True):
         p = subprocess.Popen([qlcc, "compile", "b.json", "-o", "out", "-q"], cwd=a.work,
                              stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-        tmp = os.path.join(a.work, "out.tmp-%d" % p.pid)
         deadline = time.monotonic() + duration * 5 + 30
         hit = False
         while p.poll() is None and time.monotonic() < deadline:
-            if os.path.isdir(tmp) and (not wait_for_file or os.listdir(tmp)):
+            tmp = temporary_of(a.work, p.pid)
+            if tmp and os.path.isdir(tmp) and (not wait_for_file or len(os.listdir(tmp)) > 1):
                 p.send_signal(signal.SIGKILL)
                 hit = True
                 break
@@ -145,11 +157,44 @@ def main():
         check_after_kill("kill during the write (%s)" % ("a file written" if wait_for_file else "folder created")
                          + ("" if hit else " [missed: run ended first]"))
 
+    # 1c. SIGTERM, SIGINT and SIGHUP: during the design and during the write.
+    # The process ends by the signal, having removed its temporaries: the
+    # output folder's and its scratch folder in TMPDIR, a private one here.
+    tmpdir = os.path.join(a.work, "tmpdir")
+    os.makedirs(tmpdir, exist_ok=True)
+    env = dict(os.environ, TMPDIR=tmpdir)
+    for sig in (signal.SIGTERM, signal.SIGINT, signal.SIGHUP):
+        for during_write in (False, True):
+            p = subprocess.Popen([qlcc, "compile", "b.json", "-o", "out", "-q"], cwd=a.work, env=env,
+                                 stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+            hit = False
+            if during_write:
+                deadline = time.monotonic() + duration * 5 + 30
+                while p.poll() is None and time.monotonic() < deadline:
+                    tmp = temporary_of(a.work, p.pid)
+                    if tmp and os.path.isdir(tmp) and len(os.listdir(tmp)) > 1:
+                        p.send_signal(sig)
+                        hit = True
+                        break
+                    time.sleep(0.0005)
+            else:
+                time.sleep(duration * 0.5)
+                hit = p.poll() is None
+                p.send_signal(sig)
+            p.wait()
+            label = "%s %s" % (signal.Signals(sig).name, "during the write" if during_write else "at 0.5 of the run")
+            if hit and p.returncode != -sig:
+                failures.append("%s: exit %d, expected death by the signal" % (label, p.returncode))
+            left = [n for n in os.listdir(a.work) if n.startswith("out.qlcc-")] + os.listdir(tmpdir)
+            if left:
+                failures.append("%s left temporaries behind: %s" % (label, left))
+            check_after_kill(label + ("" if hit else " [missed: run ended first]"))
+
     # The next good run cleans what killed runs left behind.
     r = compile_("a.json", "out")
     if r.returncode != 0:
         failures.append("the run after the kills exited %d: %s" % (r.returncode, r.stderr.decode()))
-    left = [n for n in os.listdir(a.work) if n.startswith("out.tmp-") or n.startswith("out.old-")]
+    left = [n for n in os.listdir(a.work) if n.startswith("out.qlcc-tmp-") or n.startswith("out.qlcc-old-")]
     if left:
         failures.append("killed runs' folders not cleaned by the next run: %s" % left)
     if snapshot(out) != good:

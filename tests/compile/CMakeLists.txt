@@ -118,7 +118,8 @@ qlcc_compile_test(killed_mid_write e2e killed ${qlcc} ${src} examples/maglev/mag
 
 # The atomic folder replacement on its own (the cli sources are compiled
 # into the executable, not a library, so the one file is compiled here).
-add_executable(compile_output_folder_tests output_folder_test.cc ${PROJECT_SOURCE_DIR}/compiler/cli/output_folder.cc)
+add_executable(compile_output_folder_tests output_folder_test.cc ${PROJECT_SOURCE_DIR}/compiler/cli/output_folder.cc
+               ${PROJECT_SOURCE_DIR}/compiler/cli/signal_cleanup.cc)
 target_include_directories(compile_output_folder_tests PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(compile_output_folder_tests PRIVATE fmt::fmt GTest::gtest_main)
 target_compile_definitions(compile_output_folder_tests PRIVATE

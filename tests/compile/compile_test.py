@@ -19,7 +19,7 @@ CMakeLists.txt beside this file). Each subcommand is one ctest test:
   failed QLCC SRC GOOD BAD WORK       GOOD compiled into DIR, then BAD (a failed
         design) into the same DIR: exit 1, DIR byte-identical to before,
         DIR.failed/ holds the report with the reason at the top and no C.
-  stale QLCC SRC SPEC WORK            a DIR.tmp-<pid> of a dead process is
+  stale QLCC SRC SPEC WORK            a DIR.qlcc-tmp-<pid>-<hex> of a dead process is
         removed by the next run, one of a live process is kept.
   usage QLCC SRC SPEC WORK            usage and input errors exit 2 with
         FILE: /pointer: error: message, and write nothing.
@@ -463,12 +463,16 @@ def stale(qlcc, src, spec, work):
     out = os.path.join(work, "out")
     shutil.rmtree(work, ignore_errors=True)
     os.makedirs(work)
-    dead = "%s.tmp-%d" % (out, dead_pid())
-    live = "%s.tmp-%d" % (out, os.getpid())
+    # Temporaries as qlcc names them (pid, 16 random hex digits) and owns
+    # them (a manifest listing every file in the folder).
+    dead = "%s.qlcc-tmp-%d-%016x" % (out, dead_pid(), 0x1234)
+    live = "%s.qlcc-tmp-%d-%016x" % (out, os.getpid(), 0x1234)
     for d in (dead, live):
         os.makedirs(d)
         with open(os.path.join(d, "report.json"), "w") as f:
             f.write("{}")
+        with open(os.path.join(d, ".qlcc-output"), "w") as f:
+            f.write("qlcc output folder 1\n.qlcc-output\nreport.json\n")
     code, _, err = compile_spec(qlcc, src, spec, out, "-q")
     if code != 0:
         fail("exit %d:\n%s" % (code, err))
@@ -476,7 +480,7 @@ def stale(qlcc, src, spec, work):
         fail("the stale %s of a dead process was not removed" % dead)
     if not os.path.exists(live):
         fail("%s of a live process was removed" % live)
-    leftovers = [n for n in os.listdir(work) if ".tmp-" in n and n != os.path.basename(live)]
+    leftovers = [n for n in os.listdir(work) if ".qlcc-tmp-" in n and n != os.path.basename(live)]
     if leftovers:
         fail("temporary folders left behind: %s" % leftovers)
     ok("a dead run's temporary folder is cleaned, a live one's kept, none left by this run")
@@ -598,7 +602,7 @@ def killed(qlcc, src, old, new, work):
         code, _, err = compile_spec(qlcc, src, old, out, "-q")
         if code != 0 or snapshot(out) != old_snapshot:
             fail("the run after a kill exited %d:\n%s" % (code, err))
-        leftovers = [n for n in os.listdir(work) if ".tmp-" in n or ".old-" in n]
+        leftovers = [n for n in os.listdir(work) if ".qlcc-tmp-" in n or ".qlcc-old-" in n]
         if leftovers:
             fail("leftovers of the killed run not cleaned: %s" % leftovers)
     ok("SIGKILL at 6 moments: %s always complete (%s seen), leftovers cleaned by the next run"

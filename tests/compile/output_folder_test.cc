@@ -109,32 +109,102 @@ TEST_F(OutputFolderTest, BadFileNameLeavesNothingBehind) {
   EXPECT_EQ(Entries(), std::vector<std::string>{"out"});
 }
 
+TEST_F(OutputFolderTest, WritesAManifestThatListsEveryFile) {
+  const fs::path dir = root_ / "out";
+  ASSERT_TRUE(ReplaceFolder(dir, {{"report.json", "{}"}, {"a.c", "int a;"}}).ok);
+  EXPECT_EQ(Read(dir / kManifestName), "qlcc output folder 1\n.qlcc-output\na.c\nreport.json\n");
+}
+
+TEST_F(OutputFolderTest, RefusesAnOwnedFolderThatAlsoHoldsTheUsersFiles) {
+  // A report.json (or even a manifest) among the user's own files does not
+  // make the folder qlcc's: only what the manifest lists may be replaced.
+  const fs::path docs = root_ / "docs";
+  ASSERT_TRUE(ReplaceFolder(docs, {{"report.json", "{}"}}).ok);
+  Write(docs / "thesis.tex", "precious");
+  fs::create_directories(docs / "figures");
+  const std::string why = CheckReplaceable(docs);
+  EXPECT_NE(why.find("figures, thesis.tex"), std::string::npos) << why;
+  EXPECT_FALSE(ReplaceFolder(docs, {{"report.json", "new"}}).ok);
+  EXPECT_FALSE(RemoveOutputFolder(docs));
+  EXPECT_EQ(Read(docs / "thesis.tex"), "precious");
+  EXPECT_EQ(Read(docs / "report.json"), "{}");
+  // A folder with a report.json and no manifest is not qlcc's either.
+  const fs::path legacy = root_ / "legacy";
+  fs::create_directories(legacy);
+  Write(legacy / "report.json", "{}");
+  EXPECT_NE(CheckReplaceable(legacy), "");
+  // Nor is one whose manifest has another format line.
+  const fs::path forged = root_ / "forged";
+  fs::create_directories(forged);
+  Write(forged / kManifestName, "qlcc output folder 99\n.qlcc-output\n");
+  EXPECT_NE(CheckReplaceable(forged), "");
+}
+
+TEST_F(OutputFolderTest, InputsInsideTheOutputFolderAreRefused) {
+  const fs::path dir = root_ / "out";
+  EXPECT_NE(CheckOutsideOutput(dir / "spec.json", dir), "");
+  EXPECT_NE(CheckOutsideOutput(root_ / "out" / "." / "spec.json", root_ / "out/"), "");
+  EXPECT_NE(CheckOutsideOutput(dir, dir), "");
+  EXPECT_EQ(CheckOutsideOutput(root_ / "out2" / "spec.json", dir), "");
+  EXPECT_EQ(CheckOutsideOutput(root_ / "spec.json", dir), "");
+}
+
+TEST_F(OutputFolderTest, OutputFolderNamesAreNormalized) {
+  EXPECT_EQ(ResolveOutputFolder("newdir/").failed, fs::path("newdir.failed"));
+  EXPECT_EQ(ResolveOutputFolder("a/./b").dir, fs::path("a/b"));
+  for (const std::string bad : {".", "./", "..", "a/..", "/", ""}) EXPECT_NE(ResolveOutputFolder(bad).error, "") << bad;
+}
+
 TEST_F(OutputFolderTest, CleansOnlyTheLeftoversOfDeadProcesses) {
   const fs::path dir = root_ / "out";
   ASSERT_TRUE(ReplaceFolder(dir, {{"report.json", "good"}}).ok);
-  const std::string dead = std::to_string(DeadPid());
-  const std::string live = std::to_string(static_cast<long>(getppid()));  // alive: our parent
-  for (const std::string& name : {"out.tmp-" + dead, "out.failed.tmp-" + dead, "out.tmp-" + live,
-                                  "other.tmp-" + dead, "out.tmp-x" + dead}) {
+  const std::string dead = std::to_string(DeadPid()) + "-0123456789abcdef";
+  const std::string live = std::to_string(static_cast<long>(getppid())) + "-0123456789abcdef";  // our parent
+  // qlcc's own leftovers: an owned folder (a manifest and what it lists) or
+  // an empty one, of a dead process.
+  const std::vector<std::string> ours = {"out.qlcc-tmp-" + dead, "out.failed.qlcc-tmp-" + dead};
+  for (const std::string& name : ours) {
     fs::create_directories(root_ / name);
   }
-  // An orphan of the fallback's window, with DIR present: removed.
-  fs::create_directories(root_ / ("out.old-" + dead));
+  Write(root_ / ours[0] / kManifestName, "qlcc output folder 1\n.qlcc-output\nreport.json\n");
+  Write(root_ / ours[0] / "report.json", "partial");
+  // Not qlcc's, or not provably so: every one is kept.
+  const std::vector<std::string> kept = {
+      "out.qlcc-tmp-" + live,              // a live process's
+      "other.qlcc-tmp-" + dead,            // another folder's
+      "out.qlcc-tmp-" + dead + "0",        // not the exact form
+      "out.qlcc-tmp-12-0123456789ABCDEF",  // upper-case digits: not ours
+      "out.tmp-99999999",
+      "out.old-20231216",  // the user's own names
+  };
+  for (const std::string& name : kept) fs::create_directories(root_ / name);
+  // Named like ours, but holding a file the manifest does not list.
+  const std::string foreign = "out.failed.qlcc-old-" + dead;
+  fs::create_directories(root_ / foreign);
+  Write(root_ / foreign / "notes.txt", "mine");
+  // A regular file with a temporary's name.
+  Write(root_ / ("out.qlcc-old-" + dead), "a file");
   const std::vector<std::string> cleaned = CleanStaleFolders(dir);
-  EXPECT_EQ(cleaned.size(), 3u);
-  EXPECT_EQ(Entries(), (std::vector<std::string>{"other.tmp-" + dead, "out", "out.tmp-" + live,
-                                                 "out.tmp-x" + dead}));
+  EXPECT_EQ(cleaned.size(), 2u);
+  std::vector<std::string> expected = kept;
+  expected.push_back("out");
+  expected.push_back(foreign);
+  expected.push_back("out.qlcc-old-" + dead);
+  std::sort(expected.begin(), expected.end());
+  EXPECT_EQ(Entries(), expected);
   EXPECT_EQ(Read(dir / "report.json"), "good");
+  EXPECT_EQ(Read(root_ / foreign / "notes.txt"), "mine");
 }
 
 TEST_F(OutputFolderTest, RestoresTheOldOutputOrphanedInTheFallbackWindow) {
   // A crash between the fallback's two renames: DIR missing, the old output
-  // at DIR.old-<pid>, the new one at DIR.tmp-<pid>.
-  const std::string dead = std::to_string(DeadPid());
-  fs::create_directories(root_ / ("out.old-" + dead));
-  Write(root_ / ("out.old-" + dead) / "report.json", "old");
-  fs::create_directories(root_ / ("out.tmp-" + dead));
-  Write(root_ / ("out.tmp-" + dead) / "report.json", "new, never confirmed");
+  // under the old name, the new one under the temporary name.
+  const std::string dead = std::to_string(DeadPid()) + "-00000000deadbeef";
+  const fs::path built = root_ / "built";
+  ASSERT_TRUE(ReplaceFolder(built, {{"report.json", "old"}}).ok);
+  fs::rename(built, root_ / ("out.qlcc-old-" + dead));
+  ASSERT_TRUE(ReplaceFolder(built, {{"report.json", "new, never confirmed"}}).ok);
+  fs::rename(built, root_ / ("out.qlcc-tmp-" + dead));
   CleanStaleFolders(root_ / "out");
   EXPECT_EQ(Entries(), std::vector<std::string>{"out"});
   EXPECT_EQ(Read(root_ / "out" / "report.json"), "old");
