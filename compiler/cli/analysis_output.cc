@@ -8,6 +8,7 @@
 #include <fmt/format.h>
 
 #include "compiler/cli/human_number.h"
+#include "compiler/spec/diagnostic.h"
 #include "compiler/lti/transfer_function.h"
 #include "compiler/qlc/stochastic_linearization.h"
 #include "compiler/report/report_document.h"
@@ -322,7 +323,7 @@ void PrintDesignedLoop(const AnalyzedLoop& loop, std::ostream& out) {
 void PrintAnalysisText(const std::string& path, const AnalyzedLoop& loop, bool verbose, std::ostream& out) {
   const Problem& problem = *loop.problem;
   const Spec& spec = problem.spec;
-  out << fmt::format("{}: analysis of \"{}\" (architecture {})\n", path, spec.name,
+  out << fmt::format("{}: analysis of \"{}\" (architecture {})\n", TerminalText(path), spec.name,
                      ArchitectureKeyword(spec.controller.architecture));
   out << "plant:            G_P(s) = " << lti::ToString(problem.plant_tf) << "\n";
   if (spec.controller.tf && loop.analysis) {

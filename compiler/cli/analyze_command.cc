@@ -106,7 +106,7 @@ std::optional<AnalyzeFlags> ParseFlags(const std::vector<std::string>& args, Com
     auto take_value = [&]() -> std::optional<std::string> {
       if (value) return value;
       if (i + 1 < args.size()) return args[++i];
-      UsageError(io, fmt::format("option '{}' needs a value", a));
+      UsageError(io, fmt::format("option '{}' needs a value", TerminalText(a)));
       return std::nullopt;
     };
     if (a == "--json") {
@@ -123,7 +123,8 @@ std::optional<AnalyzeFlags> ParseFlags(const std::vector<std::string>& args, Com
       char* end = nullptr;
       const double t = std::strtod(v->c_str(), &end);
       if (v->empty() || *end != '\0' || !(t > 0.0) || !std::isfinite(t)) {
-        UsageError(io, fmt::format("--monte-carlo-horizon wants a positive number of time constants, got '{}'", *v));
+        UsageError(io, fmt::format("--monte-carlo-horizon wants a positive number of time constants, got '{}'",
+                                   TerminalText(*v)));
         return std::nullopt;
       }
       f.monte_carlo_options.horizon_time_constants = t;
@@ -134,17 +135,17 @@ std::optional<AnalyzeFlags> ParseFlags(const std::vector<std::string>& args, Com
       errno = 0;
       const unsigned long long s = std::strtoull(v->c_str(), &end, 10);
       if (v->empty() || (*v)[0] == '-' || *end != '\0' || errno != 0) {
-        UsageError(io, fmt::format("--seed wants a non-negative integer, got '{}'", *v));
+        UsageError(io, fmt::format("--seed wants a non-negative integer, got '{}'", TerminalText(*v)));
         return std::nullopt;
       }
       f.monte_carlo_options.seed = static_cast<std::uint64_t>(s);
     } else if (!a.empty() && a[0] == '-' && a != "-") {
-      UsageError(io, fmt::format("unknown option '{}'", args[i]));
+      UsageError(io, fmt::format("unknown option '{}'", TerminalText(args[i])));
       return std::nullopt;
     } else if (f.path.empty()) {
       f.path = a;
     } else {
-      UsageError(io, fmt::format("more than one spec given ('{}' and '{}')", f.path, a));
+      UsageError(io, fmt::format("more than one spec given ('{}' and '{}')", TerminalText(f.path), TerminalText(a)));
       return std::nullopt;
     }
   }
@@ -343,8 +344,8 @@ int RunAnalyze(const std::vector<std::string>& args, CommandIo& io) {
   try {
     loaded = LoadProblem(f.path);
   } catch (const NumericalError& e) {
-    io.err << fmt::format("{}: error: {}\n", f.path, e.what());
-    if (!e.hint().empty()) io.err << fmt::format("{}: note: {}\n", f.path, e.hint());
+    io.err << fmt::format("{}: error: {}\n", TerminalText(f.path), e.what());
+    if (!e.hint().empty()) io.err << fmt::format("{}: note: {}\n", TerminalText(f.path), e.hint());
     return kExitInfeasible;
   }
   if (!loaded.problem) {

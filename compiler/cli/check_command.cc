@@ -175,8 +175,8 @@ OutputJson CheckJson(const Problem& problem, const PlantFacts& f, const Verdict&
 void PrintText(const std::string& path, const Problem& problem, const PlantFacts& f,
                const Verdict& v, std::ostream& out) {
   const Spec& spec = problem.spec;
-  out << fmt::format("{}: valid spec \"{}\" (plant {}, order {}; architecture {})\n", path,
-                     spec.name, PlantForm(spec.plant.kind), problem.plant_tf.den.size() - 1,
+  out << fmt::format("{}: valid spec \"{}\" (plant {}, order {}; architecture {})\n", TerminalText(path), spec.name,
+                     PlantForm(spec.plant.kind), problem.plant_tf.den.size() - 1,
                      ArchitectureKeyword(spec.controller.architecture));
   out << "plant:            G_P(s) = " << lti::ToString(problem.plant_tf) << "\n";
   std::string poles;
@@ -251,13 +251,14 @@ int RunCheck(const std::vector<std::string>& args, CommandIo& io) {
     if (a == "--json") {
       json = true;
     } else if (!a.empty() && a[0] == '-' && a != "-") {
-      io.err << fmt::format("qlcc check: error: unknown option '{}'\n", a)
+      io.err << fmt::format("qlcc check: error: unknown option '{}'\n", TerminalText(a))
              << "qlcc check: note: usage: qlcc check SPEC [--json] (see qlcc check --help)\n";
       return kExitInvalid;
     } else if (path.empty()) {
       path = a;
     } else {
-      io.err << fmt::format("qlcc check: error: more than one spec given ('{}' and '{}')\n", path, a)
+      io.err << fmt::format("qlcc check: error: more than one spec given ('{}' and '{}')\n", TerminalText(path),
+                            TerminalText(a))
              << "qlcc check: note: check one spec at a time: qlcc check SPEC [--json]\n";
       return kExitInvalid;
     }
@@ -289,8 +290,8 @@ int RunCheck(const std::vector<std::string>& args, CommandIo& io) {
     }
     return infeasible ? kExitInfeasible : kExitOk;
   } catch (const NumericalError& e) {
-    io.err << fmt::format("{}: error: {}\n", path, e.what());
-    if (!e.hint().empty()) io.err << fmt::format("{}: note: {}\n", path, e.hint());
+    io.err << fmt::format("{}: error: {}\n", TerminalText(path), e.what());
+    if (!e.hint().empty()) io.err << fmt::format("{}: note: {}\n", TerminalText(path), e.hint());
     return kExitInfeasible;
   }
 }

@@ -89,7 +89,7 @@ std::string ParseArgs(const std::vector<std::string>& args, CompileArgs* a) {
   for (std::size_t i = 0; i < args.size(); ++i) {
     const std::string& s = args[i];
     if (s == "-o" || s == "--output") {
-      if (i + 1 >= args.size()) return fmt::format("option '{}' needs a folder, e.g. -o out/maglev", s);
+      if (i + 1 >= args.size()) return fmt::format("option '{}' needs a folder, e.g. -o out/maglev", TerminalText(s));
       if (!a->output.empty()) return "more than one output folder given";
       a->output = args[++i];
     } else if (s.rfind("--output=", 0) == 0) {
@@ -105,11 +105,12 @@ std::string ParseArgs(const std::vector<std::string>& args, CompileArgs* a) {
     } else if (s == "-v" || s == "--verbose") {
       a->verbose = true;
     } else if (!s.empty() && s[0] == '-' && s != "-") {
-      return fmt::format("unknown option '{}'", s);
+      return fmt::format("unknown option '{}'", TerminalText(s));
     } else if (a->spec_path.empty()) {
       a->spec_path = s;
     } else {
-      return fmt::format("more than one spec given ('{}' and '{}'); compile one spec at a time", a->spec_path, s);
+      return fmt::format("more than one spec given ('{}' and '{}'); compile one spec at a time",
+                         TerminalText(a->spec_path), TerminalText(s));
     }
   }
   if (a->spec_path.empty()) return "no spec given";
@@ -129,7 +130,7 @@ int RunCompile(const std::vector<std::string>& args, CommandIo& io) {
   const std::string& path = a.spec_path;
   const OutputFolderPaths folders = ResolveOutputFolder(a.output);
   if (!folders.error.empty()) {
-    io.err << "qlcc compile: error: " << folders.error << "\n"
+    io.err << "qlcc compile: error: " << TerminalText(folders.error) << "\n"
            << "qlcc compile: note: give a folder of its own, e.g. -o out/maglev\n";
     return kExitInvalid;
   }
@@ -147,14 +148,16 @@ int RunCompile(const std::vector<std::string>& args, CommandIo& io) {
     std::string why = CheckOutsideOutput(path, target);
     if (!why.empty()) {
       clock.Flush(io.err);
-      io.err << fmt::format("qlcc compile: error: will not read the spec {}: {}\n", path, why)
+      io.err << fmt::format("qlcc compile: error: will not read the spec {}: {}\n", TerminalText(path),
+                            TerminalText(why))
              << "qlcc compile: note: keep the spec outside the output folder, or choose another one with -o\n";
       return kExitInvalid;
     }
     why = CheckReplaceable(target);
     if (!why.empty()) {
       clock.Flush(io.err);
-      io.err << fmt::format("qlcc compile: error: will not write {}: {}\n", target.string(), why)
+      io.err << fmt::format("qlcc compile: error: will not write {}: {}\n", TerminalText(target.string()),
+                            TerminalText(why))
              << "qlcc compile: note: choose another output folder with -o, or remove that one\n";
       return kExitInvalid;
     }
@@ -163,7 +166,7 @@ int RunCompile(const std::vector<std::string>& args, CommandIo& io) {
   const ScratchFolder scratch;
   if (!scratch.error().empty()) {
     clock.Flush(io.err);
-    io.err << fmt::format("qlcc compile: error: cannot make a temporary folder: {}\n", scratch.error())
+    io.err << fmt::format("qlcc compile: error: cannot make a temporary folder: {}\n", TerminalText(scratch.error()))
            << "qlcc compile: note: set TMPDIR to a writable folder, or unset it to use /tmp\n";
     return kExitInvalid;
   }
@@ -197,11 +200,11 @@ int RunCompile(const std::vector<std::string>& args, CommandIo& io) {
 
   PrintDiagnostics(path, diagnostics, io.err);
   if (!written.ok) {
-    io.err << "qlcc compile: error: " << written.error << "\n";
-    if (!written.hint.empty()) io.err << "qlcc compile: note: " << written.hint << "\n";
+    io.err << "qlcc compile: error: " << TerminalText(written.error) << "\n";
+    if (!written.hint.empty()) io.err << "qlcc compile: note: " << TerminalText(written.hint) << "\n";
     return written.path_unusable ? kExitInvalid : kExitInternal;
   }
-  const std::string shown = target.string();
+  const std::string shown = TerminalText(target.string());
   const report::CompileResults& r = run.results;
   if (!run.verified) {
     if (r.code_emitted) {
@@ -211,13 +214,15 @@ int RunCompile(const std::vector<std::string>& args, CommandIo& io) {
     } else {
       io.err << fmt::format("qlcc compile: {} failed; no C written. The report is in {}/report.md",
                             r.failure ? report::PipelineStageName(r.failure->stage) : "design", shown);
-      if (fs::exists(dir / kManifestName)) io.err << fmt::format("; the earlier output {}/ is unchanged", dir.string());
+      if (fs::exists(dir / kManifestName))
+        io.err << fmt::format("; the earlier output {}/ is unchanged", TerminalText(dir.string()));
       io.err << "\n";
     }
-    if (!a.quiet) PrintMissedSpecs(path, run, a.verbose, io.out);
+    if (!a.quiet) PrintMissedSpecs(TerminalText(path), run, a.verbose, io.out);
     return kExitInfeasible;
   }
-  if (!a.quiet) PrintSuccess(path, run, shown, a.verbose, removed_failed, failed_dir.string(), io.out);
+  if (!a.quiet)
+    PrintSuccess(TerminalText(path), run, shown, a.verbose, removed_failed, TerminalText(failed_dir.string()), io.out);
   return kExitOk;
 }
 

@@ -12,6 +12,7 @@
 
 #include "compiler/cli/command.h"
 #include "compiler/cli/signal_cleanup.h"
+#include "compiler/spec/diagnostic.h"
 #include "compiler/lti/numerical_error.h"
 #include "compiler/lti/numerical_libraries.h"
 #include "compiler/report/svg_plot.h"
@@ -78,8 +79,8 @@ int Dispatch(const std::vector<std::string>& args, CommandIo& io) {
   const Command* command = FindCommand(first);
   if (command == nullptr) {
     const std::string close = ClosestMatch(first, CommandNames());
-    io.err << fmt::format("qlcc: error: unknown {} '{}'\n",
-                          !first.empty() && first[0] == '-' ? "option" : "command", first);
+    io.err << fmt::format("qlcc: error: unknown {} '{}'\n", !first.empty() && first[0] == '-' ? "option" : "command",
+                          TerminalText(first));
     io.err << (close.empty() ? fmt::format("qlcc: note: commands: {}; see qlcc --help\n",
                                            QuotedList(CommandNames()))
                              : fmt::format("qlcc: note: did you mean '{}'?\n", close));

@@ -19,6 +19,17 @@ constexpr std::string_view kCKeywords[] = {
     "static_assert", "thread_local", "true", "typeof", "typeof_unqual", "_BitInt", "_Decimal32",
     "_Decimal64", "_Decimal128"};
 
+// Target names CMake's generators reserve (policy CMP0037: all, clean, help,
+// install, ...; test and package with CTest and CPack; the Visual Studio and
+// Xcode generators' ALL_BUILD, ZERO_CHECK, RUN_TESTS; the Makefile
+// generators' utility targets), compared without case (case-insensitive file
+// systems and the IDE generators' upper-case names).
+constexpr std::string_view kCMakeReservedTargets[] = {
+    "all",          "all_build",  "clean",          "help",       "install",
+    "preinstall",   "edit_cache", "rebuild_cache",  "zero_check", "run_tests",
+    "test",         "package",    "package_source", "depend",     "list_install_components",
+    "experimental", "nightly",    "continuous"};
+
 bool IsLower(char c) { return c >= 'a' && c <= 'z'; }
 bool IsUpper(char c) { return c >= 'A' && c <= 'Z'; }
 bool IsDigit(char c) { return c >= '0' && c <= '9'; }
@@ -80,12 +91,32 @@ std::string CheckCPrefix(const std::string& prefix) {
   for (std::string_view k : kCKeywords) {
     if (prefix == k) return "it is a C keyword";
   }
-  // The emitted names are prefix_..., and PREFIX_... for macros.
-  const std::string symbol = prefix + "_";
-  std::string reserved = ReservedPrefixOf(symbol);
-  if (reserved.empty()) reserved = ReservedPrefixOf(Upper(symbol));
+  // The emitted names are prefix_ and a lower-case letter (prefix_step),
+  // and PREFIX_ and an upper-case letter for macros (PREFIX_U_MIN).
+  std::string reserved = ReservedPrefixOf(prefix + "_a");
+  if (reserved.empty()) reserved = ReservedPrefixOf(Upper(prefix) + "_A");
   if (!reserved.empty()) {
     return fmt::format("names starting with {} are reserved by the C standard library", reserved);
+  }
+  // <stdint.h> reserves macros that start with INT or UINT and end in _MIN,
+  // _MAX or _C, as PREFIX_U_MIN and PREFIX_U_MAX do.
+  const std::string upper = Upper(prefix);
+  if (StartsWith(upper, "INT") || StartsWith(upper, "UINT")) {
+    return fmt::format(
+        "the emitted macros {}_U_MIN and {}_U_MAX would start with {} and end in _MIN or _MAX, "
+        "names <stdint.h> reserves",
+        upper, upper, StartsWith(upper, "INT") ? "INT" : "UINT");
+  }
+  // The emitted CMakeLists.txt builds the library target <prefix>.
+  std::string lower = prefix;
+  for (char& c : lower) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  for (std::string_view t : kCMakeReservedTargets) {
+    if (lower == t) {
+      return fmt::format(
+          "it is a target name CMake reserves, and the emitted CMakeLists.txt builds the library "
+          "target {}",
+          prefix);
+    }
   }
   return "";
 }

@@ -66,12 +66,14 @@ std::string OneLine(const std::string& s) {
 }
 
 std::string Location(const std::string& file, const Diagnostic& d) {
-  if (!d.pointer.empty()) return fmt::format("{}: {}: ", file, OneLine(d.pointer));
-  if (d.line > 0) return fmt::format("{}:{}:{}: ", file, d.line, d.column);
-  return file + ": ";
+  if (!d.pointer.empty()) return fmt::format("{}: {}: ", OneLine(file), OneLine(d.pointer));
+  if (d.line > 0) return fmt::format("{}:{}:{}: ", OneLine(file), d.line, d.column);
+  return OneLine(file) + ": ";
 }
 
 }  // namespace
+
+std::string TerminalText(const std::string& s) { return OneLine(s); }
 
 std::string Render(const std::string& file, const Diagnostic& d) {
   const std::string where = Location(file, d);
@@ -85,7 +87,7 @@ std::string Render(const std::string& file, const Diagnostics& ds) {
   std::size_t shown = 0;
   for (const Diagnostic& d : ds.items()) {
     if (shown == kMaxRenderedDiagnostics) {
-      out += fmt::format("{}: note: {} more diagnostics not shown; fix the ones above first\n", file,
+      out += fmt::format("{}: note: {} more diagnostics not shown; fix the ones above first\n", OneLine(file),
                          ds.items().size() - shown);
       break;
     }

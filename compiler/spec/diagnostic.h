@@ -49,4 +49,10 @@ std::string Render(const std::string& file, const Diagnostics& ds);
 // "error", "warning", "note".
 const char* SeverityName(Severity s);
 
+// `s` as one bounded line for a terminal: control characters escaped (\n,
+// \t, \r, \xNN), so that a name or path with a newline cannot forge a line
+// of its own, and at most about 400 bytes (head and tail kept). Every string
+// from the spec or the command line that is echoed goes through it.
+std::string TerminalText(const std::string& s);
+
 }  // namespace qlcc

@@ -24,6 +24,8 @@ earlier output must survive:
                  the first text); read from a pipe (the same C as from the
                  file); /dev/zero, a FIFO with no writer, bytes after a NUL:
                  exit 2 at once
+  terminal       spec and output paths with a newline and escape bytes, and
+                 100 kB paths and options: every echo escaped and bounded
   environment    TMPDIR naming no folder: exit 2 naming it; PLplot's drivers
                  missing with stdin an open pipe: exit 3 at once, nothing on
                  stdout (no device prompt), nothing written
@@ -350,6 +352,32 @@ def environment(qlcc, work):
     print("environment: a missing TMPDIR and missing PLplot drivers are named, nothing written")
 
 
+def terminal(qlcc, work):
+    """Paths echoed in diagnostics are one escaped, bounded line each."""
+    d = fresh(work, "terminal")
+    forged = "evil\nqlcc: error: forged\x1b[2J\x07.json"
+    write_json(os.path.join(d, forged), GOOD)
+    runs = [("a spec path with a newline and escapes", ["check", forged]),
+            ("an output path with a newline", ["compile", forged, "-o", "out\nqlcc: error: forged", "-q"]),
+            ("a 100 kB path", ["check", "x" * 100000]),
+            ("a 100 kB output path", ["compile", forged, "-o", "/" + "y" * 100000, "-q"]),
+            ("a 100 kB unknown option", ["check", "--" + "z" * 100000])]
+    for case, args in runs:
+        r = run(qlcc, args, d)
+        err = r.stderr.decode("utf-8", "replace")
+        if r.returncode not in (0, 1, 2):
+            fail(case, "exit %d: %s" % (r.returncode, err[:300]))
+        if "qlcc: error: forged" in err.splitlines()[0:1] or any(l.startswith("qlcc: error: forged") for l in err.splitlines()):
+            fail(case, "a forged diagnostic line: %r" % err[:300])
+        if any(ord(c) < 0x20 and c != "\n" for c in err):
+            fail(case, "raw control characters on stderr: %r" % err[:300])
+        if len(r.stderr) > 4096:
+            fail(case, "%d bytes of stderr" % len(r.stderr))
+    if os.path.exists(os.path.join(d, "out\nqlcc: error: forged")):
+        shutil.rmtree(os.path.join(d, "out\nqlcc: error: forged"))
+    print("terminal: paths and arguments echoed escaped and bounded")
+
+
 def main():
     global time_scale
     ap = argparse.ArgumentParser()
@@ -361,7 +389,7 @@ def main():
     qlcc = os.path.abspath(a.qlcc)
     work = os.path.abspath(a.work)
     os.makedirs(work, exist_ok=True)
-    for case in (ownership, full_disk, signals, spec_input, environment):
+    for case in (ownership, full_disk, signals, spec_input, environment, terminal):
         case(qlcc, work)
     if failures:
         print("%d failure(s)" % len(failures))
