@@ -1,6 +1,8 @@
 #include "compiler/codegen/generate_code.h"
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include <fmt/format.h>
 
@@ -83,6 +85,33 @@ void CheckController(const DiscreteController& c, Diagnostics& diags) {
                                                   "the actuator limits are empty");
 }
 
+// float32 C holds every coefficient and limit as a float: one beyond
+// FLT_MAX (3.4e38) would be infinite in the emitted code.
+void CheckFitsFloat32(const DiscreteController& c, Diagnostics& diags) {
+  constexpr double kMax = std::numeric_limits<float>::max();
+  double largest = std::max(std::abs(c.Dr), std::abs(c.Dy));
+  auto take = [&](const auto& m) {
+    if (m.size() > 0) largest = std::max(largest, m.cwiseAbs().maxCoeff());
+  };
+  take(c.Ac);
+  take(c.Br);
+  take(c.By);
+  take(c.Bv);
+  take(c.Cc);
+  take(c.init_per_y);
+  if (largest > kMax) {
+    diags.Error("/implementation/numeric", "codegen-float32-range",
+                fmt::format("a controller coefficient is {:.6g}, beyond the float32 range (+-{:.6g})", largest, kMax),
+                "use numeric \"float64\", or rescale the plant's units");
+  }
+  if (std::max(std::abs(c.limits.min), std::abs(c.limits.max)) > kMax) {
+    diags.Error("/actuator/saturation", "codegen-float32-range",
+                fmt::format("the actuator limits [{:.6g}, {:.6g}] are beyond the float32 range (+-{:.6g})",
+                            c.limits.min, c.limits.max, kMax),
+                "use numeric \"float64\", or give limits in the float range");
+  }
+}
+
 }  // namespace
 
 std::string CheckPrefix(const std::string& name) {
@@ -112,6 +141,7 @@ CodegenResult RealizeCode(const CodegenInput& input, const CodegenOptions& optio
                 "use a short C identifier of letters, digits and '_', starting with a letter");
   }
   CheckController(c, diags);
+  if (impl.numeric == Numeric::kFloat32) CheckFitsFloat32(c, diags);
   if (diags.HasErrors()) return result;
 
   const Numeric numeric = impl.numeric;

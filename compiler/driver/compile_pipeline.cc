@@ -11,11 +11,14 @@
 #include "compiler/codegen/manifest.h"
 #include "compiler/codegen/shipped_controller.h"
 #include "compiler/codegen/word_length_diagnosis.h"
+#include "compiler/design/architecture_search.h"
 #include "compiler/design/baselines.h"
 #include "compiler/design/design_controller.h"
 #include "compiler/design/tf_loci.h"
 #include "compiler/driver/simulator_loop_runner.h"
+#include "compiler/lti/controllability.h"
 #include "compiler/lti/discretize.h"
+#include "compiler/lti/eigenvalues.h"
 #include "compiler/lti/numerical_error.h"
 #include "compiler/lti/state_space.h"
 #include "compiler/qlc/monte_carlo.h"
@@ -125,8 +128,60 @@ PipelineFailure Failure(PipelineStage stage, std::string pointer, std::string co
   return {stage, d};
 }
 
+// The sample time is too short to compile: the design search's runs need
+// more samples than a run may have (a bound on time and memory), or the sampled
+// plant loses controllability that the continuous one has (its poles
+// exp(p T) crowd at 1 in double arithmetic, or T hits a pathological
+// sampling period of a lightly damped pole).
+std::optional<PipelineFailure> CheckSampleTime(const Problem& problem) {
+  const Spec& spec = problem.spec;
+  const double T = spec.implementation->sample_time_s;
+  // The longest runs per candidate are the design search's (ten settling
+  // times); the final verification's (three) are shorter.
+  const long max_samples = verify::VerifyOptions{}.max_samples;
+  const double run_s = design::SearchVerifyOptions(problem).duration_s;
+  const double samples = run_s / T;
+  const bool timed = spec.specs.settling_time_s || spec.specs.rise_time_s;  // else the design says what is missing
+  if (timed && samples > static_cast<double>(max_samples)) {
+    return Failure(PipelineStage::kSpec, "/implementation/sample_time_s", "sample-time-too-short",
+                   fmt::format("the sample time {:g} s is too short for the specs' time scale: each run of the "
+                               "design search ({:g} s) would take {:.3g} samples, more than the {} that qlcc "
+                               "simulates per run",
+                               T, run_s, samples, max_samples),
+                   fmt::format("use a sample time of at least {:.3g} s, or a shorter settling time",
+                               run_s / static_cast<double>(max_samples)));
+  }
+  const lti::StateSpace& plant = problem.plant_ss;
+  if (plant.order() == 0) return std::nullopt;
+  if (lti::UncontrollableEigenvalues(plant.A, plant.B).size() > 0) return std::nullopt;  // the plant's own
+  Eigen::VectorXcd lost;
+  try {
+    const lti::DiscreteStateSpace zoh = lti::DiscretizeZoh(plant, T);
+    lost = lti::UncontrollableEigenvalues(zoh.A, zoh.B);
+  } catch (const NumericalError&) {
+    return std::nullopt;  // the design reports the discretization's failure, where it belongs
+  }
+  if (lost.size() == 0) return std::nullopt;
+  const Eigen::VectorXcd poles = lti::Eigenvalues(plant.A);
+  double fastest = 0.0;
+  for (Eigen::Index i = 0; i < poles.size(); ++i) fastest = std::max(fastest, std::abs(poles(i)));
+  const bool crowded = fastest * T < 1e-6;
+  return Failure(
+      PipelineStage::kSpec, "/implementation/sample_time_s", "sample-time-uncontrollable",
+      fmt::format("the plant sampled every {:g} s is not controllable (its sampled pole at {:.9g}), though the "
+                  "continuous plant is: {}",
+                  T, lost(0).real(),
+                  crowded ? fmt::format("the sample time is so short that every sampled pole exp(p T) is within "
+                                        "{:.3g} of 1, where double arithmetic cannot tell them apart",
+                                        fastest * T)
+                          : std::string("the sample time is a pathological sampling period of a lightly damped "
+                                        "pole (T times its frequency is a multiple of pi)")),
+      crowded ? "use a longer sample time" : "change the sample time slightly");
+}
+
 // What compile needs beyond a valid spec.
-std::optional<PipelineFailure> CheckCompilable(const Spec& spec) {
+std::optional<PipelineFailure> CheckCompilable(const Problem& problem) {
+  const Spec& spec = problem.spec;
   if (!spec.implementation) {
     return Failure(PipelineStage::kSpec, "", "compile-needs-implementation",
                    "qlcc compile needs an \"implementation\" block (sample time, numeric type, C prefix)",
@@ -138,7 +193,19 @@ std::optional<PipelineFailure> CheckCompilable(const Spec& spec) {
                    fmt::format("prefix '{}' cannot be used: {}", spec.implementation->prefix, why),
                    "use a short C identifier of letters, digits and '_', starting with a letter");
   }
-  return std::nullopt;
+  if (spec.implementation->numeric == Numeric::kFloat32) {
+    constexpr double kFloatMax = std::numeric_limits<float>::max();
+    for (const auto& [pointer, value] : {std::pair{"/actuator/saturation/min", spec.saturation.min},
+                                         std::pair{"/actuator/saturation/max", spec.saturation.max}}) {
+      if (std::abs(value) > kFloatMax) {
+        return Failure(
+            PipelineStage::kSpec, pointer, "float32-range",
+            fmt::format("the limit {:g} is beyond the float32 range (+-{:.6g}) of the emitted C", value, kFloatMax),
+            "give the limit in the float range, or use numeric \"float64\"");
+      }
+    }
+  }
+  return CheckSampleTime(problem);
 }
 
 PipelineFailure ExistenceFailure(const design::StepExistence& ex) {
@@ -398,7 +465,7 @@ CompileRun RunCompilePipeline(const Problem& problem, const CompileOptions& opti
   results.spec_file = options.spec_file;
   results.problem = &problem;
   const Spec& spec = problem.spec;
-  if (std::optional<PipelineFailure> f = CheckCompilable(spec)) {
+  if (std::optional<PipelineFailure> f = CheckCompilable(problem)) {
     run.diagnostics.Add(f->diagnostic);
     results.failure = std::move(f);
     return run;

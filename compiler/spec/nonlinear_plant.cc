@@ -4,6 +4,7 @@
 #include <cctype>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <set>
 #include <sstream>
 
@@ -81,6 +82,35 @@ GiNaC::ex FirstNonFinite(const GiNaC::ex& e, const std::vector<GiNaC::ex>& varia
     if (!std::isfinite(v)) return FirstNonFinite(operand, variables, values);
   }
   return e;
+}
+
+// Why `sub` (as FirstNonFinite returns it: its operands finite) is not
+// finite at `values`, in words: a power with a negative exponent of zero is
+// a division by zero, a fractional power of a negative number (sqrt) has no
+// real value, a logarithm needs a positive argument.
+std::string NonFiniteReason(const GiNaC::ex& sub, const std::vector<GiNaC::ex>& variables, const double* values) {
+  auto value = [&](const GiNaC::ex& x) -> std::optional<double> {
+    try {
+      return CompileExpression(x, variables).Evaluate(values);
+    } catch (const NumericalError&) {
+      return std::nullopt;
+    }
+  };
+  if (GiNaC::is_a<GiNaC::power>(sub)) {
+    const std::optional<double> base = value(sub.op(0)), exponent = value(sub.op(1));
+    if (base && exponent) {
+      if (*base == 0.0 && *exponent < 0.0) return "a division by zero";
+      if (*base < 0.0 && std::floor(*exponent) != *exponent) {
+        return *exponent == 0.5 ? "the square root of a negative number" : "a fractional power of a negative number";
+      }
+    }
+  }
+  if (GiNaC::is_the_function<GiNaC::log_SERIAL>(sub)) {
+    const std::optional<double> arg = value(sub.op(0));
+    if (arg && *arg <= 0.0) return "the logarithm of a number that is not positive";
+  }
+  return "a value that is not finite (a division by zero, the root or logarithm of a negative number, or an "
+         "overflow)";
 }
 
 std::string DescribePoint(const NonlinearPlant& plant, const double* values) {
@@ -422,13 +452,14 @@ std::optional<OperatingPoint> SolveOperatingPoint(const NonlinearPlant& plant,
     std::string given_values;
     for (int k = 0; k <= n; ++k)
       if (is_given[k]) given_values += fmt::format("{}{} = {:.6g}", given_values.empty() ? "" : ", ", names[k], point[k]);
+    const GiNaC::ex culprit = FirstNonFinite(plant.derivatives[std::min(i, n - 1)], variables, non_finite_point.data());
     AddError(diagnostics, EquationPointer(plant, std::min(i, n - 1), options), "not-finite",
              fmt::format("the equation of \"{}\" is not finite at the operating point {} whatever {}: {} is not "
                          "finite",
                          plant.state_names[std::min(i, n - 1)], given_values, JoinNames(unknown_names),
-                         FormatExpression(FirstNonFinite(plant.derivatives[std::min(i, n - 1)], variables,
-                                                         non_finite_point.data()))),
-             "a division by zero: choose another operating point or reformulate the equation");
+                         FormatExpression(culprit)),
+             fmt::format("{}: choose another operating point or reformulate the equation",
+                         NonFiniteReason(culprit, variables, non_finite_point.data())));
     return std::nullopt;
   }
   // Every start that could be evaluated ran into a singular Jacobian: the

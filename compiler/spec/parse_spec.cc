@@ -540,6 +540,23 @@ ParseResult ParseSpec(const std::string& json_text) {
     if (section("implementation", false, ParseImplementation, impl)) spec.implementation = impl;
   }
   if (j.contains("baselines")) section("baselines", false, ParseBaselines, spec.baselines);
+  // A declared r_range is the range the fixed-point C can represent: a step
+  // outside it would be saturated in the emitted code (and a "meets" verdict
+  // would be about a reference the C never sees).
+  if (spec.implementation && spec.implementation->r_range && spec.reference.kind == Reference::Kind::kStep) {
+    const auto [lo, hi] = *spec.implementation->r_range;
+    const double step_lo = spec.reference.step_min.value_or(-spec.reference.step_max);
+    const double step_hi = spec.reference.step_max;
+    if (step_lo < lo || step_hi > hi) {
+      const bool low = step_lo < lo;
+      r.Error("/implementation/r_range", "range-narrower-than-steps",
+              fmt::format("r_range [{:g}, {:g}] does not hold the declared step {:g} (/reference/step/{}): the C "
+                          "would saturate the reference",
+                          lo, hi, low ? step_lo : step_hi, low ? "min" : "max"),
+              fmt::format("widen r_range to at least [{:g}, {:g}], or remove it (the default holds every step)",
+                          std::min(lo, step_lo), std::max(hi, step_hi)));
+    }
+  }
   if (ok && !result.diagnostics.HasErrors()) result.spec = std::move(spec);
   return result;
 }

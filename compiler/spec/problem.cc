@@ -6,6 +6,7 @@
 
 #include <fmt/format.h>
 
+#include "compiler/lti/balance_realization.h"
 #include "compiler/lti/controllability.h"
 #include "compiler/lti/dense_decompositions.h"
 #include "compiler/lti/polynomial.h"
@@ -144,7 +145,10 @@ LowerResult Lower(const Spec& spec) {
       problem.plant_ss = lti::ToStateSpace(problem.plant_tf);
       break;
     case PlantSpec::Kind::kSs:
-      problem.plant_ss = *plant.ss;
+      // Balanced (diagonal powers of two: exact, the same transfer function):
+      // a badly scaled but exact realization, A = [[-1, 1e8], [0, -2]] with
+      // B = [0; 1e-8], would otherwise fail the controllability test.
+      problem.plant_ss = lti::BalanceRealization(*plant.ss);
       problem.plant_tf = lti::ToTransferFunction(problem.plant_ss);
       break;
     case PlantSpec::Kind::kNonlinear: {
