@@ -47,6 +47,8 @@ DIR receives, on success:
   qlc-theory.md             the theory page report.md's formula links point to
   *.svg                     step response, control effort, histogram of u;
                             for a tf design the S-root and tracking-error loci
+  .qlcc-output              the manifest: the name of every file qlcc wrote
+                            here (only a folder it describes is replaced)
 
 DIR is replaced as a whole, atomically, and only on success. When the design
 fails (no controller exists, a spec is missed in simulation, the quantized
@@ -142,7 +144,7 @@ int RunCompile(const std::vector<std::string>& args, CommandIo& io) {
 
   // Leftovers of a killed run go first (only those whose process is gone).
   for (const std::string& stale : CleanStaleFolders(dir)) {
-    if (a.verbose) io.err << "qlcc compile: removed the stale " << stale << " of a killed run\n";
+    if (a.verbose) io.err << "qlcc compile: removed the stale " << TerminalText(stale) << " of a killed run\n";
   }
   for (const fs::path& target : {dir, failed_dir}) {
     std::string why = CheckOutsideOutput(path, target);

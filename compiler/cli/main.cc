@@ -119,7 +119,7 @@ int main(int argc, char** argv) {
   try {
     code = Dispatch(args, io);
   } catch (const qlcc::NumericalError& e) {
-    std::cerr << "qlcc: error: " << e.what() << "\n";
+    std::cerr << "qlcc: error: " << qlcc::TerminalText(e.what()) << "\n";
     if (!e.hint().empty()) std::cerr << "qlcc: note: " << e.hint() << "\n";
     code = kExitInfeasible;
   } catch (const qlcc::report::PlotDeviceError& e) {

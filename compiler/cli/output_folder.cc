@@ -103,8 +103,16 @@ bool ExchangeNames(const fs::path& a, const fs::path& b, bool* unsupported) {
 #endif
 }
 
+// Removes a folder qlcc wrote: its files first and the manifest last, so
+// that a removal cut short leaves a folder that is still owned (and that the
+// next run may still clean).
 void RemoveQuietly(const fs::path& p) {
   std::error_code ec;
+  std::vector<fs::path> entries;
+  for (fs::directory_iterator it(p, ec), end; !ec && it != end; it.increment(ec)) {
+    if (it->path().filename() != kManifestName) entries.push_back(it->path());
+  }
+  for (const fs::path& e : entries) fs::remove_all(e, ec);
   fs::remove_all(p, ec);
 }
 
@@ -134,10 +142,16 @@ std::optional<std::set<std::string>> ReadManifest(const fs::path& dir) {
   const fs::path path = dir / kManifestName;
   const fs::file_status st = fs::symlink_status(path, ec);
   if (ec || !fs::is_regular_file(st)) return std::nullopt;
-  const std::uintmax_t size = fs::file_size(path, ec);
-  if (ec || size > (1u << 20)) return std::nullopt;
-  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC | O_NOFOLLOW);
+  // Opened without blocking and checked again on the descriptor: a FIFO put
+  // there after the check above must not hang the compile.
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC | O_NOFOLLOW | O_NONBLOCK);
   if (fd < 0) return std::nullopt;
+  struct stat fst {};
+  if (::fstat(fd, &fst) != 0 || !S_ISREG(fst.st_mode) || fst.st_size > (1 << 20)) {
+    ::close(fd);
+    return std::nullopt;
+  }
+  const std::size_t size = static_cast<std::size_t>(fst.st_size);
   std::string text(size, '\0');
   const ssize_t n = ::read(fd, text.data(), text.size());
   ::close(fd);
@@ -191,6 +205,19 @@ std::string OwnershipProblem(const fs::path& dir) {
                      foreign.size() == 1 ? "an entry" : "entries", shown, foreign.size() == 1 ? "it" : "them");
 }
 
+// A killed run's temporary whose manifest was cut short: nothing in it but
+// a manifest that may not parse.
+bool OnlyAManifest(const fs::path& dir) {
+  std::error_code ec;
+  int entries = 0;
+  for (fs::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec)) {
+    const fs::file_status st = fs::symlink_status(it->path(), ec);
+    if (ec || it->path().filename() != kManifestName || !fs::is_regular_file(st)) return false;
+    ++entries;
+  }
+  return !ec && entries == 1;
+}
+
 // A user's path problem (exit 2) rather than the system's (exit 3).
 bool IsPathErrno(int e) {
   return e == EACCES || e == EPERM || e == EROFS || e == ENOTDIR || e == ENOENT || e == ENAMETOOLONG || e == ELOOP ||
@@ -206,8 +233,10 @@ std::string TemporarySuffix() {
 }
 
 bool IsDeadProcessSuffix(const std::string& suffix) {
+  // A pid as getpid() prints it: 1 to 7 digits (Linux's pid_max is at most
+  // 4194304), no leading zero.
   const std::size_t dash = suffix.find('-');
-  if (dash == std::string::npos || dash == 0 || dash > 10) return false;
+  if (dash == std::string::npos || dash == 0 || dash > 7 || suffix[0] == '0') return false;
   if (suffix.size() != dash + 1 + 16) return false;
   for (std::size_t i = 0; i < dash; ++i)
     if (suffix[i] < '0' || suffix[i] > '9') return false;
@@ -241,16 +270,19 @@ std::string CheckReplaceable(const fs::path& dir_in) {
 }
 
 std::string CheckOutsideOutput(const fs::path& input, const fs::path& dir) {
+  // Only a regular file can be in an output folder; a pipe (/dev/stdin) or a
+  // missing file (reported by the spec's reader) cannot.
   std::error_code ec;
+  const fs::file_status st = fs::status(input, ec);
+  if (ec || !fs::is_regular_file(st)) return "";
+  // Both resolved through the file system (links, "..") as far as they exist.
   const fs::path in = fs::weakly_canonical(fs::absolute(input, ec), ec);
-  if (ec) return "";
-  const fs::path out = fs::weakly_canonical(fs::absolute(Normalize(dir), ec), ec);
-  if (ec) return "";
-  auto i = in.begin();
-  for (auto o = out.begin(); o != out.end(); ++o, ++i) {
-    if (o->empty()) continue;  // a trailing separator
-    if (i == in.end() || *i != *o) return "";
+  const fs::path out = ec ? fs::path() : fs::weakly_canonical(fs::absolute(Normalize(dir), ec), ec);
+  if (ec) {
+    return fmt::format("qlcc cannot tell whether it is inside the output folder {} ({})", dir.string(), ec.message());
   }
+  const fs::path relative = in.lexically_relative(out);
+  if (relative.empty() || *relative.begin() == "..") return "";
   return fmt::format("it is inside the output folder {}, which qlcc replaces as a whole", dir.string());
 }
 
@@ -271,7 +303,8 @@ FolderWrite ReplaceFolder(const fs::path& dir_in, const OutputFiles& files, cons
   }
   for (const auto& [name, content] : files) {
     // Names come from the compiler, never from the spec; a path here is a bug.
-    if (name.empty() || name.find('/') != std::string::npos || name == "." || name == ".." || name == kManifestName) {
+    if (name.empty() || name.find_first_of("/\n") != std::string::npos || name == "." || name == ".." ||
+        name == kManifestName) {
       w.error = fmt::format("internal: bad output file name '{}'", name);
       return w;
     }
@@ -285,7 +318,9 @@ FolderWrite ReplaceFolder(const fs::path& dir_in, const OutputFiles& files, cons
     w.path_unusable = IsPathErrno(ec.value());
     return w;
   }
+  // Both names first: nothing may throw between the mkdir and the clean-up.
   const fs::path tmp = Sibling(dir, kTmpMarker + TemporarySuffix());
+  const fs::path old = Sibling(dir, kOldMarker + TemporarySuffix());
   RemovedOnSignal tmp_cleanup;
   {
     std::unique_lock<std::mutex> lock = LockAgainstSignalCleanup();
@@ -305,6 +340,12 @@ FolderWrite ReplaceFolder(const fs::path& dir_in, const OutputFiles& files, cons
     if (w.hint.empty()) w.hint = "check the free space and the permissions of the output folder; nothing was changed";
     return w;
   };
+  // A rename refused for the path's sake (permissions, a mount point) is the
+  // user's to fix (exit 2); any other failure is the system's (exit 3).
+  auto rename_failed = [&](std::string error, int e) {
+    w.path_unusable = IsPathErrno(e) || e == EBUSY;
+    return fail(std::move(error));
+  };
   // Step 1: the manifest first, so that a killed run's temporary is owned
   // (everything in it is listed) and can be cleaned by the next run.
   std::string error;
@@ -320,9 +361,9 @@ FolderWrite ReplaceFolder(const fs::path& dir_in, const OutputFiles& files, cons
   // Step 2.
   if (!fs::exists(fs::symlink_status(dir, ec))) {
     if (::rename(tmp.c_str(), dir.c_str()) != 0) {
-      const std::string why = Errno();
+      const int e = errno;
       lock.unlock();
-      return fail(fmt::format("cannot rename {} to {}: {}", tmp.string(), dir.string(), why));
+      return rename_failed(fmt::format("cannot rename {} to {}: {}", tmp.string(), dir.string(), std::strerror(e)), e);
     }
     tmp_cleanup.Forget(lock);
     lock.unlock();
@@ -330,10 +371,36 @@ FolderWrite ReplaceFolder(const fs::path& dir_in, const OutputFiles& files, cons
     w.ok = true;
     return w;
   }
+  // The folder moved aside is removed only if it is still owned: a file put
+  // into DIR while the compile ran (an editor's save, a build folder) makes
+  // it not, and then the old folder goes back where it was.
+  auto still_owned = [&](const fs::path& moved) {
+    const fs::file_status st = fs::symlink_status(moved, ec);
+    if (ec || !fs::is_directory(st)) return std::string("it is no longer a folder");
+    return OwnershipProblem(moved);
+  };
   // Step 3a. The temporary name now holds the old output: still removed on
-  // a signal, as it should be.
+  // a signal, as it should be, once it is known to be owned.
   bool unsupported = true;
   if (options.use_exchange && ExchangeNames(tmp, dir, &unsupported)) {
+    if (const std::string why = still_owned(tmp); !why.empty()) {
+      bool back = true;
+      if (!ExchangeNames(tmp, dir, &back)) {
+        tmp_cleanup.Forget(lock);  // it holds the earlier DIR: never removed
+        lock.unlock();
+        w.error = fmt::format(
+            "{} changed during the compile ({}), and could not be put back: the earlier {} is "
+            "now {}, the new output is at {}",
+            dir.string(), why, dir.string(), tmp.string(), dir.string());
+        w.hint = fmt::format("move {} back by hand; nothing in it was deleted", tmp.string());
+        w.path_unusable = true;
+        return w;
+      }
+      lock.unlock();
+      w.path_unusable = true;
+      w.hint = "nothing was replaced; compile again, or into another folder";
+      return fail(fmt::format("will not replace {}: it changed during the compile and {}", dir.string(), why));
+    }
     lock.unlock();
     FsyncFolder(parent);
     RemoveQuietly(tmp);
@@ -342,22 +409,36 @@ FolderWrite ReplaceFolder(const fs::path& dir_in, const OutputFiles& files, cons
     return w;
   }
   if (!unsupported) {
-    const std::string why = Errno();
+    const int e = errno;
     lock.unlock();
-    return fail(fmt::format("cannot swap {} into place: {}", dir.string(), why));
+    return rename_failed(fmt::format("cannot swap {} into place: {}", dir.string(), std::strerror(e)), e);
   }
   // Step 3b.
-  const fs::path old = Sibling(dir, kOldMarker + TemporarySuffix());
   if (::rename(dir.c_str(), old.c_str()) != 0) {
-    const std::string why = Errno();
+    const int e = errno;
     lock.unlock();
-    return fail(fmt::format("cannot move the old {} aside: {}", dir.string(), why));
+    return rename_failed(fmt::format("cannot move the old {} aside: {}", dir.string(), std::strerror(e)), e);
+  }
+  if (const std::string why = still_owned(old); !why.empty()) {
+    const bool back = ::rename(old.c_str(), dir.c_str()) == 0;
+    lock.unlock();
+    w.path_unusable = true;
+    if (!back) {
+      w.hint = fmt::format("the earlier {} is at {}: move it back by hand", dir.string(), old.string());
+    } else {
+      w.hint = "nothing was replaced; compile again, or into another folder";
+    }
+    return fail(fmt::format("will not replace {}: it changed during the compile and {}", dir.string(), why));
   }
   if (::rename(tmp.c_str(), dir.c_str()) != 0) {
-    const std::string why = Errno();
-    ::rename(old.c_str(), dir.c_str());  // put the old output back
+    const int e = errno;
+    const bool back = ::rename(old.c_str(), dir.c_str()) == 0;  // put the old output back
     lock.unlock();
-    return fail(fmt::format("cannot rename {} to {}: {}", tmp.string(), dir.string(), why));
+    if (!back) {
+      w.hint = fmt::format("the earlier output is at {}; the next qlcc compile into {} puts it back", old.string(),
+                           dir.string());
+    }
+    return rename_failed(fmt::format("cannot rename {} to {}: {}", tmp.string(), dir.string(), std::strerror(e)), e);
   }
   tmp_cleanup.Register(old, lock);
   lock.unlock();
@@ -385,7 +466,8 @@ std::vector<std::string> CleanStaleFolders(const fs::path& dir_in) {
         if (name.size() <= prefix.size() || name.compare(0, prefix.size(), prefix) != 0) continue;
         if (!IsDeadProcessSuffix(name.substr(prefix.size()))) continue;
         const fs::file_status st = fs::symlink_status(e.path(), ec);
-        if (ec || !fs::is_directory(st) || !OwnershipProblem(e.path()).empty()) continue;
+        if (ec || !fs::is_directory(st)) continue;
+        if (!OwnershipProblem(e.path()).empty() && !OnlyAManifest(e.path())) continue;
         (marker == kTmpMarker ? stale_tmp : stale_old).push_back(e.path());
       }
     }

@@ -37,8 +37,11 @@ void RemoveStaleScratchFolders(const fs::path& tmp) {
     if (!IsDeadProcessSuffix(name.substr(prefix.size()))) continue;
     const fs::file_status st = fs::symlink_status(e.path(), ec);
     if (ec || !fs::is_directory(st)) continue;
-    if (!fs::is_regular_file(fs::symlink_status(e.path() / kScratchMarker, ec))) continue;
-    stale.push_back(e.path());
+    if (fs::is_regular_file(fs::symlink_status(e.path() / kScratchMarker, ec))) {
+      stale.push_back(e.path());
+    } else {
+      ::rmdir(e.path().c_str());  // killed before its marker: removed only if empty
+    }
   }
   for (const fs::path& p : stale) fs::remove_all(p, ec);
 }

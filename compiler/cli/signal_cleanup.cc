@@ -1,5 +1,6 @@
 #include "compiler/cli/signal_cleanup.h"
 
+#include <cassert>
 #include <csignal>
 #include <map>
 #include <system_error>
@@ -13,15 +14,17 @@ namespace fs = std::filesystem;
 
 namespace {
 
+// Never destroyed: a signal may arrive while exit() runs the destructors of
+// static objects, and the clean-up thread still needs both.
 std::mutex& RegistryMutex() {
-  static std::mutex m;
-  return m;
+  static std::mutex* m = new std::mutex;
+  return *m;
 }
 
 // Slot -> path; guarded by RegistryMutex().
 std::map<int, fs::path>& Registry() {
-  static std::map<int, fs::path> paths;
-  return paths;
+  static std::map<int, fs::path>* paths = new std::map<int, fs::path>;
+  return *paths;
 }
 
 sigset_t CleanupSignals() {
@@ -87,6 +90,7 @@ RemovedOnSignal::~RemovedOnSignal() {
 }
 
 void RemovedOnSignal::Register(const fs::path& path, const std::unique_lock<std::mutex>& held) {
+  assert(held.owns_lock() && held.mutex() == &RegistryMutex());
   (void)held;
   static int next_slot = 0;
   if (slot_ < 0) slot_ = next_slot++;
@@ -97,6 +101,7 @@ void RemovedOnSignal::Register(const fs::path& path, const std::unique_lock<std:
 }
 
 void RemovedOnSignal::Forget(const std::unique_lock<std::mutex>& held) {
+  assert(held.owns_lock() && held.mutex() == &RegistryMutex());
   (void)held;
   if (slot_ < 0) return;
   Registry().erase(slot_);

@@ -170,7 +170,7 @@ Window ComputeWindow(const Figure& f, double plot_aspect) {
 
 // PLplot's SVG output, in memory: the driver writes to a memory stream that
 // plend1 closes, so a plot never touches the disk (no temporary file to leave
-// behind on a signal, nothing truncated by a full disk, no need for TMPDIR).
+// behind on a signal, nothing truncated by a full disk).
 // The file is published only by the output folder's checked writes.
 class SvgStream {
  public:
@@ -238,10 +238,10 @@ void RequireSvgDevice() {
   std::vector<const char*> menu_buf(count, nullptr), names_buf(count, nullptr);
   menu = menu_buf.data();
   names = names_buf.data();
-  // PLplot reports a missing drivers folder through its abort handler; the
-  // message below says it better than PLplot's own line on stderr would.
-  std::string ignored;
-  g_abort_message = &ignored;
+  // PLplot reports a missing drivers folder through its abort handler, not
+  // on stderr: its message goes into the error below.
+  std::string plplot_says;
+  g_abort_message = &plplot_says;
   plsabort(RecordAbort);
   plgDevs(&menu, &names, &count);
   plsabort(nullptr);
@@ -249,10 +249,11 @@ void RequireSvgDevice() {
   for (PLINT i = 0; i < count; ++i)
     if (names[i] != nullptr && std::string(names[i]) == "svg") return;
   const char* dir = std::getenv("PLPLOT_DRV_DIR");
-  throw PlotDeviceError(fmt::format(
-      "PLplot has no \"svg\" device ({}); install libplplot17, or unset "
-      "PLPLOT_DRV_DIR",
-      dir != nullptr ? fmt::format("PLPLOT_DRV_DIR is {}", dir) : std::string("its drivers were not found")));
+  throw PlotDeviceError(
+      fmt::format("PLplot has no \"svg\" device ({}{}); install PLplot's drivers (Debian: "
+                  "libplplot17), or unset PLPLOT_DRV_DIR",
+                  dir != nullptr ? fmt::format("PLPLOT_DRV_DIR is {}", dir) : std::string("its drivers were not found"),
+                  plplot_says.empty() ? "" : "; PLplot: " + plplot_says));
 }
 
 void DrawLegend(const Figure& f, const std::vector<int>& colors) {
@@ -439,6 +440,11 @@ std::string RenderSvg(const Figure& f) {
   g_abort_message = nullptr;
   if (!abort_message.empty()) throw PlotError("PLplot: " + abort_message);
   std::string svg = file.Text();
+  // PLplot does not check its writes: a stream that could not grow (no
+  // memory) ends early, and such a plot must not be published.
+  const std::size_t end = svg.find_last_not_of(" \t\r\n");
+  if (!svg.empty() && (end == std::string::npos || end < 5 || svg.compare(end - 5, 6, "</svg>") != 0))
+    throw PlotError("PLplot's SVG output is incomplete (it does not end with </svg>)");
   if (svg.empty()) throw PlotError("PLplot wrote no SVG (is the svg driver installed? it ships in libplplot17)");
   return svg;
 }

@@ -197,9 +197,9 @@ def full_disk(qlcc, work):
     pages = sum((os.path.getsize(os.path.join(ref, n)) + 4095) // 4096 for n in os.listdir(ref))
     # `ulimit -f`: the largest file of the output cannot be written.
     largest = max(os.path.getsize(os.path.join(ref, n)) for n in os.listdir(ref))
+    good = snapshot(ref)
     r = run(qlcc, ["compile", "good.json", "-o", "ref", "-q"], d,
             preexec_fn=lambda: resource.setrlimit(resource.RLIMIT_FSIZE, (largest // 2, largest // 2)))
-    good = snapshot(ref)
     expect("ulimit -f", r, 3, ["File too large", "nothing was changed"])
     if snapshot(ref) != good:
         fail("ulimit -f", "the earlier output changed")
@@ -292,8 +292,13 @@ def spec_input(qlcc, work):
     r = run(qlcc, ["compile", "a.json", "-o", "ref", "-q"], d)
     expect("spec input: reference", r, 0)
     ref = snapshot(os.path.join(d, "ref"))
-    # Replaced during the compile: the output is the first text's.
+    # Replaced during the compile: the output is one text's, whole (the C
+    # designed from one text never carries the other's hash or prefix).
     b = dict(GOOD, implementation=dict(GOOD["implementation"], prefix="plant_b"))
+    write_json(os.path.join(d, "b.json"), b)
+    r = run(qlcc, ["compile", "b.json", "-o", "ref_b", "-q"], d)
+    expect("spec input: reference b", r, 0)
+    ref_b = snapshot(os.path.join(d, "ref_b"))
     with open(os.path.join(d, "a.json")) as f:
         a_text = f.read()
     p = subprocess.Popen([qlcc, "compile", "a.json", "-o", "out", "-q"], cwd=d,
@@ -302,8 +307,9 @@ def spec_input(qlcc, work):
     write_json(os.path.join(d, "a.json.new"), b)
     os.replace(os.path.join(d, "a.json.new"), os.path.join(d, "a.json"))
     _, err = p.communicate(timeout=120 * time_scale)
-    if p.returncode != 0 or snapshot(os.path.join(d, "out")) != ref:
-        fail("spec replaced", "exit %d; the output is not the first text's" % p.returncode)
+    got = snapshot(os.path.join(d, "out"))
+    if p.returncode != 0 or got not in (ref, ref_b):
+        fail("spec replaced", "exit %d; the output is neither text's whole output" % p.returncode)
     # From a pipe: the same C (the banner hash included).
     r = run(qlcc, ["compile", "/dev/stdin", "-o", "piped", "-q"], d, input=a_text.encode())
     expect("spec from a pipe", r, 0)
@@ -357,8 +363,9 @@ def terminal(qlcc, work):
     d = fresh(work, "terminal")
     forged = "evil\nqlcc: error: forged\x1b[2J\x07.json"
     write_json(os.path.join(d, forged), GOOD)
+    write_json(os.path.join(d, "failing.json"), FAILING)
     runs = [("a spec path with a newline and escapes", ["check", forged]),
-            ("an output path with a newline", ["compile", forged, "-o", "out\nqlcc: error: forged", "-q"]),
+            ("an output path with a newline", ["compile", "failing.json", "-o", "out\nqlcc: error: forged"]),
             ("a 100 kB path", ["check", "x" * 100000]),
             ("a 100 kB output path", ["compile", forged, "-o", "/" + "y" * 100000, "-q"]),
             ("a 100 kB unknown option", ["check", "--" + "z" * 100000])]
@@ -373,8 +380,8 @@ def terminal(qlcc, work):
             fail(case, "raw control characters on stderr: %r" % err[:300])
         if len(r.stderr) > 4096:
             fail(case, "%d bytes of stderr" % len(r.stderr))
-    if os.path.exists(os.path.join(d, "out\nqlcc: error: forged")):
-        shutil.rmtree(os.path.join(d, "out\nqlcc: error: forged"))
+    if not os.path.isdir(os.path.join(d, "out\nqlcc: error: forged.failed")):
+        fail("an output path with a newline", "the failed report was not written under the name given")
     print("terminal: paths and arguments echoed escaped and bounded")
 
 

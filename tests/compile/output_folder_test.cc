@@ -142,11 +142,21 @@ TEST_F(OutputFolderTest, RefusesAnOwnedFolderThatAlsoHoldsTheUsersFiles) {
 
 TEST_F(OutputFolderTest, InputsInsideTheOutputFolderAreRefused) {
   const fs::path dir = root_ / "out";
+  ASSERT_TRUE(ReplaceFolder(dir, {{"report.json", "{}"}}).ok);
+  fs::create_directories(root_ / "out2");
+  for (const fs::path& p : {dir / "spec.json", root_ / "out2" / "spec.json", root_ / "spec.json"}) Write(p, "{}");
   EXPECT_NE(CheckOutsideOutput(dir / "spec.json", dir), "");
   EXPECT_NE(CheckOutsideOutput(root_ / "out" / "." / "spec.json", root_ / "out/"), "");
-  EXPECT_NE(CheckOutsideOutput(dir, dir), "");
+  EXPECT_NE(CheckOutsideOutput(root_ / "out2" / ".." / "out" / "spec.json", dir), "");
+  // Through links: a link outside that points in, and a linked folder.
+  fs::create_symlink(dir / "spec.json", root_ / "link.json");
+  fs::create_directory_symlink(dir, root_ / "alias");
+  EXPECT_NE(CheckOutsideOutput(root_ / "link.json", dir), "");
+  EXPECT_NE(CheckOutsideOutput(root_ / "alias" / "spec.json", dir), "");
+  // Outside: a sibling with a longer name, the parent, a pipe.
   EXPECT_EQ(CheckOutsideOutput(root_ / "out2" / "spec.json", dir), "");
   EXPECT_EQ(CheckOutsideOutput(root_ / "spec.json", dir), "");
+  EXPECT_EQ(CheckOutsideOutput("/dev/stdin", dir), "");
 }
 
 TEST_F(OutputFolderTest, OutputFolderNamesAreNormalized) {
@@ -158,7 +168,8 @@ TEST_F(OutputFolderTest, OutputFolderNamesAreNormalized) {
 TEST_F(OutputFolderTest, CleansOnlyTheLeftoversOfDeadProcesses) {
   const fs::path dir = root_ / "out";
   ASSERT_TRUE(ReplaceFolder(dir, {{"report.json", "good"}}).ok);
-  const std::string dead = std::to_string(DeadPid()) + "-0123456789abcdef";
+  const std::string dead_pid = std::to_string(DeadPid());
+  const std::string dead = dead_pid + "-0123456789abcdef";
   const std::string live = std::to_string(static_cast<long>(getppid())) + "-0123456789abcdef";  // our parent
   // qlcc's own leftovers: an owned folder (a manifest and what it lists) or
   // an empty one, of a dead process.
@@ -170,14 +181,23 @@ TEST_F(OutputFolderTest, CleansOnlyTheLeftoversOfDeadProcesses) {
   Write(root_ / ours[0] / "report.json", "partial");
   // Not qlcc's, or not provably so: every one is kept.
   const std::vector<std::string> kept = {
-      "out.qlcc-tmp-" + live,              // a live process's
-      "other.qlcc-tmp-" + dead,            // another folder's
-      "out.qlcc-tmp-" + dead + "0",        // not the exact form
-      "out.qlcc-tmp-12-0123456789ABCDEF",  // upper-case digits: not ours
+      "out.qlcc-tmp-" + live,                            // a live process's
+      "other.qlcc-tmp-" + dead,                          // another folder's
+      "out.qlcc-tmp-" + dead + "0",                      // not the exact form
+      "out.qlcc-tmp-" + dead_pid + "-0123456789ABCDEF",  // upper-case digits: not ours
+      "out.qlcc-tmp-0" + dead,                           // a leading zero: not a pid as printed
       "out.tmp-99999999",
       "out.old-20231216",  // the user's own names
   };
   for (const std::string& name : kept) fs::create_directories(root_ / name);
+  // Exactly our form, a dead process, but no manifest: the user's.
+  const std::string unowned = "out.qlcc-tmp-" + std::to_string(DeadPid()) + "-fedcba9876543210";
+  fs::create_directories(root_ / unowned);
+  Write(root_ / unowned / "notes.txt", "mine");
+  // A killed run's temporary whose manifest was cut short: ours, cleaned.
+  const std::string cut = "out.qlcc-tmp-" + std::to_string(DeadPid()) + "-00000000000000aa";
+  fs::create_directories(root_ / cut);
+  Write(root_ / cut / kManifestName, "qlcc outp");
   // Named like ours, but holding a file the manifest does not list.
   const std::string foreign = "out.failed.qlcc-old-" + dead;
   fs::create_directories(root_ / foreign);
@@ -185,9 +205,10 @@ TEST_F(OutputFolderTest, CleansOnlyTheLeftoversOfDeadProcesses) {
   // A regular file with a temporary's name.
   Write(root_ / ("out.qlcc-old-" + dead), "a file");
   const std::vector<std::string> cleaned = CleanStaleFolders(dir);
-  EXPECT_EQ(cleaned.size(), 2u);
+  EXPECT_EQ(cleaned.size(), 3u);
   std::vector<std::string> expected = kept;
   expected.push_back("out");
+  expected.push_back(unowned);
   expected.push_back(foreign);
   expected.push_back("out.qlcc-old-" + dead);
   std::sort(expected.begin(), expected.end());
