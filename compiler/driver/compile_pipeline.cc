@@ -153,10 +153,16 @@ std::optional<PipelineFailure> CheckSampleTime(const Problem& problem) {
   }
   const lti::StateSpace& plant = problem.plant_ss;
   if (plant.order() == 0) return std::nullopt;
+  // Only where the sampled model means something: finite, and ||A|| T not
+  // so large that exp(A T) is rounding noise (the design reports those).
+  if (!plant.A.allFinite() || !plant.B.allFinite()) return std::nullopt;
+  const double norm_at = plant.A.lpNorm<Eigen::Infinity>() * T;
+  if (!(norm_at < 1e3)) return std::nullopt;
   if (lti::UncontrollableEigenvalues(plant.A, plant.B).size() > 0) return std::nullopt;  // the plant's own
   Eigen::VectorXcd lost;
   try {
     const lti::DiscreteStateSpace zoh = lti::DiscretizeZoh(plant, T);
+    if (!zoh.A.allFinite() || !zoh.B.allFinite()) return std::nullopt;
     lost = lti::UncontrollableEigenvalues(zoh.A, zoh.B);
   } catch (const NumericalError&) {
     return std::nullopt;  // the design reports the discretization's failure, where it belongs

@@ -1,11 +1,13 @@
 #include "compiler/lti/balance_realization.h"
 
 #include <cmath>
+#include <limits>
 
 #include <gtest/gtest.h>
 
 #include "compiler/lti/controllability.h"
 #include "compiler/lti/eigenvalues.h"
+#include "compiler/lti/numerical_error.h"
 #include "tests/unit/lti/maglev_fixture.h"
 
 namespace qlcc::lti {
@@ -65,6 +67,18 @@ TEST(ControllabilityTest, PbhFindsTheUncontrollableModes) {
   EXPECT_EQ(UncontrollableEigenvalues(A_aug, 1e-9 * B_aug).size(), 0);
   // With B = 0 every mode (-212.615, +-31.305, 0: all real) is reported.
   EXPECT_EQ(UncontrollableEigenvalues(A_aug, 0.0 * B_aug).size(), 4);
+}
+
+TEST(ControllabilityTest, NonFiniteMatricesAreRefusedNotReadUninitialized) {
+  // JacobiSVD stops on a non-finite entry without setting its results; the
+  // PBH test then read uninitialized memory (valgrind) and its verdict
+  // depended on the heap's contents.
+  Eigen::MatrixXd A = Eigen::MatrixXd::Identity(2, 2);
+  A(0, 1) = std::numeric_limits<double>::infinity();
+  const Eigen::MatrixXd B = Eigen::MatrixXd::Ones(2, 1);
+  EXPECT_THROW(UncontrollableEigenvalues(A, B), NumericalError);
+  A(0, 1) = std::nan("");
+  EXPECT_THROW(UncontrollableEigenvalues(A, B), NumericalError);
 }
 
 }  // namespace
