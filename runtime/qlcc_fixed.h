@@ -26,6 +26,10 @@
 #ifndef QLCC_FIXED_H
 #define QLCC_FIXED_H
 
+/* The version of this runtime's arithmetic; every generated <prefix>.c
+ * checks it (#error on another), so that a stale copy cannot be linked. */
+#define QLCC_FIXED_VERSION 1
+
 #include <stdint.h>
 
 typedef char qlcc_arithmetic_shift_required[((-1) >> 1) == -1 ? 1 : -1];

@@ -4,6 +4,7 @@
 //
 //   u  = ((0 + Cc[0] x[0] + ... + Cc[n-1] x[n-1]) + Dr r) + Dy y   (left to right)
 //   v  = min(max(u, u_min), u_max)
+//   NaN in r, y or u: v = 0, the state kept, fault() set (until init or reset)
 //   x+[i] = (((0 + Ac[i][0] x[0] + ... ) + Br[i] r) + By[i] y) + Bv[i] v
 //   init:  x[i] = init_per_y[i] y0;  reset: x = 0
 //
@@ -40,8 +41,12 @@ class FloatStateSpaceStep {
 
   void Init(T y0) {
     for (size_t i = 0; i < x_.size(); ++i) x_[i] = init_[i] * y0;
+    fault_ = false;
   }
-  void Reset() { x_.assign(x_.size(), T(0)); }
+  void Reset() {
+    x_.assign(x_.size(), T(0));
+    fault_ = false;
+  }
 
   T Step(T r, T y) {
     const auto n = static_cast<size_t>(n_);
@@ -50,6 +55,10 @@ class FloatStateSpaceStep {
     u += dr_ * r;
     u += dy_ * y;
     last_u_ = u;
+    if (r != r || y != y || u != u) {
+      fault_ = true;
+      return T(0);
+    }
     const T v = u < u_min_ ? u_min_ : (u > u_max_ ? u_max_ : u);
     for (size_t i = 0; i < n; ++i) {
       T acc = T(0);
@@ -66,6 +75,7 @@ class FloatStateSpaceStep {
   const std::vector<T>& state() const { return x_; }
   // u of the last Step, before the clamp to the limits.
   T last_u() const { return last_u_; }
+  bool fault() const { return fault_; }
 
  private:
   int n_;
@@ -73,6 +83,7 @@ class FloatStateSpaceStep {
   T dr_ = T(0), dy_ = T(0), u_min_, u_max_;
   std::vector<T> x_, next_;
   T last_u_ = T(0);
+  bool fault_ = false;
 };
 
 }  // namespace qlcc::codegen

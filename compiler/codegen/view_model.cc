@@ -241,7 +241,12 @@ std::string CommentSafe(const std::string& text) {
 int StateBytes(Numeric numeric, int order) {
   const int width = numeric == Numeric::kFloat32 ? 4 : numeric == Numeric::kFloat64 ? 8
                     : numeric == Numeric::kQ15     ? 2 : 4;
-  return order == 0 ? 1 : width * order;
+  // sizeof(<prefix>_state_t) where a type's alignment is its width (the
+  // usual ABIs, the Cortex-M4's AAPCS among them). Fixed point: x[order],
+  // or one char for a static gain. Floating point: x[order] and the uint8_t
+  // fault flag, padded to the alignment of x.
+  if (IsFixedPoint(numeric)) return order == 0 ? 1 : width * order;
+  return order == 0 ? 1 : (width * order + 1 + width - 1) / width * width;
 }
 
 nlohmann::json BuildStateSpaceViewModel(const ViewModelInput& in) {
@@ -259,6 +264,7 @@ nlohmann::json BuildStateSpaceViewModel(const ViewModelInput& in) {
   m["architecture"] = ArchitectureKeyword(c.architecture);
   m["realization"] = "state space (u = Cc x + Dr r + Dy y; v = sat(u); x+ = Ac x + Br r + By y + Bv v)";
   m["is_fixed"] = fixed;
+  m["is_float"] = !fixed;
   m["sample_time"] = FormatDoubleLiteral(c.sample_time);
   m["sample_time_text"] = Readable(c.sample_time);
   m["order"] = std::to_string(n);

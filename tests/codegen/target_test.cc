@@ -71,6 +71,58 @@ TEST(EmittedC, CompilesStrictWithGccAndClangAndNeedsNoLibrary) {
   }
 }
 
+// A NaN reference or measurement: the float step returns 0 (inside the
+// limits, which straddle 0), sets the fault flag, and keeps its state, so
+// that the next finite sample gives what an instance that never saw the NaN
+// gives; init and reset clear the flag. With gcc and clang (the pragma
+// path), the emitted C compiled strictly.
+TEST(EmittedC, FloatStepTurnsNanIntoZeroAndAFault) {
+  RequireTool(TOOL_GCC, "gcc");
+  RequireTool(TOOL_CLANG, "clang");
+  int checked = 0;
+  for (const Case& c : AllCases("nan")) {
+    if (IsFixed(c.numeric)) continue;
+    const std::string t = c.numeric == Numeric::kFloat32 ? "float" : "double";
+    const std::string& p = c.prefix;
+    Write(c.dir / "nan_driver.c",
+          fmt::format(R"(#include "{p}.h"
+int main(void) {{
+  volatile {t} zero = 0;
+  const {t} nan = zero / zero;
+  {p}_state_t a, b;
+  {t} ua = 0, ub = 0, y = 0;
+  int k;
+  {p}_init(&a, 0); {p}_init(&b, 0);
+  for (k = 0; k < 5; ++k) {{ y += ({t})0.05; ua = {p}_step(&a, 1, y); ub = {p}_step(&b, 1, y); }}
+  if (ua != ub || a.fault != 0) return 1;
+  if ({p}_step(&a, nan, y) != 0 || a.fault != 1) return 2;
+  if ({p}_step(&a, 1, nan) != 0 || a.fault != 1) return 3;
+  for (k = 0; k < 5; ++k) {{ y += ({t})0.05; ua = {p}_step(&a, 1, y); ub = {p}_step(&b, 1, y); if (ua != ub) return 4; }}
+  if (a.fault != 1 || b.fault != 0) return 5;
+  {p}_reset(&a);
+  if (a.fault != 0) return 6;
+  a.fault = 1;
+  {p}_init(&a, y);
+  return a.fault == 0 ? 0 : 7;
+}}
+)",
+                      fmt::arg("p", p), fmt::arg("t", t)));
+    for (const char* cc : {TOOL_GCC, TOOL_CLANG}) {
+      const fs::path obj = c.dir / (fs::path(cc).filename().string() + ".o");
+      const fs::path exe = c.dir / (fs::path(cc).filename().string() + "_nan");
+      const RunResult build = RunCommand(fmt::format("{} {} -O2 -c {} -o {} && {} -std=c99 -O2 -I{} {} {} -o {}", cc,
+                                                     kStrict, (c.dir / (p + ".c")).string(), obj.string(), cc,
+                                                     c.dir.string(), (c.dir / "nan_driver.c").string(), obj.string(),
+                                                     exe.string()));
+      ASSERT_EQ(build.status, 0) << p << " with " << cc << ":\n" << build.out;
+      const RunResult run = RunCommand(exe.string());
+      EXPECT_EQ(run.status, 0) << p << " with " << cc << ": check " << run.status << " of nan_driver.c failed";
+      ++checked;
+    }
+  }
+  EXPECT_GT(checked, 0);
+}
+
 // Host back-to-back: the compiled C replays the recorded closed-loop inputs.
 TEST(EmittedC, BackToBackOnTheHost) {
   RequireTool(TOOL_GCC, "gcc");

@@ -5,6 +5,13 @@
 #include "maglev.h"
 #include "qlcc_fixed.h"
 
+/* The runtime this controller was emitted and verified with: a copy of
+ * another qlcc's qlcc_fixed.h (another controller's folder first on the
+ * include path) stops the build instead of changing the arithmetic. */
+#if !defined(QLCC_FIXED_VERSION) || QLCC_FIXED_VERSION != 1
+#error "qlcc_fixed.h is not the copy emitted with this controller"
+#endif
+
 /* The multiply-accumulate terms of every row, row after row in the order
  * they are summed: coefficient raw, operand (an index into
  * w = x[0..MAGLEV_ORDER-1], r, y, v) and the right shift of the product
@@ -74,9 +81,9 @@ static const int8_t maglev_store_shift[9] = {
  *   dr = 0
  */
 
-static int32_t maglev_row(int row, const int32_t *w) {
+static int32_t maglev_row(uint16_t row, const int32_t *w) {
   int64_t acc = 0;
-  int k;
+  uint16_t k;
   for (k = maglev_row_begin[row]; k < maglev_row_begin[row + 1]; ++k) {
     acc = qlcc_mac_i32(acc, maglev_coef[k], w[maglev_operand[k]], maglev_shift[k]);
   }
@@ -85,22 +92,22 @@ static int32_t maglev_row(int row, const int32_t *w) {
 
 void maglev_init(maglev_state_t *s, int32_t y0) {
   int32_t w[MAGLEV_ORDER + 3];
-  int i;
+  uint16_t i;
   for (i = 0; i < MAGLEV_ORDER + 3; ++i) w[i] = 0;
   w[MAGLEV_ORDER + 1] = y0;
-  for (i = 0; i < MAGLEV_ORDER; ++i) s->x[i] = maglev_row(MAGLEV_ORDER + 1 + i, w);
+  for (i = 0; i < MAGLEV_ORDER; ++i) s->x[i] = maglev_row((uint16_t)(MAGLEV_ORDER + 1 + i), w);
 
 }
 
 void maglev_reset(maglev_state_t *s) {
-  int i;
+  uint16_t i;
   for (i = 0; i < MAGLEV_ORDER; ++i) s->x[i] = 0;
 
 }
 
 int32_t maglev_step(maglev_state_t *s, int32_t r, int32_t y) {
   int32_t w[MAGLEV_ORDER + 3];
-  int i;
+  uint16_t i;
   for (i = 0; i < MAGLEV_ORDER; ++i) w[i] = s->x[i];
 
   w[MAGLEV_ORDER] = r;
@@ -108,6 +115,6 @@ int32_t maglev_step(maglev_state_t *s, int32_t r, int32_t y) {
   /* u (row 0) reads x, r and y; the saturated v is the last operand. */
   w[MAGLEV_ORDER + 2] = qlcc_clamp_i32(maglev_row(0, w), MAGLEV_U_MIN, MAGLEV_U_MAX);
   /* x+ (rows 1..MAGLEV_ORDER) from the old x in w. */
-  for (i = 0; i < MAGLEV_ORDER; ++i) s->x[i] = maglev_row(1 + i, w);
+  for (i = 0; i < MAGLEV_ORDER; ++i) s->x[i] = maglev_row((uint16_t)(1 + i), w);
   return w[MAGLEV_ORDER + 2];
 }

@@ -7,4 +7,9 @@ if(NOT DEFINED PROJECT_NAME)
 endif()
 add_library(seed_e513_pi STATIC seed_e513_pi.c)
 target_include_directories(seed_e513_pi PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+# The float step is verified without contraction (a * b + c in one rounding):
+# GCC contracts by default and ignores the C pragma that turns it off.
+if(CMAKE_C_COMPILER_ID MATCHES "GNU|Clang")
+  target_compile_options(seed_e513_pi PRIVATE -ffp-contract=off)
+endif()
 set_target_properties(seed_e513_pi PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)

@@ -6,6 +6,14 @@
  * double; do not compile with -ffast-math or FP contraction). */
 #include "seed_e513_pi.h"
 
+/* Contraction (a * b + c fused into one rounding, VFMA on a Cortex-M4F)
+ * would change the numbers the compiler verified: off, by the standard
+ * pragma where the compiler honours it. GCC ignores the pragma (and warns);
+ * it gets -ffp-contract=off from the emitted CMakeLists.txt. */
+#if !defined(__GNUC__) || defined(__clang__)
+#pragma STDC FP_CONTRACT OFF
+#endif
+
 static const double seed_e513_pi_ac[4][4] = {
   { 0.98940608789145, 0.009946982318168176, 0.0, 0.0,  },
   { -0.005479137633783789, 0.9999725556827612, 0.0, 0.0,  },
@@ -21,23 +29,23 @@ static const double seed_e513_pi_dr = 0.0;
 static const double seed_e513_pi_dy = -1.9560113886220558;
 
 void seed_e513_pi_init(seed_e513_pi_state_t *s, double y0) {
-  int i;
+  uint16_t i;
   for (i = 0; i < SEED_E513_PI_ORDER; ++i) s->x[i] = seed_e513_pi_init_per_y[i] * y0;
 
+  s->fault = 0;
 }
 
 void seed_e513_pi_reset(seed_e513_pi_state_t *s) {
-  int i;
+  uint16_t i;
   for (i = 0; i < SEED_E513_PI_ORDER; ++i) s->x[i] = 0;
-
+  s->fault = 0;
 }
 
 double seed_e513_pi_step(seed_e513_pi_state_t *s, double r, double y) {
   double u;
   double v;
   double x_next[4];
-  int i;
-
+  uint16_t i;
   u = 0;
   u += seed_e513_pi_cc[0] * s->x[0];
   u += seed_e513_pi_cc[1] * s->x[1];
@@ -45,6 +53,14 @@ double seed_e513_pi_step(seed_e513_pi_state_t *s, double r, double y) {
   u += seed_e513_pi_cc[3] * s->x[3];
   u += seed_e513_pi_dr * r;
   u += seed_e513_pi_dy * y;
+  /* NaN (a failed conversion of r or y, a corrupted state) would pass both
+   * comparisons of the clamp below and reach the actuator: the command is 0
+   * instead (the operating point's, inside the limits), the state is kept
+   * as it was, and s->fault is set until the next init or reset. */
+  if (r != r || y != y || u != u) {
+    s->fault = 1;
+    return 0;
+  }
   v = u < SEED_E513_PI_U_MIN ? SEED_E513_PI_U_MIN : (u > SEED_E513_PI_U_MAX ? SEED_E513_PI_U_MAX : u);
   x_next[0] = 0;
   x_next[0] += seed_e513_pi_ac[0][0] * s->x[0];

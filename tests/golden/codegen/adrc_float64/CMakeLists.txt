@@ -7,4 +7,9 @@ if(NOT DEFINED PROJECT_NAME)
 endif()
 add_library(adrc_float64 STATIC adrc_float64.c)
 target_include_directories(adrc_float64 PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+# The float step is verified without contraction (a * b + c in one rounding):
+# GCC contracts by default and ignores the C pragma that turns it off.
+if(CMAKE_C_COMPILER_ID MATCHES "GNU|Clang")
+  target_compile_options(adrc_float64 PRIVATE -ffp-contract=off)
+endif()
 set_target_properties(adrc_float64 PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)

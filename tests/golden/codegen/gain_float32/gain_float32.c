@@ -6,29 +6,44 @@
  * double; do not compile with -ffast-math or FP contraction). */
 #include "gain_float32.h"
 
+/* Contraction (a * b + c fused into one rounding, VFMA on a Cortex-M4F)
+ * would change the numbers the compiler verified: off, by the standard
+ * pragma where the compiler honours it. GCC ignores the pragma (and warns);
+ * it gets -ffp-contract=off from the emitted CMakeLists.txt. */
+#if !defined(__GNUC__) || defined(__clang__)
+#pragma STDC FP_CONTRACT OFF
+#endif
+
 
 static const float gain_float32_dr = 0.8f;
 static const float gain_float32_dy = -0.8f;
 
 void gain_float32_init(gain_float32_state_t *s, float y0) {
 
-  (void)s;
   (void)y0;
+  s->fault = 0;
 }
 
 void gain_float32_reset(gain_float32_state_t *s) {
 
-  (void)s;
+  s->fault = 0;
 }
 
 float gain_float32_step(gain_float32_state_t *s, float r, float y) {
   float u;
   float v;
 
-  (void)s;
   u = 0;
   u += gain_float32_dr * r;
   u += gain_float32_dy * y;
+  /* NaN (a failed conversion of r or y, a corrupted state) would pass both
+   * comparisons of the clamp below and reach the actuator: the command is 0
+   * instead (the operating point's, inside the limits), the state is kept
+   * as it was, and s->fault is set until the next init or reset. */
+  if (r != r || y != y || u != u) {
+    s->fault = 1;
+    return 0;
+  }
   v = u < GAIN_FLOAT32_U_MIN ? GAIN_FLOAT32_U_MIN : (u > GAIN_FLOAT32_U_MAX ? GAIN_FLOAT32_U_MAX : u);
 
 

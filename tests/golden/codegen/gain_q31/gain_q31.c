@@ -5,6 +5,13 @@
 #include "gain_q31.h"
 #include "qlcc_fixed.h"
 
+/* The runtime this controller was emitted and verified with: a copy of
+ * another qlcc's qlcc_fixed.h (another controller's folder first on the
+ * include path) stops the build instead of changing the arithmetic. */
+#if !defined(QLCC_FIXED_VERSION) || QLCC_FIXED_VERSION != 1
+#error "qlcc_fixed.h is not the copy emitted with this controller"
+#endif
+
 /* The multiply-accumulate terms of every row, row after row in the order
  * they are summed: coefficient raw, operand (an index into
  * w = x[0..GAIN_Q31_ORDER-1], r, y, v) and the right shift of the product
@@ -29,9 +36,9 @@ static const int8_t gain_q31_store_shift[1] = {
 };
 
 
-static int32_t gain_q31_row(int row, const int32_t *w) {
+static int32_t gain_q31_row(uint16_t row, const int32_t *w) {
   int64_t acc = 0;
-  int k;
+  uint16_t k;
   for (k = gain_q31_row_begin[row]; k < gain_q31_row_begin[row + 1]; ++k) {
     acc = qlcc_mac_i32(acc, gain_q31_coef[k], w[gain_q31_operand[k]], gain_q31_shift[k]);
   }

@@ -19,10 +19,14 @@
  * Use: call obs_float32_init(&s, y) once with the current measurement (the
  * loop then starts bumplessly at rest), then every 0.01 s
  * u = obs_float32_step(&s, r, y) and apply u. obs_float32_reset(&s) zeroes the state.
+ * A NaN in r, y or the command gives u = 0, leaves the state as it was and
+ * sets s.fault (until init or reset): check it, e.g. once per sample.
  * No dynamic memory, no globals: one obs_float32_state_t per controller instance.
  */
 #ifndef OBS_FLOAT32_H
 #define OBS_FLOAT32_H
+
+#include <stdint.h>
 
 #ifdef __cplusplus
 extern "C" {
@@ -35,7 +39,7 @@ extern "C" {
 
 typedef struct {
   float x[2]; /* controller state */
-
+  uint8_t fault; /* 1 after a NaN input or command (see above), until init or reset */
 } obs_float32_state_t;
 
 /* Bumpless start at rest at measurement y0: x = init_per_y * y0. */

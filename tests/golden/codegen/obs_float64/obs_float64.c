@@ -6,6 +6,14 @@
  * double; do not compile with -ffast-math or FP contraction). */
 #include "obs_float64.h"
 
+/* Contraction (a * b + c fused into one rounding, VFMA on a Cortex-M4F)
+ * would change the numbers the compiler verified: off, by the standard
+ * pragma where the compiler honours it. GCC ignores the pragma (and warns);
+ * it gets -ffp-contract=off from the emitted CMakeLists.txt. */
+#if !defined(__GNUC__) || defined(__clang__)
+#pragma STDC FP_CONTRACT OFF
+#endif
+
 static const double obs_float64_ac[2][2] = {
   { 0.7900498337491682, 0.0,  },
   { 0.0, 1.0,  },
@@ -19,28 +27,36 @@ static const double obs_float64_dr = 0.0;
 static const double obs_float64_dy = 0.0;
 
 void obs_float64_init(obs_float64_state_t *s, double y0) {
-  int i;
+  uint16_t i;
   for (i = 0; i < OBS_FLOAT64_ORDER; ++i) s->x[i] = obs_float64_init_per_y[i] * y0;
 
+  s->fault = 0;
 }
 
 void obs_float64_reset(obs_float64_state_t *s) {
-  int i;
+  uint16_t i;
   for (i = 0; i < OBS_FLOAT64_ORDER; ++i) s->x[i] = 0;
-
+  s->fault = 0;
 }
 
 double obs_float64_step(obs_float64_state_t *s, double r, double y) {
   double u;
   double v;
   double x_next[2];
-  int i;
-
+  uint16_t i;
   u = 0;
   u += obs_float64_cc[0] * s->x[0];
   u += obs_float64_cc[1] * s->x[1];
   u += obs_float64_dr * r;
   u += obs_float64_dy * y;
+  /* NaN (a failed conversion of r or y, a corrupted state) would pass both
+   * comparisons of the clamp below and reach the actuator: the command is 0
+   * instead (the operating point's, inside the limits), the state is kept
+   * as it was, and s->fault is set until the next init or reset. */
+  if (r != r || y != y || u != u) {
+    s->fault = 1;
+    return 0;
+  }
   v = u < OBS_FLOAT64_U_MIN ? OBS_FLOAT64_U_MIN : (u > OBS_FLOAT64_U_MAX ? OBS_FLOAT64_U_MAX : u);
   x_next[0] = 0;
   x_next[0] += obs_float64_ac[0][0] * s->x[0];

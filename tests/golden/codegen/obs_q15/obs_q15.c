@@ -5,6 +5,13 @@
 #include "obs_q15.h"
 #include "qlcc_fixed.h"
 
+/* The runtime this controller was emitted and verified with: a copy of
+ * another qlcc's qlcc_fixed.h (another controller's folder first on the
+ * include path) stops the build instead of changing the arithmetic. */
+#if !defined(QLCC_FIXED_VERSION) || QLCC_FIXED_VERSION != 1
+#error "qlcc_fixed.h is not the copy emitted with this controller"
+#endif
+
 /* The multiply-accumulate terms of every row, row after row in the order
  * they are summed: coefficient raw, operand (an index into
  * w = x[0..OBS_Q15_ORDER-1], r, y, v) and the right shift of the product
@@ -48,9 +55,9 @@ static const int8_t obs_q15_store_shift[5] = {
  *   dy = 0
  */
 
-static int16_t obs_q15_row(int row, const int16_t *w) {
+static int16_t obs_q15_row(uint16_t row, const int16_t *w) {
   int32_t acc = 0;
-  int k;
+  uint16_t k;
   for (k = obs_q15_row_begin[row]; k < obs_q15_row_begin[row + 1]; ++k) {
     acc = qlcc_mac_i16(acc, obs_q15_coef[k], w[obs_q15_operand[k]], obs_q15_shift[k]);
   }
@@ -59,22 +66,22 @@ static int16_t obs_q15_row(int row, const int16_t *w) {
 
 void obs_q15_init(obs_q15_state_t *s, int16_t y0) {
   int16_t w[OBS_Q15_ORDER + 3];
-  int i;
+  uint16_t i;
   for (i = 0; i < OBS_Q15_ORDER + 3; ++i) w[i] = 0;
   w[OBS_Q15_ORDER + 1] = y0;
-  for (i = 0; i < OBS_Q15_ORDER; ++i) s->x[i] = obs_q15_row(OBS_Q15_ORDER + 1 + i, w);
+  for (i = 0; i < OBS_Q15_ORDER; ++i) s->x[i] = obs_q15_row((uint16_t)(OBS_Q15_ORDER + 1 + i), w);
 
 }
 
 void obs_q15_reset(obs_q15_state_t *s) {
-  int i;
+  uint16_t i;
   for (i = 0; i < OBS_Q15_ORDER; ++i) s->x[i] = 0;
 
 }
 
 int16_t obs_q15_step(obs_q15_state_t *s, int16_t r, int16_t y) {
   int16_t w[OBS_Q15_ORDER + 3];
-  int i;
+  uint16_t i;
   for (i = 0; i < OBS_Q15_ORDER; ++i) w[i] = s->x[i];
 
   w[OBS_Q15_ORDER] = r;
@@ -82,6 +89,6 @@ int16_t obs_q15_step(obs_q15_state_t *s, int16_t r, int16_t y) {
   /* u (row 0) reads x, r and y; the saturated v is the last operand. */
   w[OBS_Q15_ORDER + 2] = qlcc_clamp_i16(obs_q15_row(0, w), OBS_Q15_U_MIN, OBS_Q15_U_MAX);
   /* x+ (rows 1..OBS_Q15_ORDER) from the old x in w. */
-  for (i = 0; i < OBS_Q15_ORDER; ++i) s->x[i] = obs_q15_row(1 + i, w);
+  for (i = 0; i < OBS_Q15_ORDER; ++i) s->x[i] = obs_q15_row((uint16_t)(1 + i), w);
   return w[OBS_Q15_ORDER + 2];
 }

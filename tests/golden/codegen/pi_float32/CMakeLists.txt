@@ -7,4 +7,9 @@ if(NOT DEFINED PROJECT_NAME)
 endif()
 add_library(pi_float32 STATIC pi_float32.c)
 target_include_directories(pi_float32 PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+# The float step is verified without contraction (a * b + c in one rounding):
+# GCC contracts by default and ignores the C pragma that turns it off.
+if(CMAKE_C_COMPILER_ID MATCHES "GNU|Clang")
+  target_compile_options(pi_float32 PRIVATE -ffp-contract=off)
+endif()
 set_target_properties(pi_float32 PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)

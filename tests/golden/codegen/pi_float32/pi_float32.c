@@ -6,6 +6,14 @@
  * double; do not compile with -ffast-math or FP contraction). */
 #include "pi_float32.h"
 
+/* Contraction (a * b + c fused into one rounding, VFMA on a Cortex-M4F)
+ * would change the numbers the compiler verified: off, by the standard
+ * pragma where the compiler honours it. GCC ignores the pragma (and warns);
+ * it gets -ffp-contract=off from the emitted CMakeLists.txt. */
+#if !defined(__GNUC__) || defined(__clang__)
+#pragma STDC FP_CONTRACT OFF
+#endif
+
 static const float pi_float32_ac[1][1] = {
   { 0.6f,  },
 };
@@ -18,27 +26,35 @@ static const float pi_float32_dr = 2.0f;
 static const float pi_float32_dy = -2.0f;
 
 void pi_float32_init(pi_float32_state_t *s, float y0) {
-  int i;
+  uint16_t i;
   for (i = 0; i < PI_FLOAT32_ORDER; ++i) s->x[i] = pi_float32_init_per_y[i] * y0;
 
+  s->fault = 0;
 }
 
 void pi_float32_reset(pi_float32_state_t *s) {
-  int i;
+  uint16_t i;
   for (i = 0; i < PI_FLOAT32_ORDER; ++i) s->x[i] = 0;
-
+  s->fault = 0;
 }
 
 float pi_float32_step(pi_float32_state_t *s, float r, float y) {
   float u;
   float v;
   float x_next[1];
-  int i;
-
+  uint16_t i;
   u = 0;
   u += pi_float32_cc[0] * s->x[0];
   u += pi_float32_dr * r;
   u += pi_float32_dy * y;
+  /* NaN (a failed conversion of r or y, a corrupted state) would pass both
+   * comparisons of the clamp below and reach the actuator: the command is 0
+   * instead (the operating point's, inside the limits), the state is kept
+   * as it was, and s->fault is set until the next init or reset. */
+  if (r != r || y != y || u != u) {
+    s->fault = 1;
+    return 0;
+  }
   v = u < PI_FLOAT32_U_MIN ? PI_FLOAT32_U_MIN : (u > PI_FLOAT32_U_MAX ? PI_FLOAT32_U_MAX : u);
   x_next[0] = 0;
   x_next[0] += pi_float32_ac[0][0] * s->x[0];

@@ -19,10 +19,14 @@
  * Use: call pi_float64_init(&s, y) once with the current measurement (the
  * loop then starts bumplessly at rest), then every 0.01 s
  * u = pi_float64_step(&s, r, y) and apply u. pi_float64_reset(&s) zeroes the state.
+ * A NaN in r, y or the command gives u = 0, leaves the state as it was and
+ * sets s.fault (until init or reset): check it, e.g. once per sample.
  * No dynamic memory, no globals: one pi_float64_state_t per controller instance.
  */
 #ifndef PI_FLOAT64_H
 #define PI_FLOAT64_H
+
+#include <stdint.h>
 
 #ifdef __cplusplus
 extern "C" {
@@ -35,7 +39,7 @@ extern "C" {
 
 typedef struct {
   double x[1]; /* controller state */
-
+  uint8_t fault; /* 1 after a NaN input or command (see above), until init or reset */
 } pi_float64_state_t;
 
 /* Bumpless start at rest at measurement y0: x = init_per_y * y0. */
