@@ -354,6 +354,7 @@ FolderWrite ReplaceFolder(const fs::path& dir_in, const OutputFiles& files, cons
     if (!WriteFileDurably(tmp / name, content, &error)) return fail(error);
   }
   if (!FsyncFolder(tmp)) return fail(fmt::format("cannot flush {} to disk: {}", tmp.string(), Errno()));
+  if (options.after_write) options.after_write();
 
   // The renames below and the clean-up's registration are one step under
   // the lock: a signal sees the folders before or after, never between.

@@ -36,6 +36,7 @@
 // chooses; a killed run's are removed by the next run only when the name has
 // exactly that form, the process is gone, and the folder is owned.
 #include <filesystem>
+#include <functional>
 #include <map>
 #include <string>
 #include <vector>
@@ -80,6 +81,9 @@ struct ReplaceFolderOptions {
   // Try step 3a; false goes straight to the fallback 3b (for tests, and for
   // file systems known not to support the exchange).
   bool use_exchange = true;
+  // Called after step 1, before the renames: lets a test change DIR in the
+  // window between the ownership check and the exchange.
+  std::function<void()> after_write;
 };
 
 // Steps 1-3 above. Never throws for file-system errors (they are returned);

@@ -109,6 +109,26 @@ TEST_F(OutputFolderTest, BadFileNameLeavesNothingBehind) {
   EXPECT_EQ(Entries(), std::vector<std::string>{"out"});
 }
 
+// A file saved into DIR while the compile ran (after the first ownership
+// check, before the exchange): the old folder is put back, nothing replaced,
+// and the file kept -- with the exchange and with the fallback's renames.
+TEST_F(OutputFolderTest, AFileSavedIntoDirDuringTheWriteKeepsTheOldFolder) {
+  for (const bool exchange : {true, false}) {
+    const fs::path dir = root_ / (exchange ? "out_exchange" : "out_rename");
+    ASSERT_TRUE(ReplaceFolder(dir, {{"report.json", "old"}}).ok);
+    ReplaceFolderOptions options;
+    options.use_exchange = exchange;
+    options.after_write = [&] { Write(dir / "notes.txt", "saved meanwhile"); };
+    const FolderWrite w = ReplaceFolder(dir, {{"report.json", "new"}}, options);
+    EXPECT_FALSE(w.ok);
+    EXPECT_NE(w.error.find("changed during the compile"), std::string::npos) << w.error;
+    EXPECT_EQ(Read(dir / "report.json"), "old");
+    EXPECT_EQ(Read(dir / "notes.txt"), "saved meanwhile");
+  }
+  // No temporary or old folder left beside them.
+  EXPECT_EQ(Entries(), (std::vector<std::string>{"out_exchange", "out_rename"}));
+}
+
 TEST_F(OutputFolderTest, WritesAManifestThatListsEveryFile) {
   const fs::path dir = root_ / "out";
   ASSERT_TRUE(ReplaceFolder(dir, {{"report.json", "{}"}, {"a.c", "int a;"}}).ok);
