@@ -185,6 +185,8 @@ int RunCompile(const std::vector<std::string>& args, CommandIo& io) {
   options.spec_file = fs::path(path).filename().string();
   options.spec_text = loaded.text;
   options.target_size.scratch_parent = scratch.path().string();
+  options.target_size.spawned = &KillOnSignal;
+  options.target_size.reaped = &ForgetProcessGroup;
   const driver::CompileRun run = driver::RunCompilePipeline(*loaded.problem, options, &clock);
   Diagnostics diagnostics = loaded.diagnostics;
   diagnostics.Append(run.diagnostics);

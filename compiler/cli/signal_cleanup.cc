@@ -3,9 +3,11 @@
 #include <cassert>
 #include <csignal>
 #include <map>
+#include <set>
 #include <system_error>
 
 #include <pthread.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 namespace qlcc::cli {
@@ -27,6 +29,12 @@ std::map<int, fs::path>& Registry() {
   return *paths;
 }
 
+// Process groups to kill; guarded by RegistryMutex().
+std::set<long>& ProcessGroups() {
+  static std::set<long>* groups = new std::set<long>;
+  return *groups;
+}
+
 sigset_t CleanupSignals() {
   sigset_t set;
   sigemptyset(&set);
@@ -40,6 +48,10 @@ sigset_t CleanupSignals() {
   // Held until the process ends: the other threads may not write another
   // file, or report the write that the clean-up made fail.
   RegistryMutex().lock();
+  for (long group : ProcessGroups()) {
+    ::kill(static_cast<pid_t>(-group), SIGKILL);
+    ::waitpid(static_cast<pid_t>(group), nullptr, 0);
+  }
   for (const auto& [slot, path] : Registry()) {
     std::error_code ec;
     fs::remove_all(path, ec);
@@ -79,6 +91,16 @@ void InstallSignalCleanup() {
   pthread_attr_destroy(&attr);
   // No thread (no memory for it): the signals keep their default action.
   if (rc != 0) pthread_sigmask(SIG_UNBLOCK, &set, nullptr);
+}
+
+void KillOnSignal(long process_group) {
+  std::lock_guard<std::mutex> lock(RegistryMutex());
+  ProcessGroups().insert(process_group);
+}
+
+void ForgetProcessGroup(long process_group) {
+  std::lock_guard<std::mutex> lock(RegistryMutex());
+  ProcessGroups().erase(process_group);
 }
 
 std::unique_lock<std::mutex> LockAgainstSignalCleanup() { return std::unique_lock<std::mutex>(RegistryMutex()); }

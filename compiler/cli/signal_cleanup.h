@@ -26,6 +26,12 @@ std::unique_lock<std::mutex> LockAgainstSignalCleanup();
 // A path removed (recursively) if a signal arrives while it is registered.
 // Register and Forget need the lock held (LockAgainstSignalCleanup), so that
 // the path's creation or rename and its registration are one step.
+// Process groups (a spawned tool and its children) killed, and reaped,
+// before the paths are removed: a compiler still writing into the scratch
+// folder would otherwise outlive qlcc and keep the folder from going.
+void KillOnSignal(long process_group);
+void ForgetProcessGroup(long process_group);
+
 class RemovedOnSignal {
  public:
   RemovedOnSignal() = default;

@@ -76,7 +76,8 @@ struct ToolRun {
 
 // Runs argv[0] (an absolute path) with argv, stdin from /dev/null, stdout and
 // stderr into `log`, in the C locale, and kills it after `timeout` seconds.
-ToolRun Spawn(const std::vector<std::string>& argv, const fs::path& log, double timeout) {
+ToolRun Spawn(const std::vector<std::string>& argv, const fs::path& log, const TargetSizeOptions& options) {
+  const double timeout = options.timeout_seconds;
   ToolRun run;
   std::vector<char*> args;
   for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
@@ -114,6 +115,15 @@ ToolRun Spawn(const std::vector<std::string>& argv, const fs::path& log, double 
   posix_spawnattr_destroy(&attr);
   if (rc != 0) return run;
   run.started = true;
+  if (options.spawned) options.spawned(static_cast<long>(pid));
+  // Told once the process (and its group, on a timeout) is reaped.
+  struct Reaped {
+    const TargetSizeOptions& options;
+    long pid;
+    ~Reaped() {
+      if (options.reaped) options.reaped(pid);
+    }
+  } reaped{options, static_cast<long>(pid)};
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout);
   int status = 0;
   for (;;) {
@@ -194,7 +204,7 @@ TargetSize MeasureCortexM4Size(const std::map<std::string, std::string>& files, 
     if (!c_file || name.find('/') != std::string::npos) continue;
     std::ofstream(tmp.path() / name, std::ios::binary) << text;
   }
-  const ToolRun version = Spawn({gcc, "--version"}, tmp.path() / "version.log", options.timeout_seconds);
+  const ToolRun version = Spawn({gcc, "--version"}, tmp.path() / "version.log", options);
   if (version.status != 0) {
     result.reason = Failure(options.compiler, version, options.timeout_seconds);
     return result;
@@ -207,12 +217,12 @@ TargetSize MeasureCortexM4Size(const std::map<std::string, std::string>& files, 
   argv.push_back((tmp.path() / source).string());
   argv.push_back("-o");
   argv.push_back(object.string());
-  const ToolRun compile = Spawn(argv, tmp.path() / "compile.log", options.timeout_seconds);
+  const ToolRun compile = Spawn(argv, tmp.path() / "compile.log", options);
   if (compile.status != 0) {
     result.reason = Failure(options.compiler, compile, options.timeout_seconds);
     return result;
   }
-  const ToolRun sized = Spawn({size, object.string()}, tmp.path() / "size.log", options.timeout_seconds);
+  const ToolRun sized = Spawn({size, object.string()}, tmp.path() / "size.log", options);
   if (sized.status != 0) {
     result.reason = Failure(options.size_tool, sized, options.timeout_seconds);
     return result;

@@ -15,6 +15,7 @@
 // a time limit; the folder is removed afterwards. A missing tool is not an
 // error: the result says it was not measured and why. Nothing in the result
 // depends on the temporary path or the time.
+#include <functional>
 #include <map>
 #include <string>
 #include <vector>
@@ -31,6 +32,10 @@ struct TargetSizeOptions {
   // directory; the command line gives its own scratch folder, which it
   // removes on a signal.
   std::string scratch_parent;
+  // Told the pid of each tool when it starts (it leads its own process
+  // group) and when it has been reaped: the command line kills such a group
+  // on SIGINT, SIGTERM or SIGHUP.
+  std::function<void(long)> spawned, reaped;
 };
 
 struct TargetSize {

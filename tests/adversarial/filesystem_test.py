@@ -19,7 +19,8 @@ earlier output must survive:
                  byte-identical, no temporary left, no death by SIGXFSZ
   signals        SIGTERM, SIGINT and SIGHUP during the design and during the
                  write: death by the signal, no temporary left (the output
-                 folder's, or the scratch folder in TMPDIR)
+                 folder's, or the scratch folder in TMPDIR); SIGTERM while a
+                 spawned tool runs: the tool is killed too
   spec input     the spec replaced during the compile (the output is that of
                  the first text); read from a pipe (the same C as from the
                  file); /dev/zero, a FIFO with no writer, bytes after a NUL:
@@ -283,6 +284,39 @@ def signals(qlcc, work):
                 run(qlcc, ["compile", "a.json", "-o", "out", "-q"], d, env=env)
     if hits < 3:
         fail("signals", "only %d of 6 signals arrived before the compile ended" % hits)
+    # A signal while a spawned tool runs (a stand-in arm-none-eabi-gcc first on
+    # PATH that sleeps in the scratch folder): the tool's process group is
+    # killed, the scratch folder removed.
+    bin_dir = os.path.join(d, "bin")
+    os.makedirs(bin_dir)
+    pid_file = os.path.join(d, "tool.pid")
+    with open(os.path.join(bin_dir, "arm-none-eabi-gcc"), "w") as f:
+        f.write("#!/bin/sh\nif [ \"$1\" = --version ]; then echo 'stand-in 1.0'; exit 0; fi\n"
+                "echo $$ > %s\nexec sleep 60\n" % pid_file)
+    os.chmod(os.path.join(bin_dir, "arm-none-eabi-gcc"), 0o755)
+    tool_env = dict(env, PATH=bin_dir + os.pathsep + os.environ.get("PATH", "/usr/bin:/bin"))
+    p = subprocess.Popen([qlcc, "compile", "b.json", "-o", "out", "-q"], cwd=d, env=tool_env,
+                         stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    deadline = time.monotonic() + 120 * time_scale
+    while p.poll() is None and time.monotonic() < deadline and not os.path.exists(pid_file):
+        time.sleep(0.01)
+    time.sleep(0.1)
+    if not os.path.exists(pid_file):
+        fail("signal during a tool", "the stand-in compiler never ran")
+        p.kill()
+    else:
+        p.send_signal(signal.SIGTERM)
+    p.wait()
+    if os.path.exists(pid_file):
+        tool = int(open(pid_file).read().strip() or 0)
+        alive = os.path.exists("/proc/%d" % tool) and "zombie" not in open("/proc/%d/status" % tool).read().lower()
+        if alive:
+            fail("signal during a tool", "the tool (pid %d) outlived qlcc" % tool)
+            os.kill(tool, signal.SIGKILL)
+    if p.returncode != -signal.SIGTERM:
+        fail("signal during a tool", "exit %d, expected death by SIGTERM" % p.returncode)
+    if os.listdir(tmpdir) or temporaries(d):
+        fail("signal during a tool", "temporaries left: %s" % (os.listdir(tmpdir) + temporaries(d)))
     print("signals: %d of 6 delivered mid-compile, each left no temporary" % hits)
 
 
