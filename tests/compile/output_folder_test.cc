@@ -72,7 +72,9 @@ TEST_F(OutputFolderTest, ExchangeReplacesTheWholeFolder) {
 TEST_F(OutputFolderTest, FallbackWithoutExchangeGivesTheSameResult) {
   const fs::path dir = root_ / "out";
   ASSERT_TRUE(ReplaceFolder(dir, {{"report.json", "old"}, {"old.c", "old"}}).ok);
-  const FolderWrite w = ReplaceFolder(dir, {{"report.json", "new"}}, {.use_exchange = false});
+  ReplaceFolderOptions no_exchange;
+  no_exchange.use_exchange = false;
+  const FolderWrite w = ReplaceFolder(dir, {{"report.json", "new"}}, no_exchange);
   ASSERT_TRUE(w.ok) << w.error;
   EXPECT_FALSE(w.exchanged);
   EXPECT_EQ(Read(dir / "report.json"), "new");
