@@ -245,7 +245,7 @@ void JudgeAnalysis(const Problem& problem, const qlc::Analysis& a, const Analyze
     ds.Error(problem.spec.reference.kind == Reference::Kind::kNone ? "/disturbance" : "/reference", "no-solution",
              message,
              "the saturation is too heavy for this loop: reduce the reference (or disturbance), widen "
-             "actuator.saturation, or lower the controller gain");
+             "the actuator limits, or lower the controller gain");
   }
   if (f.monte_carlo && !a.monte_carlo) {
     for (const std::string& n : a.notes) {
@@ -257,7 +257,7 @@ void JudgeAnalysis(const Problem& problem, const qlc::Analysis& a, const Analyze
                    "the real loop is unstable under this input even where the quasilinear loop is stable (" +
                        n + ")",
                    "the quasilinear solutions are not confirmed; reduce the reference or disturbance, or widen "
-                   "actuator.saturation");
+                   "the actuator limits");
       } else {
         ds.Warning("", "monte-carlo", n, "the prediction is not checked by simulation");
       }
@@ -316,7 +316,7 @@ Diagnostic InfeasibleDiagnostic(const StepExistenceVerdict& v) {
       "qlc-theory.md section 3)",
       HumanNumber(max_side ? v.required_max : v.required_min), max_side ? "positive" : "negative",
       HumanNumber(max_side ? v.existence.max_step : v.existence.min_step));
-  d.hint = "the steady state needs an input beyond the actuator limits: reduce the step or widen actuator.saturation";
+  d.hint = "the steady state needs an input beyond the actuator limits: reduce the step or widen the actuator limits";
   return d;
 }
 

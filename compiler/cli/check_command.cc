@@ -239,7 +239,7 @@ Diagnostic InfeasibleDiagnostic(const Problem& problem, const Verdict& v) {
                      "output, so no step can be tracked")
                : fmt::format(
                      "the steady state needs an input beyond the actuator limits: reduce the "
-                     "step to {} or widen actuator.saturation",
+                     "step to {} or widen the actuator limits",
                      HumanNumber(limit));
   return d;
 }

@@ -138,12 +138,35 @@ FixedPointRealization DesignFixedPoint(const DiscreteController& c,
   fx.order = n;
   const int W = fx.word_bits;
 
-  fx.r = {"r", ranges.r.max_abs(), 1.0, FracBitsForBound(ranges.r.max_abs(), 1.0, W), ranges.r_source};
-  fx.y = {"y", ranges.y.max_abs(), 1.0, FracBitsForBound(ranges.y.max_abs(), 1.0, W), ranges.y_source};
-  fx.u = {"u", ranges.u.max_abs(), 1.0, FracBitsForBound(ranges.u.max_abs(), 1.0, W),
-          "actuator limits"};
-  fx.u_min_raw = QuantizeSignal(ranges.u.lo, fx.u.frac_bits, W);
-  fx.u_max_raw = QuantizeSignal(ranges.u.hi, fx.u.frac_bits, W);
+  // With an operating point a format holds the deviation and the absolute
+  // value (y0 + the range; the absolute limits).
+  const SignalOffsets& o = c.offsets;
+  fx.offsets = o;
+  fx.has_offsets = o.any();
+  const std::string offset_note = fx.has_offsets ? ", and y0 + that range (absolute)" : "";
+  const double r_bound = FormatBound(ranges.r, o.y0), y_bound = FormatBound(ranges.y, o.y0);
+  const double u_bound = FormatBound(ranges.u, o.u0);
+  fx.r = {"r", r_bound, 1.0, FracBitsForBound(r_bound, 1.0, W), ranges.r_source + offset_note};
+  fx.y = {"y", y_bound, 1.0, FracBitsForBound(y_bound, 1.0, W), ranges.y_source + offset_note};
+  fx.u = {"u", u_bound, 1.0, FracBitsForBound(u_bound, 1.0, W),
+          fx.has_offsets ? "actuator limits, absolute and as deviations" : "actuator limits"};
+  fx.u_min_raw = QuantizeSignal(fx.has_offsets ? o.u_min : ranges.u.lo, fx.u.frac_bits, W);
+  fx.u_max_raw = QuantizeSignal(fx.has_offsets ? o.u_max : ranges.u.hi, fx.u.frac_bits, W);
+  // The C computes v = a - U0 in the word for a in [U_MIN, U_MAX]: with the
+  // bound |u0| + max |deviation|, |u0| 2^f + max |deviation| 2^f <= 2^(W-1) - 1,
+  // and rounding moves u0 and each limit by at most half a step, so every
+  // difference stays in [-2^(W-1), 2^(W-1) - 1] (the cast in the C is exact).
+  assert(!fx.has_offsets || (fx.u_max_raw - QuantizeSignal(o.u0, fx.u.frac_bits, W) <= (int64_t{1} << (W - 1)) - 1 &&
+                             fx.u_min_raw - QuantizeSignal(o.u0, fx.u.frac_bits, W) >= -(int64_t{1} << (W - 1))));
+  fx.r_box_lo_raw = QuantizeSignal(o.y0 - ranges.r.max_abs(), fx.r.frac_bits, W);
+  fx.r_box_hi_raw = QuantizeSignal(o.y0 + ranges.r.max_abs(), fx.r.frac_bits, W);
+  fx.y_box_lo_raw = QuantizeSignal(o.y0 - ranges.y.max_abs(), fx.y.frac_bits, W);
+  fx.y_box_hi_raw = QuantizeSignal(o.y0 + ranges.y.max_abs(), fx.y.frac_bits, W);
+  if (fx.has_offsets) {
+    fx.r0_raw = QuantizeSignal(o.y0, fx.r.frac_bits, W);
+    fx.y0_raw = QuantizeSignal(o.y0, fx.y.frac_bits, W);
+    fx.u0_raw = QuantizeSignal(o.u0, fx.u.frac_bits, W);
+  }
 
   // State bounds: peak-to-peak gains from (r, y, v) plus the bumpless start.
   if (n > 0) {

@@ -15,6 +15,11 @@
 //   u     the actuator limits, headroom 1: the unsaturated u saturates to the
 //         format's range and then to the limits, which is the same as
 //         sat(u) because saturation is monotone;
+//   with an operating point (controller.offsets), the formats of r, y and u
+//         hold both the deviations and the absolute values (r, y in y0 + the
+//         range, u in the absolute limits): the C takes absolute r, y,
+//         subtracts their raw offsets with saturation, and adds U0 to u
+//         before the clamp (fixed_point_step.h);
 //   x_i   b_i = sum_j G_ij w_j + sup_k |(Ac^k x0)_i| with G the peak-to-peak
 //         gains from w = (r, y, v) (peak_gain.h), w_j the largest |r|, |y|,
 //         |v|, and x0 = init_per_y * max|y| the bumpless start; headroom
@@ -90,8 +95,18 @@ struct FixedPointRealization {
   int order = 0;
   FixedSignal r, y, u;
   std::vector<FixedSignal> states;
-  int64_t u_min_raw = 0;
+  int64_t u_min_raw = 0;  // absolute limits when has_offsets
   int64_t u_max_raw = 0;
+  // The operating point: y0 in the formats of r and of y, u0 in that of u.
+  SignalOffsets offsets;
+  bool has_offsets = false;
+  int64_t r0_raw = 0;
+  int64_t y0_raw = 0;
+  int64_t u0_raw = 0;
+  // The raw r and y the state bounds hold for: y0 +- the largest |deviation|
+  // of the declared range (the box the peak-to-peak gains are taken over).
+  int64_t r_box_lo_raw = 0, r_box_hi_raw = 0;
+  int64_t y_box_lo_raw = 0, y_box_hi_raw = 0;
   FixedRow u_row;                    // u from x, r, y
   std::vector<FixedRow> state_rows;  // x_i+ from x, r, y, v
   std::vector<FixedRow> init_rows;   // x_i from y0

@@ -40,22 +40,24 @@ double RequiredResolution(const Spec& spec, double resolution_fraction) {
 
 // Refuses a fixed-point numeric type whose word cannot hold a declared range
 // at the resolution the spec needs.
-void CheckRangesFit(const Spec& spec, const SignalRanges& ranges, Numeric numeric,
+void CheckRangesFit(const Spec& spec, const SignalRanges& ranges, double y0, Numeric numeric,
                     double resolution_fraction, Diagnostics& diags) {
   const int word = numeric == Numeric::kQ15 ? 16 : 32;
   const double needed = RequiredResolution(spec, resolution_fraction);
   if (!(needed > 0.0)) return;
   auto check = [&](const char* name, const Range& range, const std::string& pointer) {
-    const int frac = FracBitsForBound(range.max_abs(), 1.0, word);
+    const double bound = FormatBound(range, y0);
+    const int frac = FracBitsForBound(bound, 1.0, word);
     const double lsb = std::ldexp(1.0, -frac);
     if (lsb > needed) {
-      const int bits = static_cast<int>(std::ceil(std::log2(range.max_abs() / needed))) + 1;
+      const int bits = static_cast<int>(std::ceil(std::log2(bound / needed))) + 1;
       diags.Error(pointer, "range-does-not-fit",
-                  fmt::format("{} range [{:g}, {:g}] needs {} bits for a resolution of {:g} "
+                  fmt::format("{} range [{:g}, {:g}]{} needs {} bits for a resolution of {:g} "
                               "({:g} of the steady-state error tolerance {:g} times the step "
                               "{:g}); {} has {} bits, resolution {:g}",
-                              name, range.lo, range.hi, bits, needed, resolution_fraction,
-                              spec.specs.steady_state_error.value_or(0.01),
+                              name, range.lo, range.hi,
+                              y0 != 0.0 ? fmt::format(" (absolute [{:g}, {:g}])", range.lo + y0, range.hi + y0) : "",
+                              bits, needed, resolution_fraction, spec.specs.steady_state_error.value_or(0.01),
                               needed / (resolution_fraction * spec.specs.steady_state_error.value_or(0.01)),
                               NumericName(numeric), word, lsb),
                   numeric == Numeric::kQ15 ? "use numeric \"q31\" or a floating-point type, or "
@@ -147,7 +149,7 @@ CodegenResult RealizeCode(const CodegenInput& input, const CodegenOptions& optio
   const Numeric numeric = impl.numeric;
   const SignalRanges ranges = ResolveSignalRanges(input.spec.implementation, input.spec.reference, c.limits);
   if (IsFixedPoint(numeric)) {
-    CheckRangesFit(input.spec, ranges, numeric, options.resolution_fraction, diags);
+    CheckRangesFit(input.spec, ranges, c.offsets.y0, numeric, options.resolution_fraction, diags);
     if (diags.HasErrors()) return result;
   }
 
@@ -182,19 +184,22 @@ CodegenResult RealizeCode(const CodegenInput& input, const CodegenOptions& optio
       (void)runner(reference_callable);
       result.fixed_point = DesignFixedPoint(c, ranges, numeric, peaks, options.fixed_point);
       FixedPointStep model(*result.fixed_point);
-      ControllerCallable fixed_callable{[&](double y0) { model.Reset(); model.InitReal(y0); },
-                                        [&](double r, double y) { return model.StepReal(r, y); }};
+      ControllerCallable fixed_callable{[&](double y0) {
+                                          model.Reset();
+                                          model.InitDeviation(y0);
+                                        },
+                                        [&](double r, double y) { return model.StepDeviation(r, y); }};
       result.loop = CheckQuantizedLoop(runner, reference_callable, fixed_callable,
                                        [&] { return model.state_saturations(); }, c,
                                        QuantizedCoefficients(*result.fixed_point, c), input.plant,
                                        options.loop);
     } else if (numeric == Numeric::kFloat32 && runner) {
       FloatStateSpaceStep<float> model(c);
-      ControllerCallable float_callable{
-          [&](double y0) { model.Reset(); model.Init(static_cast<float>(y0)); },
-          [&](double r, double y) {
-            return static_cast<double>(model.Step(static_cast<float>(r), static_cast<float>(y)));
-          }};
+      ControllerCallable float_callable{[&](double y0) {
+                                          model.Reset();
+                                          model.InitDeviation(y0);
+                                        },
+                                        [&](double r, double y) { return model.StepDeviation(r, y); }};
       result.loop = CheckQuantizedLoop(runner, reference_callable, float_callable, nullptr, c,
                                        Float32Coefficients(c), input.plant, options.loop);
     }
@@ -227,6 +232,9 @@ void EmitCode(const CodegenInput& input, CodegenResult& result, const CodegenOpt
   vm.ranges = ranges;
   vm.fixed = result.fixed_point ? &*result.fixed_point : nullptr;
   vm.loop = result.loop ? &*result.loop : nullptr;
+  vm.operating_point_source = input.spec.plant.kind == PlantSpec::Kind::kNonlinear
+                                  ? "the equilibrium qlcc solved for the nonlinear plant"
+                                  : "plant.operating_point of the spec";
   result.view_model = BuildStateSpaceViewModel(vm);
   result.state_bytes = StateBytes(numeric, c.order());
   result.step_cost = EstimateStepCost(numeric, c.order(), vm.fixed);

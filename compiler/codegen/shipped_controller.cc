@@ -17,10 +17,10 @@ class FixedPointImplementation final : public ControllerImplementation {
   explicit FixedPointImplementation(const FixedPointRealization& fixed) : fixed_(fixed), model_(fixed) {}
   void Init(double y0) override {
     model_.Reset();
-    model_.InitReal(y0);
+    model_.InitDeviation(y0);
   }
   ControllerStep Step(double r, double y) override {
-    const double v = model_.StepReal(r, y);
+    const double v = model_.StepDeviation(r, y);
     return {DequantizeSignal(model_.last_u_raw(), fixed_.u.frac_bits), v};
   }
   double CommandResolution() const override { return std::ldexp(1.0, -fixed_.u.frac_bits); }
@@ -31,26 +31,30 @@ class FixedPointImplementation final : public ControllerImplementation {
   FixedPointStep model_;
 };
 
-class Float32Implementation final : public ControllerImplementation {
+// The float C, in T: float32 always, float64 when the C adds an operating
+// point (without one, the float64 C is the design's update itself).
+template <typename T>
+class FloatImplementation final : public ControllerImplementation {
  public:
-  explicit Float32Implementation(const DiscreteController& controller)
+  explicit FloatImplementation(const DiscreteController& controller)
       : model_(controller),
-        resolution_(std::numeric_limits<float>::epsilon() *
-                    std::max(std::abs(controller.limits.min), std::abs(controller.limits.max))) {}
+        resolution_(std::numeric_limits<T>::epsilon() *
+                    std::max({std::abs(controller.limits.min), std::abs(controller.limits.max),
+                              std::abs(controller.offsets.u_min), std::abs(controller.offsets.u_max)})) {}
   void Init(double y0) override {
     model_.Reset();
-    model_.Init(static_cast<float>(y0));
+    model_.InitDeviation(y0);
   }
   ControllerStep Step(double r, double y) override {
-    const float v = model_.Step(static_cast<float>(r), static_cast<float>(y));
-    return {static_cast<double>(model_.last_u()), static_cast<double>(v)};
+    const double v = model_.StepDeviation(r, y);
+    return {static_cast<double>(model_.last_u()), v};
   }
   // The spacing of floats at the larger limit.
   double CommandResolution() const override { return resolution_; }
-  std::string Arithmetic() const override { return "float32"; }
+  std::string Arithmetic() const override { return sizeof(T) == 4 ? "float32" : "float64"; }
 
  private:
-  FloatStateSpaceStep<float> model_;
+  FloatStateSpaceStep<T> model_;
   double resolution_;
 };
 
@@ -62,7 +66,8 @@ std::unique_ptr<ControllerImplementation> ShippedController(const DiscreteContro
     assert(fixed);
     return std::make_unique<FixedPointImplementation>(*fixed);
   }
-  if (numeric == Numeric::kFloat32) return std::make_unique<Float32Implementation>(controller);
+  if (numeric == Numeric::kFloat32) return std::make_unique<FloatImplementation<float>>(controller);
+  if (controller.offsets.any()) return std::make_unique<FloatImplementation<double>>(controller);
   return std::make_unique<Float64Implementation>(controller);
 }
 

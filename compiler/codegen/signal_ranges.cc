@@ -7,6 +7,8 @@ namespace qlcc::codegen {
 
 double Range::max_abs() const { return std::max(std::abs(lo), std::abs(hi)); }
 
+double FormatBound(const Range& deviation, double offset) { return std::abs(offset) + deviation.max_abs(); }
+
 SignalRanges ResolveSignalRanges(const std::optional<ImplementationSpec>& implementation,
                                  const Reference& reference, const Saturation& limits) {
   SignalRanges ranges;

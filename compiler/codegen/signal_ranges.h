@@ -29,6 +29,12 @@ struct SignalRanges {
   std::string y_source;
 };
 
+// The largest |value| a fixed-point format must hold for a signal whose
+// deviations lie in `deviation`: |offset| + max |deviation| holds those and
+// the absolute values offset +- max |deviation| the C takes or returns (the
+// box the state bounds are taken over, FixedPointRealization's input box).
+double FormatBound(const Range& deviation, double offset);
+
 SignalRanges ResolveSignalRanges(const std::optional<ImplementationSpec>& implementation,
                                  const Reference& reference, const Saturation& limits);
 

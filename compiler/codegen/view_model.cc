@@ -33,10 +33,12 @@ TypeNames FixedTypes(Numeric n) {
   return {"int32_t", "int64_t", "i32"};
 }
 
-std::string OperandExpression(int operand, int order, const char* v_name) {
+// With an operating point the float C's r and y operands are the locals
+// r_dev and y_dev (the arguments minus Y0).
+std::string OperandExpression(int operand, int order, const char* v_name, bool offsets) {
   if (operand < order) return fmt::format("s->x[{}]", operand);
-  if (operand == order) return "r";
-  if (operand == order + 1) return "y";
+  if (operand == order) return offsets ? "r_dev" : "r";
+  if (operand == order + 1) return offsets ? "y_dev" : "y";
   return v_name;
 }
 
@@ -81,26 +83,31 @@ void AddFloatModel(const ViewModelInput& in, json& m) {
   m["init"] = FloatVector(c.init_per_y, in.numeric);
   m["dr"] = FormatReal(c.Dr, in.numeric);
   m["dy"] = FormatReal(c.Dy, in.numeric);
-  m["u_min"] = FormatReal(c.limits.min, in.numeric);
-  m["u_max"] = FormatReal(c.limits.max, in.numeric);
+  const bool offsets = c.offsets.any();
+  m["u_min"] = FormatReal(offsets ? c.offsets.u_min : c.limits.min, in.numeric);
+  m["u_max"] = FormatReal(offsets ? c.offsets.u_max : c.limits.max, in.numeric);
+  m["u0"] = FormatReal(c.offsets.u0, in.numeric);
+  m["y0"] = FormatReal(c.offsets.y0, in.numeric);
   // The order of the terms is the arithmetic order of ControllerUpdate.
   json u_terms = json::array();
   for (int j = 0; j < n; ++j) {
-    u_terms.push_back({{"coef", CoefficientExpression(in.prefix, "cc", 0, j)},
-                       {"operand", OperandExpression(j, n, "v")}});
+    u_terms.push_back(
+        {{"coef", CoefficientExpression(in.prefix, "cc", 0, j)}, {"operand", OperandExpression(j, n, "v", offsets)}});
   }
-  u_terms.push_back({{"coef", in.prefix + "_dr"}, {"operand", "r"}});
-  u_terms.push_back({{"coef", in.prefix + "_dy"}, {"operand", "y"}});
+  u_terms.push_back({{"coef", in.prefix + "_dr"}, {"operand", OperandExpression(n, n, "v", offsets)}});
+  u_terms.push_back({{"coef", in.prefix + "_dy"}, {"operand", OperandExpression(n + 1, n, "v", offsets)}});
   m["u_terms"] = u_terms;
   json rows = json::array();
   for (int i = 0; i < n; ++i) {
     json terms = json::array();
     for (int j = 0; j < n; ++j) {
-      terms.push_back({{"coef", CoefficientExpression(in.prefix, "ac", i, j)},
-                       {"operand", OperandExpression(j, n, "v")}});
+      terms.push_back(
+          {{"coef", CoefficientExpression(in.prefix, "ac", i, j)}, {"operand", OperandExpression(j, n, "v", offsets)}});
     }
-    terms.push_back({{"coef", CoefficientExpression(in.prefix, "br", i, 0)}, {"operand", "r"}});
-    terms.push_back({{"coef", CoefficientExpression(in.prefix, "by", i, 0)}, {"operand", "y"}});
+    terms.push_back(
+        {{"coef", CoefficientExpression(in.prefix, "br", i, 0)}, {"operand", OperandExpression(n, n, "v", offsets)}});
+    terms.push_back({{"coef", CoefficientExpression(in.prefix, "by", i, 0)},
+                     {"operand", OperandExpression(n + 1, n, "v", offsets)}});
     terms.push_back({{"coef", CoefficientExpression(in.prefix, "bv", i, 0)}, {"operand", "v"}});
     rows.push_back({{"index", std::to_string(i)}, {"terms", terms}});
   }
@@ -149,6 +156,28 @@ void AddFixedModel(const ViewModelInput& in, json& m) {
   m["u_frac_bits"] = std::to_string(fx.u.frac_bits);
   m["u_min_raw"] = FormatIntLiteral(fx.u_min_raw, fx.word_bits);
   m["u_max_raw"] = FormatIntLiteral(fx.u_max_raw, fx.word_bits);
+  m["sat_fn"] = "qlcc_sat_" + types.suffix;
+  // The header's value <-> raw conversions (a NaN maps to the operating point).
+  m["r_scale"] = FormatDoubleLiteral(std::ldexp(1.0, fx.r.frac_bits));
+  m["y_scale"] = FormatDoubleLiteral(std::ldexp(1.0, fx.y.frac_bits));
+  m["u_scale"] = FormatDoubleLiteral(std::ldexp(1.0, fx.u.frac_bits));
+  const bool offsets = fx.has_offsets;
+  const std::string width = std::to_string(fx.word_bits);
+  json conversions = json::array();
+  for (const char* signal : {"r", "y", "u"}) {
+    const std::string upper = Upper(signal);
+    conversions.push_back({{"signal", signal},
+                           {"SIGNAL", upper},
+                           {"nan_raw", offsets ? Upper(in.prefix) + "_" + upper + "0_RAW" : "0"},
+                           {"word_max", fmt::format("{}", (int64_t{1} << (fx.word_bits - 1)) - 1)},
+                           {"word_max_plus_one", fmt::format("{}", int64_t{1} << (fx.word_bits - 1))},
+                           {"type_max", "INT" + width + "_MAX"},
+                           {"type_min", "INT" + width + "_MIN"}});
+  }
+  m["conversions"] = conversions;
+  m["r0_raw"] = FormatIntLiteral(fx.r0_raw, fx.word_bits);
+  m["y0_raw"] = FormatIntLiteral(fx.y0_raw, fx.word_bits);
+  m["u0_raw"] = FormatIntLiteral(fx.u0_raw, fx.word_bits);
 
   std::vector<const FixedRow*> rows{&fx.u_row};
   std::vector<std::string> row_names{"u"};
@@ -270,8 +299,17 @@ nlohmann::json BuildStateSpaceViewModel(const ViewModelInput& in) {
   m["order"] = std::to_string(n);
   m["has_states"] = n > 0;
   m["state_bytes"] = std::to_string(StateBytes(in.numeric, n));
-  m["u_min_text"] = Readable(c.limits.min);
-  m["u_max_text"] = Readable(c.limits.max);
+  // With an operating point the C's signals are absolute (controller.offsets).
+  const SignalOffsets& o = c.offsets;
+  const bool offsets = o.any();
+  m["has_offsets"] = offsets;
+  m["u0_text"] = Readable(o.u0);
+  m["y0_text"] = Readable(o.y0);
+  m["operating_point_source"] = CommentSafe(in.operating_point_source);
+  m["u_min_text"] = Readable(offsets ? o.u_min : c.limits.min);
+  m["u_max_text"] = Readable(offsets ? o.u_max : c.limits.max);
+  m["nan_raw_text"] = offsets ? "the operating point's raw value (R0, Y0 or U0)" : "0";  // fixed point
+  m["nan_command_text"] = offsets ? fmt::format("u0 = {}, the operating point's input", Readable(o.u0)) : "0";
   // The README's count; step_cost.h holds the one definition (and the bound).
   m["macs"] = std::to_string(StepMultiplyAccumulates(in.numeric, n, fixed ? in.fixed : nullptr));
   const std::string c_type = fixed ? FixedTypes(in.numeric).signal
@@ -285,17 +323,33 @@ nlohmann::json BuildStateSpaceViewModel(const ViewModelInput& in) {
                                Readable(std::ldexp(1.0, in.fixed->word_bits - 1 - frac_bits)))
                  : std::string("real units (no scaling)");
   };
+  // Ranges as the C sees them: absolute, with the deviations beside.
+  auto range_text = [&](const Range& deviation, double offset) {
+    if (!offsets) return fmt::format("[{}, {}]", Readable(deviation.lo), Readable(deviation.hi));
+    return fmt::format("[{}, {}], absolute (deviation [{}, {}] from {})", Readable(deviation.lo + offset),
+                       Readable(deviation.hi + offset), Readable(deviation.lo), Readable(deviation.hi),
+                       Readable(offset));
+  };
   json signals = json::array();
-  signals.push_back({{"name", "r"}, {"role", "reference (input)"}, {"c_type", c_type},
-                     {"range", fmt::format("[{}, {}]", Readable(in.ranges.r.lo), Readable(in.ranges.r.hi))},
+  signals.push_back({{"name", "r"},
+                     {"role", "reference (input)"},
+                     {"c_type", c_type},
+                     {"range", range_text(in.ranges.r, o.y0)},
                      {"range_source", in.ranges.r_source},
                      {"scaling", scaling(fixed ? in.fixed->r.frac_bits : 0)}});
-  signals.push_back({{"name", "y"}, {"role", "measurement (input)"}, {"c_type", c_type},
-                     {"range", fmt::format("[{}, {}]", Readable(in.ranges.y.lo), Readable(in.ranges.y.hi))},
+  signals.push_back({{"name", "y"},
+                     {"role", "measurement (input)"},
+                     {"c_type", c_type},
+                     {"range", range_text(in.ranges.y, o.y0)},
                      {"range_source", in.ranges.y_source},
                      {"scaling", scaling(fixed ? in.fixed->y.frac_bits : 0)}});
-  signals.push_back({{"name", "u"}, {"role", "saturated command (output)"}, {"c_type", c_type},
-                     {"range", fmt::format("[{}, {}]", Readable(c.limits.min), Readable(c.limits.max))},
+  signals.push_back({{"name", "u"},
+                     {"role", "saturated command (output)"},
+                     {"c_type", c_type},
+                     {"range", offsets ? fmt::format("[{}, {}], absolute (deviation [{}, {}] from {})",
+                                                     Readable(o.u_min), Readable(o.u_max), Readable(c.limits.min),
+                                                     Readable(c.limits.max), Readable(o.u0))
+                                       : fmt::format("[{}, {}]", Readable(c.limits.min), Readable(c.limits.max))},
                      {"range_source", "actuator limits"},
                      {"scaling", scaling(fixed ? in.fixed->u.frac_bits : 0)}});
   m["signals"] = signals;

@@ -27,6 +27,8 @@ struct ViewModelInput {
   SignalRanges ranges;
   const FixedPointRealization* fixed = nullptr;  // q15, q31
   const QuantizedLoopReport* loop = nullptr;     // may be null
+  // Where controller->offsets came from, for the header and README.
+  std::string operating_point_source;
 };
 
 nlohmann::json BuildStateSpaceViewModel(const ViewModelInput& in);

@@ -33,6 +33,10 @@ struct DiscreteController {
   // controller state is x0 = init_per_y * y0.
   Eigen::VectorXd init_per_y;
   std::vector<std::string> state_names;  // C identifiers, one per state
+  // The emitted C works in absolute units: it subtracts y0 from r and y,
+  // clamps u + u0 to [u_min, u_max] and feeds the state with that minus u0.
+  // The update below, and every simulation in deviations, ignore them.
+  SignalOffsets offsets;
   int order() const { return static_cast<int>(Ac.rows()); }
 };
 

@@ -177,6 +177,7 @@ DesignResult DesignController(const Problem& problem, const DesignOptions& optio
     r.reason = e.what();
     r.feasible = false;
   }
+  if (r.controller) r.controller->offsets = problem.offsets;
   if (!r.feasible && r.failure == DesignFailureCode::kNone)
     r.failure = r.controller ? DesignFailureCode::kMissesSpecs : DesignFailureCode::kNoAdmissibleDesign;
   if (!r.feasible && !r.reason.empty()) {

@@ -200,9 +200,20 @@ std::optional<PipelineFailure> CheckCompilable(const Problem& problem) {
                    "use a short C identifier of letters, digits and '_', starting with a letter");
   }
   if (spec.implementation->numeric == Numeric::kFloat32) {
+    // Every limit and offset the float C embeds: the deviation limits and,
+    // with an operating point, u0, y0 and the absolute limits.
     constexpr double kFloatMax = std::numeric_limits<float>::max();
-    for (const auto& [pointer, value] : {std::pair{"/actuator/saturation/min", spec.saturation.min},
-                                         std::pair{"/actuator/saturation/max", spec.saturation.max}}) {
+    const SignalOffsets& o = problem.offsets;
+    const bool range = spec.actuator_range.has_value();
+    const char* op = spec.plant.kind == PlantSpec::Kind::kNonlinear ? "/plant" : "/plant/operating_point";
+    const std::pair<std::string, double> embedded[] = {
+        {range ? "/actuator/range/min" : "/actuator/saturation/min", spec.saturation.min},
+        {range ? "/actuator/range/max" : "/actuator/saturation/max", spec.saturation.max},
+        {range ? "/actuator/range/min" : "/actuator/saturation/min", o.u_min},
+        {range ? "/actuator/range/max" : "/actuator/saturation/max", o.u_max},
+        {std::string(op) + (spec.plant.kind == PlantSpec::Kind::kNonlinear ? "" : "/u0"), o.u0},
+        {std::string(op) + (spec.plant.kind == PlantSpec::Kind::kNonlinear ? "" : "/y0"), o.y0}};
+    for (const auto& [pointer, value] : embedded) {
       if (std::abs(value) > kFloatMax) {
         return Failure(
             PipelineStage::kSpec, pointer, "float32-range",
@@ -215,10 +226,9 @@ std::optional<PipelineFailure> CheckCompilable(const Problem& problem) {
 }
 
 PipelineFailure ExistenceFailure(const design::StepExistence& ex) {
-  return Failure(PipelineStage::kExistence, "/reference/step", "infeasible",
-                 "no controller exists: " + ex.reason,
+  return Failure(PipelineStage::kExistence, "/reference/step", "infeasible", "no controller exists: " + ex.reason,
                  fmt::format("the steady state needs an input beyond the actuator limits: keep the steps within "
-                             "({}, {}) or widen actuator.saturation",
+                             "({}, {}) or widen the actuator limits",
                              Human(ex.largest_negative_step), Human(ex.largest_positive_step)));
 }
 

@@ -270,7 +270,11 @@ class Writer {
       Row({"plant", (form.empty() ? "" : form + ": ") + (tf.is_string() ? "`" + Text(tf) + "`" : "")});
     }
     const json& sat = Get(spec, "saturation");
-    if (sat.is_object()) Row({"actuator saturation", fmt::format("[{}, {}]", Num(sat, "min"), Num(sat, "max"))});
+    const json& range = Get(spec, "actuator_range");
+    if (range.is_object())
+      Row({"actuator range (absolute)", fmt::format("[{}, {}]", Num(range, "min"), Num(range, "max"))});
+    if (sat.is_object())
+      Row({"actuator saturation (deviation from u0)", fmt::format("[{}, {}]", Num(sat, "min"), Num(sat, "max"))});
     const json& ref = Get(spec, "reference");
     if (ref.is_object()) {
       if (Get(ref, "kind") == "random") {
@@ -315,6 +319,12 @@ class Writer {
     Row({"poles", ComplexList(Get(p, "poles"))});
     Row({"zeros", ComplexList(Get(p, "zeros"))});
     Row({"DC gain P0 = G_P(0)", Num(p, "dc_gain")});
+    const json& op = Get(p, "operating_point");
+    if (op.is_object() && Text(Get(op, "source")).rfind("none", 0) != 0)
+      Row({"operating point (absolute)",
+           fmt::format("u0 = {}, y0 = {} ({}); absolute limits [{}, {}]; the design works "
+                       "in deviations from it, the emitted C in absolute units",
+                       Num(op, "u0"), Num(op, "y0"), Text(Get(op, "source")), Num(op, "u_min"), Num(op, "u_max"))});
     if (Get(p, "stable").is_boolean()) {
       int unstable = 0;
       if (Get(p, "poles").is_array())
@@ -756,6 +766,12 @@ class Writer {
         Row({"`" + Text(name) + "`", Text(Get(*item, "q_format")), Num(*item, "bound"), Num(*item, "headroom"),
              Text(Get(*item, "bound_source"))});
     }
+    const json& raw = Get(fx, "offsets_raw");
+    if (raw.is_object() && (Get(raw, "r0") != 0 || Get(raw, "y0") != 0 || Get(raw, "u0") != 0))
+      out_ << "\nThe operating point in these formats (the C subtracts r0 and y0 from its raw r and y, and adds "
+              "u0 to its command): r0 = "
+           << Get(raw, "r0").dump() << ", y0 = " << Get(raw, "y0").dump() << ", u0 = " << Get(raw, "u0").dump()
+           << ".\n";
   }
 
   const json& r_;

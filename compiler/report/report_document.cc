@@ -104,6 +104,9 @@ json SpecEcho(const Spec& spec, const std::string& spec_file) {
             {"reference", reference},
             {"specs", specs},
             {"controller", controller}};
+  if (spec.plant.operating_point)
+    e["plant"]["operating_point"] = {{"u0", spec.plant.operating_point->u0}, {"y0", spec.plant.operating_point->y0}};
+  if (spec.actuator_range) e["actuator_range"] = {{"min", spec.actuator_range->min}, {"max", spec.actuator_range->max}};
   if (spec.disturbance) {
     e["disturbance"] = {{"sigma", spec.disturbance->sigma},
                         {"mean", spec.disturbance->mean},
@@ -128,6 +131,16 @@ json Polynomial(const lti::Polynomial& p) {
   return a;
 }
 
+// Where the emitted C's absolute signals sit: the design works in deviations
+// from (u0, y0), the C adds them back.
+json OperatingPointJson(const Problem& problem) {
+  const SignalOffsets& o = problem.offsets;
+  const char* source = problem.spec.plant.kind == PlantSpec::Kind::kNonlinear ? "the solved equilibrium"
+                       : problem.spec.plant.operating_point                   ? "plant.operating_point"
+                                                                              : "none: signals are deviations";
+  return {{"u0", Num(o.u0)}, {"y0", Num(o.y0)}, {"u_min", Num(o.u_min)}, {"u_max", Num(o.u_max)}, {"source", source}};
+}
+
 json PlantJson(const Problem& problem) {
   const Eigen::VectorXcd poles = problem.spec.plant.kind == PlantSpec::Kind::kSs ? lti::Poles(problem.plant_ss)
                                                                                   : lti::Poles(problem.plant_tf);
@@ -144,7 +157,8 @@ json PlantJson(const Problem& problem) {
           {"zeros", ComplexList(Sorted(lti::Zeros(problem.plant_tf)))},
           {"dc_gain", Num(qlc::DcGainValue(problem.plant_dc))},
           {"stable", stable},
-          {"order", problem.plant_ss.order()}};
+          {"order", problem.plant_ss.order()},
+          {"operating_point", OperatingPointJson(problem)}};
 }
 
 // ---------------------------------------------------------------------------
@@ -838,10 +852,13 @@ json CodegenJson(const CompileResults& run) {
     const codegen::FixedPointRealization& f = *c.fixed_point;
     json states = json::array();
     for (const auto& s : f.states) states.push_back(FixedSignalJson(s, f.word_bits));
-    j["fixed_point"] = {{"signals", {FixedSignalJson(f.r, f.word_bits), FixedSignalJson(f.y, f.word_bits),
-                                     FixedSignalJson(f.u, f.word_bits)}},
-                        {"states", states},
-                        {"max_coefficient_error", Num(f.max_coefficient_error)}};
+    j["fixed_point"] = {
+        {"signals",
+         {FixedSignalJson(f.r, f.word_bits), FixedSignalJson(f.y, f.word_bits), FixedSignalJson(f.u, f.word_bits)}},
+        {"states", states},
+        {"max_coefficient_error", Num(f.max_coefficient_error)},
+        {"offsets_raw", {{"r0", f.r0_raw}, {"y0", f.y0_raw}, {"u0", f.u0_raw}}},
+        {"input_box_raw", {{"r", {f.r_box_lo_raw, f.r_box_hi_raw}}, {"y", {f.y_box_lo_raw, f.y_box_hi_raw}}}}};
   }
   return j;
 }

@@ -520,7 +520,7 @@ std::optional<lti::TransferFunction> ParseTransferFunctionSpec(SpecFieldReader& 
 std::optional<PlantSpec> ParsePlantSpec(SpecFieldReader& reader, const SpecJson& j,
                                         const std::string& pointer) {
   const std::vector<std::string> forms = {"tf", "zpk", "ss", "nonlinear"};
-  if (!reader.Object(j, pointer, forms, "plant")) return std::nullopt;
+  if (!reader.Object(j, pointer, {"tf", "zpk", "ss", "nonlinear", "operating_point"}, "plant")) return std::nullopt;
   std::vector<std::string> given;
   for (const std::string& f : forms) {
     if (j.contains(f)) given.push_back(f);
@@ -561,6 +561,21 @@ std::optional<PlantSpec> ParsePlantSpec(SpecFieldReader& reader, const SpecJson&
     if (!nl) return std::nullopt;
     plant.kind = PlantSpec::Kind::kNonlinear;
     plant.nonlinear = *nl;
+  }
+  if (const SpecJson* op = reader.Optional(j, "operating_point")) {
+    const std::string po = JsonPointerAppend(pointer, "operating_point");
+    if (plant.kind == PlantSpec::Kind::kNonlinear) {
+      reader.Error(po, "operating-point-of-nonlinear-plant",
+                   "a nonlinear plant's operating point is its equilibrium, which qlcc solves: u0 and y0 "
+                   "cannot be given",
+                   "give the states you know in /plant/nonlinear/operating_point (e.g. {\"h\": 0.02})");
+      return std::nullopt;
+    }
+    if (!reader.Object(*op, po, {"u0", "y0"}, "plant.operating_point")) return std::nullopt;
+    auto u0 = reader.RequiredNumber(*op, po, "u0");
+    auto y0 = reader.RequiredNumber(*op, po, "y0");
+    if (!u0 || !y0) return std::nullopt;
+    plant.operating_point = OperatingPointSpec{*u0, *y0};
   }
   return plant;
 }

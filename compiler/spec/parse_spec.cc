@@ -17,24 +17,46 @@ constexpr int kSpecVersion = 1;
 // Each Parse* reads one section, adds every error it finds, and returns the
 // value only when the section is valid.
 
-std::optional<Saturation> ParseActuator(SpecFieldReader& r, const SpecJson& j) {
+// actuator: exactly one of saturation (deviations from the operating point,
+// min < 0 < max) and range (absolute, min < max; Lower checks that it holds
+// the operating point's input).
+struct ActuatorSpec {
+  Saturation saturation;
+  std::optional<ActuatorRange> range;
+};
+
+std::optional<ActuatorSpec> ParseActuator(SpecFieldReader& r, const SpecJson& j) {
   const std::string p = "/actuator";
-  if (!r.Object(j, p, {"saturation"}, "actuator")) return std::nullopt;
-  const SpecJson* sat = r.Required(j, p, "saturation", "the actuator limits {min, max}");
+  if (!r.Object(j, p, {"saturation", "range"}, "actuator")) return std::nullopt;
+  if (j.contains("saturation") && j.contains("range")) {
+    r.Error(p + "/range", "exclusive",
+            "the actuator limits are given twice, as \"saturation\" and \"range\": give exactly one",
+            "\"saturation\" is in deviations from the operating point (min < 0 < max), \"range\" in "
+            "absolute units (e.g. 0 to 12 V)");
+    return std::nullopt;
+  }
+  const bool absolute = j.contains("range");
+  const SpecJson* sat = absolute ? &j.at("range")
+                                 : r.Required(j, p, "saturation",
+                                              "the actuator limits: \"saturation\" {min, max} in deviations "
+                                              "or \"range\" {min, max} in absolute units");
   if (sat == nullptr) return std::nullopt;
-  const std::string ps = p + "/saturation";
-  if (!r.Object(*sat, ps, {"min", "max"}, "actuator.saturation")) return std::nullopt;
+  const char* key = absolute ? "range" : "saturation";
+  const std::string ps = p + "/" + key;
+  if (!r.Object(*sat, ps, {"min", "max"}, std::string("actuator.") + key)) return std::nullopt;
   auto lo = r.RequiredNumber(*sat, ps, "min");
   auto hi = r.RequiredNumber(*sat, ps, "max");
   if (!lo || !hi) return std::nullopt;
   if (!(*lo < *hi)) {
     r.Error(ps + "/min", "range",
-            fmt::format("saturation min ({}) must be less than max ({})", FormatNumber(*lo),
-                        FormatNumber(*hi)));
+            fmt::format("{} min ({}) must be less than max ({})", key, FormatNumber(*lo), FormatNumber(*hi)));
     return std::nullopt;
   }
+  if (absolute) return ActuatorSpec{{}, ActuatorRange{*lo, *hi}};
   bool ok = true;
-  const char* around = "the limits are deviations from the operating point, so min < 0 < max";
+  const char* around =
+      "the limits are deviations from the operating point, so min < 0 < max; absolute limits go in "
+      "\"actuator\": {\"range\": {min, max}}";
   if (!(*lo < 0)) {
     r.Error(ps + "/min", "range",
             fmt::format("saturation min must be negative, got {}", FormatNumber(*lo)), around);
@@ -46,7 +68,7 @@ std::optional<Saturation> ParseActuator(SpecFieldReader& r, const SpecJson& j) {
     ok = false;
   }
   if (!ok) return std::nullopt;
-  return Saturation{*lo, *hi};
+  return ActuatorSpec{Saturation{*lo, *hi}, std::nullopt};
 }
 
 // {sigma > 0, mean = 0, bandwidth > 0}.
@@ -517,7 +539,11 @@ ParseResult ParseSpec(const std::string& json_text) {
   section("plant", true, [](SpecFieldReader& rr, const SpecJson& m) {
     return ParsePlantSpec(rr, m, "/plant");
   }, spec.plant);
-  section("actuator", true, ParseActuator, spec.saturation);
+  ActuatorSpec actuator;
+  if (section("actuator", true, ParseActuator, actuator)) {
+    spec.saturation = actuator.saturation;
+    spec.actuator_range = actuator.range;
+  }
   const bool has_reference = j.contains("reference");
   if (has_reference) {
     section("reference", false, ParseReference, spec.reference);

@@ -128,6 +128,40 @@ bool CheckHiddenModes(Problem& problem, Diagnostics& diagnostics) {
   return true;
 }
 
+// The deviation limits of the design from actuator.range and the operating
+// point's input, and the absolute limits the emitted C clamps to. The
+// operating point must lie strictly inside the range: at a limit, or
+// beyond it, the actuator cannot even hold the plant there.
+bool ResolveActuatorLimits(Problem& problem, Diagnostics& diagnostics) {
+  Spec& spec = problem.spec;
+  SignalOffsets& o = problem.offsets;
+  if (!spec.actuator_range) {
+    o.u_min = spec.saturation.min + o.u0;
+    o.u_max = spec.saturation.max + o.u0;
+    return true;
+  }
+  const ActuatorRange& range = *spec.actuator_range;
+  if (!(o.u0 > range.min && o.u0 < range.max)) {
+    const bool nonlinear = spec.plant.kind == PlantSpec::Kind::kNonlinear;
+    diagnostics.Error(
+        "/plant", "operating-point-outside-range",
+        fmt::format("the operating point needs the input u0 = {:.6g}{}, {} the actuator range [{:.6g}, {:.6g}] "
+                    "(/actuator/range): the actuator cannot hold the plant there",
+                    o.u0, nonlinear ? " (the solved equilibrium)" : "",
+                    o.u0 == range.min || o.u0 == range.max ? "at the edge of" : "outside", range.min, range.max),
+        nonlinear                    ? "move the operating point (/plant/nonlinear/operating_point) or widen the range"
+        : spec.plant.operating_point ? "check /plant/operating_point/u0 and /actuator/range (both in absolute units)"
+                                     : "without /plant/operating_point the plant sits at u0 = 0: give the operating "
+                                       "point {\"u0\", \"y0\"}, or the limits as deviations in "
+                                       "/actuator/saturation");
+    return false;
+  }
+  spec.saturation = Saturation{range.min - o.u0, range.max - o.u0};
+  o.u_min = range.min;
+  o.u_max = range.max;
+  return true;
+}
+
 }  // namespace
 
 LowerResult Lower(const Spec& spec) {
@@ -159,9 +193,16 @@ LowerResult Lower(const Spec& spec) {
       if (!linearized.linearization) return result;
       problem.plant_ss = linearized.linearization->model;
       problem.plant_tf = lti::ToTransferFunction(problem.plant_ss);
+      problem.offsets.u0 = linearized.linearization->operating_point.u;
+      problem.offsets.y0 = plant.nonlinear->output_scale * linearized.linearization->operating_point.y;
       break;
     }
   }
+  if (plant.operating_point) {
+    problem.offsets.u0 = plant.operating_point->u0;
+    problem.offsets.y0 = plant.operating_point->y0;
+  }
+  if (!ResolveActuatorLimits(problem, result.diagnostics)) return result;
   if (!CheckHiddenModes(problem, result.diagnostics)) return result;
   plant.tf = problem.plant_tf;
   problem.plant_dc = lti::ComputeDcGain(problem.plant_tf);

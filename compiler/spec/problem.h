@@ -13,6 +13,10 @@ struct Problem {
   lti::TransferFunction plant_tf;  // G_P(s), from any plant form
   lti::StateSpace plant_ss;        // the given realization (ss, nonlinear) or ToStateSpace(plant_tf)
   lti::DcGain plant_dc;            // P0
+  // The operating point in absolute units: plant.operating_point, or for a
+  // nonlinear plant the solved equilibrium (u0, y0 = output_scale h(x0, u0));
+  // zero otherwise.
+  SignalOffsets offsets;
 };
 
 struct LowerResult {

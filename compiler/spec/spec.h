@@ -34,6 +34,14 @@ struct ZpkSpec {
   double gain = 1.0;
 };
 
+// A linear plant's operating point in absolute units (plant.operating_point):
+// the input u0 that holds it at rest and the measurement y0 there. The model
+// is in deviations from it.
+struct OperatingPointSpec {
+  double u0 = 0.0;
+  double y0 = 0.0;
+};
+
 struct PlantSpec {
   enum class Kind { kTf, kZpk, kSs, kNonlinear };
   Kind kind = Kind::kTf;
@@ -47,12 +55,33 @@ struct PlantSpec {
   std::optional<lti::StateSpace> ss;
   std::optional<NonlinearPlantSpec> nonlinear;
   std::optional<ZpkSpec> zpk;  // kZpk: as written
+  std::optional<OperatingPointSpec> operating_point;  // kTf, kZpk, kSs
 };
 
 struct Saturation {
   double min = 0.0;  // lo < 0
   double max = 0.0;  // hi > 0
   bool symmetric() const { return min == -max; }
+};
+
+// The actuator's limits in absolute units (actuator.range), min < max; Lower
+// turns them into the deviations of Spec::saturation around u0.
+struct ActuatorRange {
+  double min = 0.0;
+  double max = 0.0;
+};
+
+// Where the emitted C's signals sit: its r and y are absolute measurements
+// and its command the absolute input, the design's deviations plus these
+// (u0, y0 the operating point; u_min, u_max the absolute limits, the
+// deviation limits plus u0). A plant given without one has u0 = y0 = 0 and
+// u_min, u_max equal to the deviation limits.
+struct SignalOffsets {
+  double u0 = 0.0;
+  double y0 = 0.0;
+  double u_min = 0.0;
+  double u_max = 0.0;
+  bool any() const { return u0 != 0.0 || y0 != 0.0; }
 };
 
 // Gaussian, coloured by the unit-H2 third-order Butterworth filter of
@@ -147,7 +176,8 @@ struct Spec {
   int version = 1;
   std::string name;
   PlantSpec plant;
-  Saturation saturation;
+  Saturation saturation;  // deviations from u0 (filled by Lower from `actuator_range`)
+  std::optional<ActuatorRange> actuator_range;
   Reference reference;
   std::optional<RandomSignal> disturbance;
   PerformanceSpecs specs;

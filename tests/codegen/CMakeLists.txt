@@ -98,3 +98,10 @@ else()
 endif()
 set_tests_properties(codegen.step_instructions_bound PROPERTIES
   TIMEOUT 120 LABELS toolchain FIXTURES_REQUIRED maglev_variants)
+
+# The top-level README's interrupt example, compiled strictly with the golden
+# maglev C and run: the absolute command at rest is the operating point's.
+add_test(NAME codegen.readme_isr_example
+         COMMAND ${QLCC_DEBIAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/readme_isr_example_test.py ${PROJECT_SOURCE_DIR}
+                 ${QLCC_GCC} ${CMAKE_CURRENT_BINARY_DIR}/work/readme_isr_example)
+set_tests_properties(codegen.readme_isr_example PROPERTIES LABELS toolchain TIMEOUT 60)

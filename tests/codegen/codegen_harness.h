@@ -4,6 +4,7 @@
 // generate a controller, record the compiler's own closed-loop runs as (r, y)
 // inputs with the commands its C++ model of the C gives, and run tools.
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -95,22 +96,61 @@ inline Case MakeCaseFromGenerated(const CodegenResult& generated, const Discrete
                                      [&](double r, double y) { return ControllerUpdate(ctl, &ref_state, r, y).v; }};
   const std::vector<LoopTrace> ref_traces = runner(reference);
 
+  // The model of the C in the loop, in the design's deviations; the inputs
+  // the C gets (absolute with an operating point: y0 + r, y0 + y) and the
+  // commands it returns are recorded as the model sees them.
   std::vector<LoopTrace> traces;
+  std::vector<std::array<double, 2>> c_inputs;  // (r, y) as passed to the C, per sample in run order
+  std::vector<double> c_outputs;                // the model's command as the C returns it
   std::optional<FixedPointStep> fixed_model;
   std::optional<FloatStateSpaceStep<float>> float_model;
+  std::optional<FloatStateSpaceStep<double>> double_model;
+  const double y0 = ctl.offsets.y0, u0 = ctl.offsets.u0;
+  // init(y_start) starts the model at rest at y0 + y_start; step(r, y) of the
+  // absolute inputs returns the C's command in real units.
+  auto run_model = [&](auto init, auto step) {
+    return runner({[&, init](double y_start) { init(y_start); },
+                   [&, step](double r, double y) {
+                     c_inputs.push_back({r + y0, y + y0});
+                     c_outputs.push_back(step(r + y0, y + y0));
+                     return c_outputs.back() - u0;
+                   }});
+  };
   if (IsFixed(numeric)) {
     fixed_model.emplace(*c.generated.fixed_point);
-    traces = runner({[&](double y0) { fixed_model->Reset(); fixed_model->InitReal(y0); },
-                     [&](double r, double y) { return fixed_model->StepReal(r, y); }});
+    traces = run_model(
+        [&](double y_start) {
+          fixed_model->Reset();
+          fixed_model->InitDeviation(y_start);
+        },
+        [&](double r, double y) { return fixed_model->StepReal(r, y); });
     c.u_lsb = std::ldexp(1.0, -c.generated.fixed_point->u.frac_bits);
   } else if (numeric == Numeric::kFloat32) {
     float_model.emplace(ctl);
-    traces = runner({[&](double y0) { float_model->Reset(); float_model->Init(static_cast<float>(y0)); },
-                     [&](double r, double y) {
-                       return static_cast<double>(float_model->Step(static_cast<float>(r), static_cast<float>(y)));
-                     }});
+    traces = run_model(
+        [&](double y_start) {
+          float_model->Reset();
+          float_model->InitDeviation(y_start);
+        },
+        [&](double r, double y) {
+          return static_cast<double>(float_model->Step(static_cast<float>(r), static_cast<float>(y)));
+        });
+  } else if (ctl.offsets.any()) {
+    double_model.emplace(ctl);
+    traces = run_model(
+        [&](double y_start) {
+          double_model->Reset();
+          double_model->InitDeviation(y_start);
+        },
+        [&](double r, double y) { return double_model->Step(r, y); });
   } else {
     traces = ref_traces;
+    for (const LoopTrace& t : traces) {
+      for (size_t k = 0; k < t.u.size(); ++k) {
+        c_inputs.push_back({t.r[k], t.y[k]});
+        c_outputs.push_back(t.u[k]);
+      }
+    }
   }
 
   // inputs.h: rows {first-of-run flag, r, y} in the controller's type.
@@ -122,19 +162,24 @@ inline Case MakeCaseFromGenerated(const CodegenResult& generated, const Discrete
     if (IsFixed(numeric)) return FormatIntLiteral(QuantizeSignal(v, frac, fx->word_bits), fx->word_bits);
     return numeric == Numeric::kFloat32 ? FormatFloatLiteral(v) : FormatDoubleLiteral(v);
   };
+  // The C's init gets y0 + the run's first y (its bumpless start); the
+  // driver inits with the first row's y.
   std::string rows;
   int count = 0;
   for (size_t run = 0; run < traces.size(); ++run) {
     const LoopTrace& t = traces[run];
     for (size_t k = 0; k < t.u.size(); ++k, ++count) {
-      rows += fmt::format("  {{{}, {}, {}}},\n", k == 0 ? 1 : 0, literal(t.r[k], fx ? fx->r.frac_bits : 0),
-                          literal(t.y[k], fx ? fx->y.frac_bits : 0));
-      c.model_real.push_back(t.u[k]);
-      c.expected.push_back(IsFixed(numeric) ? static_cast<double>(QuantizeSignal(t.u[k], fx->u.frac_bits, fx->word_bits))
-                                            : t.u[k]);
-      c.reference.push_back(ref_traces[run].u[k]);
+      const auto& in = c_inputs[static_cast<size_t>(count)];
+      const double out = c_outputs[static_cast<size_t>(count)];
+      rows += fmt::format("  {{{}, {}, {}}},\n", k == 0 ? 1 : 0, literal(in[0], fx ? fx->r.frac_bits : 0),
+                          literal(in[1], fx ? fx->y.frac_bits : 0));
+      c.model_real.push_back(out);
+      c.expected.push_back(IsFixed(numeric) ? static_cast<double>(QuantizeSignal(out, fx->u.frac_bits, fx->word_bits))
+                                            : out);
+      c.reference.push_back(ref_traces[run].u[k] + ctl.offsets.u0);
     }
   }
+  if (c_inputs.size() != static_cast<size_t>(count)) ADD_FAILURE() << "the runner stepped the model outside the traces";
   Write(c.dir / "inputs.h",
         fmt::format("#include <stdint.h>\nstatic const int kCount = {};\nstatic const {} kInputs[{}][3] = {{\n{}}};\n",
                     count, type, count, rows));

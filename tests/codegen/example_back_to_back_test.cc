@@ -118,8 +118,8 @@ INSTANTIATE_TEST_SUITE_P(Examples, MaglevBackToBack,
                          });
 
 // The extreme declared inputs cause no overflow: the emitted fixed-point C is
-// driven by r and y at the corners of their declared ranges (+-max|r|,
-// +-max|y|; extremes.c.in), held, alternated at several periods and switched
+// driven by r and y at the corners of their declared ranges (y0 +- max|r|,
+// y0 +- max|y|, report.json's input_box_raw; extremes.c.in), held, alternated at several periods and switched
 // at random, after bumpless starts at both ends of y. Every state whose
 // bound is a peak-to-peak (l1) gain stays inside that bound (before the
 // headroom, plus a few LSBs of quantization per step), and no state store
@@ -133,10 +133,7 @@ TEST_P(MaglevFixedPointExtremes, StatesStayInsideTheirBounds) {
   const nlohmann::json model = nlohmann::json::parse(Read(dir / "codegen-model.json"));
   const std::string prefix = model.at("prefix"), type = model.at("c_type");
   const nlohmann::json& fx = report.at("codegen").at("fixed_point");
-  const nlohmann::json& signals = fx.at("signals");  // r, y, u
-  auto raw_max = [](const nlohmann::json& s) {
-    return std::llround(std::ldexp(s.at("bound").get<double>(), s.at("frac_bits").get<int>()));
-  };
+  const nlohmann::json& box = fx.at("input_box_raw");
   std::string driver = Read(fs::path(QLCC_SOURCE_DIR) / "tests/codegen/extremes.c.in");
   for (const auto& [from, to] : {std::pair<std::string, std::string>{"@PREFIX@", prefix}, {"@TYPE@", type}}) {
     for (size_t at = driver.find(from); at != std::string::npos; at = driver.find(from, at + to.size()))
@@ -145,10 +142,11 @@ TEST_P(MaglevFixedPointExtremes, StatesStayInsideTheirBounds) {
   const fs::path work = dir / "extremes";
   Write(work / "extremes.c", driver);
   const fs::path exe = work / "extremes";
-  const RunResult build = RunCommand(fmt::format("{} -std=c99 -O2 -DR_MAX={} -DY_MAX={} -I{} {} {} -o {}", TOOL_GCC,
-                                                 raw_max(signals[0]), raw_max(signals[1]), dir.string(),
-                                                 (work / "extremes.c").string(), (dir / (prefix + ".c")).string(),
-                                                 exe.string()));
+  const RunResult build =
+      RunCommand(fmt::format("{} -std=c99 -O2 -DR_LO={} -DR_HI={} -DY_LO={} -DY_HI={} -I{} {} {} -o {}", TOOL_GCC,
+                             box.at("r")[0].get<long long>(), box.at("r")[1].get<long long>(),
+                             box.at("y")[0].get<long long>(), box.at("y")[1].get<long long>(), dir.string(),
+                             (work / "extremes.c").string(), (dir / (prefix + ".c")).string(), exe.string()));
   ASSERT_EQ(build.status, 0) << build.out;
   const RunResult run = RunCommand(exe.string());
   ASSERT_EQ(run.status, 0) << run.out;

@@ -505,7 +505,7 @@ def usage(qlcc, src, spec, work):
     # An invalid spec: FILE: /pointer: error: message, exit 2, nothing written.
     bad = os.path.join(work, "bad.json")
     spec_json = json.loads(read(os.path.join(src, spec)))
-    spec_json["actuator"]["saturation"]["min"] = 1.0
+    spec_json["actuator"] = {"saturation": {"min": 1.0, "max": 10.8}}
     del spec_json["implementation"]["prefix"]
     spec_json["implementation"]["prefix"] = "1bad"
     with open(bad, "w") as f:

@@ -43,6 +43,37 @@ TEST(FixedPointFormat, FracBitsFromBound) {
   }
 }
 
+// With an operating point the C computes the state's operand v = a - U0 in
+// the word from the absolute command a in [U_MIN, U_MAX]: for random
+// operating points and limits (ties of the rounding included: u0 and the
+// limits on multiples of 2^-17) every such difference fits the word, and the
+// formats of r and y hold y0 +- the largest deviation (the input box).
+TEST(FixedPointFormat, WithAnOperatingPointTheDeviationOfEveryCommandFitsTheWord) {
+  std::mt19937 rng(20261217);
+  std::uniform_int_distribution<int> ticks(-(1 << 18), 1 << 18);
+  std::uniform_int_distribution<int> scale(-6, 12);
+  for (int trial = 0; trial < 2000; ++trial) {
+    auto c = PiBackCalculation();
+    const double unit = std::ldexp(1.0, scale(rng) - 17);
+    const double u0 = ticks(rng) * unit;
+    const double lo = -std::abs(ticks(rng) * unit) - unit, hi = std::abs(ticks(rng) * unit) + unit;
+    c.limits = {lo, hi};
+    c.offsets = {u0, ticks(rng) * unit, u0 + lo, u0 + hi};
+    SignalRanges ranges = TestRanges();
+    ranges.u = {lo, hi};
+    for (Numeric numeric : {Numeric::kQ15, Numeric::kQ31}) {
+      const auto fx = DesignFixedPoint(c, ranges, numeric, std::nullopt);
+      const int64_t word_max = (int64_t{1} << (fx.word_bits - 1)) - 1;
+      ASSERT_LE(fx.u_max_raw - fx.u0_raw, word_max) << trial;
+      ASSERT_GE(fx.u_min_raw - fx.u0_raw, -word_max - 1) << trial;
+      ASSERT_EQ(fx.y_box_hi_raw, QuantizeSignal(c.offsets.y0 + 2.0, fx.y.frac_bits, fx.word_bits));
+      ASSERT_LT(std::abs(DequantizeSignal(fx.y_box_hi_raw, fx.y.frac_bits) - (c.offsets.y0 + 2.0)),
+                std::ldexp(1.0, -fx.y.frac_bits))
+          << trial << ": the box corner saturated";
+    }
+  }
+}
+
 TEST(FixedPointFormat, StateBoundOfThePiIsItsPeakToPeakGain) {
   const auto c = PiBackCalculation();
   const auto fx = DesignFixedPoint(c, TestRanges(), Numeric::kQ15, std::nullopt);

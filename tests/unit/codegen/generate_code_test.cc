@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include "compiler/codegen/fixed_point_step.h"
 #include "compiler/codegen/float_step.h"
 #include "compiler/codegen/manifest.h"
 #include "tests/unit/codegen/golden_files.h"
@@ -144,6 +145,57 @@ TEST(FloatStep, Float64IsTheDesignUpdateBitForBit) {
       const double r = k < 250 ? 1.0 : -0.7, y = 0.2 * std::sin(0.05 * k);
       ASSERT_EQ(mine.Step(r, y), ControllerUpdate(c, &ref, r, y).v) << tc.name << " " << k;
     }
+  }
+}
+
+// The controller with an operating point: the emitted C's absolute r, y and
+// command around u0 = 0.7, y0 = 3.25.
+DiscreteController WithOperatingPoint(DiscreteController c) {
+  c.offsets.u0 = 0.7;
+  c.offsets.y0 = 3.25;
+  c.offsets.u_min = c.limits.min + 0.7;
+  c.offsets.u_max = c.limits.max + 0.7;
+  return c;
+}
+
+// With an operating point the float step takes absolute values and returns
+// the absolute command: the design's update shifted by the offsets, up to
+// the rounding of the three additions (a few ulp of the absolute values), and
+// u0 itself on a NaN.
+TEST(FloatStep, WithAnOperatingPointIsTheDeviationUpdateShifted) {
+  for (const auto& tc : AllTestControllers()) {
+    const auto c = WithOperatingPoint(tc.make());
+    FloatStateSpaceStep<double> mine(c);
+    ControllerState ref = InitControllerState(c, 0.3);
+    mine.Init(0.3 + 3.25);
+    for (int k = 0; k < 500; ++k) {
+      const double r = k < 250 ? 1.0 : -0.7, y = 0.2 * std::sin(0.05 * k);
+      const double expected = ControllerUpdate(c, &ref, r, y).v + 0.7;
+      ASSERT_NEAR(mine.Step(r + 3.25, y + 3.25), expected, 1e-12) << tc.name << " " << k;
+    }
+    EXPECT_EQ(mine.Step(std::nan(""), 3.25), 0.7) << tc.name;
+    EXPECT_TRUE(mine.fault());
+  }
+}
+
+// The fixed-point step with an operating point: at rest at y0 (r = y = y0)
+// it returns u0 to the resolution of u, and over a run it follows the
+// float64 update shifted by u0 as closely as the quantized loop check allows.
+TEST(FixedPointStep, WithAnOperatingPointReturnsTheAbsoluteCommand) {
+  for (Numeric numeric : {Numeric::kQ15, Numeric::kQ31}) {
+    const auto c = WithOperatingPoint(AdrcFirstOrder());
+    const CodegenResult r = GenerateCode(TestInput(c, "adrc", numeric));
+    ASSERT_FALSE(r.diagnostics.HasErrors()) << ErrorsOf(r);
+    ASSERT_TRUE(r.fixed_point && r.fixed_point->has_offsets);
+    const double lsb = std::ldexp(1.0, -r.fixed_point->u.frac_bits);
+    FixedPointStep model(*r.fixed_point);
+    model.InitReal(3.25);
+    EXPECT_NEAR(model.StepReal(3.25, 3.25), 0.7, 2 * lsb) << NumericName(numeric);
+    // The absolute formats hold y0 plus the declared ranges.
+    EXPECT_GE(std::ldexp(std::ldexp(1.0, r.fixed_point->word_bits - 1), -r.fixed_point->y.frac_bits), 3.25);
+    EXPECT_NE(r.files.at("adrc.h").find("#define ADRC_U0_RAW"), std::string::npos);
+    ASSERT_TRUE(r.loop);
+    EXPECT_TRUE(r.loop->passed) << r.loop->failure;
   }
 }
 

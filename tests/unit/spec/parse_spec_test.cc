@@ -63,6 +63,32 @@ TEST(ParseSpec, ReadsTheMaglevSpec) {
   EXPECT_FALSE(s.disturbance.has_value());
 }
 
+TEST(ParseSpec, ReadsTheOperatingPointAndTheAbsoluteRange) {
+  ordered_json j = MaglevDocument();
+  j["plant"]["operating_point"] = {{"u0", 1.2}, {"y0", 20}};
+  j["actuator"] = {{"range", {{"min", 0}, {"max", 12}}}};
+  ParseResult r = Parse(j);
+  ASSERT_TRUE(r.spec.has_value()) << Render("s", r.diagnostics);
+  ASSERT_TRUE(r.spec->plant.operating_point.has_value());
+  EXPECT_EQ(r.spec->plant.operating_point->u0, 1.2);
+  EXPECT_EQ(r.spec->plant.operating_point->y0, 20);
+  ASSERT_TRUE(r.spec->actuator_range.has_value());
+  EXPECT_EQ(r.spec->actuator_range->min, 0);
+  EXPECT_EQ(r.spec->actuator_range->max, 12);
+}
+
+TEST(ParseSpec, RangeAndSaturationAreExclusiveAndTheOperatingPointNeedsBothValues) {
+  ordered_json both = MaglevDocument();
+  both["actuator"]["range"] = {{"min", 0}, {"max", 12}};
+  EXPECT_EQ(Errors(Parse(both)), (Errs{{"/actuator/range", "exclusive"}}));
+  ordered_json reversed = MaglevDocument();
+  reversed["actuator"] = {{"range", {{"min", 12}, {"max", 0}}}};
+  EXPECT_EQ(Errors(Parse(reversed)), (Errs{{"/actuator/range/min", "range"}}));
+  ordered_json half = MaglevDocument();
+  half["plant"]["operating_point"] = {{"u0", 1.2}};
+  EXPECT_EQ(Errors(Parse(half)), (Errs{{"/plant/operating_point", "missing-field"}}));
+}
+
 TEST(ParseSpec, CollectsEveryErrorOfTheSpec) {
   ordered_json j = MaglevDocument();
   j["actuator"]["saturation"]["min"] = 20;         // min >= max

@@ -60,6 +60,11 @@ extern "C" {
 #define MAGLEV_PID_Q31_U_MIN ((int32_t)-161061274)
 #define MAGLEV_PID_Q31_U_MAX ((int32_t)1449551462)
 
+/* Scale of each signal's format, 2^FRAC_BITS (value = raw / scale). */
+#define MAGLEV_PID_Q31_R_SCALE 536870912.0
+#define MAGLEV_PID_Q31_Y_SCALE 268435456.0
+#define MAGLEV_PID_Q31_U_SCALE 134217728.0
+
 typedef struct {
   int32_t x[2]; /* controller state, raw, formats above */
 
@@ -71,6 +76,61 @@ void maglev_pid_q31_init(maglev_pid_q31_state_t *s, int32_t y0);
 int32_t maglev_pid_q31_step(maglev_pid_q31_state_t *s, int32_t r, int32_t y);
 /* State to zero. */
 void maglev_pid_q31_reset(maglev_pid_q31_state_t *s);
+
+/* Conversions between values (real units) and raw signals, in double:
+ * exact for every raw value (a software double on a single-precision FPU).
+ * value -> raw rounds to nearest, halves away from zero, and saturates to
+ * the int32_t range, as the compiler's verification quantized r and y; a
+ * NaN gives 0. */
+static inline int32_t maglev_pid_q31_r_from_value(double qlcc_value) {
+  const double qlcc_scaled = qlcc_value * MAGLEV_PID_Q31_R_SCALE;
+  double qlcc_whole;
+  if (qlcc_scaled >= 2147483647.0) return INT32_MAX;
+  if (qlcc_scaled <= -2147483648.0) return INT32_MIN;
+  if (!(qlcc_scaled < 2147483647.0)) return 0; /* NaN: every comparison is false */
+  qlcc_whole = (double)(int64_t)qlcc_scaled;           /* towards zero, then to nearest */
+  if ((qlcc_scaled - qlcc_whole) >= 0.5) qlcc_whole += 1.0;
+  if ((qlcc_whole - qlcc_scaled) >= 0.5) qlcc_whole -= 1.0;
+  return (int32_t)qlcc_whole;
+}
+static inline double maglev_pid_q31_r_to_value(int32_t qlcc_raw) {
+  return (double)qlcc_raw / MAGLEV_PID_Q31_R_SCALE;
+}
+static inline int32_t maglev_pid_q31_y_from_value(double qlcc_value) {
+  const double qlcc_scaled = qlcc_value * MAGLEV_PID_Q31_Y_SCALE;
+  double qlcc_whole;
+  if (qlcc_scaled >= 2147483647.0) return INT32_MAX;
+  if (qlcc_scaled <= -2147483648.0) return INT32_MIN;
+  if (!(qlcc_scaled < 2147483647.0)) return 0; /* NaN: every comparison is false */
+  qlcc_whole = (double)(int64_t)qlcc_scaled;           /* towards zero, then to nearest */
+  if ((qlcc_scaled - qlcc_whole) >= 0.5) qlcc_whole += 1.0;
+  if ((qlcc_whole - qlcc_scaled) >= 0.5) qlcc_whole -= 1.0;
+  return (int32_t)qlcc_whole;
+}
+static inline double maglev_pid_q31_y_to_value(int32_t qlcc_raw) {
+  return (double)qlcc_raw / MAGLEV_PID_Q31_Y_SCALE;
+}
+static inline int32_t maglev_pid_q31_u_from_value(double qlcc_value) {
+  const double qlcc_scaled = qlcc_value * MAGLEV_PID_Q31_U_SCALE;
+  double qlcc_whole;
+  if (qlcc_scaled >= 2147483647.0) return INT32_MAX;
+  if (qlcc_scaled <= -2147483648.0) return INT32_MIN;
+  if (!(qlcc_scaled < 2147483647.0)) return 0; /* NaN: every comparison is false */
+  qlcc_whole = (double)(int64_t)qlcc_scaled;           /* towards zero, then to nearest */
+  if ((qlcc_scaled - qlcc_whole) >= 0.5) qlcc_whole += 1.0;
+  if ((qlcc_whole - qlcc_scaled) >= 0.5) qlcc_whole -= 1.0;
+  return (int32_t)qlcc_whole;
+}
+static inline double maglev_pid_q31_u_to_value(int32_t qlcc_raw) {
+  return (double)qlcc_raw / MAGLEV_PID_Q31_U_SCALE;
+}
+
+/* The step in values, for software-in-the-loop runs and tests: r and y
+ * converted as above, the command returned as a value. (Names in these
+ * helpers start with qlcc_ so that they shadow nothing of the includer's.) */
+static inline double maglev_pid_q31_step_value(maglev_pid_q31_state_t *qlcc_s, double qlcc_r, double qlcc_y) {
+  return maglev_pid_q31_u_to_value(maglev_pid_q31_step(qlcc_s, maglev_pid_q31_r_from_value(qlcc_r), maglev_pid_q31_y_from_value(qlcc_y)));
+}
 
 #ifdef __cplusplus
 }

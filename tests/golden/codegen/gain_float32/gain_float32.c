@@ -46,6 +46,5 @@ float gain_float32_step(gain_float32_state_t *s, float r, float y) {
   }
   v = u < GAIN_FLOAT32_U_MIN ? GAIN_FLOAT32_U_MIN : (u > GAIN_FLOAT32_U_MAX ? GAIN_FLOAT32_U_MAX : u);
 
-
   return v;
 }

@@ -46,6 +46,5 @@ double gain_float64_step(gain_float64_state_t *s, double r, double y) {
   }
   v = u < GAIN_FLOAT64_U_MIN ? GAIN_FLOAT64_U_MIN : (u > GAIN_FLOAT64_U_MAX ? GAIN_FLOAT64_U_MAX : u);
 
-
   return v;
 }

@@ -64,6 +64,5 @@ int16_t gain_q15_step(gain_q15_state_t *s, int16_t r, int16_t y) {
   w[GAIN_Q15_ORDER + 1] = y;
   /* u (row 0) reads x, r and y; the saturated v is the last operand. */
   w[GAIN_Q15_ORDER + 2] = qlcc_clamp_i16(gain_q15_row(0, w), GAIN_Q15_U_MIN, GAIN_Q15_U_MAX);
-
   return w[GAIN_Q15_ORDER + 2];
 }

@@ -64,6 +64,5 @@ int32_t gain_q31_step(gain_q31_state_t *s, int32_t r, int32_t y) {
   w[GAIN_Q31_ORDER + 1] = y;
   /* u (row 0) reads x, r and y; the saturated v is the last operand. */
   w[GAIN_Q31_ORDER + 2] = qlcc_clamp_i32(gain_q31_row(0, w), GAIN_Q31_U_MIN, GAIN_Q31_U_MAX);
-
   return w[GAIN_Q31_ORDER + 2];
 }

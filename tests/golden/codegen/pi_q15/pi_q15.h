@@ -58,6 +58,11 @@ extern "C" {
 #define PI_Q15_U_MIN ((int16_t)-24576)
 #define PI_Q15_U_MAX ((int16_t)24576)
 
+/* Scale of each signal's format, 2^FRAC_BITS (value = raw / scale). */
+#define PI_Q15_R_SCALE 16384.0
+#define PI_Q15_Y_SCALE 8192.0
+#define PI_Q15_U_SCALE 16384.0
+
 typedef struct {
   int16_t x[1]; /* controller state, raw, formats above */
 
@@ -69,6 +74,61 @@ void pi_q15_init(pi_q15_state_t *s, int16_t y0);
 int16_t pi_q15_step(pi_q15_state_t *s, int16_t r, int16_t y);
 /* State to zero. */
 void pi_q15_reset(pi_q15_state_t *s);
+
+/* Conversions between values (real units) and raw signals, in double:
+ * exact for every raw value (a software double on a single-precision FPU).
+ * value -> raw rounds to nearest, halves away from zero, and saturates to
+ * the int16_t range, as the compiler's verification quantized r and y; a
+ * NaN gives 0. */
+static inline int16_t pi_q15_r_from_value(double qlcc_value) {
+  const double qlcc_scaled = qlcc_value * PI_Q15_R_SCALE;
+  double qlcc_whole;
+  if (qlcc_scaled >= 32767.0) return INT16_MAX;
+  if (qlcc_scaled <= -32768.0) return INT16_MIN;
+  if (!(qlcc_scaled < 32767.0)) return 0; /* NaN: every comparison is false */
+  qlcc_whole = (double)(int64_t)qlcc_scaled;           /* towards zero, then to nearest */
+  if ((qlcc_scaled - qlcc_whole) >= 0.5) qlcc_whole += 1.0;
+  if ((qlcc_whole - qlcc_scaled) >= 0.5) qlcc_whole -= 1.0;
+  return (int16_t)qlcc_whole;
+}
+static inline double pi_q15_r_to_value(int16_t qlcc_raw) {
+  return (double)qlcc_raw / PI_Q15_R_SCALE;
+}
+static inline int16_t pi_q15_y_from_value(double qlcc_value) {
+  const double qlcc_scaled = qlcc_value * PI_Q15_Y_SCALE;
+  double qlcc_whole;
+  if (qlcc_scaled >= 32767.0) return INT16_MAX;
+  if (qlcc_scaled <= -32768.0) return INT16_MIN;
+  if (!(qlcc_scaled < 32767.0)) return 0; /* NaN: every comparison is false */
+  qlcc_whole = (double)(int64_t)qlcc_scaled;           /* towards zero, then to nearest */
+  if ((qlcc_scaled - qlcc_whole) >= 0.5) qlcc_whole += 1.0;
+  if ((qlcc_whole - qlcc_scaled) >= 0.5) qlcc_whole -= 1.0;
+  return (int16_t)qlcc_whole;
+}
+static inline double pi_q15_y_to_value(int16_t qlcc_raw) {
+  return (double)qlcc_raw / PI_Q15_Y_SCALE;
+}
+static inline int16_t pi_q15_u_from_value(double qlcc_value) {
+  const double qlcc_scaled = qlcc_value * PI_Q15_U_SCALE;
+  double qlcc_whole;
+  if (qlcc_scaled >= 32767.0) return INT16_MAX;
+  if (qlcc_scaled <= -32768.0) return INT16_MIN;
+  if (!(qlcc_scaled < 32767.0)) return 0; /* NaN: every comparison is false */
+  qlcc_whole = (double)(int64_t)qlcc_scaled;           /* towards zero, then to nearest */
+  if ((qlcc_scaled - qlcc_whole) >= 0.5) qlcc_whole += 1.0;
+  if ((qlcc_whole - qlcc_scaled) >= 0.5) qlcc_whole -= 1.0;
+  return (int16_t)qlcc_whole;
+}
+static inline double pi_q15_u_to_value(int16_t qlcc_raw) {
+  return (double)qlcc_raw / PI_Q15_U_SCALE;
+}
+
+/* The step in values, for software-in-the-loop runs and tests: r and y
+ * converted as above, the command returned as a value. (Names in these
+ * helpers start with qlcc_ so that they shadow nothing of the includer's.) */
+static inline double pi_q15_step_value(pi_q15_state_t *qlcc_s, double qlcc_r, double qlcc_y) {
+  return pi_q15_u_to_value(pi_q15_step(qlcc_s, pi_q15_r_from_value(qlcc_r), pi_q15_y_from_value(qlcc_y)));
+}
 
 #ifdef __cplusplus
 }

@@ -58,6 +58,11 @@ extern "C" {
 #define PI_Q31_U_MIN ((int32_t)-1610612736)
 #define PI_Q31_U_MAX ((int32_t)1610612736)
 
+/* Scale of each signal's format, 2^FRAC_BITS (value = raw / scale). */
+#define PI_Q31_R_SCALE 1073741824.0
+#define PI_Q31_Y_SCALE 536870912.0
+#define PI_Q31_U_SCALE 1073741824.0
+
 typedef struct {
   int32_t x[1]; /* controller state, raw, formats above */
 
@@ -69,6 +74,61 @@ void pi_q31_init(pi_q31_state_t *s, int32_t y0);
 int32_t pi_q31_step(pi_q31_state_t *s, int32_t r, int32_t y);
 /* State to zero. */
 void pi_q31_reset(pi_q31_state_t *s);
+
+/* Conversions between values (real units) and raw signals, in double:
+ * exact for every raw value (a software double on a single-precision FPU).
+ * value -> raw rounds to nearest, halves away from zero, and saturates to
+ * the int32_t range, as the compiler's verification quantized r and y; a
+ * NaN gives 0. */
+static inline int32_t pi_q31_r_from_value(double qlcc_value) {
+  const double qlcc_scaled = qlcc_value * PI_Q31_R_SCALE;
+  double qlcc_whole;
+  if (qlcc_scaled >= 2147483647.0) return INT32_MAX;
+  if (qlcc_scaled <= -2147483648.0) return INT32_MIN;
+  if (!(qlcc_scaled < 2147483647.0)) return 0; /* NaN: every comparison is false */
+  qlcc_whole = (double)(int64_t)qlcc_scaled;           /* towards zero, then to nearest */
+  if ((qlcc_scaled - qlcc_whole) >= 0.5) qlcc_whole += 1.0;
+  if ((qlcc_whole - qlcc_scaled) >= 0.5) qlcc_whole -= 1.0;
+  return (int32_t)qlcc_whole;
+}
+static inline double pi_q31_r_to_value(int32_t qlcc_raw) {
+  return (double)qlcc_raw / PI_Q31_R_SCALE;
+}
+static inline int32_t pi_q31_y_from_value(double qlcc_value) {
+  const double qlcc_scaled = qlcc_value * PI_Q31_Y_SCALE;
+  double qlcc_whole;
+  if (qlcc_scaled >= 2147483647.0) return INT32_MAX;
+  if (qlcc_scaled <= -2147483648.0) return INT32_MIN;
+  if (!(qlcc_scaled < 2147483647.0)) return 0; /* NaN: every comparison is false */
+  qlcc_whole = (double)(int64_t)qlcc_scaled;           /* towards zero, then to nearest */
+  if ((qlcc_scaled - qlcc_whole) >= 0.5) qlcc_whole += 1.0;
+  if ((qlcc_whole - qlcc_scaled) >= 0.5) qlcc_whole -= 1.0;
+  return (int32_t)qlcc_whole;
+}
+static inline double pi_q31_y_to_value(int32_t qlcc_raw) {
+  return (double)qlcc_raw / PI_Q31_Y_SCALE;
+}
+static inline int32_t pi_q31_u_from_value(double qlcc_value) {
+  const double qlcc_scaled = qlcc_value * PI_Q31_U_SCALE;
+  double qlcc_whole;
+  if (qlcc_scaled >= 2147483647.0) return INT32_MAX;
+  if (qlcc_scaled <= -2147483648.0) return INT32_MIN;
+  if (!(qlcc_scaled < 2147483647.0)) return 0; /* NaN: every comparison is false */
+  qlcc_whole = (double)(int64_t)qlcc_scaled;           /* towards zero, then to nearest */
+  if ((qlcc_scaled - qlcc_whole) >= 0.5) qlcc_whole += 1.0;
+  if ((qlcc_whole - qlcc_scaled) >= 0.5) qlcc_whole -= 1.0;
+  return (int32_t)qlcc_whole;
+}
+static inline double pi_q31_u_to_value(int32_t qlcc_raw) {
+  return (double)qlcc_raw / PI_Q31_U_SCALE;
+}
+
+/* The step in values, for software-in-the-loop runs and tests: r and y
+ * converted as above, the command returned as a value. (Names in these
+ * helpers start with qlcc_ so that they shadow nothing of the includer's.) */
+static inline double pi_q31_step_value(pi_q31_state_t *qlcc_s, double qlcc_r, double qlcc_y) {
+  return pi_q31_u_to_value(pi_q31_step(qlcc_s, pi_q31_r_from_value(qlcc_r), pi_q31_y_from_value(qlcc_y)));
+}
 
 #ifdef __cplusplus
 }
