@@ -13,7 +13,7 @@ PACKAGES := cmake g++ clang pkg-config libeigen3-dev libfmt-dev nlohmann-json3-d
   coinor-libipopt-dev libgtest-dev libkainjow-mustache-dev libslicot-dev liblapack-dev \
   libginac-dev libplplot-dev librsvg2-bin python3-jsonschema python3-numpy python3-scipy valgrind \
   libbenchmark-dev gcc-arm-none-eabi libnewlib-arm-none-eabi qemu-system-arm \
-  libclang-rt-14-dev
+  libclang-rt-14-dev cppcheck
 
 BUILD ?= build
 JOBS ?= $(shell nproc)

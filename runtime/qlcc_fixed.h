@@ -37,23 +37,31 @@ typedef char qlcc_arithmetic_shift_required[((-1) >> 1) == -1 ? 1 : -1];
 /* ---- saturation ------------------------------------------------------- */
 
 static inline int16_t qlcc_sat_i16(int32_t a) {
-  if (a > INT16_MAX) return INT16_MAX;
-  if (a < INT16_MIN) return INT16_MIN;
+  if (a > INT16_MAX) {
+    return INT16_MAX;
+  }
+  if (a < INT16_MIN) {
+    return INT16_MIN;
+  }
   return (int16_t)a;
 }
 
 static inline int32_t qlcc_sat_i32(int64_t a) {
-  if (a > INT32_MAX) return INT32_MAX;
-  if (a < INT32_MIN) return INT32_MIN;
+  if (a > INT32_MAX) {
+    return INT32_MAX;
+  }
+  if (a < INT32_MIN) {
+    return INT32_MIN;
+  }
   return (int32_t)a;
 }
 
 static inline int16_t qlcc_clamp_i16(int16_t a, int16_t lo, int16_t hi) {
-  return a < lo ? lo : (a > hi ? hi : a);
+  return (a < lo) ? lo : ((a > hi) ? hi : a);
 }
 
 static inline int32_t qlcc_clamp_i32(int32_t a, int32_t lo, int32_t hi) {
-  return a < lo ? lo : (a > hi ? hi : a);
+  return (a < lo) ? lo : ((a > hi) ? hi : a);
 }
 
 /* ---- rounding right shifts (sh >= 0) ----------------------------------- */
@@ -61,13 +69,17 @@ static inline int32_t qlcc_clamp_i32(int32_t a, int32_t lo, int32_t hi) {
 /* (a + 2^(sh-1)) >> sh without overflow: the rounding bit is added after
  * the shift, so a = INT32_MAX stays in range. sh in [0, 31]. */
 static inline int32_t qlcc_rshift_round_i32(int32_t a, int sh) {
-  if (sh <= 0) return a;
+  if (sh <= 0) {
+    return a;
+  }
   return (a >> sh) + ((a >> (sh - 1)) & 1);
 }
 
 /* sh in [0, 63]. */
 static inline int64_t qlcc_rshift_round_i64(int64_t a, int sh) {
-  if (sh <= 0) return a;
+  if (sh <= 0) {
+    return a;
+  }
   return (a >> sh) + ((a >> (sh - 1)) & 1);
 }
 
@@ -104,19 +116,35 @@ static inline int64_t qlcc_mac_i32(int64_t acc, int32_t c, int32_t s, int sh) {
 /* ---- accumulator to signal: shift by k (either sign), saturate ---------- */
 
 static inline int16_t qlcc_store_i16(int32_t acc, int k) {
-  if (k >= 0) return qlcc_sat_i16(qlcc_rshift_round_i32(acc, k));
+  if (k >= 0) {
+    return qlcc_sat_i16(qlcc_rshift_round_i32(acc, k));
+  }
   /* Left shift by -k: any |acc| >= 2^(15 + k) saturates, so test first. */
-  if (-k >= 16) return acc > 0 ? INT16_MAX : (acc < 0 ? INT16_MIN : 0);
-  if (acc > (INT16_MAX >> -k)) return INT16_MAX;
-  if (acc < (INT16_MIN >> -k)) return INT16_MIN;
+  if (-k >= 16) {
+    return (acc > 0) ? INT16_MAX : ((acc < 0) ? INT16_MIN : 0);
+  }
+  if (acc > (INT16_MAX >> -k)) {
+    return INT16_MAX;
+  }
+  if (acc < (INT16_MIN >> -k)) {
+    return INT16_MIN;
+  }
   return (int16_t)(acc * ((int32_t)1 << -k));
 }
 
 static inline int32_t qlcc_store_i32(int64_t acc, int k) {
-  if (k >= 0) return qlcc_sat_i32(qlcc_rshift_round_i64(acc, k));
-  if (-k >= 32) return acc > 0 ? INT32_MAX : (acc < 0 ? INT32_MIN : 0);
-  if (acc > (INT32_MAX >> -k)) return INT32_MAX;
-  if (acc < (INT32_MIN >> -k)) return INT32_MIN;
+  if (k >= 0) {
+    return qlcc_sat_i32(qlcc_rshift_round_i64(acc, k));
+  }
+  if (-k >= 32) {
+    return (acc > 0) ? INT32_MAX : ((acc < 0) ? INT32_MIN : 0);
+  }
+  if (acc > (INT32_MAX >> -k)) {
+    return INT32_MAX;
+  }
+  if (acc < (INT32_MIN >> -k)) {
+    return INT32_MIN;
+  }
   return (int32_t)(acc * ((int64_t)1 << -k));
 }
 

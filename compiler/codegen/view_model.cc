@@ -75,6 +75,7 @@ void AddFloatModel(const ViewModelInput& in, json& m) {
   const auto& c = *in.controller;
   const int n = c.order();
   m["real_t"] = in.numeric == Numeric::kFloat32 ? "float" : "double";
+  m["zero"] = in.numeric == Numeric::kFloat32 ? "0.0f" : "0.0";  // a real constant (MISRA C:2012 rule 10.3)
   m["ac"] = FloatTable(c.Ac, in.numeric);
   m["br"] = FloatVector(c.Br, in.numeric);
   m["by"] = FloatVector(c.By, in.numeric);
@@ -171,8 +172,8 @@ void AddFixedModel(const ViewModelInput& in, json& m) {
                            {"nan_raw", offsets ? Upper(in.prefix) + "_" + upper + "0_RAW" : "0"},
                            {"word_max", fmt::format("{}", (int64_t{1} << (fx.word_bits - 1)) - 1)},
                            {"word_max_plus_one", fmt::format("{}", int64_t{1} << (fx.word_bits - 1))},
-                           {"type_max", "INT" + width + "_MAX"},
-                           {"type_min", "INT" + width + "_MIN"}});
+                           {"type_max", "(" + FixedTypes(in.numeric).signal + ")INT" + width + "_MAX"},
+                           {"type_min", "(" + FixedTypes(in.numeric).signal + ")INT" + width + "_MIN"}});
   }
   m["conversions"] = conversions;
   m["r0_raw"] = FormatIntLiteral(fx.r0_raw, fx.word_bits);

@@ -15,7 +15,8 @@ find_program(QLCC_ARM_GCC arm-none-eabi-gcc)
 find_program(QLCC_ARM_SIZE arm-none-eabi-size)
 find_program(QLCC_QEMU_ARM qemu-system-arm)
 find_program(QLCC_VALGRIND valgrind)
-foreach(tool QLCC_GCC QLCC_CLANG QLCC_NM QLCC_ARM_GCC QLCC_ARM_SIZE QLCC_QEMU_ARM QLCC_VALGRIND)
+find_program(QLCC_CPPCHECK cppcheck)
+foreach(tool QLCC_GCC QLCC_CLANG QLCC_NM QLCC_ARM_GCC QLCC_ARM_SIZE QLCC_QEMU_ARM QLCC_VALGRIND QLCC_CPPCHECK)
   if(NOT ${tool})
     set(${tool} "")
   endif()
@@ -105,3 +106,21 @@ add_test(NAME codegen.readme_isr_example
          COMMAND ${QLCC_DEBIAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/readme_isr_example_test.py ${PROJECT_SOURCE_DIR}
                  ${QLCC_GCC} ${CMAKE_CURRENT_BINARY_DIR}/work/readme_isr_example)
 set_tests_properties(codegen.readme_isr_example PROPERTIES LABELS toolchain TIMEOUT 60)
+
+# MISRA C:2012 (cppcheck's addon) over every emitted variant: the maglev
+# fixture's servo, ADRC and PID in the four numeric types (with and without an
+# operating point) and the static gain of the hand-made cases (a controller
+# without state): every finding must be a deviation the folder's README lists.
+set(misra_folders)
+foreach(entry IN LISTS variants)
+  string(REPLACE "=" ";" pair ${entry})
+  list(GET pair 0 name)
+  list(APPEND misra_folders ${fixture_dir}/${name})
+endforeach()
+foreach(numeric float32 float64 q15 q31)
+  list(APPEND misra_folders ${PROJECT_SOURCE_DIR}/tests/golden/codegen/gain_${numeric})
+endforeach()
+add_test(NAME codegen.misra
+         COMMAND ${QLCC_DEBIAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/misra_check.py "${QLCC_CPPCHECK}"
+                 ${PROJECT_SOURCE_DIR}/runtime ${CMAKE_CURRENT_BINARY_DIR}/work/misra ${misra_folders})
+set_tests_properties(codegen.misra PROPERTIES LABELS toolchain TIMEOUT 300 FIXTURES_REQUIRED maglev_variants)

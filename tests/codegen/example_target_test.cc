@@ -294,7 +294,7 @@ INSTANTIATE_TEST_SUITE_P(
 // The multiply-accumulates and rows one step of the emitted C performs,
 // counted from the C text itself: fixed point, the term table's rows of u and
 // x+ (row_begin[n + 1], with 2n + 1 rows in the table); floating point, the
-// unrolled "u += " and "x_next[i] += " lines, and the "x_next[i] = 0;" rows.
+// unrolled "u += " and "x_next[i] += " lines, and the "x_next[i] = 0.0;" rows.
 struct CountedWork {
   int macs = -1, rows = -1;
 };
@@ -318,7 +318,7 @@ CountedWork CountStepWork(const Emitted& e) {
   std::istringstream lines(c);
   w.macs = 0;
   int states = 0;
-  const std::regex mac("^  (u|x_next\\[\\d+\\]) \\+= .* \\* .*;$"), row("^  x_next\\[\\d+\\] = 0;$");
+  const std::regex mac("^  (u|x_next\\[\\d+\\]) \\+= .* \\* .*;$"), row("^  x_next\\[\\d+\\] = 0(\\.0f?)?;$");
   for (std::string line; std::getline(lines, line);) {
     if (std::regex_match(line, mac)) ++w.macs;
     if (std::regex_match(line, row)) ++states;

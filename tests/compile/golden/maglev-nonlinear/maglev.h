@@ -62,7 +62,7 @@
 extern "C" {
 #endif
 
-#define MAGLEV_ORDER 4
+#define MAGLEV_ORDER 4u
 #define MAGLEV_SAMPLE_TIME_S 2e-04
 /* Fraction bits of the raw signals: value = raw * 2^-FRAC_BITS. */
 #define MAGLEV_R_FRAC_BITS 26
@@ -100,13 +100,24 @@ void maglev_reset(maglev_state_t *s);
 static inline int32_t maglev_r_from_value(double qlcc_value) {
   const double qlcc_scaled = qlcc_value * MAGLEV_R_SCALE;
   double qlcc_whole;
-  if (qlcc_scaled >= 2147483647.0) return INT32_MAX;
-  if (qlcc_scaled <= -2147483648.0) return INT32_MIN;
-  if (!(qlcc_scaled < 2147483647.0)) return MAGLEV_R0_RAW; /* NaN: every comparison is false */
-  qlcc_whole = (double)(int64_t)qlcc_scaled;           /* towards zero, then to nearest */
-  if ((qlcc_scaled - qlcc_whole) >= 0.5) qlcc_whole += 1.0;
-  if ((qlcc_whole - qlcc_scaled) >= 0.5) qlcc_whole -= 1.0;
-  return (int32_t)qlcc_whole;
+  int32_t qlcc_raw;
+  if (qlcc_scaled >= 2147483647.0) {
+    qlcc_raw = (int32_t)INT32_MAX;
+  } else if (qlcc_scaled <= -2147483648.0) {
+    qlcc_raw = (int32_t)INT32_MIN;
+  } else if (!(qlcc_scaled < 2147483647.0)) {
+    qlcc_raw = MAGLEV_R0_RAW; /* NaN: every comparison is false */
+  } else {
+    qlcc_whole = (double)(int64_t)qlcc_scaled; /* towards zero, then to nearest */
+    if ((qlcc_scaled - qlcc_whole) >= 0.5) {
+      qlcc_whole += 1.0;
+    }
+    if ((qlcc_whole - qlcc_scaled) >= 0.5) {
+      qlcc_whole -= 1.0;
+    }
+    qlcc_raw = (int32_t)qlcc_whole;
+  }
+  return qlcc_raw;
 }
 static inline double maglev_r_to_value(int32_t qlcc_raw) {
   return (double)qlcc_raw / MAGLEV_R_SCALE;
@@ -114,13 +125,24 @@ static inline double maglev_r_to_value(int32_t qlcc_raw) {
 static inline int32_t maglev_y_from_value(double qlcc_value) {
   const double qlcc_scaled = qlcc_value * MAGLEV_Y_SCALE;
   double qlcc_whole;
-  if (qlcc_scaled >= 2147483647.0) return INT32_MAX;
-  if (qlcc_scaled <= -2147483648.0) return INT32_MIN;
-  if (!(qlcc_scaled < 2147483647.0)) return MAGLEV_Y0_RAW; /* NaN: every comparison is false */
-  qlcc_whole = (double)(int64_t)qlcc_scaled;           /* towards zero, then to nearest */
-  if ((qlcc_scaled - qlcc_whole) >= 0.5) qlcc_whole += 1.0;
-  if ((qlcc_whole - qlcc_scaled) >= 0.5) qlcc_whole -= 1.0;
-  return (int32_t)qlcc_whole;
+  int32_t qlcc_raw;
+  if (qlcc_scaled >= 2147483647.0) {
+    qlcc_raw = (int32_t)INT32_MAX;
+  } else if (qlcc_scaled <= -2147483648.0) {
+    qlcc_raw = (int32_t)INT32_MIN;
+  } else if (!(qlcc_scaled < 2147483647.0)) {
+    qlcc_raw = MAGLEV_Y0_RAW; /* NaN: every comparison is false */
+  } else {
+    qlcc_whole = (double)(int64_t)qlcc_scaled; /* towards zero, then to nearest */
+    if ((qlcc_scaled - qlcc_whole) >= 0.5) {
+      qlcc_whole += 1.0;
+    }
+    if ((qlcc_whole - qlcc_scaled) >= 0.5) {
+      qlcc_whole -= 1.0;
+    }
+    qlcc_raw = (int32_t)qlcc_whole;
+  }
+  return qlcc_raw;
 }
 static inline double maglev_y_to_value(int32_t qlcc_raw) {
   return (double)qlcc_raw / MAGLEV_Y_SCALE;
@@ -128,13 +150,24 @@ static inline double maglev_y_to_value(int32_t qlcc_raw) {
 static inline int32_t maglev_u_from_value(double qlcc_value) {
   const double qlcc_scaled = qlcc_value * MAGLEV_U_SCALE;
   double qlcc_whole;
-  if (qlcc_scaled >= 2147483647.0) return INT32_MAX;
-  if (qlcc_scaled <= -2147483648.0) return INT32_MIN;
-  if (!(qlcc_scaled < 2147483647.0)) return MAGLEV_U0_RAW; /* NaN: every comparison is false */
-  qlcc_whole = (double)(int64_t)qlcc_scaled;           /* towards zero, then to nearest */
-  if ((qlcc_scaled - qlcc_whole) >= 0.5) qlcc_whole += 1.0;
-  if ((qlcc_whole - qlcc_scaled) >= 0.5) qlcc_whole -= 1.0;
-  return (int32_t)qlcc_whole;
+  int32_t qlcc_raw;
+  if (qlcc_scaled >= 2147483647.0) {
+    qlcc_raw = (int32_t)INT32_MAX;
+  } else if (qlcc_scaled <= -2147483648.0) {
+    qlcc_raw = (int32_t)INT32_MIN;
+  } else if (!(qlcc_scaled < 2147483647.0)) {
+    qlcc_raw = MAGLEV_U0_RAW; /* NaN: every comparison is false */
+  } else {
+    qlcc_whole = (double)(int64_t)qlcc_scaled; /* towards zero, then to nearest */
+    if ((qlcc_scaled - qlcc_whole) >= 0.5) {
+      qlcc_whole += 1.0;
+    }
+    if ((qlcc_whole - qlcc_scaled) >= 0.5) {
+      qlcc_whole -= 1.0;
+    }
+    qlcc_raw = (int32_t)qlcc_whole;
+  }
+  return qlcc_raw;
 }
 static inline double maglev_u_to_value(int32_t qlcc_raw) {
   return (double)qlcc_raw / MAGLEV_U_SCALE;

@@ -58,37 +58,47 @@ static const int8_t maglev_pid_q31_store_shift[5] = {
 static int32_t maglev_pid_q31_row(uint16_t row, const int32_t *w) {
   int64_t acc = 0;
   uint16_t k;
-  for (k = maglev_pid_q31_row_begin[row]; k < maglev_pid_q31_row_begin[row + 1]; ++k) {
+  for (k = maglev_pid_q31_row_begin[row]; k < maglev_pid_q31_row_begin[row + 1u]; ++k) {
     acc = qlcc_mac_i32(acc, maglev_pid_q31_coef[k], w[maglev_pid_q31_operand[k]], maglev_pid_q31_shift[k]);
   }
   return qlcc_store_i32(acc, maglev_pid_q31_store_shift[row]);
 }
 
 void maglev_pid_q31_init(maglev_pid_q31_state_t *s, int32_t y0) {
-  int32_t w[MAGLEV_PID_Q31_ORDER + 3];
+  int32_t w[MAGLEV_PID_Q31_ORDER + 3u];
   uint16_t i;
-  for (i = 0; i < MAGLEV_PID_Q31_ORDER + 3; ++i) w[i] = 0;
-  w[MAGLEV_PID_Q31_ORDER + 1] = y0;
-  for (i = 0; i < MAGLEV_PID_Q31_ORDER; ++i) s->x[i] = maglev_pid_q31_row((uint16_t)(MAGLEV_PID_Q31_ORDER + 1 + i), w);
+  for (i = 0; i < (MAGLEV_PID_Q31_ORDER + 3u); ++i) {
+    w[i] = 0;
+  }
+  w[MAGLEV_PID_Q31_ORDER + 1u] = y0;
+  for (i = 0; i < MAGLEV_PID_Q31_ORDER; ++i) {
+    s->x[i] = maglev_pid_q31_row((uint16_t)(MAGLEV_PID_Q31_ORDER + 1u + i), w);
+  }
 
 }
 
 void maglev_pid_q31_reset(maglev_pid_q31_state_t *s) {
   uint16_t i;
-  for (i = 0; i < MAGLEV_PID_Q31_ORDER; ++i) s->x[i] = 0;
+  for (i = 0; i < MAGLEV_PID_Q31_ORDER; ++i) {
+    s->x[i] = 0;
+  }
 
 }
 
 int32_t maglev_pid_q31_step(maglev_pid_q31_state_t *s, int32_t r, int32_t y) {
-  int32_t w[MAGLEV_PID_Q31_ORDER + 3];
+  int32_t w[MAGLEV_PID_Q31_ORDER + 3u];
   uint16_t i;
-  for (i = 0; i < MAGLEV_PID_Q31_ORDER; ++i) w[i] = s->x[i];
+  for (i = 0; i < MAGLEV_PID_Q31_ORDER; ++i) {
+    w[i] = s->x[i];
+  }
 
   w[MAGLEV_PID_Q31_ORDER] = r;
-  w[MAGLEV_PID_Q31_ORDER + 1] = y;
+  w[MAGLEV_PID_Q31_ORDER + 1u] = y;
   /* u (row 0) reads x, r and y; the saturated v is the last operand. */
-  w[MAGLEV_PID_Q31_ORDER + 2] = qlcc_clamp_i32(maglev_pid_q31_row(0, w), MAGLEV_PID_Q31_U_MIN, MAGLEV_PID_Q31_U_MAX);
+  w[MAGLEV_PID_Q31_ORDER + 2u] = qlcc_clamp_i32(maglev_pid_q31_row(0, w), MAGLEV_PID_Q31_U_MIN, MAGLEV_PID_Q31_U_MAX);
   /* x+ (rows 1..MAGLEV_PID_Q31_ORDER) from the old x in w. */
-  for (i = 0; i < MAGLEV_PID_Q31_ORDER; ++i) s->x[i] = maglev_pid_q31_row((uint16_t)(1 + i), w);
-  return w[MAGLEV_PID_Q31_ORDER + 2];
+  for (i = 0; i < MAGLEV_PID_Q31_ORDER; ++i) {
+    s->x[i] = maglev_pid_q31_row((uint16_t)(1u + i), w);
+  }
+  return w[MAGLEV_PID_Q31_ORDER + 2u];
 }

@@ -84,42 +84,52 @@ static const int8_t maglev_store_shift[9] = {
 static int32_t maglev_row(uint16_t row, const int32_t *w) {
   int64_t acc = 0;
   uint16_t k;
-  for (k = maglev_row_begin[row]; k < maglev_row_begin[row + 1]; ++k) {
+  for (k = maglev_row_begin[row]; k < maglev_row_begin[row + 1u]; ++k) {
     acc = qlcc_mac_i32(acc, maglev_coef[k], w[maglev_operand[k]], maglev_shift[k]);
   }
   return qlcc_store_i32(acc, maglev_store_shift[row]);
 }
 
 void maglev_init(maglev_state_t *s, int32_t y0) {
-  int32_t w[MAGLEV_ORDER + 3];
+  int32_t w[MAGLEV_ORDER + 3u];
   uint16_t i;
-  for (i = 0; i < MAGLEV_ORDER + 3; ++i) w[i] = 0;
-  w[MAGLEV_ORDER + 1] = qlcc_sat_i32((int64_t)y0 - MAGLEV_Y0_RAW);
-  for (i = 0; i < MAGLEV_ORDER; ++i) s->x[i] = maglev_row((uint16_t)(MAGLEV_ORDER + 1 + i), w);
+  for (i = 0; i < (MAGLEV_ORDER + 3u); ++i) {
+    w[i] = 0;
+  }
+  w[MAGLEV_ORDER + 1u] = qlcc_sat_i32((int64_t)y0 - MAGLEV_Y0_RAW);
+  for (i = 0; i < MAGLEV_ORDER; ++i) {
+    s->x[i] = maglev_row((uint16_t)(MAGLEV_ORDER + 1u + i), w);
+  }
 
 }
 
 void maglev_reset(maglev_state_t *s) {
   uint16_t i;
-  for (i = 0; i < MAGLEV_ORDER; ++i) s->x[i] = 0;
+  for (i = 0; i < MAGLEV_ORDER; ++i) {
+    s->x[i] = 0;
+  }
 
 }
 
 int32_t maglev_step(maglev_state_t *s, int32_t r, int32_t y) {
-  int32_t w[MAGLEV_ORDER + 3];
+  int32_t w[MAGLEV_ORDER + 3u];
   int32_t applied;
   uint16_t i;
-  for (i = 0; i < MAGLEV_ORDER; ++i) w[i] = s->x[i];
+  for (i = 0; i < MAGLEV_ORDER; ++i) {
+    w[i] = s->x[i];
+  }
 
   /* Deviations from the operating point, which the update works in. */
   w[MAGLEV_ORDER] = qlcc_sat_i32((int64_t)r - MAGLEV_R0_RAW);
-  w[MAGLEV_ORDER + 1] = qlcc_sat_i32((int64_t)y - MAGLEV_Y0_RAW);
+  w[MAGLEV_ORDER + 1u] = qlcc_sat_i32((int64_t)y - MAGLEV_Y0_RAW);
   /* u (row 0) reads x, r and y; the absolute command is clamped to the
    * absolute limits, and its deviation (exact: the format of u holds the
    * deviation limits) is the last operand. */
   applied = qlcc_clamp_i32(qlcc_sat_i32((int64_t)maglev_row(0, w) + MAGLEV_U0_RAW), MAGLEV_U_MIN, MAGLEV_U_MAX);
-  w[MAGLEV_ORDER + 2] = (int32_t)(applied - MAGLEV_U0_RAW);
+  w[MAGLEV_ORDER + 2u] = (int32_t)(applied - MAGLEV_U0_RAW);
   /* x+ (rows 1..MAGLEV_ORDER) from the old x in w. */
-  for (i = 0; i < MAGLEV_ORDER; ++i) s->x[i] = maglev_row((uint16_t)(1 + i), w);
+  for (i = 0; i < MAGLEV_ORDER; ++i) {
+    s->x[i] = maglev_row((uint16_t)(1u + i), w);
+  }
   return applied;
 }

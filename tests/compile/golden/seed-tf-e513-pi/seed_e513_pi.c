@@ -30,14 +30,18 @@ static const double seed_e513_pi_dy = -1.9560113886220558;
 
 void seed_e513_pi_init(seed_e513_pi_state_t *s, double y0) {
   uint16_t i;
-  for (i = 0; i < SEED_E513_PI_ORDER; ++i) s->x[i] = seed_e513_pi_init_per_y[i] * y0;
+  for (i = 0; i < SEED_E513_PI_ORDER; ++i) {
+    s->x[i] = seed_e513_pi_init_per_y[i] * y0;
+  }
 
   s->fault = 0;
 }
 
 void seed_e513_pi_reset(seed_e513_pi_state_t *s) {
   uint16_t i;
-  for (i = 0; i < SEED_E513_PI_ORDER; ++i) s->x[i] = 0;
+  for (i = 0; i < SEED_E513_PI_ORDER; ++i) {
+    s->x[i] = 0.0;
+  }
   s->fault = 0;
 }
 
@@ -46,7 +50,7 @@ double seed_e513_pi_step(seed_e513_pi_state_t *s, double r, double y) {
   double v;
   double x_next[4];
   uint16_t i;
-  u = 0;
+  u = 0.0;
   u += seed_e513_pi_cc[0] * s->x[0];
   u += seed_e513_pi_cc[1] * s->x[1];
   u += seed_e513_pi_cc[2] * s->x[2];
@@ -57,12 +61,12 @@ double seed_e513_pi_step(seed_e513_pi_state_t *s, double r, double y) {
    * comparisons of the clamp below and reach the actuator: the command is 0
    * instead (the operating point's, inside the limits), the state is kept
    * as it was, and s->fault is set until the next init or reset. */
-  if (r != r || y != y || u != u) {
+  if ((r != r) || (y != y) || (u != u)) {
     s->fault = 1;
     return 0;
   }
-  v = u < SEED_E513_PI_U_MIN ? SEED_E513_PI_U_MIN : (u > SEED_E513_PI_U_MAX ? SEED_E513_PI_U_MAX : u);
-  x_next[0] = 0;
+  v = (u < SEED_E513_PI_U_MIN) ? SEED_E513_PI_U_MIN : ((u > SEED_E513_PI_U_MAX) ? SEED_E513_PI_U_MAX : u);
+  x_next[0] = 0.0;
   x_next[0] += seed_e513_pi_ac[0][0] * s->x[0];
   x_next[0] += seed_e513_pi_ac[0][1] * s->x[1];
   x_next[0] += seed_e513_pi_ac[0][2] * s->x[2];
@@ -70,7 +74,7 @@ double seed_e513_pi_step(seed_e513_pi_state_t *s, double r, double y) {
   x_next[0] += seed_e513_pi_br[0] * r;
   x_next[0] += seed_e513_pi_by[0] * y;
   x_next[0] += seed_e513_pi_bv[0] * v;
-  x_next[1] = 0;
+  x_next[1] = 0.0;
   x_next[1] += seed_e513_pi_ac[1][0] * s->x[0];
   x_next[1] += seed_e513_pi_ac[1][1] * s->x[1];
   x_next[1] += seed_e513_pi_ac[1][2] * s->x[2];
@@ -78,7 +82,7 @@ double seed_e513_pi_step(seed_e513_pi_state_t *s, double r, double y) {
   x_next[1] += seed_e513_pi_br[1] * r;
   x_next[1] += seed_e513_pi_by[1] * y;
   x_next[1] += seed_e513_pi_bv[1] * v;
-  x_next[2] = 0;
+  x_next[2] = 0.0;
   x_next[2] += seed_e513_pi_ac[2][0] * s->x[0];
   x_next[2] += seed_e513_pi_ac[2][1] * s->x[1];
   x_next[2] += seed_e513_pi_ac[2][2] * s->x[2];
@@ -86,7 +90,7 @@ double seed_e513_pi_step(seed_e513_pi_state_t *s, double r, double y) {
   x_next[2] += seed_e513_pi_br[2] * r;
   x_next[2] += seed_e513_pi_by[2] * y;
   x_next[2] += seed_e513_pi_bv[2] * v;
-  x_next[3] = 0;
+  x_next[3] = 0.0;
   x_next[3] += seed_e513_pi_ac[3][0] * s->x[0];
   x_next[3] += seed_e513_pi_ac[3][1] * s->x[1];
   x_next[3] += seed_e513_pi_ac[3][2] * s->x[2];
@@ -94,6 +98,8 @@ double seed_e513_pi_step(seed_e513_pi_state_t *s, double r, double y) {
   x_next[3] += seed_e513_pi_br[3] * r;
   x_next[3] += seed_e513_pi_by[3] * y;
   x_next[3] += seed_e513_pi_bv[3] * v;
-  for (i = 0; i < SEED_E513_PI_ORDER; ++i) s->x[i] = x_next[i];
+  for (i = 0; i < SEED_E513_PI_ORDER; ++i) {
+    s->x[i] = x_next[i];
+  }
   return v;
 }

@@ -32,7 +32,7 @@
 extern "C" {
 #endif
 
-#define SEED_E513_PI_ORDER 4
+#define SEED_E513_PI_ORDER 4u
 #define SEED_E513_PI_SAMPLE_TIME_S 0.001
 #define SEED_E513_PI_U_MIN (-1.5)
 #define SEED_E513_PI_U_MAX (1.5)

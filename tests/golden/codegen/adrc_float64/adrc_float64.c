@@ -28,14 +28,18 @@ static const double adrc_float64_dy = 0.0;
 
 void adrc_float64_init(adrc_float64_state_t *s, double y0) {
   uint16_t i;
-  for (i = 0; i < ADRC_FLOAT64_ORDER; ++i) s->x[i] = adrc_float64_init_per_y[i] * y0;
+  for (i = 0; i < ADRC_FLOAT64_ORDER; ++i) {
+    s->x[i] = adrc_float64_init_per_y[i] * y0;
+  }
 
   s->fault = 0;
 }
 
 void adrc_float64_reset(adrc_float64_state_t *s) {
   uint16_t i;
-  for (i = 0; i < ADRC_FLOAT64_ORDER; ++i) s->x[i] = 0;
+  for (i = 0; i < ADRC_FLOAT64_ORDER; ++i) {
+    s->x[i] = 0.0;
+  }
   s->fault = 0;
 }
 
@@ -44,7 +48,7 @@ double adrc_float64_step(adrc_float64_state_t *s, double r, double y) {
   double v;
   double x_next[2];
   uint16_t i;
-  u = 0;
+  u = 0.0;
   u += adrc_float64_cc[0] * s->x[0];
   u += adrc_float64_cc[1] * s->x[1];
   u += adrc_float64_dr * r;
@@ -53,23 +57,25 @@ double adrc_float64_step(adrc_float64_state_t *s, double r, double y) {
    * comparisons of the clamp below and reach the actuator: the command is 0
    * instead (the operating point's, inside the limits), the state is kept
    * as it was, and s->fault is set until the next init or reset. */
-  if (r != r || y != y || u != u) {
+  if ((r != r) || (y != y) || (u != u)) {
     s->fault = 1;
     return 0;
   }
-  v = u < ADRC_FLOAT64_U_MIN ? ADRC_FLOAT64_U_MIN : (u > ADRC_FLOAT64_U_MAX ? ADRC_FLOAT64_U_MAX : u);
-  x_next[0] = 0;
+  v = (u < ADRC_FLOAT64_U_MIN) ? ADRC_FLOAT64_U_MIN : ((u > ADRC_FLOAT64_U_MAX) ? ADRC_FLOAT64_U_MAX : u);
+  x_next[0] = 0.0;
   x_next[0] += adrc_float64_ac[0][0] * s->x[0];
   x_next[0] += adrc_float64_ac[0][1] * s->x[1];
   x_next[0] += adrc_float64_br[0] * r;
   x_next[0] += adrc_float64_by[0] * y;
   x_next[0] += adrc_float64_bv[0] * v;
-  x_next[1] = 0;
+  x_next[1] = 0.0;
   x_next[1] += adrc_float64_ac[1][0] * s->x[0];
   x_next[1] += adrc_float64_ac[1][1] * s->x[1];
   x_next[1] += adrc_float64_br[1] * r;
   x_next[1] += adrc_float64_by[1] * y;
   x_next[1] += adrc_float64_bv[1] * v;
-  for (i = 0; i < ADRC_FLOAT64_ORDER; ++i) s->x[i] = x_next[i];
+  for (i = 0; i < ADRC_FLOAT64_ORDER; ++i) {
+    s->x[i] = x_next[i];
+  }
   return v;
 }

@@ -32,7 +32,7 @@
 extern "C" {
 #endif
 
-#define ADRC_FLOAT64_ORDER 2
+#define ADRC_FLOAT64_ORDER 2u
 #define ADRC_FLOAT64_SAMPLE_TIME_S 0.01
 #define ADRC_FLOAT64_U_MIN (-1.5)
 #define ADRC_FLOAT64_U_MAX (1.5)

@@ -58,37 +58,47 @@ static const int8_t adrc_q15_store_shift[5] = {
 static int16_t adrc_q15_row(uint16_t row, const int16_t *w) {
   int32_t acc = 0;
   uint16_t k;
-  for (k = adrc_q15_row_begin[row]; k < adrc_q15_row_begin[row + 1]; ++k) {
+  for (k = adrc_q15_row_begin[row]; k < adrc_q15_row_begin[row + 1u]; ++k) {
     acc = qlcc_mac_i16(acc, adrc_q15_coef[k], w[adrc_q15_operand[k]], adrc_q15_shift[k]);
   }
   return qlcc_store_i16(acc, adrc_q15_store_shift[row]);
 }
 
 void adrc_q15_init(adrc_q15_state_t *s, int16_t y0) {
-  int16_t w[ADRC_Q15_ORDER + 3];
+  int16_t w[ADRC_Q15_ORDER + 3u];
   uint16_t i;
-  for (i = 0; i < ADRC_Q15_ORDER + 3; ++i) w[i] = 0;
-  w[ADRC_Q15_ORDER + 1] = y0;
-  for (i = 0; i < ADRC_Q15_ORDER; ++i) s->x[i] = adrc_q15_row((uint16_t)(ADRC_Q15_ORDER + 1 + i), w);
+  for (i = 0; i < (ADRC_Q15_ORDER + 3u); ++i) {
+    w[i] = 0;
+  }
+  w[ADRC_Q15_ORDER + 1u] = y0;
+  for (i = 0; i < ADRC_Q15_ORDER; ++i) {
+    s->x[i] = adrc_q15_row((uint16_t)(ADRC_Q15_ORDER + 1u + i), w);
+  }
 
 }
 
 void adrc_q15_reset(adrc_q15_state_t *s) {
   uint16_t i;
-  for (i = 0; i < ADRC_Q15_ORDER; ++i) s->x[i] = 0;
+  for (i = 0; i < ADRC_Q15_ORDER; ++i) {
+    s->x[i] = 0;
+  }
 
 }
 
 int16_t adrc_q15_step(adrc_q15_state_t *s, int16_t r, int16_t y) {
-  int16_t w[ADRC_Q15_ORDER + 3];
+  int16_t w[ADRC_Q15_ORDER + 3u];
   uint16_t i;
-  for (i = 0; i < ADRC_Q15_ORDER; ++i) w[i] = s->x[i];
+  for (i = 0; i < ADRC_Q15_ORDER; ++i) {
+    w[i] = s->x[i];
+  }
 
   w[ADRC_Q15_ORDER] = r;
-  w[ADRC_Q15_ORDER + 1] = y;
+  w[ADRC_Q15_ORDER + 1u] = y;
   /* u (row 0) reads x, r and y; the saturated v is the last operand. */
-  w[ADRC_Q15_ORDER + 2] = qlcc_clamp_i16(adrc_q15_row(0, w), ADRC_Q15_U_MIN, ADRC_Q15_U_MAX);
+  w[ADRC_Q15_ORDER + 2u] = qlcc_clamp_i16(adrc_q15_row(0, w), ADRC_Q15_U_MIN, ADRC_Q15_U_MAX);
   /* x+ (rows 1..ADRC_Q15_ORDER) from the old x in w. */
-  for (i = 0; i < ADRC_Q15_ORDER; ++i) s->x[i] = adrc_q15_row((uint16_t)(1 + i), w);
-  return w[ADRC_Q15_ORDER + 2];
+  for (i = 0; i < ADRC_Q15_ORDER; ++i) {
+    s->x[i] = adrc_q15_row((uint16_t)(1u + i), w);
+  }
+  return w[ADRC_Q15_ORDER + 2u];
 }

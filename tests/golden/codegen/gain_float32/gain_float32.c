@@ -33,18 +33,18 @@ float gain_float32_step(gain_float32_state_t *s, float r, float y) {
   float u;
   float v;
 
-  u = 0;
+  u = 0.0f;
   u += gain_float32_dr * r;
   u += gain_float32_dy * y;
   /* NaN (a failed conversion of r or y, a corrupted state) would pass both
    * comparisons of the clamp below and reach the actuator: the command is 0
    * instead (the operating point's, inside the limits), the state is kept
    * as it was, and s->fault is set until the next init or reset. */
-  if (r != r || y != y || u != u) {
+  if ((r != r) || (y != y) || (u != u)) {
     s->fault = 1;
     return 0;
   }
-  v = u < GAIN_FLOAT32_U_MIN ? GAIN_FLOAT32_U_MIN : (u > GAIN_FLOAT32_U_MAX ? GAIN_FLOAT32_U_MAX : u);
+  v = (u < GAIN_FLOAT32_U_MIN) ? GAIN_FLOAT32_U_MIN : ((u > GAIN_FLOAT32_U_MAX) ? GAIN_FLOAT32_U_MAX : u);
 
   return v;
 }

@@ -32,7 +32,7 @@
 extern "C" {
 #endif
 
-#define GAIN_FLOAT32_ORDER 0
+#define GAIN_FLOAT32_ORDER 0u
 #define GAIN_FLOAT32_SAMPLE_TIME_S 0.01
 #define GAIN_FLOAT32_U_MIN (-1.5f)
 #define GAIN_FLOAT32_U_MAX (1.5f)

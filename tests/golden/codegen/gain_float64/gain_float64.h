@@ -32,7 +32,7 @@
 extern "C" {
 #endif
 
-#define GAIN_FLOAT64_ORDER 0
+#define GAIN_FLOAT64_ORDER 0u
 #define GAIN_FLOAT64_SAMPLE_TIME_S 0.01
 #define GAIN_FLOAT64_U_MIN (-1.5)
 #define GAIN_FLOAT64_U_MAX (1.5)

@@ -39,7 +39,7 @@ static const int8_t gain_q15_store_shift[1] = {
 static int16_t gain_q15_row(uint16_t row, const int16_t *w) {
   int32_t acc = 0;
   uint16_t k;
-  for (k = gain_q15_row_begin[row]; k < gain_q15_row_begin[row + 1]; ++k) {
+  for (k = gain_q15_row_begin[row]; k < gain_q15_row_begin[row + 1u]; ++k) {
     acc = qlcc_mac_i16(acc, gain_q15_coef[k], w[gain_q15_operand[k]], gain_q15_shift[k]);
   }
   return qlcc_store_i16(acc, gain_q15_store_shift[row]);
@@ -57,12 +57,12 @@ void gain_q15_reset(gain_q15_state_t *s) {
 }
 
 int16_t gain_q15_step(gain_q15_state_t *s, int16_t r, int16_t y) {
-  int16_t w[GAIN_Q15_ORDER + 3];
+  int16_t w[GAIN_Q15_ORDER + 3u];
 
   (void)s;
   w[GAIN_Q15_ORDER] = r;
-  w[GAIN_Q15_ORDER + 1] = y;
+  w[GAIN_Q15_ORDER + 1u] = y;
   /* u (row 0) reads x, r and y; the saturated v is the last operand. */
-  w[GAIN_Q15_ORDER + 2] = qlcc_clamp_i16(gain_q15_row(0, w), GAIN_Q15_U_MIN, GAIN_Q15_U_MAX);
-  return w[GAIN_Q15_ORDER + 2];
+  w[GAIN_Q15_ORDER + 2u] = qlcc_clamp_i16(gain_q15_row(0, w), GAIN_Q15_U_MIN, GAIN_Q15_U_MAX);
+  return w[GAIN_Q15_ORDER + 2u];
 }

@@ -39,7 +39,7 @@ static const int8_t gain_q31_store_shift[1] = {
 static int32_t gain_q31_row(uint16_t row, const int32_t *w) {
   int64_t acc = 0;
   uint16_t k;
-  for (k = gain_q31_row_begin[row]; k < gain_q31_row_begin[row + 1]; ++k) {
+  for (k = gain_q31_row_begin[row]; k < gain_q31_row_begin[row + 1u]; ++k) {
     acc = qlcc_mac_i32(acc, gain_q31_coef[k], w[gain_q31_operand[k]], gain_q31_shift[k]);
   }
   return qlcc_store_i32(acc, gain_q31_store_shift[row]);
@@ -57,12 +57,12 @@ void gain_q31_reset(gain_q31_state_t *s) {
 }
 
 int32_t gain_q31_step(gain_q31_state_t *s, int32_t r, int32_t y) {
-  int32_t w[GAIN_Q31_ORDER + 3];
+  int32_t w[GAIN_Q31_ORDER + 3u];
 
   (void)s;
   w[GAIN_Q31_ORDER] = r;
-  w[GAIN_Q31_ORDER + 1] = y;
+  w[GAIN_Q31_ORDER + 1u] = y;
   /* u (row 0) reads x, r and y; the saturated v is the last operand. */
-  w[GAIN_Q31_ORDER + 2] = qlcc_clamp_i32(gain_q31_row(0, w), GAIN_Q31_U_MIN, GAIN_Q31_U_MAX);
-  return w[GAIN_Q31_ORDER + 2];
+  w[GAIN_Q31_ORDER + 2u] = qlcc_clamp_i32(gain_q31_row(0, w), GAIN_Q31_U_MIN, GAIN_Q31_U_MAX);
+  return w[GAIN_Q31_ORDER + 2u];
 }

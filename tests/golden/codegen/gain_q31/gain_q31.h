@@ -47,7 +47,7 @@
 extern "C" {
 #endif
 
-#define GAIN_Q31_ORDER 0
+#define GAIN_Q31_ORDER 0u
 #define GAIN_Q31_SAMPLE_TIME_S 0.01
 /* Fraction bits of the raw signals: value = raw * 2^-FRAC_BITS. */
 #define GAIN_Q31_R_FRAC_BITS 30
@@ -82,13 +82,24 @@ void gain_q31_reset(gain_q31_state_t *s);
 static inline int32_t gain_q31_r_from_value(double qlcc_value) {
   const double qlcc_scaled = qlcc_value * GAIN_Q31_R_SCALE;
   double qlcc_whole;
-  if (qlcc_scaled >= 2147483647.0) return INT32_MAX;
-  if (qlcc_scaled <= -2147483648.0) return INT32_MIN;
-  if (!(qlcc_scaled < 2147483647.0)) return 0; /* NaN: every comparison is false */
-  qlcc_whole = (double)(int64_t)qlcc_scaled;           /* towards zero, then to nearest */
-  if ((qlcc_scaled - qlcc_whole) >= 0.5) qlcc_whole += 1.0;
-  if ((qlcc_whole - qlcc_scaled) >= 0.5) qlcc_whole -= 1.0;
-  return (int32_t)qlcc_whole;
+  int32_t qlcc_raw;
+  if (qlcc_scaled >= 2147483647.0) {
+    qlcc_raw = (int32_t)INT32_MAX;
+  } else if (qlcc_scaled <= -2147483648.0) {
+    qlcc_raw = (int32_t)INT32_MIN;
+  } else if (!(qlcc_scaled < 2147483647.0)) {
+    qlcc_raw = 0; /* NaN: every comparison is false */
+  } else {
+    qlcc_whole = (double)(int64_t)qlcc_scaled; /* towards zero, then to nearest */
+    if ((qlcc_scaled - qlcc_whole) >= 0.5) {
+      qlcc_whole += 1.0;
+    }
+    if ((qlcc_whole - qlcc_scaled) >= 0.5) {
+      qlcc_whole -= 1.0;
+    }
+    qlcc_raw = (int32_t)qlcc_whole;
+  }
+  return qlcc_raw;
 }
 static inline double gain_q31_r_to_value(int32_t qlcc_raw) {
   return (double)qlcc_raw / GAIN_Q31_R_SCALE;
@@ -96,13 +107,24 @@ static inline double gain_q31_r_to_value(int32_t qlcc_raw) {
 static inline int32_t gain_q31_y_from_value(double qlcc_value) {
   const double qlcc_scaled = qlcc_value * GAIN_Q31_Y_SCALE;
   double qlcc_whole;
-  if (qlcc_scaled >= 2147483647.0) return INT32_MAX;
-  if (qlcc_scaled <= -2147483648.0) return INT32_MIN;
-  if (!(qlcc_scaled < 2147483647.0)) return 0; /* NaN: every comparison is false */
-  qlcc_whole = (double)(int64_t)qlcc_scaled;           /* towards zero, then to nearest */
-  if ((qlcc_scaled - qlcc_whole) >= 0.5) qlcc_whole += 1.0;
-  if ((qlcc_whole - qlcc_scaled) >= 0.5) qlcc_whole -= 1.0;
-  return (int32_t)qlcc_whole;
+  int32_t qlcc_raw;
+  if (qlcc_scaled >= 2147483647.0) {
+    qlcc_raw = (int32_t)INT32_MAX;
+  } else if (qlcc_scaled <= -2147483648.0) {
+    qlcc_raw = (int32_t)INT32_MIN;
+  } else if (!(qlcc_scaled < 2147483647.0)) {
+    qlcc_raw = 0; /* NaN: every comparison is false */
+  } else {
+    qlcc_whole = (double)(int64_t)qlcc_scaled; /* towards zero, then to nearest */
+    if ((qlcc_scaled - qlcc_whole) >= 0.5) {
+      qlcc_whole += 1.0;
+    }
+    if ((qlcc_whole - qlcc_scaled) >= 0.5) {
+      qlcc_whole -= 1.0;
+    }
+    qlcc_raw = (int32_t)qlcc_whole;
+  }
+  return qlcc_raw;
 }
 static inline double gain_q31_y_to_value(int32_t qlcc_raw) {
   return (double)qlcc_raw / GAIN_Q31_Y_SCALE;
@@ -110,13 +132,24 @@ static inline double gain_q31_y_to_value(int32_t qlcc_raw) {
 static inline int32_t gain_q31_u_from_value(double qlcc_value) {
   const double qlcc_scaled = qlcc_value * GAIN_Q31_U_SCALE;
   double qlcc_whole;
-  if (qlcc_scaled >= 2147483647.0) return INT32_MAX;
-  if (qlcc_scaled <= -2147483648.0) return INT32_MIN;
-  if (!(qlcc_scaled < 2147483647.0)) return 0; /* NaN: every comparison is false */
-  qlcc_whole = (double)(int64_t)qlcc_scaled;           /* towards zero, then to nearest */
-  if ((qlcc_scaled - qlcc_whole) >= 0.5) qlcc_whole += 1.0;
-  if ((qlcc_whole - qlcc_scaled) >= 0.5) qlcc_whole -= 1.0;
-  return (int32_t)qlcc_whole;
+  int32_t qlcc_raw;
+  if (qlcc_scaled >= 2147483647.0) {
+    qlcc_raw = (int32_t)INT32_MAX;
+  } else if (qlcc_scaled <= -2147483648.0) {
+    qlcc_raw = (int32_t)INT32_MIN;
+  } else if (!(qlcc_scaled < 2147483647.0)) {
+    qlcc_raw = 0; /* NaN: every comparison is false */
+  } else {
+    qlcc_whole = (double)(int64_t)qlcc_scaled; /* towards zero, then to nearest */
+    if ((qlcc_scaled - qlcc_whole) >= 0.5) {
+      qlcc_whole += 1.0;
+    }
+    if ((qlcc_whole - qlcc_scaled) >= 0.5) {
+      qlcc_whole -= 1.0;
+    }
+    qlcc_raw = (int32_t)qlcc_whole;
+  }
+  return qlcc_raw;
 }
 static inline double gain_q31_u_to_value(int32_t qlcc_raw) {
   return (double)qlcc_raw / GAIN_Q31_U_SCALE;

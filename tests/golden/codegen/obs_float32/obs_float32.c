@@ -28,14 +28,18 @@ static const float obs_float32_dy = 0.0f;
 
 void obs_float32_init(obs_float32_state_t *s, float y0) {
   uint16_t i;
-  for (i = 0; i < OBS_FLOAT32_ORDER; ++i) s->x[i] = obs_float32_init_per_y[i] * y0;
+  for (i = 0; i < OBS_FLOAT32_ORDER; ++i) {
+    s->x[i] = obs_float32_init_per_y[i] * y0;
+  }
 
   s->fault = 0;
 }
 
 void obs_float32_reset(obs_float32_state_t *s) {
   uint16_t i;
-  for (i = 0; i < OBS_FLOAT32_ORDER; ++i) s->x[i] = 0;
+  for (i = 0; i < OBS_FLOAT32_ORDER; ++i) {
+    s->x[i] = 0.0f;
+  }
   s->fault = 0;
 }
 
@@ -44,7 +48,7 @@ float obs_float32_step(obs_float32_state_t *s, float r, float y) {
   float v;
   float x_next[2];
   uint16_t i;
-  u = 0;
+  u = 0.0f;
   u += obs_float32_cc[0] * s->x[0];
   u += obs_float32_cc[1] * s->x[1];
   u += obs_float32_dr * r;
@@ -53,23 +57,25 @@ float obs_float32_step(obs_float32_state_t *s, float r, float y) {
    * comparisons of the clamp below and reach the actuator: the command is 0
    * instead (the operating point's, inside the limits), the state is kept
    * as it was, and s->fault is set until the next init or reset. */
-  if (r != r || y != y || u != u) {
+  if ((r != r) || (y != y) || (u != u)) {
     s->fault = 1;
     return 0;
   }
-  v = u < OBS_FLOAT32_U_MIN ? OBS_FLOAT32_U_MIN : (u > OBS_FLOAT32_U_MAX ? OBS_FLOAT32_U_MAX : u);
-  x_next[0] = 0;
+  v = (u < OBS_FLOAT32_U_MIN) ? OBS_FLOAT32_U_MIN : ((u > OBS_FLOAT32_U_MAX) ? OBS_FLOAT32_U_MAX : u);
+  x_next[0] = 0.0f;
   x_next[0] += obs_float32_ac[0][0] * s->x[0];
   x_next[0] += obs_float32_ac[0][1] * s->x[1];
   x_next[0] += obs_float32_br[0] * r;
   x_next[0] += obs_float32_by[0] * y;
   x_next[0] += obs_float32_bv[0] * v;
-  x_next[1] = 0;
+  x_next[1] = 0.0f;
   x_next[1] += obs_float32_ac[1][0] * s->x[0];
   x_next[1] += obs_float32_ac[1][1] * s->x[1];
   x_next[1] += obs_float32_br[1] * r;
   x_next[1] += obs_float32_by[1] * y;
   x_next[1] += obs_float32_bv[1] * v;
-  for (i = 0; i < OBS_FLOAT32_ORDER; ++i) s->x[i] = x_next[i];
+  for (i = 0; i < OBS_FLOAT32_ORDER; ++i) {
+    s->x[i] = x_next[i];
+  }
   return v;
 }

@@ -32,7 +32,7 @@
 extern "C" {
 #endif
 
-#define OBS_FLOAT32_ORDER 2
+#define OBS_FLOAT32_ORDER 2u
 #define OBS_FLOAT32_SAMPLE_TIME_S 0.01
 #define OBS_FLOAT32_U_MIN (-1.5f)
 #define OBS_FLOAT32_U_MAX (1.5f)

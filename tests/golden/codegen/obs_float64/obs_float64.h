@@ -32,7 +32,7 @@
 extern "C" {
 #endif
 
-#define OBS_FLOAT64_ORDER 2
+#define OBS_FLOAT64_ORDER 2u
 #define OBS_FLOAT64_SAMPLE_TIME_S 0.01
 #define OBS_FLOAT64_U_MIN (-1.5)
 #define OBS_FLOAT64_U_MAX (1.5)

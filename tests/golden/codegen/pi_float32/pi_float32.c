@@ -27,14 +27,18 @@ static const float pi_float32_dy = -2.0f;
 
 void pi_float32_init(pi_float32_state_t *s, float y0) {
   uint16_t i;
-  for (i = 0; i < PI_FLOAT32_ORDER; ++i) s->x[i] = pi_float32_init_per_y[i] * y0;
+  for (i = 0; i < PI_FLOAT32_ORDER; ++i) {
+    s->x[i] = pi_float32_init_per_y[i] * y0;
+  }
 
   s->fault = 0;
 }
 
 void pi_float32_reset(pi_float32_state_t *s) {
   uint16_t i;
-  for (i = 0; i < PI_FLOAT32_ORDER; ++i) s->x[i] = 0;
+  for (i = 0; i < PI_FLOAT32_ORDER; ++i) {
+    s->x[i] = 0.0f;
+  }
   s->fault = 0;
 }
 
@@ -43,7 +47,7 @@ float pi_float32_step(pi_float32_state_t *s, float r, float y) {
   float v;
   float x_next[1];
   uint16_t i;
-  u = 0;
+  u = 0.0f;
   u += pi_float32_cc[0] * s->x[0];
   u += pi_float32_dr * r;
   u += pi_float32_dy * y;
@@ -51,16 +55,18 @@ float pi_float32_step(pi_float32_state_t *s, float r, float y) {
    * comparisons of the clamp below and reach the actuator: the command is 0
    * instead (the operating point's, inside the limits), the state is kept
    * as it was, and s->fault is set until the next init or reset. */
-  if (r != r || y != y || u != u) {
+  if ((r != r) || (y != y) || (u != u)) {
     s->fault = 1;
     return 0;
   }
-  v = u < PI_FLOAT32_U_MIN ? PI_FLOAT32_U_MIN : (u > PI_FLOAT32_U_MAX ? PI_FLOAT32_U_MAX : u);
-  x_next[0] = 0;
+  v = (u < PI_FLOAT32_U_MIN) ? PI_FLOAT32_U_MIN : ((u > PI_FLOAT32_U_MAX) ? PI_FLOAT32_U_MAX : u);
+  x_next[0] = 0.0f;
   x_next[0] += pi_float32_ac[0][0] * s->x[0];
   x_next[0] += pi_float32_br[0] * r;
   x_next[0] += pi_float32_by[0] * y;
   x_next[0] += pi_float32_bv[0] * v;
-  for (i = 0; i < PI_FLOAT32_ORDER; ++i) s->x[i] = x_next[i];
+  for (i = 0; i < PI_FLOAT32_ORDER; ++i) {
+    s->x[i] = x_next[i];
+  }
   return v;
 }

@@ -32,7 +32,7 @@
 extern "C" {
 #endif
 
-#define PI_FLOAT32_ORDER 1
+#define PI_FLOAT32_ORDER 1u
 #define PI_FLOAT32_SAMPLE_TIME_S 0.01
 #define PI_FLOAT32_U_MIN (-1.5f)
 #define PI_FLOAT32_U_MAX (1.5f)

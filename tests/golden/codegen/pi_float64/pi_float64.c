@@ -27,14 +27,18 @@ static const double pi_float64_dy = -2.0;
 
 void pi_float64_init(pi_float64_state_t *s, double y0) {
   uint16_t i;
-  for (i = 0; i < PI_FLOAT64_ORDER; ++i) s->x[i] = pi_float64_init_per_y[i] * y0;
+  for (i = 0; i < PI_FLOAT64_ORDER; ++i) {
+    s->x[i] = pi_float64_init_per_y[i] * y0;
+  }
 
   s->fault = 0;
 }
 
 void pi_float64_reset(pi_float64_state_t *s) {
   uint16_t i;
-  for (i = 0; i < PI_FLOAT64_ORDER; ++i) s->x[i] = 0;
+  for (i = 0; i < PI_FLOAT64_ORDER; ++i) {
+    s->x[i] = 0.0;
+  }
   s->fault = 0;
 }
 
@@ -43,7 +47,7 @@ double pi_float64_step(pi_float64_state_t *s, double r, double y) {
   double v;
   double x_next[1];
   uint16_t i;
-  u = 0;
+  u = 0.0;
   u += pi_float64_cc[0] * s->x[0];
   u += pi_float64_dr * r;
   u += pi_float64_dy * y;
@@ -51,16 +55,18 @@ double pi_float64_step(pi_float64_state_t *s, double r, double y) {
    * comparisons of the clamp below and reach the actuator: the command is 0
    * instead (the operating point's, inside the limits), the state is kept
    * as it was, and s->fault is set until the next init or reset. */
-  if (r != r || y != y || u != u) {
+  if ((r != r) || (y != y) || (u != u)) {
     s->fault = 1;
     return 0;
   }
-  v = u < PI_FLOAT64_U_MIN ? PI_FLOAT64_U_MIN : (u > PI_FLOAT64_U_MAX ? PI_FLOAT64_U_MAX : u);
-  x_next[0] = 0;
+  v = (u < PI_FLOAT64_U_MIN) ? PI_FLOAT64_U_MIN : ((u > PI_FLOAT64_U_MAX) ? PI_FLOAT64_U_MAX : u);
+  x_next[0] = 0.0;
   x_next[0] += pi_float64_ac[0][0] * s->x[0];
   x_next[0] += pi_float64_br[0] * r;
   x_next[0] += pi_float64_by[0] * y;
   x_next[0] += pi_float64_bv[0] * v;
-  for (i = 0; i < PI_FLOAT64_ORDER; ++i) s->x[i] = x_next[i];
+  for (i = 0; i < PI_FLOAT64_ORDER; ++i) {
+    s->x[i] = x_next[i];
+  }
   return v;
 }

@@ -47,37 +47,47 @@ static const int8_t pi_q31_store_shift[3] = {
 static int32_t pi_q31_row(uint16_t row, const int32_t *w) {
   int64_t acc = 0;
   uint16_t k;
-  for (k = pi_q31_row_begin[row]; k < pi_q31_row_begin[row + 1]; ++k) {
+  for (k = pi_q31_row_begin[row]; k < pi_q31_row_begin[row + 1u]; ++k) {
     acc = qlcc_mac_i32(acc, pi_q31_coef[k], w[pi_q31_operand[k]], pi_q31_shift[k]);
   }
   return qlcc_store_i32(acc, pi_q31_store_shift[row]);
 }
 
 void pi_q31_init(pi_q31_state_t *s, int32_t y0) {
-  int32_t w[PI_Q31_ORDER + 3];
+  int32_t w[PI_Q31_ORDER + 3u];
   uint16_t i;
-  for (i = 0; i < PI_Q31_ORDER + 3; ++i) w[i] = 0;
-  w[PI_Q31_ORDER + 1] = y0;
-  for (i = 0; i < PI_Q31_ORDER; ++i) s->x[i] = pi_q31_row((uint16_t)(PI_Q31_ORDER + 1 + i), w);
+  for (i = 0; i < (PI_Q31_ORDER + 3u); ++i) {
+    w[i] = 0;
+  }
+  w[PI_Q31_ORDER + 1u] = y0;
+  for (i = 0; i < PI_Q31_ORDER; ++i) {
+    s->x[i] = pi_q31_row((uint16_t)(PI_Q31_ORDER + 1u + i), w);
+  }
 
 }
 
 void pi_q31_reset(pi_q31_state_t *s) {
   uint16_t i;
-  for (i = 0; i < PI_Q31_ORDER; ++i) s->x[i] = 0;
+  for (i = 0; i < PI_Q31_ORDER; ++i) {
+    s->x[i] = 0;
+  }
 
 }
 
 int32_t pi_q31_step(pi_q31_state_t *s, int32_t r, int32_t y) {
-  int32_t w[PI_Q31_ORDER + 3];
+  int32_t w[PI_Q31_ORDER + 3u];
   uint16_t i;
-  for (i = 0; i < PI_Q31_ORDER; ++i) w[i] = s->x[i];
+  for (i = 0; i < PI_Q31_ORDER; ++i) {
+    w[i] = s->x[i];
+  }
 
   w[PI_Q31_ORDER] = r;
-  w[PI_Q31_ORDER + 1] = y;
+  w[PI_Q31_ORDER + 1u] = y;
   /* u (row 0) reads x, r and y; the saturated v is the last operand. */
-  w[PI_Q31_ORDER + 2] = qlcc_clamp_i32(pi_q31_row(0, w), PI_Q31_U_MIN, PI_Q31_U_MAX);
+  w[PI_Q31_ORDER + 2u] = qlcc_clamp_i32(pi_q31_row(0, w), PI_Q31_U_MIN, PI_Q31_U_MAX);
   /* x+ (rows 1..PI_Q31_ORDER) from the old x in w. */
-  for (i = 0; i < PI_Q31_ORDER; ++i) s->x[i] = pi_q31_row((uint16_t)(1 + i), w);
-  return w[PI_Q31_ORDER + 2];
+  for (i = 0; i < PI_Q31_ORDER; ++i) {
+    s->x[i] = pi_q31_row((uint16_t)(1u + i), w);
+  }
+  return w[PI_Q31_ORDER + 2u];
 }
