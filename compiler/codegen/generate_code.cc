@@ -236,6 +236,8 @@ void EmitCode(const CodegenInput& input, CodegenResult& result, const CodegenOpt
                                   ? "the equilibrium qlcc solved for the nonlinear plant"
                                   : "plant.operating_point of the spec";
   result.view_model = BuildStateSpaceViewModel(vm);
+  result.view_model["has_sil"] = false;
+  if (input.sil) AddSilViewModel(*input.sil, c, result.view_model);
   result.state_bytes = StateBytes(numeric, c.order());
   result.step_cost = EstimateStepCost(numeric, c.order(), vm.fixed);
 
@@ -246,6 +248,11 @@ void EmitCode(const CodegenInput& input, CodegenResult& result, const CodegenOpt
     const auto at = name.find("{prefix}");
     if (at != std::string::npos) name.replace(at, 8, impl.prefix);
     result.files[name] = entry.render ? RenderTemplate(entry.source, *source, result.view_model) : *source;
+  }
+  if (input.sil) {
+    const std::optional<std::string> source = LoadCodegenFile("sil.c.mustache", options.template_dir);
+    if (!source) throw TemplateError("codegen: no template sil.c.mustache");
+    result.files[impl.prefix + "_sil.c"] = RenderTemplate("sil.c.mustache", *source, result.view_model);
   }
   result.files["codegen-model.json"] = result.view_model.dump(2) + "\n";
 }

@@ -8,6 +8,8 @@
 //   qlcc_fixed.h             (q15, q31) the fixed-point runtime
 //   CMakeLists.txt           static library target <prefix>
 //   README.md                API and the scaling of every input and output
+//   <prefix>_sil.c           (with a SIL scenario) software in the loop:
+//                            the C against the plant, the runs' figures
 //   codegen-model.json       the view model the templates were rendered from
 //
 // Fixed point is designed from bounds (fixed_point_format.h) and
@@ -23,6 +25,7 @@
 #include "compiler/codegen/fixed_point_format.h"
 #include "compiler/codegen/quantized_loop_check.h"
 #include "compiler/codegen/signal_ranges.h"
+#include "compiler/codegen/sil_program.h"
 #include "compiler/codegen/step_cost.h"
 #include "compiler/codegen/target_size.h"
 #include "compiler/controller/discrete_controller.h"
@@ -43,6 +46,9 @@ struct CodegenInput {
   // verification stage's simulator (takes precedence over the plant's).
   std::optional<DiscretePlant> plant;
   ClosedLoopRunner runner;
+  // The verification's runs and plant for the software-in-the-loop program;
+  // none: no such program is emitted.
+  std::optional<SilScenario> sil;
   // The design, or its shipped arithmetic, failed verification and the user
   // forced emission: the first line of every C file says so.
   bool forced = false;

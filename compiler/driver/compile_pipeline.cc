@@ -454,10 +454,46 @@ bool Realize(const codegen::CodegenInput& input, ProgressSink* progress, Compile
   return false;
 }
 
+// The software-in-the-loop program's scenario: the shipped verification's
+// step runs on the plant it used, sampled at its sub-step. None for a plant
+// given as equations (the runs are on the integrated nonlinear model, which
+// the program does not carry) or when the shipped loop was not simulated.
+std::optional<codegen::SilScenario> SilScenarioOf(const Problem& problem, const report::CompileResults& results) {
+  if (problem.spec.plant.kind == PlantSpec::Kind::kNonlinear || !results.shipped) return std::nullopt;
+  const verify::Verification& v = *results.shipped;
+  const double T = v.sample_time;
+  codegen::SilScenario sil;
+  sil.sub_steps = v.sub_steps;
+  const lti::DiscreteStateSpace fine = lti::DiscretizeZoh(problem.plant_ss, T / v.sub_steps);
+  sil.fine_plant = {fine.A, fine.B.col(0), fine.C.row(0)};
+  for (const verify::StepRun& r : v.runs) {
+    if (!r.trajectory || r.trajectory->r.empty()) return std::nullopt;
+    codegen::SilRun s;
+    // The references the run fed the controller (deviations; the rest
+    // output of a linear plant is 0).
+    s.from = r.trajectory->r.front() - r.trajectory->y0;
+    s.to = r.trajectory->r.back() - r.trajectory->y0;
+    if (r.kind == verify::StepRun::Kind::kStep) s.from = 0.0;
+    s.step = r.step;
+    s.first_sample = std::lround(r.step_time_s / T);
+    s.samples = static_cast<long>(r.trajectory->t.size());
+    sil.runs.push_back(s);
+  }
+  sil.specs = problem.spec.specs;
+  sil.require_unsaturated = v.require_unsaturated;
+  const verify::StepMetricsOptions metrics;
+  sil.settling_band = metrics.settling_band;
+  sil.rise_low = metrics.rise_low;
+  sil.rise_high = metrics.rise_high;
+  sil.final_window = metrics.final_window;
+  return sil;
+}
+
 void Emit(const Problem& problem, codegen::CodegenInput input, const CompileOptions& options, bool forced,
           CompileRun& run, ProgressSink* progress) {
   report::CompileResults& results = run.results;
   input.forced = forced;
+  input.sil = SilScenarioOf(problem, results);
   codegen::EmitCode(input, *results.codegen);
   results.code_emitted = true;
   results.forced = forced;

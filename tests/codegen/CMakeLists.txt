@@ -124,3 +124,14 @@ add_test(NAME codegen.misra
          COMMAND ${QLCC_DEBIAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/misra_check.py "${QLCC_CPPCHECK}"
                  ${PROJECT_SOURCE_DIR}/runtime ${CMAKE_CURRENT_BINARY_DIR}/work/misra ${misra_folders})
 set_tests_properties(codegen.misra PROPERTIES LABELS toolchain TIMEOUT 300 FIXTURES_REQUIRED maglev_variants)
+
+# The software-in-the-loop program of the emitted folder, built and run with
+# cmake and ctest alone; its figures against the report's (q31 absolute,
+# float32 absolute, float64 without an operating point, and a forced q15
+# whose figures miss the specs).
+add_test(NAME codegen.sil_example
+         COMMAND ${QLCC_DEBIAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/sil_example_test.py ${CMAKE_COMMAND}
+                 ${CMAKE_CTEST_COMMAND} ${CMAKE_CURRENT_BINARY_DIR}/work/sil
+                 ${fixture_dir}/maglev ${fixture_dir}/maglev-servo-float32 ${fixture_dir}/maglev-servo-float64
+                 ${fixture_dir}/maglev-servo-q15+fails)
+set_tests_properties(codegen.sil_example PROPERTIES LABELS toolchain TIMEOUT 120 FIXTURES_REQUIRED maglev_variants)

@@ -49,7 +49,8 @@ def documented(folder):
 
 
 def check_folder(cppcheck, runtime, work, folder):
-    sources = [f for f in os.listdir(folder) if f.endswith(".c")]
+    # The library; <prefix>_sil.c is a host program (stdio), not firmware.
+    sources = [f for f in os.listdir(folder) if f.endswith(".c") and not f.endswith("_sil.c")]
     if len(sources) != 1:
         return ["%s: expected one .c file, found %s" % (folder, sources)]
     allowed = documented(folder)

@@ -8,3 +8,12 @@ endif()
 add_library(maglev_pid_q31 STATIC maglev_pid_q31.c)
 target_include_directories(maglev_pid_q31 PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 set_target_properties(maglev_pid_q31 PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
+# Software in the loop (maglev_pid_q31_sil.c): built and run as a test when this
+# folder is the top-level project (not inside a firmware build).
+if(CMAKE_SOURCE_DIR STREQUAL CMAKE_CURRENT_SOURCE_DIR)
+  enable_testing()
+  add_executable(maglev_pid_q31_sil maglev_pid_q31_sil.c)
+  target_link_libraries(maglev_pid_q31_sil PRIVATE maglev_pid_q31)
+  set_target_properties(maglev_pid_q31_sil PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
+  add_test(NAME maglev_pid_q31_sil COMMAND maglev_pid_q31_sil)
+endif()

@@ -8,3 +8,12 @@ endif()
 add_library(maglev STATIC maglev.c)
 target_include_directories(maglev PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 set_target_properties(maglev PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
+# Software in the loop (maglev_sil.c): built and run as a test when this
+# folder is the top-level project (not inside a firmware build).
+if(CMAKE_SOURCE_DIR STREQUAL CMAKE_CURRENT_SOURCE_DIR)
+  enable_testing()
+  add_executable(maglev_sil maglev_sil.c)
+  target_link_libraries(maglev_sil PRIVATE maglev)
+  set_target_properties(maglev_sil PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
+  add_test(NAME maglev_sil COMMAND maglev_sil)
+endif()

@@ -13,3 +13,12 @@ if(CMAKE_C_COMPILER_ID MATCHES "GNU|Clang")
   target_compile_options(seed_e513_pi PRIVATE -ffp-contract=off)
 endif()
 set_target_properties(seed_e513_pi PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
+# Software in the loop (seed_e513_pi_sil.c): built and run as a test when this
+# folder is the top-level project (not inside a firmware build).
+if(CMAKE_SOURCE_DIR STREQUAL CMAKE_CURRENT_SOURCE_DIR)
+  enable_testing()
+  add_executable(seed_e513_pi_sil seed_e513_pi_sil.c)
+  target_link_libraries(seed_e513_pi_sil PRIVATE seed_e513_pi)
+  set_target_properties(seed_e513_pi_sil PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
+  add_test(NAME seed_e513_pi_sil COMMAND seed_e513_pi_sil)
+endif()
