@@ -50,6 +50,7 @@ if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_L
 endif()
 
 add_subdirectory(compiler)
+include(cmake/Package.cmake)
 
 if(QLCC_TESTS)
   enable_testing()

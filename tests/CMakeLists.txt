@@ -4,7 +4,8 @@ include(GoogleTest)
 #   unit         a stage's own tests, in process (tests/unit, tests/architecture)
 #   golden       output compared with files under tests/ (compile, diagnostics)
 #   e2e          the qlcc binary end to end (tests/compile, tests/analyze, tests/cli)
-#   toolchain    the emitted C on gcc, clang, the Cortex-M4 compiler and QEMU
+#   toolchain    the emitted C on gcc, clang, the Cortex-M4 compiler and QEMU,
+#                and the installed CMake package (tests/cmake_package)
 #   adversarial  hostile and careless inputs (tests/adversarial)
 #   fuzz         the fuzzer's regressions and seeds replayed (tests/fuzz)
 # and, besides, sanitize when it also runs in the sanitizer pass beyond the
