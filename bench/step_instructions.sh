@@ -7,13 +7,14 @@
 # on varying inputs, and prints the instructions counted inside the step
 # divided by the number of calls. Exit status 1 when a step exceeds its bound.
 #
-# The bound (within 2x of the realization's multiply-accumulate count plus a
-# stated overhead per row and per step):
+# The bound (the realization's multiply-accumulate count plus a stated
+# overhead per row and per step, times a margin for the compiler):
 #
-#   instructions <= 2 (w M + s R + F)
+#   instructions <= m (w M + s R + F)
 #
 # M multiply-accumulates of one step, R rows it stores, w instructions of one
-# multiply-accumulate, s of one row's store, F the fixed overhead: defined,
+# multiply-accumulate, s of one row's store, F the fixed overhead, m the
+# margin for the compiler (2, or 1 for the unrolled fixed-point step): defined,
 # with the reasons for w, s and F per arithmetic, in one place,
 # compiler/codegen/step_cost.h, and read here from DIR/report.json
 # (codegen.step_cost), the figures the report states. A codegen test
@@ -55,15 +56,15 @@ C
   ir=$(sed -n 's/^summary: \([0-9]*\).*/\1/p' "$work/cg.out")
   per_step=$((ir / calls))
   # M, R, w, s, F and the bound from the report (Debian's python3).
-  read -r macs rows w s f bound < <(python3 - "$dir/report.json" <<'PY'
+  read -r macs rows w s f margin bound < <(python3 - "$dir/report.json" <<'PY'
 import json, sys
 c = json.load(open(sys.argv[1]))["codegen"]["step_cost"]
 print(c["macs"], c["stored_rows"], c["instructions_per_mac"], c["instructions_per_row"],
-      c["fixed_overhead"], c["instruction_bound"])
+      c["fixed_overhead"], c["margin"], c["instruction_bound"])
 PY
 )
-  [ "$bound" -eq $((2 * (w * macs + s * rows + f))) ] ||
-    { echo "step_instructions: $dir/report.json: bound $bound is not 2 ($w M + $s R + $f)" >&2; exit 2; }
+  [ "$bound" -eq $((margin * (w * macs + s * rows + f))) ] ||
+    { echo "step_instructions: $dir/report.json: bound $bound is not $margin ($w M + $s R + $f)" >&2; exit 2; }
   verdict=ok
   if [ "$per_step" -gt "$bound" ]; then verdict=EXCEEDED; status=1; fi
   sizes="(arm-none-eabi-gcc not installed)"
@@ -73,7 +74,7 @@ PY
     sizes=$(arm-none-eabi-size "$work/arm.o" | awk 'NR == 2 { printf ".text %d .data %d .bss %d", $1, $2, $3 }')
   fi
   echo "${prefix} (${type}): ${per_step} instructions per ${prefix}_step (callgrind, ${opt}, ${calls} calls);" \
-       "M = ${macs} multiply-accumulates, R = ${rows} rows, bound 2 (${w} M + ${s} R + ${f}) = ${bound}: ${verdict};" \
+       "M = ${macs} multiply-accumulates, R = ${rows} rows, bound ${margin} (${w} M + ${s} R + ${f}) = ${bound}: ${verdict};" \
        "Cortex-M4 -Os ${sizes}"
   rm -rf "$work"
   trap - EXIT

@@ -9,10 +9,13 @@
  *
  * Arithmetic used by the generated step (see the header of <prefix>.h):
  *   product   p = c * s, exact in the accumulator type (16x16 -> 32 bits,
- *             32x32 -> 64 bits), then shifted right by sh >= 0 with rounding
- *             to nearest, ties towards +infinity: (p + 2^(sh-1)) >> sh;
- *             (qlcc_mac_i16/i32 add such a product to the accumulator);
- *   sum       of shifted products in the accumulator; the compiler chooses
+ *             32x32 -> 64 bits); in q15 shifted right by sh >= 0 with
+ *             rounding to nearest, ties towards +infinity: (p + 2^(sh-1)) >> sh
+ *             (qlcc_mac_i16 adds such a product to the accumulator); in q31
+ *             the coefficients are aligned so that p is already in the
+ *             accumulator's format and is added as it is (qlcc_mac_exact_i32:
+ *             one 32x32 -> 64 multiply-accumulate, SMLAL on a Cortex-M4);
+ *   sum       of the products in the accumulator; the compiler chooses
  *             the accumulator format so that the sum cannot overflow for any
  *             input and state (no saturation needed there);
  *   store     the accumulator is shifted by k (right with the same rounding
@@ -28,7 +31,7 @@
 
 /* The version of this runtime's arithmetic; every generated <prefix>.c
  * checks it (#error on another), so that a stale copy cannot be linked. */
-#define QLCC_FIXED_VERSION 1
+#define QLCC_FIXED_VERSION 2
 
 #include <stdint.h>
 
@@ -111,6 +114,13 @@ static inline int32_t qlcc_mac_i16(int32_t acc, int16_t c, int16_t s, int sh) {
 static inline int64_t qlcc_mac_i32(int64_t acc, int32_t c, int32_t s, int sh) {
   const int64_t p = (int64_t)c * (int64_t)s;
   return acc + ((p + (((int64_t)1 << sh) >> 1)) >> sh);
+}
+
+/* acc + c * s, exact: the q31 step's multiply-accumulate, whose coefficient
+ * is aligned so that the product is in the accumulator's format. The
+ * compiler chooses the formats so that the sum cannot overflow. */
+static inline int64_t qlcc_mac_exact_i32(int64_t acc, int32_t c, int32_t s) {
+  return acc + ((int64_t)c * (int64_t)s);
 }
 
 /* ---- accumulator to signal: shift by k (either sign), saturate ---------- */

@@ -38,12 +38,38 @@ FixedTerm MakeTerm(int operand, std::string matrix, int row, int col, double val
   return t;
 }
 
+// The q31 rule of the header: coefficients re-quantized at f_acc - f_s so
+// that no product is shifted, f_acc lowered until the worst sum fits.
+FixedRow PlanAlignedRow(FixedRow row, int acc, double acc_limit, double operand_max, const FixedPointRealization& fx) {
+  auto align = [&](int f_acc) {
+    double worst = 0.0;
+    for (auto& t : row.terms) {
+      t.frac_bits = f_acc - fx.operand_frac_bits(t.operand);
+      t.raw = static_cast<int64_t>(std::llround(std::ldexp(t.value, t.frac_bits)));
+      t.shift = 0;
+      worst += std::abs(static_cast<double>(t.raw)) * operand_max;
+    }
+    return worst;
+  };
+  while (align(acc) > acc_limit) --acc;
+  row.acc_frac_bits = acc;
+  std::vector<FixedTerm> kept;
+  for (auto& t : row.terms) (t.raw != 0 ? kept : row.dropped).push_back(std::move(t));
+  row.terms = std::move(kept);
+  row.store_shift = std::min(acc - row.out_frac_bits, fx.acc_bits - 1);
+  return row;
+}
+
 // Accumulator format and shifts of a row (see the header for the rule).
 FixedRow PlanRow(std::vector<FixedTerm> candidates, int out_frac, const FixedPointRealization& fx) {
   FixedRow row;
   row.out_frac_bits = out_frac;
   for (auto& t : candidates) {
-    if (t.raw != 0) row.terms.push_back(std::move(t));
+    if (t.raw != 0) {
+      row.terms.push_back(std::move(t));
+    } else if (t.value != 0.0) {
+      row.dropped.push_back(std::move(t));
+    }
   }
   if (row.terms.empty()) {
     row.acc_frac_bits = out_frac;
@@ -54,6 +80,7 @@ FixedRow PlanRow(std::vector<FixedTerm> candidates, int out_frac, const FixedPoi
   for (const auto& t : row.terms) acc = std::min(acc, t.frac_bits + fx.operand_frac_bits(t.operand));
   const double acc_limit = 0.99 * (std::ldexp(1.0, fx.acc_bits - 1) - 1.0);
   const double operand_max = std::ldexp(1.0, fx.word_bits - 1);  // |INT_MIN| of the word
+  if (fx.aligned) return PlanAlignedRow(std::move(row), acc, acc_limit, operand_max, fx);
   auto worst_sum = [&](int f_acc) {
     double sum = static_cast<double>(row.terms.size());  // rounding of each term
     for (const auto& t : row.terms) {
@@ -70,7 +97,11 @@ FixedRow PlanRow(std::vector<FixedTerm> candidates, int out_frac, const FixedPoi
   for (auto& t : row.terms) {
     t.shift = t.frac_bits + fx.operand_frac_bits(t.operand) - acc;
     assert(t.shift >= 0);
-    if (t.shift < fx.acc_bits - 1) kept.push_back(std::move(t));
+    if (t.shift < fx.acc_bits - 1) {
+      kept.push_back(std::move(t));
+    } else {
+      row.dropped.push_back(std::move(t));
+    }
   }
   row.terms = std::move(kept);
   row.store_shift = acc - out_frac;
@@ -95,6 +126,23 @@ Eigen::MatrixXd EquilibriumMap(const DiscreteController& c) {
 }
 
 }  // namespace
+
+double FixedRow::ErrorBound(int word_bits, const std::vector<int>& operand_frac_bits) const {
+  const double operand_max = std::ldexp(1.0, word_bits - 1);
+  double bound = 0.0;
+  for (const auto& t : terms) {
+    const int f_s = operand_frac_bits[static_cast<size_t>(t.operand)];
+    // |c - raw 2^-f_c| |s| with |s| <= 2^(W-1-f_s), plus the product's
+    // rounding into the accumulator (half a step of it) when shifted.
+    const double coefficient_error = std::abs(t.value - std::ldexp(static_cast<double>(t.raw), -t.frac_bits));
+    bound += coefficient_error * std::ldexp(operand_max, -f_s);
+    if (t.shift > 0) bound += std::ldexp(0.5, -acc_frac_bits);
+  }
+  // A dropped coefficient is missing from the sum as a whole.
+  for (const auto& t : dropped)
+    bound += std::abs(t.value) * std::ldexp(operand_max, -operand_frac_bits[static_cast<size_t>(t.operand)]);
+  return bound;
+}
 
 int FixedPointRealization::operand_frac_bits(int operand) const {
   if (operand < order) return states[static_cast<size_t>(operand)].frac_bits;
@@ -134,6 +182,7 @@ FixedPointRealization DesignFixedPoint(const DiscreteController& c,
   fx.numeric = numeric;
   fx.word_bits = numeric == Numeric::kQ15 ? 16 : 32;
   fx.acc_bits = 2 * fx.word_bits;
+  fx.aligned = numeric == Numeric::kQ31;
   const int n = c.order();
   fx.order = n;
   const int W = fx.word_bits;

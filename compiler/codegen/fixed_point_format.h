@@ -35,15 +35,42 @@
 //         integrator clamp) instead of wrapping around, and the quantized loop
 //         is re-verified (quantized_loop_check.h).
 //
-// Products and sums, per output row (u, each x_i+, each x_i at init):
-//   coefficient c: f_c = largest with |c| 2^f_c <= 2^(W-1) - 1 (<= 2W - 2),
-//                  raw_c = round(c 2^f_c); a term with raw_c = 0 is dropped;
+// Products and sums, per output row (u, each x_i+, each x_i at init), with
+// f_max(c) = the largest f with |c| 2^f <= 2^(W-1) - 1 (at most 2W - 2):
+//
+// q15 (shifted products):
+//   coefficient c: f_c = f_max(c), raw_c = round(c 2^f_c); a term with
+//                  raw_c = 0 is dropped;
 //   product c*s is exact in the accumulator at f_c + f_s, shifted right with
 //                  rounding by sh = f_c + f_s - f_acc >= 0;
 //   f_acc = min over terms of (f_c + f_s), lowered until
 //                  sum |raw_c| 2^(W-1) 2^-sh + terms <= 0.99 (2^(2W-1) - 1),
-//                  so no input and no state can overflow the accumulator;
-//   store: shift by k = f_acc - f_out with rounding and saturation to W.
+//                  so no input and no state can overflow the accumulator.
+//
+// q31 (aligned coefficients: a row is a plain dot product in int64):
+//   f_acc = min over terms of (f_max(c) + f_s), lowered until
+//                  sum |raw_c| 2^(W-1) <= 0.99 (2^(2W-1) - 1);
+//   coefficient c: f_c = f_acc - f_s (<= f_max(c), so it fits the word),
+//                  raw_c = round(c 2^f_c), so that every product c*s lands
+//                  exactly in the accumulator's format (sh = 0: no shift,
+//                  no rounding until the store); raw_c = 0 is dropped.
+//   The price is the coefficient's resolution: 2^-f_c instead of
+//   2^-f_max(c). Each term's error is then at most
+//   |s| 2^-(f_c + 1) <= 2^(W-1-f_s) 2^-(f_c + 1) = 2^(W-2-f_acc), the same
+//   absolute bound for every term of the row, where the q15 rule's is
+//   |s| 2^-(f_max(c) + 1) + 2^-(f_acc + 1). A coefficient dropped as zero
+//   (|c| 2^f_c < 1/2) misses at most |c| 2^(W-1-f_s) < 2^(W-2-f_acc) too.
+//   So a row's sum differs from the exact sum of its real coefficients
+//   times its operands by at most (terms, dropped ones included)
+//   2^(W-2-f_acc) before the store (FixedRow::ErrorBound gives the sharper
+//   sum of each term's own error). With g guard bits (f_acc is g below the
+//   largest min f_max(c) + f_s, g about log2 of twice the terms, what the
+//   overflow guard takes), that is 2^(g-1) steps per term of a format whose
+//   word holds the row's largest product: the dominant term keeps W-1-g
+//   bits, and a small term is as accurate in absolute terms as the
+//   dominant one (its own relative error grows as it shrinks).
+//
+// Both: store: shift by k = f_acc - f_out with rounding and saturation to W.
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -75,9 +102,18 @@ struct FixedTerm {
 
 struct FixedRow {
   std::vector<FixedTerm> terms;
+  // Non-zero coefficients the plan does not multiply by: zero at their
+  // resolution, or (q15) shifted out of the accumulator.
+  std::vector<FixedTerm> dropped;
   int acc_frac_bits = 0;
   int out_frac_bits = 0;
   int store_shift = 0;  // acc_frac_bits - out_frac_bits (negative: left)
+  // A bound on |accumulator * 2^-acc_frac_bits - sum c_k s_k| over every
+  // raw operand, with c_k the real coefficients (dropped ones included) and
+  // s_k the operands' values: the coefficients' quantization, the dropped
+  // terms and the products' rounding, before the store (which adds half a
+  // step of the output format, and saturation).
+  double ErrorBound(int word_bits, const std::vector<int>& operand_frac_bits) const;
 };
 
 struct FixedSignal {
@@ -92,6 +128,8 @@ struct FixedPointRealization {
   Numeric numeric = Numeric::kQ15;
   int word_bits = 16;
   int acc_bits = 32;
+  // q31: every term's shift is 0 (aligned coefficients, see above).
+  bool aligned = false;
   int order = 0;
   FixedSignal r, y, u;
   std::vector<FixedSignal> states;

@@ -28,8 +28,14 @@ int64_t FixedPointStep::EvalRow(const FixedRow& row, const std::vector<int64_t>&
   }
   int64_t acc = 0;
   for (const auto& t : row.terms) {
-    acc = qlcc_mac_i32(acc, static_cast<int32_t>(t.raw),
-                       static_cast<int32_t>(operands[static_cast<size_t>(t.operand)]), t.shift);
+    const auto c = static_cast<int32_t>(t.raw);
+    const auto s = static_cast<int32_t>(operands[static_cast<size_t>(t.operand)]);
+    if (fx_.aligned) {
+      assert(t.shift == 0);
+      acc = qlcc_mac_exact_i32(acc, c, s);
+    } else {
+      acc = qlcc_mac_i32(acc, c, s, t.shift);
+    }
   }
   const double exact = std::round(std::ldexp(static_cast<double>(acc), -row.store_shift));
   *saturated = exact > word_max - 1.0 || exact < -word_max;

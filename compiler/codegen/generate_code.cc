@@ -232,6 +232,7 @@ void EmitCode(const CodegenInput& input, CodegenResult& result, const CodegenOpt
   vm.ranges = ranges;
   vm.fixed = result.fixed_point ? &*result.fixed_point : nullptr;
   vm.loop = result.loop ? &*result.loop : nullptr;
+  vm.layout = impl.layout;
   vm.operating_point_source = input.spec.plant.kind == PlantSpec::Kind::kNonlinear
                                   ? "the equilibrium qlcc solved for the nonlinear plant"
                                   : "plant.operating_point of the spec";
@@ -239,7 +240,7 @@ void EmitCode(const CodegenInput& input, CodegenResult& result, const CodegenOpt
   result.view_model["has_sil"] = false;
   if (input.sil) AddSilViewModel(*input.sil, c, result.view_model);
   result.state_bytes = StateBytes(numeric, c.order());
-  result.step_cost = EstimateStepCost(numeric, c.order(), vm.fixed);
+  result.step_cost = EstimateStepCost(numeric, impl.layout, c.order(), vm.fixed);
 
   for (const ManifestEntry& entry : ManifestEntriesFor(RealizationFor(c.architecture), numeric)) {
     const std::optional<std::string> source = LoadCodegenFile(entry.source, options.template_dir);

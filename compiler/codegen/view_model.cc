@@ -10,6 +10,7 @@
 #include "compiler/codegen/manifest.h"
 #include "compiler/codegen/number_format.h"
 #include "compiler/codegen/step_cost.h"
+#include "runtime/qlcc_fixed.h"
 
 namespace qlcc::codegen {
 namespace {
@@ -133,10 +134,64 @@ std::string CoefficientName(const FixedTerm& t) {
 // The smallest unsigned C type of stdint.h that holds max_value.
 std::string IndexType(int64_t max_value) { return max_value <= 255 ? "uint8_t" : "uint16_t"; }
 
+// The unrolled layout: every row's terms written out, each operand by its
+// name in the step (s->x[j] the old state, r_k, y_k, v_k the deviations;
+// y_k at init), in the order of the plan, so that the sums are those of the
+// tables bit for bit. uses_r/uses_y/uses_v/init_uses_y: whether a term reads
+// it (the C casts the others to void, for -Wunused).
+void AddUnrolledRows(const FixedPointRealization& fx, int n, const TypeNames& types, json& m) {
+  bool uses_r = false, uses_y = false, uses_v = false, init_uses_y = false;
+  auto terms_of = [&](const FixedRow& row, bool at_init) {
+    json list = json::array();
+    for (const auto& t : row.terms) {
+      std::string operand;
+      if (t.operand < n) {
+        operand = fmt::format("s->x[{}]", t.operand);
+      } else if (t.operand == n) {
+        operand = "r_k";
+        uses_r = true;
+      } else if (t.operand == n + 1) {
+        operand = "y_k";
+        (at_init ? init_uses_y : uses_y) = true;
+      } else {
+        operand = "v_k";
+        uses_v = true;
+      }
+      list.push_back(
+          {{"coef", fmt::format("({}){}", types.signal, FormatIntLiteral(t.raw, fx.word_bits))},
+           {"operand", operand},
+           {"shift_arg", fx.aligned ? std::string() : fmt::format(", {}", t.shift)},
+           {"comment", fmt::format("{} = {} = raw * 2^-{}", CoefficientName(t), Readable(t.value), t.frac_bits)}});
+    }
+    return list;
+  };
+  auto rows_of = [&](const std::vector<FixedRow>& rows, bool at_init) {
+    json list = json::array();
+    for (size_t i = 0; i < rows.size(); ++i)
+      list.push_back({{"index", std::to_string(i)},
+                      {"store_shift", std::to_string(rows[i].store_shift)},
+                      {"comment", fmt::format("x[{}]{}: accumulator {} fraction bits, stored at {}", i,
+                                              at_init ? " at init" : " of the next sample", rows[i].acc_frac_bits,
+                                              rows[i].out_frac_bits)},
+                      {"terms", terms_of(rows[i], at_init)}});
+    return list;
+  };
+  m["fixed_u_terms"] = terms_of(fx.u_row, false);
+  m["fixed_state_rows"] = rows_of(fx.state_rows, false);
+  m["fixed_init_rows"] = rows_of(fx.init_rows, true);
+  m["u_row_comment"] =
+      fmt::format("u: accumulator {} fraction bits, stored at {}", fx.u_row.acc_frac_bits, fx.u_row.out_frac_bits);
+  m["uses_r"] = uses_r;
+  m["uses_y"] = uses_y;
+  m["uses_v"] = uses_v;
+  m["init_uses_y"] = init_uses_y;
+}
+
 // Fixed point: one flat term table that the emitted C loops over, rows in
 // the order of the plan (fixed_point_step.h): row 0 is u, rows 1..n are x+,
 // rows n+1..2n the bumpless start from y0. Each term is (coefficient raw,
-// operand index into w = (x[0..n-1], r, y, v), right shift of the product);
+// operand index into w = (x[0..n-1], r, y, v), right shift of the product:
+// 0 in q31, whose coefficients are aligned, and not emitted there);
 // the C sums a row's terms in table order, which is the plan's order, so it
 // is bit-identical to FixedPointStep. Coefficients the plan dropped (zero at
 // their resolution, or shifted out of the accumulator) are listed in a comment.
@@ -147,7 +202,10 @@ void AddFixedModel(const ViewModelInput& in, json& m) {
   const TypeNames types = FixedTypes(in.numeric);
   m["signal_t"] = types.signal;
   m["acc_t"] = types.acc;
-  m["mac_fn"] = "qlcc_mac_" + types.suffix;
+  // q31 rows are aligned dot products (no shift per term), q15 rows shift.
+  m["aligned"] = fx.aligned;
+  m["mac_fn"] = fx.aligned ? "qlcc_mac_exact_" + types.suffix : "qlcc_mac_" + types.suffix;
+  m["runtime_version"] = std::to_string(QLCC_FIXED_VERSION);
   m["store_fn"] = "qlcc_store_" + types.suffix;
   m["clamp_fn"] = "qlcc_clamp_" + types.suffix;
   m["word_bits"] = std::to_string(fx.word_bits);
@@ -213,6 +271,7 @@ void AddFixedModel(const ViewModelInput& in, json& m) {
                                                 row_names[r], row.acc_frac_bits, row.out_frac_bits)}});
   }
   begins.push_back({{"value", std::to_string(count)}});
+  AddUnrolledRows(fx, n, types, m);
   // Internal invariants of the plan that the C table types rely on.
   bool shifts_fit = max_shift < fx.acc_bits && n + 3 <= 255;
   for (const auto* row : rows) shifts_fit = shifts_fit && row->store_shift >= -128 && row->store_shift <= 127;
@@ -295,6 +354,12 @@ nlohmann::json BuildStateSpaceViewModel(const ViewModelInput& in) {
   m["realization"] = "state space (u = Cc x + Dr r + Dy y; v = sat(u); x+ = Ac x + Br r + By y + Bv v)";
   m["is_fixed"] = fixed;
   m["is_float"] = !fixed;
+  // Floating point is always written out, whatever the layout says.
+  m["unrolled"] = !fixed || in.layout == ImplementationSpec::Layout::kUnrolled;
+  m["layout"] = m["unrolled"].get<bool>() ? "unrolled" : "tables";
+  // File-scope coefficient tables: floating point (its matrices) and the
+  // fixed-point tables layout; the unrolled fixed-point step has none.
+  m["has_tables"] = !fixed || !m["unrolled"].get<bool>();
   m["sample_time"] = FormatDoubleLiteral(c.sample_time);
   m["sample_time_text"] = Readable(c.sample_time);
   m["order"] = std::to_string(n);

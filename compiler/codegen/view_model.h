@@ -29,6 +29,7 @@ struct ViewModelInput {
   const QuantizedLoopReport* loop = nullptr;     // may be null
   // Where controller->offsets came from, for the header and README.
   std::string operating_point_source;
+  ImplementationSpec::Layout layout = ImplementationSpec::Layout::kTables;
 };
 
 nlohmann::json BuildStateSpaceViewModel(const ViewModelInput& in);

@@ -716,12 +716,21 @@ class Writer {
       Row({"rows stored per step (R: u and the states)", Num(b, "stored_rows")});
       // The bound of compiler/codegen/step_cost.h; make bench measures against it.
       Row({"instruction bound per step",
-           fmt::format("2 (w M + s R + F) = 2 ({} x {} + {} x {} + {}) = {}; w, s, F: instructions of one "
-                       "multiply-accumulate, of one row's store, fixed overhead ({}); the callgrind count is "
-                       "measured by `make bench` (`bench/step_instructions.sh`)",
-                       Num(b, "instructions_per_mac"), Num(b, "macs"), Num(b, "instructions_per_row"),
+           fmt::format("m (w M + s R + F) = {} ({} x {} + {} x {} + {}) = {}; w, s, F: instructions of one "
+                       "multiply-accumulate, of one row's store, fixed overhead ({}, layout {}), m the margin for "
+                       "the compiler; the callgrind count is measured by `make bench` "
+                       "(`bench/step_instructions.sh`)",
+                       Num(b, "margin"), Num(b, "instructions_per_mac"), Num(b, "macs"), Num(b, "instructions_per_row"),
                        Num(b, "stored_rows"), Num(b, "fixed_overhead"), Num(b, "instruction_bound"),
-                       Text(Get(c, "numeric")))});
+                       Text(Get(c, "numeric")), Text(Get(c, "layout")))});
+      if (const json& t = Get(b, "cortex_m4"); t.is_object()) {
+        Row({"Cortex-M4 instruction bound per step",
+             fmt::format("{} ({} x {} + {} x {} + {}) = {}; counted under QEMU by `make bench` "
+                         "(`bench/cortex_m4_step_instructions.sh`)",
+                         Num(t, "margin"), Num(t, "instructions_per_mac"), Num(b, "macs"),
+                         Num(t, "instructions_per_row"), Num(b, "stored_rows"), Num(t, "fixed_overhead"),
+                         Num(t, "instruction_bound"))});
+      }
     }
     if (const json& t = Get(c, "target_size"); t.is_object()) {
       const std::string target = Text(Get(t, "target"));

@@ -827,6 +827,9 @@ json CodegenJson(const CompileResults& run) {
   j["numeric"] = codegen::NumericName(run.problem->spec.implementation->numeric);
   j["emitted"] = run.code_emitted;
   j["forced"] = run.forced;
+  const ImplementationSpec& impl = *run.problem->spec.implementation;
+  j["layout"] =
+      !IsFixedPoint(impl.numeric) || impl.layout == ImplementationSpec::Layout::kUnrolled ? "unrolled" : "tables";
   json diags = json::array();
   for (const Diagnostic& dg : c.diagnostics.items())
     diags.push_back({{"severity", SeverityName(dg.severity)}, {"pointer", dg.pointer}, {"message", dg.message},
@@ -852,7 +855,27 @@ json CodegenJson(const CompileResults& run) {
     const codegen::FixedPointRealization& f = *c.fixed_point;
     json states = json::array();
     for (const auto& s : f.states) states.push_back(FixedSignalJson(s, f.word_bits));
+    // Each row's accumulator and its error bound before the store
+    // (FixedRow::ErrorBound), also in steps of the row's output format.
+    std::vector<int> operand_frac_bits;
+    for (int k = 0; k < f.order + 3; ++k) operand_frac_bits.push_back(f.operand_frac_bits(k));
+    json rows = json::array();
+    auto add_row = [&](const std::string& name, const codegen::FixedRow& row) {
+      const double bound = row.ErrorBound(f.word_bits, operand_frac_bits);
+      rows.push_back({{"row", name},
+                      {"terms", row.terms.size()},
+                      {"dropped", row.dropped.size()},
+                      {"acc_frac_bits", row.acc_frac_bits},
+                      {"out_frac_bits", row.out_frac_bits},
+                      {"error_bound", Num(bound)},
+                      {"error_bound_output_steps", Num(std::ldexp(bound, row.out_frac_bits))}});
+    };
+    add_row("u", f.u_row);
+    for (size_t i = 0; i < f.state_rows.size(); ++i) add_row(fmt::format("x[{}]+", i), f.state_rows[i]);
+    for (size_t i = 0; i < f.init_rows.size(); ++i) add_row(fmt::format("x[{}] at init", i), f.init_rows[i]);
     j["fixed_point"] = {
+        {"products", f.aligned ? "aligned" : "shifted"},
+        {"rows", rows},
         {"signals",
          {FixedSignalJson(f.r, f.word_bits), FixedSignalJson(f.y, f.word_bits), FixedSignalJson(f.u, f.word_bits)}},
         {"states", states},

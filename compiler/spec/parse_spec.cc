@@ -410,7 +410,7 @@ std::optional<std::vector<BaselineSpec>> ParseBaselines(SpecFieldReader& r, cons
 
 std::optional<ImplementationSpec> ParseImplementation(SpecFieldReader& r, const SpecJson& j) {
   const std::string p = "/implementation";
-  if (!r.Object(j, p, {"sample_time_s", "numeric", "prefix", "y_range", "r_range", "force"},
+  if (!r.Object(j, p, {"sample_time_s", "numeric", "prefix", "y_range", "r_range", "force", "layout"},
                 "implementation")) {
     return std::nullopt;
   }
@@ -471,6 +471,30 @@ std::optional<ImplementationSpec> ParseImplementation(SpecFieldReader& r, const 
     auto b = r.Bool(*force, p + "/force");
     ok = ok && b.has_value();
     impl.force = b.value_or(false);
+  }
+  const bool floating = impl.numeric == Numeric::kFloat32 || impl.numeric == Numeric::kFloat64;
+  impl.layout = floating ? ImplementationSpec::Layout::kUnrolled : ImplementationSpec::Layout::kTables;
+  if (const SpecJson* layout = r.Optional(j, "layout")) {
+    auto s = r.String(*layout, p + "/layout");
+    const std::vector<std::string> names = {"tables", "unrolled"};
+    if (!s) {
+      ok = false;
+    } else if (*s == "unrolled") {
+      impl.layout = ImplementationSpec::Layout::kUnrolled;
+    } else if (*s == "tables" && floating) {
+      r.Error(p + "/layout", "layout-floating",
+              "the floating-point step is always written out term by term: \"tables\" is a fixed-point layout",
+              "remove layout, or give \"unrolled\"");
+      ok = false;
+    } else if (*s == "tables") {
+      impl.layout = ImplementationSpec::Layout::kTables;
+    } else {
+      const std::string close = ClosestMatch(*s, names);
+      r.Error(
+          p + "/layout", "enum", fmt::format("unknown layout \"{}\"", *s),
+          close.empty() ? fmt::format("use one of {}", QuotedList(names)) : fmt::format("did you mean \"{}\"?", close));
+      ok = false;
+    }
   }
   if (!ok) return std::nullopt;
   return impl;

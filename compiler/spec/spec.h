@@ -150,6 +150,10 @@ struct ImplementationSpec {
   std::optional<std::pair<double, double>> y_range;
   std::optional<std::pair<double, double>> r_range;
   bool force = false;  // emit C even when verification fails (header says so)
+  // How the fixed-point step is written: a loop over coefficient tables, or
+  // every multiply-accumulate written out (floating point: always written out).
+  enum class Layout { kTables, kUnrolled };
+  Layout layout = Layout::kTables;
 };
 
 // A controller the report compares the design with (spec "baselines"), each

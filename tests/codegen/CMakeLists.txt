@@ -86,11 +86,13 @@ gtest_discover_tests(codegen_example_back_to_back_tests DISCOVERY_TIMEOUT 60
   PROPERTIES TIMEOUT 120 LABELS toolchain FIXTURES_REQUIRED maglev_variants)
 
 # make bench's step bound as a test too: instructions per step of the maglev
-# servo/ADRC in q31 and float32 (callgrind) within 2 (w M + s R + F), see
+# servo/ADRC in q31, q15 and float32 (callgrind; the servo's fixed point
+# unrolled, the ADRC's in tables) within m (w M + s R + F), see
 # bench/step_instructions.sh, on the fixture's folders.
 if(QLCC_VALGRIND)
   add_test(NAME codegen.step_instructions_bound
            COMMAND ${PROJECT_SOURCE_DIR}/bench/step_instructions.sh ${fixture_dir}/maglev ${fixture_dir}/maglev-adrc-q31
+                   ${fixture_dir}/maglev-servo-q15 ${fixture_dir}/maglev-adrc-q15
                    ${fixture_dir}/maglev-servo-float32 ${fixture_dir}/maglev-adrc-float32)
 else()
   add_test(NAME codegen.step_instructions_bound
@@ -109,15 +111,17 @@ set_tests_properties(codegen.readme_isr_example PROPERTIES LABELS toolchain TIME
 
 # MISRA C:2012 (cppcheck's addon) over every emitted variant: the maglev
 # fixture's servo, ADRC and PID in the four numeric types (with and without an
-# operating point) and the static gain of the hand-made cases (a controller
-# without state): every finding must be a deviation the folder's README lists.
+# operating point; the servo's fixed point unrolled, the others in tables) and
+# the static gain of the hand-made cases (a controller without state), in
+# both fixed-point layouts: every finding must be a deviation the folder's
+# README lists.
 set(misra_folders)
 foreach(entry IN LISTS variants)
   string(REPLACE "=" ";" pair ${entry})
   list(GET pair 0 name)
   list(APPEND misra_folders ${fixture_dir}/${name})
 endforeach()
-foreach(numeric float32 float64 q15 q31)
+foreach(numeric float32 float64 q15 q31 q15_unrolled q31_unrolled)
   list(APPEND misra_folders ${PROJECT_SOURCE_DIR}/tests/golden/codegen/gain_${numeric})
 endforeach()
 add_test(NAME codegen.misra
@@ -135,3 +139,13 @@ add_test(NAME codegen.sil_example
                  ${fixture_dir}/maglev ${fixture_dir}/maglev-servo-float32 ${fixture_dir}/maglev-servo-float64
                  ${fixture_dir}/maglev-servo-q15+fails)
 set_tests_properties(codegen.sil_example PROPERTIES LABELS toolchain TIMEOUT 120 FIXTURES_REQUIRED maglev_variants)
+
+# The step's instructions on the Cortex-M4, counted under QEMU (one
+# instruction per translation block), against the report's bound: the maglev
+# example (q31, unrolled), the q31 ADRC (tables), and the q15 servo
+# (unrolled) and ADRC (tables).
+add_test(NAME codegen.cortex_m4_step_instructions
+         COMMAND ${PROJECT_SOURCE_DIR}/bench/cortex_m4_step_instructions.sh ${fixture_dir}/maglev
+                 ${fixture_dir}/maglev-adrc-q31 ${fixture_dir}/maglev-servo-q15 ${fixture_dir}/maglev-adrc-q15)
+set_tests_properties(codegen.cortex_m4_step_instructions PROPERTIES
+  TIMEOUT 300 LABELS toolchain FIXTURES_REQUIRED maglev_variants)

@@ -305,7 +305,22 @@ CountedWork CountStepWork(const Emitted& e) {
   if (IsFixed(e.numeric)) {
     const std::regex table(e.prefix + "_row_begin\\[(\\d+)\\] = \\{([^}]*)\\}");
     std::smatch m;
-    if (!std::regex_search(c, m, table)) return w;
+    if (!std::regex_search(c, m, table)) {
+      // The unrolled layout: the multiply-accumulate lines of the step (its
+      // body starts at the definition; init, before it, has its own).
+      const size_t step = c.find(e.prefix + "_step(" + e.prefix + "_state_t *s");
+      if (step == std::string::npos) return w;
+      std::istringstream lines(c.substr(step));
+      const std::regex mac("^  acc = qlcc_mac_\\w+\\(acc, .*;.*$"), row("^  x_next\\[\\d+\\] = qlcc_store_\\w+\\(.*$");
+      w.macs = 0;
+      int states = 0;
+      for (std::string line; std::getline(lines, line);) {
+        if (std::regex_match(line, mac)) ++w.macs;
+        if (std::regex_match(line, row)) ++states;
+      }
+      w.rows = states + 1;
+      return w;
+    }
     std::vector<int> begin;
     std::istringstream values(std::regex_replace(m[2].str(), std::regex(","), " "));
     for (int v; values >> v;) begin.push_back(v);
@@ -364,8 +379,11 @@ TEST_P(MaglevReportFigures, EqualWhatThisTestMeasures) {
   EXPECT_EQ(b.at("macs").get<int>(), counted.macs);
   EXPECT_EQ(b.at("stored_rows").get<int>(), counted.rows);
   EXPECT_EQ(e.model.at("macs").get<std::string>(), std::to_string(counted.macs)) << "the emitted README's count";
-  const long bound = 2L * (b.at("instructions_per_mac").get<long>() * counted.macs +
-                           b.at("instructions_per_row").get<long>() * counted.rows + b.at("fixed_overhead").get<long>());
+  const long margin = b.at("margin").get<long>();
+  EXPECT_EQ(margin, IsFixed(e.numeric) && e.model.at("layout") == "unrolled" ? 1 : 2);
+  const long bound =
+      margin * (b.at("instructions_per_mac").get<long>() * counted.macs +
+                b.at("instructions_per_row").get<long>() * counted.rows + b.at("fixed_overhead").get<long>());
   EXPECT_EQ(b.at("instruction_bound").get<long>(), bound);
   EXPECT_NE(md.find(fmt::format("= {}; w, s, F", bound)), std::string::npos);
 
@@ -375,9 +393,10 @@ TEST_P(MaglevReportFigures, EqualWhatThisTestMeasures) {
       RunCommand(fmt::format("CALLS=2000 {}/bench/step_instructions.sh {}", QLCC_SOURCE_DIR, e.dir.string()));
   ASSERT_EQ(bench.status, 0) << bench.out;
   std::smatch m;
-  const std::regex line("(\\d+) instructions per .*M = (\\d+) multiply-accumulates, R = (\\d+) rows, "
-                        "bound 2 \\((\\d+) M \\+ (\\d+) R \\+ (\\d+)\\) = (\\d+): ok;"
-                        " Cortex-M4 -Os \\.text (\\d+) \\.data (\\d+) \\.bss (\\d+)");
+  const std::regex line(
+      "(\\d+) instructions per .*M = (\\d+) multiply-accumulates, R = (\\d+) rows, "
+      "bound \\d \\((\\d+) M \\+ (\\d+) R \\+ (\\d+)\\) = (\\d+): ok;"
+      " Cortex-M4 -Os \\.text (\\d+) \\.data (\\d+) \\.bss (\\d+)");
   ASSERT_TRUE(std::regex_search(bench.out, m, line)) << bench.out;
   EXPECT_EQ(std::stoi(m[2]), counted.macs);
   EXPECT_EQ(std::stoi(m[3]), counted.rows);

@@ -33,17 +33,12 @@ namespace {
 using namespace qlcc::codegen::testing;
 namespace fs = std::filesystem;
 
-Case MakeCase(const NamedController& tc, Numeric numeric, const std::string& area) {
-  const std::string prefix = tc.name + "_" + NumericName(numeric);
-  return MakeCaseFromInput(TestInput(tc.make(), prefix, numeric), prefix, fs::path(CODEGEN_WORK_DIR) / area / prefix);
-}
-
-// Each test writes its own folder (ctest may run the tests in parallel).
+// Each test writes its own folder (ctest may run the tests in parallel):
+// every hand-made controller, numeric type and fixed-point layout.
 std::vector<Case> AllCases(const std::string& area) {
   std::vector<Case> v;
-  for (const auto& tc : AllTestControllers()) {
-    for (Numeric n : {Numeric::kFloat32, Numeric::kFloat64, Numeric::kQ15, Numeric::kQ31}) v.push_back(MakeCase(tc, n, area));
-  }
+  for (const TestCase& tc : AllTestCases())
+    v.push_back(MakeCaseFromInput(tc.Input(), tc.prefix, fs::path(CODEGEN_WORK_DIR) / area / tc.prefix));
   return v;
 }
 

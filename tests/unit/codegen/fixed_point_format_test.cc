@@ -122,15 +122,117 @@ TEST(FixedPointFormat, AccumulatorCannotOverflow) {
   }
 }
 
-// Each coefficient keeps W-1 significant bits (unless it is tiny): the
+// q15: each coefficient keeps W-1 significant bits (unless it is tiny): the
 // relative quantization error is at most 2^-(W-2).
 TEST(FixedPointFormat, CoefficientErrorWithinHalfAnUlpOfItsFormat) {
   const auto fx = DesignFixedPoint(AdrcFirstOrder(), TestRanges(), Numeric::kQ15, std::nullopt);
+  EXPECT_FALSE(fx.aligned);
   EXPECT_LE(fx.max_coefficient_error, std::ldexp(1.0, -14));
   const auto fx31 = DesignFixedPoint(AdrcFirstOrder(), TestRanges(), Numeric::kQ31, std::nullopt);
-  EXPECT_LE(fx31.max_coefficient_error, std::ldexp(1.0, -30));
   const auto q = QuantizedCoefficients(fx31, AdrcFirstOrder());
   EXPECT_LT((q.Ac - AdrcFirstOrder().Ac).cwiseAbs().maxCoeff(), 1e-8);
+}
+
+// q31: every coefficient is aligned to its row (f_c = f_acc - f_s, no
+// shift), each within half a step of that format, and the largest term of a
+// row (|c| times its operand's full scale) keeps at least W - 1 - log2(2
+// terms) significant bits: the overflow guard of the worst sum is all the
+// alignment costs it.
+TEST(FixedPointFormat, Q31RowsAreAlignedDotProducts) {
+  for (const auto& make : {PiBackCalculation, AdrcFirstOrder, ObserverServoMarginal}) {
+    const DiscreteController c = make();
+    std::optional<Eigen::VectorXd> peaks;
+    if (c.order() > 0) peaks = Eigen::VectorXd::Constant(c.order(), 3.0);
+    const auto fx = DesignFixedPoint(c, TestRanges(), Numeric::kQ31, peaks);
+    ASSERT_TRUE(fx.aligned);
+    auto check = [&](const FixedRow& row) {
+      double largest = 0.0;
+      for (const auto& t : row.terms) {
+        EXPECT_EQ(t.shift, 0);
+        EXPECT_EQ(t.frac_bits, row.acc_frac_bits - fx.operand_frac_bits(t.operand));
+        EXPECT_LE(std::abs(std::ldexp(static_cast<double>(t.raw), -t.frac_bits) - t.value),
+                  std::ldexp(0.5, -t.frac_bits));
+        EXPECT_LE(std::abs(t.raw), (int64_t{1} << 31) - 1);
+        largest = std::max(largest, std::abs(static_cast<double>(t.raw)));
+      }
+      if (!row.terms.empty()) {
+        const double bits = std::log2(2.0 * static_cast<double>(row.terms.size()));
+        EXPECT_GE(largest, std::ldexp(1.0, 30 - static_cast<int>(std::ceil(bits)))) << row.terms.size();
+      }
+    };
+    check(fx.u_row);
+    for (const auto& r : fx.state_rows) check(r);
+    for (const auto& r : fx.init_rows) check(r);
+  }
+}
+
+// FixedRow::ErrorBound holds: on random raw operands (the extremes of the
+// word among them), the accumulator the runtime computes (qlcc_mac_*, exact
+// 128-bit sums here) differs from the exact sum of the real coefficients
+// (the dropped ones included) times the operands' values by at most the
+// bound, in q15 (shifted
+// products) and q31 (aligned). In q31 the bound is only the coefficients'
+// errors times the operands' full scale, which extreme operands of the
+// right signs reach: the worst seen is within a factor of 4 of it. (In q15
+// a product's rounding may never occur, e.g. for a power-of-two
+// coefficient, so the bound can be loose there.)
+TEST(FixedPointFormat, RowErrorBoundHoldsAndIsNearlyReached) {
+  for (Numeric numeric : {Numeric::kQ15, Numeric::kQ31}) {
+    for (const auto& make : {PiBackCalculation, AdrcFirstOrder}) {
+      const DiscreteController c = make();
+      const auto fx = DesignFixedPoint(c, TestRanges(), numeric, std::nullopt);
+      std::vector<int> frac;
+      for (int k = 0; k < fx.order + 3; ++k) frac.push_back(fx.operand_frac_bits(k));
+      const int64_t word_max = (int64_t{1} << (fx.word_bits - 1)) - 1;
+      std::mt19937_64 rng(11);
+      std::vector<const FixedRow*> rows{&fx.u_row};
+      for (const auto& r : fx.state_rows) rows.push_back(&r);
+      for (const FixedRow* row : rows) {
+        const double bound = row->ErrorBound(fx.word_bits, frac);
+        double worst = 0.0;
+        for (int trial = 0; trial < 4000; ++trial) {
+          std::vector<int64_t> s(static_cast<size_t>(fx.order) + 3);
+          for (auto& v : s) {
+            const uint64_t pick = rng() % 4;
+            v = pick == 0   ? word_max
+                : pick == 1 ? -word_max - 1
+                            : static_cast<int64_t>(rng() % (2 * word_max + 1)) - word_max;
+          }
+          // Worst-case signs for the coefficients' errors in half the trials.
+          if (trial % 2 == 0) {
+            for (const auto& t : row->terms) {
+              const double e = std::ldexp(static_cast<double>(t.raw), -t.frac_bits) - t.value;
+              s[static_cast<size_t>(t.operand)] = e > 0 ? word_max : -word_max - 1;
+            }
+            for (const auto& t : row->dropped)
+              s[static_cast<size_t>(t.operand)] = t.value < 0 ? word_max : -word_max - 1;
+          }
+          __int128 acc = 0;
+          long double exact = 0.0L;
+          auto add_exact = [&](const FixedTerm& t) {
+            exact += static_cast<long double>(t.value) *
+                     std::ldexp(static_cast<long double>(s[static_cast<size_t>(t.operand)]),
+                                -frac[static_cast<size_t>(t.operand)]);
+          };
+          for (const auto& t : row->terms) {
+            const __int128 p = static_cast<__int128>(t.raw) * s[static_cast<size_t>(t.operand)];
+            // The runtime's rounding: (p + 2^(sh-1)) >> sh, floor shift.
+            acc += t.shift == 0 ? p : (p + (static_cast<__int128>(1) << (t.shift - 1))) >> t.shift;
+            add_exact(t);
+          }
+          // The real row has the dropped coefficients too.
+          for (const auto& t : row->dropped) add_exact(t);
+          const long double got = std::ldexp(static_cast<long double>(acc), -row->acc_frac_bits);
+          worst = std::max(worst, static_cast<double>(std::abs(got - exact)));
+        }
+        // long double carries 64 bits: its own rounding is far below the bound.
+        EXPECT_LE(worst, bound * (1.0 + 1e-6)) << NumericName(numeric);
+        if (fx.aligned && bound > 0.0) {
+          EXPECT_GE(worst, bound / 4.0) << NumericName(numeric);
+        }
+      }
+    }
+  }
 }
 
 // The bit-exact model in open loop follows the float64 update on random

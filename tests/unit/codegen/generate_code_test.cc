@@ -24,18 +24,15 @@ std::string ErrorsOf(const CodegenResult& r) {
   return s;
 }
 
-// Golden files of every hand-made controller in every numeric type (the
-// prefix names the case: tests/golden/codegen/<prefix>/).
+// Golden files of every hand-made controller in every numeric type and
+// fixed-point layout (the prefix names the case: tests/golden/codegen/<prefix>/).
 TEST(GenerateCode, GoldenFiles) {
-  for (const auto& tc : AllTestControllers()) {
-    for (Numeric numeric : kAllNumerics) {
-      const std::string prefix = tc.name + "_" + NumericName(numeric);
-      const CodegenResult r = GenerateCode(TestInput(tc.make(), prefix, numeric));
-      ASSERT_FALSE(r.diagnostics.HasErrors()) << prefix << "\n" << ErrorsOf(r);
-      const std::string diff =
-          CompareGolden(std::filesystem::path(QLCC_SOURCE_DIR) / "tests/golden/codegen" / prefix, r.files);
-      EXPECT_TRUE(diff.empty()) << prefix << "\n" << diff;
-    }
+  for (const TestCase& tc : AllTestCases()) {
+    const CodegenResult r = GenerateCode(tc.Input());
+    ASSERT_FALSE(r.diagnostics.HasErrors()) << tc.prefix << "\n" << ErrorsOf(r);
+    const std::string diff =
+        CompareGolden(std::filesystem::path(QLCC_SOURCE_DIR) / "tests/golden/codegen" / tc.prefix, r.files);
+    EXPECT_TRUE(diff.empty()) << tc.prefix << "\n" << diff;
   }
 }
 

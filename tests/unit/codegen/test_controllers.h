@@ -132,11 +132,12 @@ inline Spec TestSpec(const std::string& prefix, Numeric numeric) {
   return spec;
 }
 
-inline CodegenInput TestInput(const DiscreteController& c, const std::string& prefix,
-                              Numeric numeric) {
+inline CodegenInput TestInput(const DiscreteController& c, const std::string& prefix, Numeric numeric,
+                              ImplementationSpec::Layout layout = ImplementationSpec::Layout::kTables) {
   CodegenInput in;
   in.controller = c;
   in.spec = TestSpec(prefix, numeric);
+  in.spec.implementation->layout = layout;
   in.spec_text = "{\"test\": \"" + prefix + "\"}";
   in.plant = FirstOrderPlant();
   return in;
@@ -150,6 +151,29 @@ struct NamedController {
 inline std::vector<NamedController> AllTestControllers() {
   return {{"pi", PiBackCalculation}, {"obs", ObserverServoMarginal}, {"adrc", AdrcFirstOrder},
           {"gain", StaticGain}};
+}
+
+// Every hand-made controller in every numeric type, the fixed-point ones in
+// both layouts: prefix <name>_<numeric>, and <name>_<numeric>_unrolled.
+struct TestCase {
+  std::string prefix;
+  DiscreteController (*make)();
+  Numeric numeric;
+  ImplementationSpec::Layout layout;
+  CodegenInput Input() const { return TestInput(make(), prefix, numeric, layout); }
+};
+
+inline std::vector<TestCase> AllTestCases() {
+  std::vector<TestCase> cases;
+  for (const auto& tc : AllTestControllers()) {
+    for (Numeric numeric : {Numeric::kFloat32, Numeric::kFloat64, Numeric::kQ15, Numeric::kQ31}) {
+      const std::string prefix = tc.name + "_" + NumericName(numeric);
+      cases.push_back({prefix, tc.make, numeric, ImplementationSpec::Layout::kTables});
+      if (IsFixedPoint(numeric))
+        cases.push_back({prefix + "_unrolled", tc.make, numeric, ImplementationSpec::Layout::kUnrolled});
+    }
+  }
+  return cases;
 }
 
 }  // namespace qlcc::codegen::testing

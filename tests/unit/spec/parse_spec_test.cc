@@ -306,6 +306,33 @@ TEST(ParseSpec, ImplementationChecks) {
   EXPECT_FALSE(none.spec->implementation.has_value());
 }
 
+// layout: tables by default in fixed point, unrolled in floating point
+// (the only way the float step is written); "tables" with a float type and
+// unknown names are errors at the field.
+TEST(ParseSpec, ImplementationLayout) {
+  ordered_json j = MaglevDocument();
+  ParseResult q31 = Parse(j);
+  ASSERT_TRUE(q31.spec.has_value());
+  EXPECT_EQ(q31.spec->implementation->layout, ImplementationSpec::Layout::kTables);
+  j["implementation"]["layout"] = "unrolled";
+  ParseResult unrolled = Parse(j);
+  ASSERT_TRUE(unrolled.spec.has_value());
+  EXPECT_EQ(unrolled.spec->implementation->layout, ImplementationSpec::Layout::kUnrolled);
+  j["implementation"]["layout"] = "table";
+  ParseResult typo = Parse(j);
+  EXPECT_EQ(Errors(typo), (Errs{{"/implementation/layout", "enum"}}));
+  EXPECT_EQ(typo.diagnostics.items()[0].hint, "did you mean \"tables\"?");
+  j["implementation"]["layout"] = 3;
+  EXPECT_EQ(Errors(Parse(j)), (Errs{{"/implementation/layout", "type"}}));
+  j["implementation"]["numeric"] = "float32";
+  j["implementation"]["layout"] = "tables";
+  EXPECT_EQ(Errors(Parse(j)), (Errs{{"/implementation/layout", "layout-floating"}}));
+  j["implementation"].erase("layout");
+  ParseResult float32 = Parse(j);
+  ASSERT_TRUE(float32.spec.has_value());
+  EXPECT_EQ(float32.spec->implementation->layout, ImplementationSpec::Layout::kUnrolled);
+}
+
 TEST(ParseSpec, NameAndVersion) {
   ordered_json j = MaglevDocument();
   j["name"] = "../maglev";

@@ -32,10 +32,18 @@
  * the anti-windup structure instead (the loop settles where u = v) and by the
  * float64 verification runs; its store saturates, so it can clamp but never wrap.
  *
- * Arithmetic (runtime qlcc_fixed.h): each product coefficient * signal is exact
- * in int64_t, shifted right with rounding into the row's accumulator format,
- * summed (the accumulator format leaves room for the worst sum, so it cannot
- * overflow), then shifted and saturated into the state or command format.
+ * Arithmetic (runtime qlcc_fixed.h): each coefficient is stored aligned to its
+ * row, in the format 2^-(f_acc - f_s) for an operand with f_s fraction bits,
+ * so that its product, exact in int64_t, is already in the row's accumulator
+ * format (f_acc fraction bits): a row is a plain dot product, one 32x32 -> 64
+ * multiply-accumulate per term (SMLAL on a Cortex-M4), and one rounding
+ * shift and saturation into the state or command format at the end. The
+ * accumulator format leaves room for the worst sum, so it cannot overflow.
+ * Before that rounding, a row differs from the exact sum of its real
+ * coefficients times its operands by at most (terms) * 2^(30 - f_acc), the
+ * coefficients not multiplied (listed in adrc_q31.c) counted among the terms:
+ * each coefficient is within half a step of its format, and |operand| <= 2^31
+ * steps of its own (report.json lists every row's bound).
  *
  * Use: adrc_q31_init(&s, y) once with the current raw measurement (bumpless
  * start at rest), then every 0.01 s u = adrc_q31_step(&s, r, y).

@@ -8,7 +8,7 @@
 /* The runtime this controller was emitted and verified with: a copy of
  * another qlcc's qlcc_fixed.h (another controller's folder first on the
  * include path) stops the build instead of changing the arithmetic. */
-#if !defined(QLCC_FIXED_VERSION) || QLCC_FIXED_VERSION != 1
+#if !defined(QLCC_FIXED_VERSION) || QLCC_FIXED_VERSION != 2
 #error "qlcc_fixed.h is not the copy emitted with this controller"
 #endif
 
