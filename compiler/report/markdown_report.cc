@@ -781,6 +781,24 @@ class Writer {
               "u0 to its command): r0 = "
            << Get(raw, "r0").dump() << ", y0 = " << Get(raw, "y0").dump() << ", u0 = " << Get(raw, "u0").dump()
            << ".\n";
+    // Each row's accumulator and the bound of its error before the store
+    // (FixedRow::ErrorBound): what the aligned q31 coefficients cost.
+    const json& rows = Get(fx, "rows");
+    if (rows.is_array() && !rows.empty()) {
+      out_ << "\nThe rows of the step ("
+           << (Get(fx, "products") == "aligned"
+                   ? "aligned coefficients: each product lands in the row's accumulator format, one rounding at "
+                     "the store"
+                   : "each product shifted with rounding into the row's accumulator")
+           << "). The bound is on the accumulator's difference from the exact sum of the real coefficients "
+              "(the dropped ones included) times the operands, over every operand value, before the store's "
+              "rounding (half a step of the output format) and saturation:\n\n";
+      Header({"row", "terms", "dropped", "accumulator fraction bits", "output fraction bits", "error bound",
+              "in steps of the output format"});
+      for (const json& row : rows)
+        Row({Text(Get(row, "row")), Num(row, "terms"), Num(row, "dropped"), Num(row, "acc_frac_bits"),
+             Num(row, "out_frac_bits"), Num(row, "error_bound"), Num(row, "error_bound_output_steps")});
+    }
   }
 
   const json& r_;
