@@ -19,6 +19,7 @@
 # m (w M + s R + F) of DIR/report.json (codegen.step_cost.cortex_m4, defined
 # in compiler/codegen/step_cost.h).
 set -euo pipefail
+. "$(dirname "$0")/step_driver.sh"
 [ $# -ge 1 ] || { echo "usage: bench/cortex_m4_step_instructions.sh DIR..." >&2; exit 2; }
 here=$(cd "$(dirname "$0")" && pwd)
 arm="$here/../tests/codegen/arm"
@@ -35,28 +36,9 @@ else
 fi
 status=0
 for dir in "$@"; do
-  header=$(ls "$dir"/*.h | grep -v qlcc_fixed.h | head -n 1)
-  prefix=$(basename "$header" .h)
-  type=$(sed -n "s/^\([a-z0-9_]*\) ${prefix}_step(.*/\1/p" "$header" | head -n 1)
-  [ -n "$type" ] || { echo "cortex_m4_step_instructions: no ${prefix}_step in $header" >&2; exit 2; }
   work=$(mktemp -d)
   trap 'rm -rf "$work"' EXIT
-  cat > "$work/driver.c" <<C
-#include "${prefix}.h"
-int main(void) {
-  ${prefix}_state_t s;
-  volatile ${type} sink = 0;
-  long k;
-  ${prefix}_init(&s, (${type})0);
-  for (k = 0; k < CALLS; ++k) {
-    ${type} r = (${type})((k & 255) * 3);
-    ${type} y = (${type})((k & 127) * 2);
-    sink = ${prefix}_step(&s, r, y);
-  }
-  (void)sink;
-  return 0;
-}
-C
+  step_driver "$dir" "$work"
   # Writes the count for $1 steps into $work/count; fails loudly (the
   # caller's set -e does not reach into a command substitution).
   count() {
@@ -97,7 +79,7 @@ PY
     verdict="bound ${margin} (${w} M + ${s} R + ${f}) = ${bound}: ok"
     if [ "$per_step" -gt "$bound" ]; then verdict="bound ${margin} (${w} M + ${s} R + ${f}) = ${bound}: EXCEEDED"; status=1; fi
   fi
-  echo "${prefix} (${type}): ${per_step} Cortex-M4 instructions per ${prefix}_step (qemu-system-arm -singlestep," \
+  echo "${prefix} (${type}): ${per_step} Cortex-M4 instructions per ${prefix}_step (qemu-system-arm ${one_insn[*]}," \
        "200 steps); M = ${macs} multiply-accumulates, R = ${rows} rows, ${verdict}"
   rm -rf "$work"
   trap - EXIT
