@@ -37,6 +37,14 @@ std::vector<ManifestEntry> ManifestEntriesFor(Realization realization, Numeric n
   return out;
 }
 
+ImplementationSpec::Layout EmittedLayout(Numeric numeric, ImplementationSpec::Layout layout) {
+  return IsFixedPoint(numeric) ? layout : ImplementationSpec::Layout::kUnrolled;
+}
+
+const char* LayoutName(ImplementationSpec::Layout layout) {
+  return layout == ImplementationSpec::Layout::kUnrolled ? "unrolled" : "tables";
+}
+
 const char* NumericName(Numeric numeric) {
   switch (numeric) {
     case Numeric::kFloat32: return "float32";

@@ -30,5 +30,9 @@ Realization RealizationFor(Architecture architecture);
 std::vector<ManifestEntry> ManifestEntriesFor(Realization realization, Numeric numeric);
 
 const char* NumericName(Numeric numeric);  // "float32", "float64", "q15", "q31"
+// The layout the emitted step is written in: the spec's for fixed point;
+// floating point is always unrolled, whatever the layout says.
+ImplementationSpec::Layout EmittedLayout(Numeric numeric, ImplementationSpec::Layout layout);
+const char* LayoutName(ImplementationSpec::Layout layout);  // "tables", "unrolled"
 
 }  // namespace qlcc::codegen

@@ -354,9 +354,9 @@ nlohmann::json BuildStateSpaceViewModel(const ViewModelInput& in) {
   m["realization"] = "state space (u = Cc x + Dr r + Dy y; v = sat(u); x+ = Ac x + Br r + By y + Bv v)";
   m["is_fixed"] = fixed;
   m["is_float"] = !fixed;
-  // Floating point is always written out, whatever the layout says.
-  m["unrolled"] = !fixed || in.layout == ImplementationSpec::Layout::kUnrolled;
-  m["layout"] = m["unrolled"].get<bool>() ? "unrolled" : "tables";
+  const ImplementationSpec::Layout layout = EmittedLayout(in.numeric, in.layout);
+  m["unrolled"] = layout == ImplementationSpec::Layout::kUnrolled;
+  m["layout"] = LayoutName(layout);
   // File-scope coefficient tables: floating point (its matrices) and the
   // fixed-point tables layout; the unrolled fixed-point step has none.
   m["has_tables"] = !fixed || !m["unrolled"].get<bool>();

@@ -828,8 +828,7 @@ json CodegenJson(const CompileResults& run) {
   j["emitted"] = run.code_emitted;
   j["forced"] = run.forced;
   const ImplementationSpec& impl = *run.problem->spec.implementation;
-  j["layout"] =
-      !IsFixedPoint(impl.numeric) || impl.layout == ImplementationSpec::Layout::kUnrolled ? "unrolled" : "tables";
+  j["layout"] = codegen::LayoutName(codegen::EmittedLayout(impl.numeric, impl.layout));
   json diags = json::array();
   for (const Diagnostic& dg : c.diagnostics.items())
     diags.push_back({{"severity", SeverityName(dg.severity)}, {"pointer", dg.pointer}, {"message", dg.message},
