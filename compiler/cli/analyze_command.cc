@@ -363,6 +363,13 @@ int RunAnalyze(const std::vector<std::string>& args, CommandIo& io) {
   bool design_explained = false;
 
   const std::optional<ReferenceClass> rc = ChooseReference(spec, loop.diagnostics);
+  // The quasilinear analysis is of random signals; the load steps are
+  // simulated by `qlcc compile`, which judges specs.disturbance.
+  for (const LoadStep& load : spec.load_steps)
+    loop.diagnostics.Warning(load.pointer, "load-step-not-analysed",
+                             "the quasilinear analysis takes the random signals only: this load step is verified "
+                             "by qlcc compile, not here",
+                             "run qlcc compile for its peak deviation and recovery");
   if (spec.reference.kind == Reference::Kind::kStep) loop.existence = StepVerdict(problem);
   if (!rc) {
     loop.reference_class.source = "step";

@@ -15,6 +15,7 @@
 #include "compiler/lti/non_finite.h"
 #include "compiler/lti/numerical_error.h"
 #include "compiler/lti/state_space.h"
+#include "compiler/design/step_existence.h"
 #include "compiler/qlc/trackable_domain.h"
 
 namespace qlcc::cli {
@@ -101,6 +102,11 @@ struct Verdict {
   bool applicable = false;  // a step reference
   double required_max = 0.0, required_min = 0.0, e_ss = 0.0;
   qlc::Existence existence;
+  // The steps are trackable but a load step cannot be recovered from
+  // (design::CheckStepExistence, qlc/load_hold.h): the diagnostic's pointer
+  // and reason; empty otherwise.
+  std::string load_pointer, load_reason, load_hint;
+  bool exists() const { return existence.exists && load_reason.empty(); }
 };
 
 Verdict ComputeVerdict(const Problem& problem) {
@@ -118,6 +124,14 @@ Verdict ComputeVerdict(const Problem& problem) {
   // With no step reference the largest trackable steps are still reported.
   v.existence = qlc::CheckControllerExistence(problem.plant_dc, spec.saturation, v.required_max,
                                               v.required_min, {v.e_ss});
+  if (v.applicable && v.existence.exists) {
+    const design::StepExistence load = design::CheckStepExistence(problem);
+    if (!load.exists) {
+      v.load_pointer = load.pointer;
+      v.load_reason = load.reason;
+      v.load_hint = load.hint;
+    }
+  }
   return v;
 }
 
@@ -144,7 +158,7 @@ OutputJson CheckJson(const Problem& problem, const PlantFacts& f, const Verdict&
                        {"steady_gain", JsonNumber(v.domain.steady_gain)}};
   OutputJson existence = {{"applicable", v.applicable}};
   if (v.applicable) {
-    existence["exists"] = v.existence.exists;
+    existence["exists"] = v.exists();
   } else {
     existence["reason"] = spec.reference.kind == Reference::Kind::kRandom
                               ? "the reference is random, not a step"
@@ -157,6 +171,10 @@ OutputJson CheckJson(const Problem& problem, const PlantFacts& f, const Verdict&
     existence["required_max"] = v.required_max;
     existence["required_min"] = v.required_min;
     if (!v.existence.exists) existence["violated"] = v.existence.violated;
+    if (!v.load_reason.empty()) {
+      existence["violated"] = "load_step";
+      existence["load_step"] = {{"pointer", v.load_pointer}, {"reason", v.load_reason}};
+    }
   }
   existence["steady_state_error"] = v.e_ss;
   existence["reachable_output"] = {{"min", JsonNumber(v.existence.reachable_min)},
@@ -211,9 +229,12 @@ void PrintText(const std::string& path, const Problem& problem, const PlantFacts
     out << "existence:        not applicable (" <<
         (spec.reference.kind == Reference::Kind::kRandom ? "random reference" : "no reference")
         << "); " << steps << "\n";
-  } else if (v.existence.exists) {
+  } else if (v.exists()) {
     out << fmt::format("existence:        a controller exists for steps {} .. {}; {}\n", HumanNumber(v.required_min),
                        HumanNumber(v.required_max), steps);
+  } else if (v.existence.exists) {
+    out << fmt::format("existence:        no controller exists: the steps {} .. {} are trackable, but {}\n",
+                       HumanNumber(v.required_min), HumanNumber(v.required_max), v.load_reason);
   } else {
     out << fmt::format("existence:        no controller exists for steps {} .. {}; {}\n", HumanNumber(v.required_min),
                        HumanNumber(v.required_max), steps);
@@ -280,8 +301,11 @@ int RunCheck(const std::vector<std::string>& args, CommandIo& io) {
     const PlantFacts facts = ComputePlantFacts(problem);
     const Verdict verdict = ComputeVerdict(problem);
     Diagnostics diagnostics = loaded.diagnostics;
-    const bool infeasible = verdict.applicable && !verdict.existence.exists;
-    if (infeasible) diagnostics.Add(InfeasibleDiagnostic(problem, verdict));
+    const bool infeasible = verdict.applicable && !verdict.exists();
+    if (infeasible && !verdict.existence.exists) diagnostics.Add(InfeasibleDiagnostic(problem, verdict));
+    if (infeasible && verdict.existence.exists)
+      diagnostics.Error(verdict.load_pointer, "infeasible", "no controller exists: " + verdict.load_reason,
+                        verdict.load_hint);
     PrintDiagnostics(path, diagnostics, io.err);
     if (json) {
       io.out << WriteJson(CheckJson(problem, facts, verdict, diagnostics));

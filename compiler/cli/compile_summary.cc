@@ -23,6 +23,12 @@ const char* ArchitectureLabel(Architecture a) {
   return "servo";
 }
 
+void PrintChecks(const std::vector<verify::SpecCheck>& checks, std::ostream& out) {
+  for (const verify::SpecCheck& c : checks)
+    out << fmt::format("    {:<20} {:>12} vs limit {:<12} {}\n", verify::MetricKey(c.metric), HumanNumber(c.value),
+                       HumanNumber(c.limit), c.pass ? "met" : "MISSED");
+}
+
 // One line per verified run for the summary.
 void PrintVerification(const verify::Verification& v, bool verbose, std::ostream& out) {
   for (const verify::StepRun& r : v.runs) {
@@ -37,11 +43,14 @@ void PrintVerification(const verify::Verification& v, bool verbose, std::ostream
         HumanNumber(r.effort.max_u), HumanNumber(r.effort.limit_usage),
         r.hold.limit_cycle ? fmt::format(", limit cycle of y {} peak to peak", HumanNumber(r.hold.peak_to_peak_y)) : "",
         r.meets_specs ? "" : "  -- misses a spec");
-    if (verbose) {
-      for (const verify::SpecCheck& c : r.checks)
-        out << fmt::format("    {:<20} {:>12} vs limit {:<12} {}\n", verify::MetricKey(c.metric), HumanNumber(c.value),
-                           HumanNumber(c.limit), c.pass ? "met" : "MISSED");
-    }
+    if (verbose) PrintChecks(r.checks, out);
+  }
+  for (const verify::LoadStepRun& r : v.load_steps) {
+    out << fmt::format("  load step {:+g} at level {:+g}: peak deviation {}, recovery {} s, u in [{}, {}]{}\n",
+                       r.load.size, r.load.level, HumanNumber(r.peak_deviation), HumanNumber(r.recovery_time_s),
+                       HumanNumber(r.effort.min_u), HumanNumber(r.effort.max_u),
+                       r.meets_specs ? "" : "  -- misses a spec");
+    if (verbose) PrintChecks(r.checks, out);
   }
 }
 

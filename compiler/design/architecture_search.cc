@@ -45,7 +45,7 @@ PerformanceSpecs WithSlack(const PerformanceSpecs& specs) {
 }
 
 verify::VerifyOptions SearchVerifyOptions(const Problem& problem) {
-  verify::VerifyOptions o = verify::VerifyOptionsForController(problem.spec.controller);
+  verify::VerifyOptions o = verify::VerifyOptionsForSpec(problem.spec);
   o.keep_trajectories = false;
   o.simulation.sub_steps = 2;
   o.sampled_loop.frequency_points = 200;
@@ -116,6 +116,17 @@ SpeedCandidate Classify(const verify::Verification& v, const verify::VerifyOptio
       if (slow.find(key) == std::string::npos) slow += (slow.empty() ? "" : ", ") + key;
     }
   }
+  // A load step: too much effort means too fast, a deviation too large or a
+  // recovery too slow means too slow.
+  for (const verify::LoadStepRun& run : v.load_steps) {
+    for (const verify::SpecCheck& check : run.checks) {
+      if (check.pass) continue;
+      if (check.metric == verify::Metric::kSaturatedFraction || check.metric == verify::Metric::kLimitUsage)
+        return {false, true, Constraint::kEffort, "load step"};
+      const std::string key = verify::MetricKey(check.metric);
+      if (slow.find(key) == std::string::npos) slow += (slow.empty() ? "" : ", ") + key;
+    }
+  }
   if (!slow.empty()) return {false, false, Constraint::kSimulatedSpecs, slow + " (too slow)"};
   return {true, true, Constraint::kStability, ""};
 }
@@ -161,8 +172,8 @@ void Finish(const Problem& problem, const DiscreteController& c,
             DesignResult* r) {
   r->controller = c;
   r->quasilinear = SolveSampledQuasilinearGain(plant_zoh, c, r->reference_class, problem.plant_dc);
-  r->verification = verify::VerifyDesign(problem.plant_ss, c, steps, problem.spec.specs,
-                                         verify::VerifyOptionsForController(problem.spec.controller));
+  r->verification =
+      verify::VerifyDesign(problem.plant_ss, c, steps, problem.spec.specs, verify::VerifyOptionsForSpec(problem.spec));
   r->feasible = r->verification->meets_specs;
   const ControllerSpec& cs = problem.spec.controller;
   if (r->feasible && cs.intent == Intent::kInactive && cs.n_min && r->quasilinear->principal.N < *cs.n_min) {

@@ -17,8 +17,10 @@ BaselineRow Measure(const std::string& name, const std::string& note, const Prob
   BaselineRow row;
   row.name = name;
   row.note = note;
-  verify::VerifyOptions o;
+  // Judged by the same specs as the design, its load steps among them.
+  verify::VerifyOptions o = verify::VerifyOptionsForSpec(problem.spec);
   o.require_unsaturated = false;  // measure, do not judge the effort
+  o.effort_margin = 0.0;
   o.keep_trajectories = false;
   // A fixed settling time of 0.2 s stands in when the spec has none.
   o.duration_s = std::max(kBaselineMinDuration,

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 
 #include <fmt/format.h>
 
@@ -28,7 +29,7 @@ void DesignTfArchitecture(const Problem& problem, const std::vector<double>& ste
     return;
   }
   TfGainDesignOptions o;
-  o.verify = verify::VerifyOptionsForController(spec.controller);
+  o.verify = verify::VerifyOptionsForSpec(spec);
   const double T = spec.implementation->sample_time_s;
   TfGainDesign d =
       spec.controller.architecture == Architecture::kTf
@@ -45,6 +46,42 @@ void DesignTfArchitecture(const Problem& problem, const std::vector<double>& ste
   r->reason = d.reason;
   for (const std::string& note : d.notes) r->diagnostics.Warning("/controller/tf", "tf-analysis", note);
   r->architecture_design = std::move(d);
+}
+
+// The inactive intent keeps every command within (1 - effort_margin) of the
+// limits; a load step held at a level needs, once recovered, the steady input
+// level / P0 - d (-d with a free integrator in the plant). When that alone
+// uses more of a limit than the margin leaves, no speed of any design helps:
+// an error at the load's size (not a proof that no controller exists: the
+// margin is the spec's choice).
+std::optional<Diagnostic> LoadHoldOutsideMargin(const Problem& problem) {
+  const Spec& spec = problem.spec;
+  if (spec.controller.intent != Intent::kInactive) return std::nullopt;
+  const lti::DcGain& p0 = problem.plant_dc;
+  if (!p0.infinite && p0.value == 0.0) return std::nullopt;
+  const double allowed = 1.0 - spec.controller.effort_margin;
+  for (const LoadStep& load : spec.load_steps) {
+    for (double level : verify::LoadStepLevels(spec.reference)) {
+      const double v = (p0.infinite ? 0.0 : level / p0.value) - load.size;
+      const double usage = v >= 0.0 ? v / spec.saturation.max : v / spec.saturation.min;
+      if (usage <= allowed) continue;
+      Diagnostic d;
+      d.severity = Severity::kError;
+      d.code = "load-outside-margin";
+      d.pointer = load.pointer + "/size";
+      d.message = fmt::format(
+          "holding the level {:.6g} against the load step {:.6g} needs the steady input {:.6g} (= level / P0 - d), "
+          "{:.3g} % of the limit {:.6g}; the inactive intent allows {:.3g} % (controller.effort_margin {:.6g})",
+          level, load.size, v, 100.0 * usage, v >= 0.0 ? spec.saturation.max : spec.saturation.min, 100.0 * allowed,
+          spec.controller.effort_margin);
+      d.hint = fmt::format(
+          "lower controller.effort_margin below {:.3g}, set controller.intent to \"boost\", or "
+          "reduce the load step",
+          1.0 - usage);
+      return d;
+    }
+  }
+  return std::nullopt;
 }
 
 // The designed architectures other than the spec's own, and the servo's
@@ -106,8 +143,9 @@ DesignResult DesignController(const Problem& problem, const DesignOptions& optio
   if (!r.existence.exists) {
     r.failure = DesignFailureCode::kInfeasible;
     r.reason = r.existence.reason;
-    r.diagnostics.Error("/reference", "infeasible", r.existence.reason,
-                        "reduce the step or widen the limits");
+    r.diagnostics.Error(r.existence.pointer == "/reference/step" ? "/reference" : r.existence.pointer, "infeasible",
+                        r.existence.reason,
+                        r.existence.hint.empty() ? "reduce the step or widen the limits" : r.existence.hint);
     return r;
   }
   if (!spec.implementation || !(spec.implementation->sample_time_s > 0.0)) {
@@ -122,6 +160,12 @@ DesignResult DesignController(const Problem& problem, const DesignOptions& optio
                         "a settling or rise time is needed to choose the closed-loop speed");
     r.failure = DesignFailureCode::kNoTimeSpec;
     r.reason = "no time spec";
+    return r;
+  }
+  if (std::optional<Diagnostic> held = LoadHoldOutsideMargin(problem)) {
+    r.failure = DesignFailureCode::kNoAdmissibleDesign;
+    r.reason = held->message;
+    r.diagnostics.Add(*held);
     return r;
   }
   // A static plant has no poles to place: refused here with the reason

@@ -8,6 +8,7 @@
 #include <fmt/format.h>
 
 #include "compiler/lti/non_finite.h"
+#include "compiler/qlc/load_hold.h"
 #include "compiler/qlc/trackable_domain.h"
 #include "compiler/verify/verify_design.h"
 
@@ -75,6 +76,25 @@ StepExistence CheckStepExistence(const Problem& problem) {
                           "outside the limits [{:.6g}, {:.6g}]: the largest trackable steps are {:.6g} and "
                           "{:.6g} (= P0 [lo, hi], qlc-theory.md section 3)",
                           r0, u_min, ex.plant_dc_gain, sat.min, sat.max, e.max_step, e.min_step);
+    return ex;
+  }
+  if (!problem.spec.specs.disturbance.recovery_time_s) return ex;
+  const double band = verify::RecoveryBand(problem.spec.reference);
+  for (const LoadStep& load : problem.spec.load_steps) {
+    for (double level : verify::LoadStepLevels(problem.spec.reference)) {
+      const qlc::LoadHold hold = qlc::CheckLoadHold(dc, sat, level, load.size, band);
+      if (hold.exists) continue;
+      ex.exists = false;
+      ex.pointer = load.pointer + "/size";
+      ex.reason = fmt::format(
+          "holding y within {:.6g} of the level {:.6g} against the load step {:.6g} needs a mean input in "
+          "[{:.6g}, {:.6g}] (= (level -+ band) / P0 - d, P0 = {:.6g}), outside the limits [{:.6g}, {:.6g}]: the "
+          "loop cannot recover as specs.disturbance.recovery_time_s requires (qlc-theory.md section 3 with the "
+          "load at the plant input)",
+          band, level, load.size, hold.needed_min, hold.needed_max, ex.plant_dc_gain, sat.min, sat.max);
+      ex.hint = "reduce the load step, or widen the actuator limits";
+      return ex;
+    }
   }
   return ex;
 }

@@ -4,6 +4,8 @@
 // function the analysis and `qlcc check` use: every declared step must
 // satisfy lo P0 / (1 - e_ss*) <= r0 <= hi P0 / (1 - e_ss*) (P0 > 0; e_ss* = 0
 // without a steady-state spec). Beside it the exact-tracking domain P0 [lo, hi].
+// With a recovery spec for load steps, each load at each level it is verified
+// at must also be holdable within the recovery band (qlc/load_hold.h).
 #include <string>
 #include <vector>
 
@@ -29,6 +31,9 @@ struct StepExistence {
   double steady_state_error = 0.0;         // the e_ss* of the bound
   double plant_dc_gain = 0.0;              // P0 (+-inf for a free integrator)
   std::string reason;
+  // Where the spec gives what cannot be met, and what to change.
+  std::string pointer = "/reference/step";
+  std::string hint;
 };
 
 StepExistence CheckStepExistence(const Problem& problem);

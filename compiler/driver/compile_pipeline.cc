@@ -226,10 +226,12 @@ std::optional<PipelineFailure> CheckCompilable(const Problem& problem) {
 }
 
 PipelineFailure ExistenceFailure(const design::StepExistence& ex) {
-  return Failure(PipelineStage::kExistence, "/reference/step", "infeasible", "no controller exists: " + ex.reason,
-                 fmt::format("the steady state needs an input beyond the actuator limits: keep the steps within "
-                             "({}, {}) or widen the actuator limits",
-                             Human(ex.largest_negative_step), Human(ex.largest_positive_step)));
+  return Failure(PipelineStage::kExistence, ex.pointer, "infeasible", "no controller exists: " + ex.reason,
+                 !ex.hint.empty()
+                     ? ex.hint
+                     : fmt::format("the steady state needs an input beyond the actuator limits: keep the steps "
+                                   "within ({}, {}) or widen the actuator limits",
+                                   Human(ex.largest_negative_step), Human(ex.largest_positive_step)));
 }
 
 std::string JoinFailures(const verify::Verification& v) {
@@ -309,11 +311,12 @@ PipelineFailure VerificationFailure(const design::DesignResult& d, const std::op
 
 // The verification of the loop the C runs: the emitted arithmetic, over the
 // step ladder, the transition between the extremes, a bumpless start at the
-// largest step and the hold of every run, on the plant's own simulator (the
-// nonlinear equations when given). Same run length as the design's.
+// largest step, the hold of every run, the load steps and a random load
+// disturbance, on the plant's own simulator (the nonlinear equations when
+// given). Same run length as the design's.
 verify::VerifyOptions ShippedOptions(const Problem& problem, const design::DesignResult& d) {
   const Spec& spec = problem.spec;
-  verify::VerifyOptions o = verify::VerifyOptionsForController(spec.controller);
+  verify::VerifyOptions o = verify::VerifyOptionsForSpec(spec);
   // On the nonlinear model the effort margin is spent (verify/nonlinear_check.h).
   if (spec.plant.kind == PlantSpec::Kind::kNonlinear) o.effort_margin = 0.0;
   if (d.verification) o.duration_s = d.verification->duration_s;
@@ -322,6 +325,12 @@ verify::VerifyOptions ShippedOptions(const Problem& problem, const design::Desig
   o.transition = verify::VerifyOptions::Transition{lo, hi};
   o.bumpless_level = hi;
   o.check_hold = true;
+  // A random load disturbance: one seeded run, reported (no spec bounds it).
+  if (spec.disturbance) {
+    o.disturbance = verify::LoadDisturbance{};
+    o.disturbance->kind = verify::LoadDisturbance::Kind::kRandom;
+    o.disturbance->random = *spec.disturbance;
+  }
   return o;
 }
 

@@ -44,7 +44,20 @@ std::string Slug(const std::string& heading) {
   return slug;
 }
 
-enum Sec { kVerdict, kSpec, kPlant, kExistence, kAdjoint, kQuasilinear, kLocus, kDesign, kPredicted, kBaselines, kCode };
+enum Sec {
+  kVerdict,
+  kSpec,
+  kPlant,
+  kExistence,
+  kAdjoint,
+  kQuasilinear,
+  kLocus,
+  kDesign,
+  kPredicted,
+  kDisturbance,
+  kBaselines,
+  kCode
+};
 
 class Writer {
  public:
@@ -62,6 +75,7 @@ class Writer {
     Locus();
     Design();
     Predicted();
+    Disturbance();
     Baselines();
     Code();
     return out_.str();
@@ -147,6 +161,18 @@ class Writer {
       for (const json& c : cs) {
         const json& metric = Get(c, "metric");
         out.push_back({Text(metric) + step, &c, metric.is_string() ? Get(r, metric.get<std::string>().c_str()) : json()});
+      }
+    }
+    const json& loads = Get(verification, "load_steps");
+    if (!loads.is_array()) return out;
+    for (const json& r : loads) {
+      const json& cs = Get(r, "checks");
+      if (!cs.is_array()) continue;
+      const std::string load = " (d = " + Get(r, "size").dump() + " at level " + Get(r, "level").dump() + ")";
+      for (const json& c : cs) {
+        const json& metric = Get(c, "metric");
+        out.push_back(
+            {Text(metric) + load, &c, metric.is_string() ? Get(r, metric.get<std::string>().c_str()) : json()});
       }
     }
     return out;
@@ -290,6 +316,12 @@ class Writer {
     if (d.is_object())
       Row({"disturbance", fmt::format("sigma_d = {}, mu_d = {}, Omega_d = {} rad/s", Num(d, "sigma"),
                                       Num(d, "mean"), Num(d, "bandwidth"))});
+    const json& loads = Get(spec, "load_steps");
+    if (loads.is_array())
+      for (const json& l : loads)
+        Row({"load step at the plant input",
+             "d = " + Num(l, "size") +
+                 (Get(l, "time_s").is_number() ? " at " + Num(l, "time_s") + " s" : std::string(" once settled"))});
     const json& specs = Get(spec, "specs");
     if (specs.is_object()) {
       if (specs.contains("overshoot_pct")) Row({"overshoot", "<= " + Num(specs, "overshoot_pct") + " %"});
@@ -297,6 +329,11 @@ class Writer {
       if (specs.contains("rise_time_s")) Row({"rise time (10-90 %)", "<= " + Num(specs, "rise_time_s") + " s"});
       if (specs.contains("steady_state_error"))
         Row({"steady-state error (relative)", "<= " + Num(specs, "steady_state_error")});
+      const json& ds = Get(specs, "disturbance");
+      if (ds.is_object() && ds.contains("peak_deviation"))
+        Row({"load step: peak deviation", "<= " + Num(ds, "peak_deviation")});
+      if (ds.is_object() && ds.contains("recovery_time_s"))
+        Row({"load step: recovery time", "<= " + Num(ds, "recovery_time_s") + " s"});
     }
     const json& c = Get(spec, "controller");
     if (c.is_object()) {
@@ -633,6 +670,48 @@ class Writer {
     Plot("control_effort.svg");
   }
 
+  // The load step runs of the verdict's verification.
+  void Disturbance() {
+    Heading(kDisturbance);
+    const json& v = Get(r_, "verification");
+    const json& loads = v.is_object() ? Get(v, "load_steps") : json();
+    const json& random = v.is_object() ? Get(v, "disturbance") : json();
+    if ((!loads.is_array() || loads.empty()) && !random.is_object())
+      return NotApplicable(v.is_object() ? "the spec declares no load disturbance" : "the design was not verified");
+    if (random.is_object())
+      out_ << "The random load disturbance (sigma " << Num(random, "sigma") << ", mean " << Num(random, "mean")
+           << ", bandwidth " << Num(random, "bandwidth") << " rad/s, seed " << Num(random, "seed")
+           << "), one run of the verified loop at rest: y deviates by " << Num(random, "rms_deviation")
+           << " rms and at most " << Num(random, "peak_deviation") << ", u reaches [" << Num(random, "min_u") << ", "
+           << Num(random, "max_u") << "] with saturated fraction " << Num(random, "saturated_fraction")
+           << ". No spec bounds it, so it does not enter the verdict.\n\n";
+    if (!loads.is_array() || loads.empty()) return;
+    out_ << "Each load step d at the plant input, in the loop verified above, at rest and at the extreme levels "
+            "of the reference: the loop holds the level (r steps there at t = 0), then d steps at the time shown "
+            "and stays. The figures are timed from the load step and measured on the fine grid relative to the "
+            "level: the peak deviation max |y - level|, and the recovery time, after which |y - level| stays "
+            "within the band (the settling band of the largest reference step). Effort is over the samples "
+            "from the load step on.\n\n";
+    Header({"d", "level", "at (s)", "peak deviation", "peak at (s)", "recovery (s)", "band", "max abs u",
+            "saturated fraction", "met"});
+    for (const json& r : loads)
+      Row({Num(r, "size"), Num(r, "level"), Num(r, "start_s"), Num(r, "peak_deviation"), Num(r, "peak_time_s"),
+           Num(r, "recovery_time_s"), Num(r, "band"), Num(r, "max_abs_u"), Num(r, "saturated_fraction"),
+           YesNo(Get(r, "meets_specs"))});
+    const json& ds = At(r_, "/spec/specs/disturbance");
+    if (ds.is_object())
+      out_ << "\nRequired: peak deviation at most "
+           << (ds.contains("peak_deviation") ? Num(ds, "peak_deviation") : std::string("(no bound)"))
+           << ", recovery within "
+           << (ds.contains("recovery_time_s") ? Num(ds, "recovery_time_s") + " s" : std::string("(no bound)"))
+           << " (specs.disturbance).\n";
+    else
+      out_ << "\nNo bound on the response is given (specs.disturbance); the effort of each run is judged as a step "
+              "run's.\n";
+    Plot("load_step_response.svg");
+    Plot("load_step_effort.svg");
+  }
+
   // Which arithmetic the runs above are in, and the float64 loops beside.
   void ShippedArithmetic(const json& v) {
     if (Get(v, "shipped") != true) {
@@ -818,6 +897,7 @@ const std::vector<std::string>& MarkdownSectionTitles() {
                                                   "S-root locus and truncation",
                                                   "Design",
                                                   "Predicted against simulated",
+                                                  "Disturbance rejection",
                                                   "Baseline designs",
                                                   "Code"};
   return titles;

@@ -44,6 +44,9 @@ struct HistogramPlotData {
 
 struct PlotData {
   std::optional<StepPlotData> step;
+  // The load step runs from the moment d steps: y as its deviation from the
+  // level the loop holds, t from the load step.
+  std::optional<StepPlotData> load_step;
   std::optional<RootLocusPlotData> root_locus;
   std::optional<TrackingErrorLocusPlotData> tracking_error_locus;
   std::optional<HistogramPlotData> u_histogram;

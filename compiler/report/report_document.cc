@@ -88,6 +88,12 @@ json SpecEcho(const Spec& spec, const std::string& spec_file) {
   if (spec.specs.settling_time_s) specs["settling_time_s"] = *spec.specs.settling_time_s;
   if (spec.specs.rise_time_s) specs["rise_time_s"] = *spec.specs.rise_time_s;
   if (spec.specs.steady_state_error) specs["steady_state_error"] = *spec.specs.steady_state_error;
+  if (spec.specs.disturbance.any()) {
+    json d = json::object();
+    if (spec.specs.disturbance.peak_deviation) d["peak_deviation"] = *spec.specs.disturbance.peak_deviation;
+    if (spec.specs.disturbance.recovery_time_s) d["recovery_time_s"] = *spec.specs.disturbance.recovery_time_s;
+    specs["disturbance"] = d;
+  }
   const ControllerSpec& c = spec.controller;
   json controller = {{"architecture", ArchitectureKeyword(c.architecture)},
                      {"intent", IntentKeyword(c.intent)},
@@ -111,6 +117,12 @@ json SpecEcho(const Spec& spec, const std::string& spec_file) {
     e["disturbance"] = {{"sigma", spec.disturbance->sigma},
                         {"mean", spec.disturbance->mean},
                         {"bandwidth", spec.disturbance->bandwidth}};
+  }
+  if (!spec.load_steps.empty()) {
+    json steps = json::array();
+    for (const LoadStep& l : spec.load_steps)
+      steps.push_back({{"size", l.size}, {"time_s", l.time_s ? json(*l.time_s) : json(nullptr)}});
+    e["load_steps"] = steps;
   }
   if (spec.implementation) {
     const ImplementationSpec& im = *spec.implementation;
@@ -572,12 +584,34 @@ json HoldJson(const verify::HoldFigures& h) {
           {"met", h.met}};
 }
 
+// The checked value of each is the run's own figure of that name.
+json ChecksJson(const std::vector<verify::SpecCheck>& checks) {
+  json out = json::array();
+  for (const verify::SpecCheck& c : checks)
+    out.push_back(
+        {{"metric", verify::MetricKey(c.metric)}, {"limit", Num(c.limit)}, {"met", c.pass}, {"margin", Num(c.margin)}});
+  return out;
+}
+
+json LoadStepJson(const verify::LoadStepRun& r) {
+  return {{"level", r.load.level},
+          {"size", r.load.size},
+          {"start_s", r.load.start_s.value_or(0.0)},
+          {"band", Num(r.band)},
+          {"peak_deviation", Num(r.peak_deviation)},
+          {"peak_time_s", Num(r.peak_time_s)},
+          {"recovery_time_s", Num(r.recovery_time_s)},
+          {"max_abs_u", Num(r.effort.max_abs_u)},
+          {"min_u", Num(r.effort.min_u)},
+          {"max_u", Num(r.effort.max_u)},
+          {"saturated_fraction", Num(r.effort.saturated_fraction)},
+          {"limit_usage", Num(r.effort.limit_usage)},
+          {"checks", ChecksJson(r.checks)},
+          {"meets_specs", r.meets_specs}};
+}
+
 json RunJson(const verify::StepRun& r) {
-  json checks = json::array();
-  for (const verify::SpecCheck& c : r.checks) {
-    // The checked value is the run's own figure of that name.
-    checks.push_back({{"metric", verify::MetricKey(c.metric)}, {"limit", Num(c.limit)}, {"met", c.pass}, {"margin", Num(c.margin)}});
-  }
+  const json checks = ChecksJson(r.checks);
   return {{"kind", r.kind == verify::StepRun::Kind::kTransition ? "transition" : "step"},
           {"from", r.from},
           {"to", r.from + r.step},
@@ -634,6 +668,11 @@ json VerificationRunsJson(const verify::Verification& v, const char* plant_integ
   json runs = json::array();
   for (const verify::StepRun& r : v.runs) runs.push_back(RunJson(r));
   j["runs"] = runs;
+  if (!v.load_steps.empty()) {
+    json loads = json::array();
+    for (const verify::LoadStepRun& r : v.load_steps) loads.push_back(LoadStepJson(r));
+    j["load_steps"] = loads;
+  }
   j["simulation"] = {{"duration_s", v.duration_s}, {"sub_steps", v.sub_steps}, {"plant_integration", plant_integration}};
   j["failures"] = v.failures;
   if (v.disturbance) {
@@ -921,6 +960,27 @@ StepTrajectory PlotTrajectory(const verify::LoopTrajectory& t, double step, std:
   return s;
 }
 
+// A load step run from its start sample: t from the load step, y as the
+// deviation from the level held.
+StepTrajectory LoadStepPlotTrajectory(const verify::LoadStepRun& run, std::size_t max_points) {
+  const verify::LoopTrajectory& t = *run.trajectory;
+  StepTrajectory s;
+  s.r0 = run.load.size;
+  s.label = fmt::format("d = {}{}, level {}", run.load.size > 0 ? "+" : "", FormatNumber(run.load.size),
+                        FormatNumber(run.load.level));
+  const double start = run.load.start_s.value_or(0.0);
+  const std::size_t first = static_cast<std::size_t>(std::lround(start / t.sample_time));
+  const std::size_t n = t.t.size() - std::min(first, t.t.size());
+  const std::size_t stride = std::max<std::size_t>(1, (n + max_points - 1) / max_points);
+  for (std::size_t k = first; k < t.t.size(); k += stride) {
+    s.t.push_back(t.t[k] - start);
+    s.y.push_back(t.y[k] - t.y0 - run.load.level);
+    s.u.push_back(t.u[k]);
+    s.v.push_back(t.v[k]);
+  }
+  return s;
+}
+
 }  // namespace
 
 json BuildReportDocument(const CompileResults& run) {
@@ -970,6 +1030,11 @@ PlotData BuildPlotData(const CompileResults& run) {
       if (r.trajectory && r.kind == verify::StepRun::Kind::kStep && (r.step == hi || r.step == lo))
         step.steps.push_back(PlotTrajectory(*r.trajectory, r.step, kPlotPoints));
     if (!step.steps.empty()) plots.step = step;
+    StepPlotData load = step;
+    load.steps.clear();
+    for (const verify::LoadStepRun& r : v->load_steps)
+      if (r.trajectory) load.steps.push_back(LoadStepPlotTrajectory(r, kPlotPoints));
+    if (!load.steps.empty()) plots.load_step = load;
   }
   if (run.tf_loci) {
     const design::TfLoci& loci = *run.tf_loci;

@@ -295,6 +295,22 @@ std::vector<NamedPlot> ReportPlots(const PlotData& data, const ReportPlotOptions
     plots.push_back({"control_effort.svg", "Control effort with the actuator limits",
                      ControlEffortFigure(*data.step, data.input_unit, options)});
   }
+  if (data.load_step && !data.load_step->steps.empty()) {
+    Figure y = StepResponseFigure(*data.load_step, data.output_unit, options);
+    y.title = "Load step response of the saturated loop (simulated)";
+    y.x_label = "time after the load step (s)";
+    y.y_label = fmt::format("y - level ({})", data.output_unit);
+    // One colour per run: there are more than the two signs of a step.
+    for (std::size_t i = 0; i < y.series.size(); ++i) y.series[i].color = static_cast<int>(i % 8);
+    plots.push_back({"load_step_response.svg", "Load step response: the deviation from the level held", std::move(y)});
+    Figure u = ControlEffortFigure(*data.load_step, data.input_unit, options);
+    u.title = "Control effort after the load step: commanded u and applied v = sat(u)";
+    u.x_label = "time after the load step (s)";
+    // Each run's v (wide, underneath) and u in the run's colour.
+    for (std::size_t i = 0; i < u.series.size(); ++i) u.series[i].color = static_cast<int>((i / 2) % 8);
+    plots.push_back(
+        {"load_step_effort.svg", "Control effort after the load step, with the actuator limits", std::move(u)});
+  }
   if (data.root_locus) {
     const RootLocusPlotData& r = *data.root_locus;
     if (!r.s_branches.empty() || !r.classical_branches.empty())

@@ -157,37 +157,119 @@ std::optional<Reference> ParseReference(SpecFieldReader& r, const SpecJson& j) {
   return ref;
 }
 
-std::optional<RandomSignal> ParseDisturbance(SpecFieldReader& r, const SpecJson& j) {
+// The load disturbances: one {"step": ...} or {"random": ...}, or an array
+// of them; at most one random (the quasilinear analysis takes one).
+struct Disturbances {
+  std::optional<RandomSignal> random;
+  std::vector<LoadStep> steps;
+};
+
+// At most this many load steps, each verified at every level of the reference.
+constexpr std::size_t kMaxLoadSteps = 8;
+
+std::optional<LoadStep> ParseLoadStep(SpecFieldReader& r, const SpecJson& j, const std::string& p) {
+  if (!r.Object(j, p, {"size", "time_s"}, "disturbance.step")) return std::nullopt;
+  auto size = r.RequiredNumber(j, p, "size");
+  bool ok = size && r.CheckNonZero(*size, p + "/size", "the load step's size");
+  auto time = r.OptionalNumber(j, p, "time_s");
+  if (time && !(*time >= 0.0)) {
+    r.Error(p + "/time_s", "range",
+            fmt::format("the load step's time_s must not be negative, got {}", FormatNumber(*time)),
+            "it is the time after the reference's step; leave it out to apply the load once that step has settled");
+    ok = false;
+  } else if (!time && j.contains("time_s")) {
+    ok = false;
+  }
+  if (!ok) return std::nullopt;
+  return LoadStep{*size, time, p};
+}
+
+std::optional<Disturbances> ParseDisturbance(SpecFieldReader& r, const SpecJson& j) {
   const std::string p = "/disturbance";
-  if (!r.Object(j, p, {"random"}, "disturbance")) return std::nullopt;
-  if (OneOf(r, j, p, {"random"}, "disturbance").empty()) return std::nullopt;
-  return ParseRandom(r, j.at("random"), p + "/random", "disturbance.random");
+  std::vector<std::pair<const SpecJson*, std::string>> items;
+  if (j.is_array()) {
+    if (j.empty() || j.size() > kMaxLoadSteps + 1) {
+      r.Error(p, "range", fmt::format("disturbance lists {} disturbances: give 1 to {}", j.size(), kMaxLoadSteps + 1));
+      return std::nullopt;
+    }
+    for (std::size_t i = 0; i < j.size(); ++i) items.emplace_back(&j[i], JsonPointerAppend(p, std::to_string(i)));
+  } else {
+    items.emplace_back(&j, p);
+  }
+  Disturbances d;
+  bool ok = true;
+  for (const auto& [item, pi] : items) {
+    if (!r.Object(*item, pi, {"step", "random"}, "disturbance")) {
+      ok = false;
+      continue;
+    }
+    const std::string form = OneOf(r, *item, pi, {"step", "random"}, "disturbance");
+    if (form.empty()) {
+      ok = false;
+    } else if (form == "random") {
+      if (d.random) {
+        r.Error(pi + "/random", "exclusive", "a second random disturbance: the quasilinear analysis takes one",
+                "give one random disturbance: the analysis has one colouring filter for it");
+        ok = false;
+        continue;
+      }
+      d.random = ParseRandom(r, item->at("random"), pi + "/random", "disturbance.random");
+      ok = d.random.has_value() && ok;
+    } else if (std::optional<LoadStep> s = ParseLoadStep(r, item->at("step"), pi + "/step")) {
+      if (d.steps.size() == kMaxLoadSteps) {
+        r.Error(pi, "range", fmt::format("more than {} load steps", kMaxLoadSteps));
+        ok = false;
+      }
+      d.steps.push_back(*s);
+    } else {
+      ok = false;
+    }
+  }
+  if (!ok) return std::nullopt;
+  return d;
+}
+
+// The optional positive number `key` of object `j` into `out`; false after
+// reporting an error (an absent key is no error).
+bool ReadOptionalPositive(SpecFieldReader& r, const SpecJson& j, const std::string& p, const char* key,
+                          std::optional<double>& out) {
+  auto v = r.OptionalNumber(j, p, key);
+  if (!v) return !j.contains(key);
+  if (!r.CheckPositive(*v, JsonPointerAppend(p, key), key)) return false;
+  out = v;
+  return true;
+}
+
+std::optional<DisturbanceSpecs> ParseDisturbanceSpecs(SpecFieldReader& r, const SpecJson& j, const std::string& p) {
+  if (!r.Object(j, p, {"peak_deviation", "recovery_time_s"}, "specs.disturbance")) return std::nullopt;
+  DisturbanceSpecs d;
+  bool ok = true;
+  auto read = [&](const char* key, std::optional<double>& out) { ok = ReadOptionalPositive(r, j, p, key, out) && ok; };
+  read("peak_deviation", d.peak_deviation);
+  read("recovery_time_s", d.recovery_time_s);
+  if (!ok) return std::nullopt;
+  return d;
 }
 
 std::optional<PerformanceSpecs> ParsePerformance(SpecFieldReader& r, const SpecJson& j) {
   const std::string p = "/specs";
-  if (!r.Object(j, p, {"overshoot_pct", "settling_time_s", "rise_time_s", "steady_state_error"},
+  if (!r.Object(j, p, {"overshoot_pct", "settling_time_s", "rise_time_s", "steady_state_error", "disturbance"},
                 "specs")) {
     return std::nullopt;
   }
   PerformanceSpecs specs;
   bool ok = true;
-  auto read = [&](const char* key, std::optional<double>& out) {
-    auto v = r.OptionalNumber(j, p, key);
-    if (!v) {
-      ok = ok && !j.contains(key);
-      return;
-    }
-    if (!r.CheckPositive(*v, JsonPointerAppend(p, key), key)) {
-      ok = false;
-      return;
-    }
-    out = v;
-  };
+  auto read = [&](const char* key, std::optional<double>& out) { ok = ReadOptionalPositive(r, j, p, key, out) && ok; };
   read("overshoot_pct", specs.overshoot_pct);
   read("settling_time_s", specs.settling_time_s);
   read("rise_time_s", specs.rise_time_s);
   read("steady_state_error", specs.steady_state_error);
+  if (j.contains("disturbance")) {
+    if (std::optional<DisturbanceSpecs> d = ParseDisturbanceSpecs(r, j.at("disturbance"), p + "/disturbance"))
+      specs.disturbance = *d;
+    else
+      ok = false;
+  }
   if (specs.steady_state_error && !(*specs.steady_state_error < 1)) {
     r.Error(p + "/steady_state_error", "range",
             fmt::format("steady_state_error is a fraction of the step and must be below 1, got {}",
@@ -574,16 +656,37 @@ ParseResult ParseSpec(const std::string& json_text) {
   } else {
     spec.reference.kind = Reference::Kind::kNone;
   }
+  bool disturbance_read = false;
   if (j.contains("disturbance")) {
-    RandomSignal d;
-    if (section("disturbance", false, ParseDisturbance, d)) spec.disturbance = d;
+    Disturbances d;
+    if (section("disturbance", false, ParseDisturbance, d)) {
+      spec.disturbance = d.random;
+      spec.load_steps = std::move(d.steps);
+      disturbance_read = true;
+    }
   }
   if (!has_reference && !j.contains("disturbance")) {
     r.Error("", "missing-field", "missing required field \"reference\"",
             "a spec without a reference regulates against a \"disturbance\": give one of the two");
     ok = false;
+  } else if (!has_reference && disturbance_read && !spec.disturbance) {
+    r.Error("/disturbance", "missing-field",
+            "a spec without a reference is analysed against a random disturbance, and this one has none",
+            "add {\"random\": {sigma, bandwidth}}, or a step \"reference\" to verify the load steps against");
+    ok = false;
   }
-  section("specs", false, ParsePerformance, spec.specs);
+  if (section("specs", false, ParsePerformance, spec.specs) && spec.specs.disturbance.any() && disturbance_read &&
+      spec.load_steps.empty()) {
+    r.Error("/specs/disturbance", "not-applicable",
+            "specs.disturbance bounds the response to a load step, and the spec declares none",
+            "add {\"step\": {\"size\": ...}} to \"disturbance\"");
+    ok = false;
+  } else if (spec.specs.disturbance.any() && !j.contains("disturbance")) {
+    r.Error("/specs/disturbance", "not-applicable",
+            "specs.disturbance bounds the response to a load step, and the spec has no \"disturbance\"",
+            "add \"disturbance\": {\"step\": {\"size\": ...}}");
+    ok = false;
+  }
   section("controller", true, ParseController, spec.controller);
   if (j.contains("implementation")) {
     ImplementationSpec impl;

@@ -104,11 +104,31 @@ struct Reference {
   RandomSignal random;                  // kRandom
 };
 
+// A load step at the plant input: d steps by `size` (the input's units) at
+// `time_s` after the reference's step (default: once it has settled, one
+// run length in) and stays.
+struct LoadStep {
+  double size = 0.0;
+  std::optional<double> time_s;
+  std::string pointer;  // where the spec gives it (JSON pointer), for diagnostics
+};
+
+// Bounds on the response to each load step (specs.disturbance), measured
+// from the moment d steps, relative to the level the loop holds:
+// peak_deviation = max |y - level|; recovery_time_s = when |y - level| is
+// back inside the settling band (2 % of the largest reference step) for good.
+struct DisturbanceSpecs {
+  std::optional<double> peak_deviation;
+  std::optional<double> recovery_time_s;
+  bool any() const { return peak_deviation || recovery_time_s; }
+};
+
 struct PerformanceSpecs {
   std::optional<double> overshoot_pct;
   std::optional<double> settling_time_s;  // 2 %
   std::optional<double> rise_time_s;      // 10-90 %
   std::optional<double> steady_state_error;  // relative to the step
+  DisturbanceSpecs disturbance;
   bool any_transient() const { return overshoot_pct || settling_time_s || rise_time_s; }
 };
 
@@ -183,7 +203,10 @@ struct Spec {
   Saturation saturation;  // deviations from u0 (filled by Lower from `actuator_range`)
   std::optional<ActuatorRange> actuator_range;
   Reference reference;
+  // The random load disturbance (at most one: the quasilinear analysis
+  // takes one) and the load steps, all at the plant input.
   std::optional<RandomSignal> disturbance;
+  std::vector<LoadStep> load_steps;
   PerformanceSpecs specs;
   ControllerSpec controller;
   std::optional<ImplementationSpec> implementation;

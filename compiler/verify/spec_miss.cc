@@ -24,8 +24,8 @@ SpecMiss MeasureSpecMiss(const Verification& v) {
     m.cause = "sampled_loop";
     m.failed_checks = 1;
   }
-  for (const StepRun& run : v.runs) {
-    for (const SpecCheck& c : run.checks) {
+  auto account = [&m](const std::vector<SpecCheck>& checks, double step) {
+    for (const SpecCheck& c : checks) {
       if (c.pass) continue;
       const double miss = CheckMiss(c);
       ++m.failed_checks;
@@ -34,10 +34,12 @@ SpecMiss MeasureSpecMiss(const Verification& v) {
         m.worst = miss;
         m.metric = c.metric;
         m.cause.clear();
-        m.step = run.step;
+        m.step = step;
       }
     }
-  }
+  };
+  for (const StepRun& run : v.runs) account(run.checks, run.step);
+  for (const LoadStepRun& run : v.load_steps) account(run.checks, run.load.size);
   return m;
 }
 

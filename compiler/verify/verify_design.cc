@@ -43,6 +43,10 @@ const char* MetricKey(Metric metric) {
     case Metric::kSteadyStateError: return "steady_state_error";
     case Metric::kSaturatedFraction: return "saturated_fraction";
     case Metric::kLimitUsage: return "limit_usage";
+    case Metric::kPeakDeviation:
+      return "peak_deviation";
+    case Metric::kRecoveryTime:
+      return "recovery_time_s";
   }
   return "?";
 }
@@ -51,6 +55,23 @@ VerifyOptions VerifyOptionsForController(const ControllerSpec& controller) {
   VerifyOptions o;
   o.require_unsaturated = controller.intent != Intent::kBoost;
   o.effort_margin = o.require_unsaturated ? controller.effort_margin : 0.0;
+  return o;
+}
+
+std::vector<double> LoadStepLevels(const Reference& reference) {
+  if (reference.kind != Reference::Kind::kStep) return {0.0};
+  return {0.0, reference.step_max, reference.step_min.value_or(-reference.step_max)};
+}
+
+double RecoveryBand(const Reference& reference, const StepMetricsOptions& metrics) {
+  return reference.kind == Reference::Kind::kStep ? metrics.settling_band * reference.step_max : 0.0;
+}
+
+VerifyOptions VerifyOptionsForSpec(const Spec& spec) {
+  VerifyOptions o = VerifyOptionsForController(spec.controller);
+  o.recovery_band = RecoveryBand(spec.reference, o.metrics);
+  for (const LoadStep& load : spec.load_steps)
+    for (double level : LoadStepLevels(spec.reference)) o.load_steps.push_back({level, load.size, load.time_s});
   return o;
 }
 
@@ -121,6 +142,50 @@ StepRun MeasureRun(const LoopTrajectory& tr, long first, double from, double ste
   return run;
 }
 
+// The figures of a load step run from sample `first` on.
+LoadStepRun MeasureLoadStep(const LoopTrajectory& tr, long first, const LoadStepCase& load,
+                            const PerformanceSpecs& specs, const VerifyOptions& options, const Saturation& limits) {
+  LoadStepRun run;
+  run.load = load;
+  run.load.start_s = first * tr.sample_time;
+  run.band = options.recovery_band;
+  const std::size_t sub_steps = (tr.t_fine.size() - 1) / tr.t.size();
+  const std::size_t j0 = static_cast<std::size_t>(first) * sub_steps;
+  const double level = tr.y0 + load.level;
+  std::size_t last_outside = 0;
+  bool left = false;
+  for (std::size_t j = j0; j < tr.y_fine.size(); ++j) {
+    const double dev = std::abs(tr.y_fine[j] - level);
+    if (!(dev <= run.peak_deviation)) {
+      run.peak_deviation = dev;
+      run.peak_time_s = tr.t_fine[j] - *run.load.start_s;
+    }
+    if (!(dev <= run.band)) {
+      left = true;
+      last_outside = j;
+    }
+  }
+  if (!left)
+    run.recovery_time_s = 0.0;
+  else if (last_outside + 1 >= tr.y_fine.size())
+    run.recovery_time_s = kInf;
+  else
+    run.recovery_time_s = tr.t_fine[last_outside + 1] - *run.load.start_s;
+  run.effort = ComputeEffortMetrics(std::vector<double>(tr.u.begin() + first, tr.u.end()), limits);
+  const DisturbanceSpecs& ds = specs.disturbance;
+  if (ds.peak_deviation) run.checks.push_back(Check(Metric::kPeakDeviation, run.peak_deviation, *ds.peak_deviation));
+  if (ds.recovery_time_s) run.checks.push_back(Check(Metric::kRecoveryTime, run.recovery_time_s, *ds.recovery_time_s));
+  if (options.require_unsaturated) {
+    run.checks.push_back(Check(Metric::kSaturatedFraction, run.effort.saturated_fraction, 0.0));
+    run.checks.push_back(Check(Metric::kLimitUsage, run.effort.limit_usage, 1.0 - options.effort_margin));
+  }
+  return run;
+}
+
+std::string LoadStepName(const LoadStepRun& run) {
+  return fmt::format("load step {:g} at level {:g}", run.load.size, run.load.level);
+}
+
 std::string RunName(const StepRun& run) {
   if (run.kind == StepRun::Kind::kTransition)
     return fmt::format("transition {:g} -> {:g}", run.from, run.from + run.step);
@@ -161,14 +226,19 @@ Verification VerifyDesign(PlantSimulator& plant, const lti::StateSpace& plant_mo
   const double resolution = ver.command_resolution;
 
   bool all_runs = true;
-  auto judge = [&](StepRun run, LoopTrajectory tr) {
-    run.meets_specs = true;
-    for (const SpecCheck& c : run.checks) {
+  // True when every check passes; each miss is a line of the failures.
+  auto passes = [&ver](const std::vector<SpecCheck>& checks, const std::string& run_name) {
+    bool all = true;
+    for (const SpecCheck& c : checks) {
       if (c.pass) continue;
-      run.meets_specs = false;
+      all = false;
       ver.failures.push_back(
-          fmt::format("{}: {} = {:.6g} exceeds {:.6g}", RunName(run), MetricKey(c.metric), c.value, c.limit));
+          fmt::format("{}: {} = {:.6g} exceeds {:.6g}", run_name, MetricKey(c.metric), c.value, c.limit));
     }
+    return all;
+  };
+  auto judge = [&](StepRun run, LoopTrajectory tr) {
+    run.meets_specs = passes(run.checks, RunName(run));
     if (options.check_hold && !run.hold.met) {
       run.meets_specs = false;
       ver.failures.push_back(fmt::format(
@@ -273,6 +343,23 @@ Verification VerifyDesign(PlantSimulator& plant, const lti::StateSpace& plant_mo
     dr.effort = ComputeEffortMetrics(tr.u, controller.limits);
     if (options.keep_trajectories) dr.trajectory = std::move(tr);
     ver.disturbance = std::move(dr);
+  }
+
+  for (const LoadStepCase& load : options.load_steps) {
+    const long first = load.start_s ? std::lround(*load.start_s / T)
+                                    : (load.level == 0.0 ? 0L : std::max(1L, std::lround(ver.duration_s / T)));
+    LoopScenario scenario;
+    scenario.reference_step = load.level;
+    scenario.duration_s = first * T + ver.duration_s;
+    scenario.disturbance.kind = LoadDisturbance::Kind::kStep;
+    scenario.disturbance.step = load.size;
+    scenario.disturbance.start_s = first * T;
+    LoopTrajectory tr = SimulateSampledLoop(plant, implementation, T, scenario, options.simulation);
+    LoadStepRun run = MeasureLoadStep(tr, first, load, specs, options, controller.limits);
+    run.meets_specs = passes(run.checks, LoadStepName(run));
+    all_runs = all_runs && run.meets_specs;
+    if (options.keep_trajectories) run.trajectory = std::move(tr);
+    ver.load_steps.push_back(std::move(run));
   }
 
   ver.meets_specs = all_runs && bumpless_ok && ver.sampled_loop.stable;

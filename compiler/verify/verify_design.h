@@ -17,9 +17,11 @@
 // with a bumpless level, the loop started at rest there with r held.
 // The controller is run through a ControllerImplementation, so the same
 // verification judges the float64 design and the arithmetic that ships.
-// A declared load disturbance is simulated in its own run (loop at rest,
-// r = y0) and reported (peak deviation); no spec of the language bounds it,
-// so it does not enter the verdict.
+// Each load step is verified in its own run at each level of the reference
+// (LoadStepCase): its peak deviation and recovery time are checked against
+// specs.disturbance, its effort as a step run's, and a miss fails the verdict.
+// A random load disturbance (`disturbance`) is simulated in its own run
+// (loop at rest, r = y0) and reported; no spec bounds it.
 #include <optional>
 #include <string>
 #include <vector>
@@ -36,6 +38,17 @@
 
 namespace qlcc::verify {
 
+// A load step run: the loop holds `level` (relative to the rest output; r
+// steps there at t = 0), and d steps by `size` at the plant input at
+// `start_s` and stays. Default start: at once at rest (level 0), one run
+// length after the reference's step otherwise (it has settled). The run
+// lasts start + the run length; its figures are timed from the start.
+struct LoadStepCase {
+  double level = 0.0;
+  double size = 0.0;
+  std::optional<double> start_s;
+};
+
 struct VerifyOptions {
   // The "inactive" intent: the verdict requires that u never leaves the
   // limits. False for the "boost" intent (saturation accepted).
@@ -51,6 +64,9 @@ struct VerifyOptions {
   StepMetricsOptions metrics;
   SampledLoopOptions sampled_loop;
   std::optional<LoadDisturbance> disturbance;
+  std::vector<LoadStepCase> load_steps;
+  // A load step run has recovered once |y - level| stays within this band.
+  double recovery_band = 0.0;
   bool keep_trajectories = true;  // for the report's plots
   // The extreme-to-extreme transition (levels relative to the rest output).
   struct Transition {
@@ -66,6 +82,17 @@ struct VerifyOptions {
 // Options for a controller spec: "inactive" requires unsaturated runs with
 // its effort_margin; "boost" accepts saturation.
 VerifyOptions VerifyOptionsForController(const ControllerSpec& controller);
+// The controller's options plus the spec's load steps: each at rest and at
+// the extreme levels of a step reference (step_max and step_min), with the
+// settling band of the largest step (settling_band * step_max) as the
+// recovery band.
+VerifyOptions VerifyOptionsForSpec(const Spec& spec);
+// The levels a load step is verified at: 0, then step_max and step_min of a
+// step reference.
+std::vector<double> LoadStepLevels(const Reference& reference);
+// The recovery band of a load step: settling_band * step_max (0 without a
+// step reference).
+double RecoveryBand(const Reference& reference, const StepMetricsOptions& metrics = {});
 
 // The extreme steps a reference declares: {step_max, step_min (default
 // -step_max)}; what the design searches verify.
@@ -83,9 +110,19 @@ std::vector<double> StepLadder(const Reference& reference);
 double OutputResolutionNeeded(const PerformanceSpecs& specs, double step);
 
 // What a check measures, each a figure of a simulated step run.
-enum class Metric { kOvershoot, kSettlingTime, kRiseTime, kSteadyStateError, kSaturatedFraction, kLimitUsage };
+enum class Metric {
+  kOvershoot,
+  kSettlingTime,
+  kRiseTime,
+  kSteadyStateError,
+  kSaturatedFraction,
+  kLimitUsage,
+  kPeakDeviation,  // of a load step run
+  kRecoveryTime,   // of a load step run
+};
 // Its name in report.json and in messages: "overshoot_pct", "settling_time_s",
-// "rise_time_s", "steady_state_error", "saturated_fraction", "limit_usage".
+// "rise_time_s", "steady_state_error", "saturated_fraction", "limit_usage",
+// "peak_deviation", "recovery_time_s".
 const char* MetricKey(Metric metric);
 
 struct SpecCheck {
@@ -129,6 +166,20 @@ struct DisturbanceRun {
   std::optional<LoopTrajectory> trajectory;
 };
 
+struct LoadStepRun {
+  LoadStepCase load;            // start_s resolved
+  double band = 0.0;            // the recovery band
+  double peak_deviation = 0.0;  // max |y - (y0 + level)| on the fine grid from the start
+  double peak_time_s = 0.0;     // after the start
+  // From the start until |y - level| stays within the band: 0 when it never
+  // leaves it, +inf when it is outside at the end of the run.
+  double recovery_time_s = 0.0;
+  EffortMetrics effort;  // on the samples from the start
+  std::vector<SpecCheck> checks;
+  bool meets_specs = false;
+  std::optional<LoopTrajectory> trajectory;
+};
+
 struct Verification {
   std::string arithmetic = "float64";  // of the controller simulated (ControllerImplementation)
   double command_resolution = 0.0;
@@ -136,6 +187,7 @@ struct Verification {
   std::optional<BumplessStart> bumpless;
   std::string bumpless_note;  // why a requested bumpless start was not run
   std::optional<DisturbanceRun> disturbance;
+  std::vector<LoadStepRun> load_steps;
   SampledLoopAnalysis sampled_loop;
   double sample_time = 0.0;
   double duration_s = 0.0;

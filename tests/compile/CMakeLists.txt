@@ -40,6 +40,10 @@ set(golden_cases
   "maglev=examples/maglev/maglev.json"
   "maglev-seed=examples/maglev/maglev-seed.json"
   "maglev-nonlinear=examples/maglev/maglev-nonlinear.json"
+  # The maglev against load steps of +-0.3 V at the coil (one at rest at
+  # once, one 0.3 s in) and a random load: each load step verified at rest
+  # and at +-2 mm against specs.disturbance.
+  "maglev-disturbance=examples/maglev/maglev-disturbance.json"
   # The maglev with qlcc's PID in q31: meets every spec.
   "maglev-pid-q31=tests/compile/cases/maglev-pid-q31.json"
   "seed-fixed-e52-alpha25=examples/seed/fixed-e52-alpha25.json"
@@ -113,6 +117,7 @@ qlcc_compile_test(failed_keeps_good e2e failed ${qlcc} ${src} examples/maglev/ma
 qlcc_compile_test(stale_temporaries e2e stale ${qlcc} ${src} examples/maglev/maglev.json ${work}/stale)
 qlcc_compile_test(usage e2e usage ${qlcc} ${src} examples/maglev/maglev.json ${work}/usage)
 qlcc_compile_test(force e2e force ${qlcc} ${src} examples/maglev/maglev.json ${work}/force)
+qlcc_compile_test(load_steps e2e load_steps ${qlcc} ${src} examples/maglev/maglev-disturbance.json ${work}/load_steps)
 qlcc_compile_test(killed_mid_write e2e killed ${qlcc} ${src} examples/maglev/maglev.json
                   tests/compile/cases/maglev-servo-float64.json ${work}/killed)
 

@@ -569,6 +569,84 @@ def force(qlcc, src, spec, work):
     ok("--force emits C whose first line says the design failed; exit 1")
 
 
+def load_steps(qlcc, src, spec, work):
+    """The load steps of SPEC enter the verdict: met as given, each at rest and
+    at both extreme levels; a peak bound no servo reaches fails verification
+    naming peak_deviation; a load beyond the actuator's authority has no
+    controller (existence, at the load's field); a load whose steady effort
+    leaves the margin has no design under the inactive intent, even with no
+    bound on the response."""
+    shutil.rmtree(work, ignore_errors=True)
+    os.makedirs(work)
+    base = json.loads(read(os.path.join(src, spec)))
+    loads = [d["step"] for d in base["disturbance"] if "step" in d]
+    step = base["reference"]["step"]
+    levels = [0.0, step["max"], step.get("min", -step["max"])]
+
+    out = os.path.join(work, "met")
+    code, _, err = compile_spec(qlcc, src, spec, out, "-q")
+    if code != 0:
+        fail("%s: exit %d:\n%s" % (spec, code, err))
+    r = report_of(out)
+    runs = r["verification"]["load_steps"]
+    expected = [(l["size"], level) for l in loads for level in levels]
+    if [(x["size"], x["level"]) for x in runs] != expected:
+        fail("load step runs %s, expected %s" % ([(x["size"], x["level"]) for x in runs], expected))
+    bounds = base["specs"]["disturbance"]
+    for x in runs:
+        for c in x["checks"]:
+            if c["metric"] in bounds and (x[c["metric"]] <= bounds[c["metric"]]) != c["met"]:
+                fail("load step %s: check %s" % (x, c))
+        if not x["meets_specs"] or {c["metric"] for c in x["checks"]} < set(bounds):
+            fail("load step run %s" % x)
+    md = read(os.path.join(out, "report.md"))
+    if "## Disturbance rejection" not in md or "![Load step response" not in md \
+            or not os.path.exists(os.path.join(out, "load_step_response.svg")):
+        fail("report.md has no load step section or plot")
+    ok("%d load step runs (%d loads at levels %s) meet specs.disturbance, in report.json and report.md"
+       % (len(runs), len(loads), levels))
+
+    def variant(name, edit):
+        j = json.loads(json.dumps(base))
+        j["name"] = name
+        edit(j)
+        path = os.path.join(work, name + ".json")
+        with open(path, "w") as f:
+            json.dump(j, f, indent=2)
+        o = os.path.join(work, name)
+        code, _, err = compile_spec(qlcc, src, path, o, "-q")
+        if code != 1 or os.path.exists(o) or not os.path.isdir(o + ".failed"):
+            fail("%s: exit %d, DIR exists %s:\n%s" % (name, code, os.path.exists(o), err))
+        return report_of(o + ".failed"), err
+
+    # The servo's fastest admissible speed leaves a peak deviation of 0.07 mm.
+    r, err = variant("tight-peak", lambda j: j["specs"]["disturbance"].update(peak_deviation=0.05))
+    failure = r["verdict"]["failure"]
+    if failure["stage"] not in ("design", "verification") or r["verdict"]["exists"] is not True \
+            or "peak_deviation" not in failure["message"] or "peak_deviation" not in err:
+        fail("tight peak: %s" % failure)
+    ok("a peak deviation no design reaches: qlcc found no design, naming peak_deviation")
+
+    # +1.5 V of load needs -1.5 V at rest, and the driver's floor is 1.2 V below the rest input.
+    r, err = variant("beyond-authority", lambda j: j["disturbance"][0]["step"].update(size=1.5))
+    failure = r["verdict"]["failure"]
+    if failure["stage"] != "existence" or r["verdict"]["exists"] is not False \
+            or failure["pointer"] != "/disturbance/0/step/size" or "/disturbance/0/step/size: error" not in err:
+        fail("beyond the authority: %s" % failure)
+    ok("a load beyond the actuator's authority: no controller exists, at /disturbance/0/step/size")
+
+    # +1 V at y = -2 mm needs -1.12 V of the -1.2 V side: 93 %, beyond the 10 % margin.
+    def effort(j):
+        j["disturbance"][0]["step"]["size"] = 1.0
+        del j["specs"]["disturbance"]
+    r, err = variant("load-effort", effort)
+    failure = r["verdict"]["failure"]
+    if failure["stage"] != "design" or failure["pointer"] != "/disturbance/0/step/size" \
+            or "effort_margin" not in failure["message"] or r["verdict"]["exists"] is not True:
+        fail("load effort: %s" % failure)
+    ok("a load whose steady effort leaves the margin: no design under the inactive intent, at the load's size")
+
+
 def killed(qlcc, src, old, new, work):
     import signal
     import time
@@ -616,7 +694,7 @@ def main(argv):
         fail(__doc__)
     what, args = argv[1], argv[2:]
     {"golden": golden, "variant": variant, "sanitize": sanitize, "deterministic": deterministic, "failed": failed,
-     "stale": stale, "usage": usage, "force": force, "killed": killed}[what](*args)
+     "stale": stale, "usage": usage, "force": force, "killed": killed, "load_steps": load_steps}[what](*args)
     print("%d passed, 0 failed" % passed)
 
 

@@ -63,6 +63,7 @@ endif()
 foreach(entry IN ITEMS
     "maglev=examples/maglev/maglev.json"
     "maglev-nonlinear=examples/maglev/maglev-nonlinear.json"
+    "maglev-disturbance=examples/maglev/maglev-disturbance.json"
     "seed-fixed-e52-alpha25=examples/seed/fixed-e52-alpha25.json"
     "seed-tf-e513-pi=examples/seed/tf-e513-pi.json"
     "seed-tf-e52-alpha25=examples/seed/tf-e52-alpha25.json")

@@ -40,6 +40,9 @@ Runs (report.json verification.runs; RUN_KINDS maps a kind to its reference):
       C's trajectory.
   verification.bumpless_start: re-simulated from the scipy plant's rest state
       at the level, the C started there, r held.
+  verification.load_steps: the C holding the level from rest (r = level),
+      the load step added to the plant input from the sub-step of start_s;
+      peak deviation, recovery time and effort from start_s (check_load_step).
 Each run's checks and meets_specs are recomputed from the shipped loop's
 figures against the spec's specs (and, for a step from rest unless intent is
 "boost", no sample on a limit and limit usage <= 1 - effort_margin), then
@@ -231,9 +234,10 @@ def transition_kind(run, duration):
 RUN_KINDS = {"step": step_kind, "transition": transition_kind}
 
 
-def simulate(ctrl, plant, T, sub, n_samples, reference, x0=None):
+def simulate(ctrl, plant, T, sub, n_samples, reference, x0=None, load=None):
     """Closed loop from rest (at the origin, or at the state x0 with the
-    controller started at its output): (t_fine, y_fine, t_samples, u_samples)."""
+    controller started at its output): (t_fine, y_fine, t_samples, u_samples).
+    load = (size, first sub-step): a load step added to the plant input."""
     x = np.zeros(plant.ad.shape[0]) if x0 is None else np.array(x0, float)
     ctrl.start(float(plant.cd @ x))
     y_fine, u_samples = [float(plant.cd @ x)], []
@@ -241,8 +245,9 @@ def simulate(ctrl, plant, T, sub, n_samples, reference, x0=None):
         y = float(plant.cd @ x)  # the measurement at kT (D = 0: strictly proper, checked)
         u = ctrl.step(reference(k * T), y)
         u_samples.append(u)
-        for _ in range(sub):
-            x = plant.ad @ x + plant.bd * u
+        for j in range(sub):
+            d = load[0] if load is not None and k * sub + j >= load[1] else 0.0
+            x = plant.ad @ x + plant.bd * (u + d)
             y_fine.append(float(plant.cd @ x + plant.dd * u))
     h = T / sub
     return np.arange(n_samples * sub + 1) * h, np.array(y_fine), np.arange(n_samples) * T, np.array(u_samples)
@@ -377,6 +382,9 @@ def main():
         for index, run in enumerate(ver["runs"]):
             verdicts.append(check_run(chk, index, run, ctrl, replay, plant, T, sub, sim, spec, ctl_spec,
                                       numeric, lo, hi))
+        for index, run in enumerate(ver.get("load_steps", [])):
+            verdicts.append(check_load_step(chk, index, run, ctrl, plant, T, sub, sim, spec, ctl_spec, numeric,
+                                            lo, hi))
         bumpless = check_bumpless(chk, ver, ctrl, plant, T, sub, spec, numeric, lo, hi)
         if bumpless is not None:
             verdicts.append(bumpless)
@@ -485,6 +493,74 @@ def check_run(chk, index, run, ctrl, replay, plant, T, sub, sim, spec, ctl_spec,
     else:
         chk.fail("%s: meets_specs %s in the report, %s for the shipped loop (%s)"
                  % (name, run["meets_specs"], verdict, ", ".join(k for k, v in met.items() if not v)))
+    return verdict
+
+
+def load_step_metrics(t, y, level, start, band):
+    """The conventions of compiler/verify/verify_design.h's LoadStepRun, on the
+    fine grid from `start` on: peak |y - level| and its time, and the recovery
+    time (to the first fine point after the last one outside the band; 0 if
+    none is outside, inf if the last one is)."""
+    seg = t >= start - 1e-9
+    ts, dev = t[seg] - start, np.abs(y[seg] - level)
+    i = int(np.argmax(dev))
+    out = dict(peak_deviation=float(dev[i]), peak_time_s=float(ts[i]))
+    outside = np.nonzero(dev > band)[0]
+    if len(outside) == 0:
+        out["recovery_time_s"] = 0.0
+    elif outside[-1] == len(dev) - 1:
+        out["recovery_time_s"] = math.inf
+    else:
+        out["recovery_time_s"] = float(ts[outside[-1] + 1])
+    return out
+
+
+def check_load_step(chk, index, run, ctrl, plant, T, sub, sim, spec, ctl_spec, numeric, lo, hi):
+    """A load step run (dsl-spec/README.md `disturbance`): the loop holds the
+    level from t = 0, d steps at start_s; figures re-measured on the C's loop
+    against the scipy plant, checks recomputed from the spec."""
+    level, size, start = float(run["level"]), float(run["size"]), float(run["start_s"])
+    name = "load step %d (d = %g at level %g from %g s)" % (index, size, level, start)
+    first = int(round(start / T))
+    n = first + int(round(float(sim["duration_s"]) / T))
+    # The recovery band, from the spec: the settling band of the largest step.
+    band = 0.02 * float(spec["reference"]["step"]["max"])
+    if abs(float(run["band"]) - band) <= 1e-12 * band:
+        chk.ok()
+    else:
+        chk.fail("%s: band %.17g, the spec gives %.17g" % (name, run["band"], band))
+    t, y, ts, u = simulate(ctrl, plant, T, sub, n, lambda _t: level, load=(size, first * sub))
+    fig = load_step_metrics(t, y, level, first * T, band)
+    fig.update(effort_metrics(u[first:], lo, hi))
+    qy = 2.0 ** -ctrl.frac["y"] if ctrl.fixed else 0.0
+    qu = 2.0 ** -ctrl.frac["u"] if ctrl.fixed else 0.0
+    h = T / sub
+    scales = {"peak_deviation": (abs(size), qy), "peak_time_s": (sim["duration_s"], h),
+              "recovery_time_s": (sim["duration_s"], h), "max_abs_u": (hi - lo, qu), "min_u": (hi - lo, qu),
+              "max_u": (hi - lo, qu), "limit_usage": (1.0, qu / min(hi, -lo)), "saturated_fraction": (1.0, 1.0 / n)}
+    for k, (scale, quantum) in sorted(scales.items()):
+        ref = float(run[k])
+        tol = tolerance(numeric, ref, scale, quantum)
+        if math.isinf(ref) and math.isinf(fig[k]) or abs(fig[k] - ref) <= tol:
+            chk.ok()
+        else:
+            chk.fail("%s: %s = %.17g, report %.17g (|diff| %.3g > tol %.3g)" % (name, k, fig[k], ref,
+                                                                               abs(fig[k] - ref), tol))
+    bounds = spec.get("specs", {}).get("disturbance", {})
+    met = {k: fig[k] <= bounds[k] for k in ("peak_deviation", "recovery_time_s") if k in bounds}
+    if ctl_spec["intent"] != "boost":
+        met["saturated_fraction"] = fig["saturated_fraction"] <= 0.0
+        met["limit_usage"] = fig["limit_usage"] <= 1.0 - ctl_spec["effort_margin"]
+    reported = {c["metric"]: c["met"] for c in run["checks"]}
+    if reported == met:
+        chk.ok()
+    else:
+        chk.fail("%s: checks %s in the report, %s for the shipped loop" % (name, reported, met))
+    verdict = all(met.values())
+    if run["meets_specs"] == verdict:
+        chk.ok()
+    else:
+        chk.fail("%s: meets_specs %s in the report, %s for the shipped loop" % (name, run["meets_specs"], verdict))
     return verdict
 
 

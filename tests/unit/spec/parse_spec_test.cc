@@ -372,5 +372,64 @@ TEST(Render, FormatsPointerSeverityAndHint) {
   EXPECT_TRUE(ds.HasErrors());
 }
 
+// Load disturbances: one object or an array, steps beside a random one, and
+// the specs that bound a load step's response.
+TEST(ParseSpec, ReadsLoadStepsBesideAStepReference) {
+  ordered_json j = MaglevDocument();
+  j["disturbance"] = ordered_json::parse(R"([{"step": {"size": 0.3}}, {"step": {"size": -0.2, "time_s": 0.5}},
+                                             {"random": {"sigma": 0.1, "bandwidth": 20}}])");
+  j["specs"]["disturbance"] = {{"peak_deviation", 0.2}, {"recovery_time_s", 0.1}};
+  ParseResult r = Parse(j);
+  ASSERT_TRUE(r.spec.has_value()) << Render("maglev.json", r.diagnostics);
+  const Spec& s = *r.spec;
+  ASSERT_EQ(s.load_steps.size(), 2u);
+  EXPECT_EQ(s.load_steps[0].size, 0.3);
+  EXPECT_FALSE(s.load_steps[0].time_s.has_value());
+  EXPECT_EQ(s.load_steps[0].pointer, "/disturbance/0/step");
+  EXPECT_EQ(*s.load_steps[1].time_s, 0.5);
+  ASSERT_TRUE(s.disturbance.has_value());
+  EXPECT_EQ(s.disturbance->sigma, 0.1);
+  EXPECT_EQ(*s.specs.disturbance.peak_deviation, 0.2);
+  EXPECT_EQ(*s.specs.disturbance.recovery_time_s, 0.1);
+
+  j["disturbance"] = ordered_json::parse(R"({"step": {"size": 0.3}})");
+  r = Parse(j);
+  ASSERT_TRUE(r.spec.has_value()) << Render("maglev.json", r.diagnostics);
+  ASSERT_EQ(r.spec->load_steps.size(), 1u);
+  EXPECT_EQ(r.spec->load_steps[0].pointer, "/disturbance/step");
+  EXPECT_FALSE(r.spec->disturbance.has_value());
+}
+
+TEST(ParseSpec, RejectsBadLoadDisturbancesAtTheirField) {
+  auto errors = [](const char* disturbance, const char* specs = nullptr) {
+    ordered_json j = MaglevDocument();
+    if (disturbance) j["disturbance"] = ordered_json::parse(disturbance);
+    if (specs) j["specs"]["disturbance"] = ordered_json::parse(specs);
+    return Errors(Parse(j));
+  };
+  EXPECT_EQ(errors(R"({"step": {"size": 0}})"), (Errs{{"/disturbance/step/size", "range"}}));
+  EXPECT_EQ(errors(R"([{"step": {"size": 1, "time_s": -1}}])"), (Errs{{"/disturbance/0/step/time_s", "range"}}));
+  EXPECT_EQ(errors(R"({"step": {"sise": 1}})"),
+            (Errs{{"/disturbance/step/sise", "unknown-key"}, {"/disturbance/step", "missing-field"}}));
+  EXPECT_EQ(errors(R"([{"random": {"sigma": 1, "bandwidth": 2}}, {"random": {"sigma": 1, "bandwidth": 2}}])"),
+            (Errs{{"/disturbance/1/random", "exclusive"}}));
+  EXPECT_EQ(errors(R"([{"step": {"size": 1}, "random": {"sigma": 1, "bandwidth": 2}}])"),
+            (Errs{{"/disturbance/0/random", "exclusive"}}));
+  EXPECT_EQ(errors(R"([])"), (Errs{{"/disturbance", "range"}}));
+  // A bound on the response to a load step the spec does not declare.
+  EXPECT_EQ(errors(nullptr, R"({"peak_deviation": 1})"), (Errs{{"/specs/disturbance", "not-applicable"}}));
+  EXPECT_EQ(errors(R"({"random": {"sigma": 1, "bandwidth": 2}})", R"({"peak_deviation": 1})"),
+            (Errs{{"/specs/disturbance", "not-applicable"}}));
+  EXPECT_EQ(errors(R"({"step": {"size": 1}})", R"({"recovery_time_s": 0})"),
+            (Errs{{"/specs/disturbance/recovery_time_s", "range"}}));
+}
+
+TEST(ParseSpec, WithoutAReferenceTheDisturbanceMustBeRandom) {
+  ordered_json j = MaglevDocument();
+  j.erase("reference");
+  j["disturbance"] = ordered_json::parse(R"({"step": {"size": 1}})");
+  EXPECT_EQ(Errors(Parse(j)), (Errs{{"/disturbance", "missing-field"}}));
+}
+
 }  // namespace
 }  // namespace qlcc

@@ -8,6 +8,7 @@
 
 #include <gtest/gtest.h>
 
+#include "compiler/qlc/load_hold.h"
 #include "compiler/verify/hold_analysis.h"
 #include "compiler/verify/loop_simulation.h"
 #include "compiler/verify/recovery_limits.h"
@@ -229,6 +230,110 @@ TEST(VerifyDesignTest, StepLoadDisturbanceIsRejectedByIntegralAction) {
   }
   EXPECT_NEAR(v.disturbance->peak_deviation, peak, 1e-12);
   EXPECT_LT(std::abs(v.disturbance->final_deviation), 1e-3 * peak);
+}
+
+// A load step run against a hand simulation of the same loop (sub_steps 1:
+// the fine grid is the samples plus the output at the end): r = 0.5 from
+// t = 0, d = 0.2 from t = 5 s; peak and recovery measured from 5 s.
+TEST(VerifyDesignTest, LoadStepRunMatchesAHandSimulationAndEntersTheVerdict) {
+  constexpr double kLevel = 0.5, kLoad = 0.2, kStart = 5.0, kBand = 0.01;
+  VerifyOptions o;
+  o.duration_s = 20.0;
+  o.simulation.sub_steps = 1;
+  o.recovery_band = kBand;
+  o.require_unsaturated = true;
+  o.load_steps = {{kLevel, kLoad, kStart}};
+  const double phi = std::exp(-kA * kT), g = kB / kA * (1.0 - phi);
+  double y = 0.0, x = 0.0, peak = 0.0, peak_time = 0.0, recovery = 0.0, u_min = 1e9;
+  const int first = 50, samples = 250;
+  for (int k = 0; k < samples; ++k) {
+    const double e = kLevel - y, u = kKi * x + kKp * e;
+    if (k >= first) u_min = std::min(u_min, u);
+    x += kT * e;
+    y = phi * y + g * (u + (k >= first ? kLoad : 0.0));
+    const double t = (k + 1) * kT - kStart;  // y is now the output at (k + 1) T
+    if (k + 1 >= first && std::abs(y - kLevel) > peak) {
+      peak = std::abs(y - kLevel);
+      peak_time = t;
+    }
+    if (k + 1 >= first && std::abs(y - kLevel) > kBand) recovery = t + kT;
+  }
+  PerformanceSpecs specs;
+  specs.disturbance.peak_deviation = 1.01 * peak;
+  specs.disturbance.recovery_time_s = 1.01 * recovery;
+  const Verification met = VerifyDesign(FirstOrderPlant(), HandPi({-1.0, 1.0}), {0.5}, specs, o);
+  ASSERT_EQ(met.load_steps.size(), 1u);
+  const LoadStepRun& run = met.load_steps[0];
+  EXPECT_EQ(*run.load.start_s, kStart);
+  EXPECT_NEAR(run.peak_deviation, peak, 1e-12);
+  EXPECT_NEAR(run.peak_time_s, peak_time, 1e-9);
+  EXPECT_NEAR(run.recovery_time_s, recovery, 1e-9);
+  EXPECT_GT(recovery, 1.0);  // the measured recovery is not trivially 0
+  EXPECT_NEAR(run.effort.min_u, u_min, 1e-12);
+  EXPECT_TRUE(run.meets_specs);
+  EXPECT_TRUE(met.meets_specs) << met.failures.front();
+
+  // A bound just below either figure fails the verdict and names it.
+  for (bool peak_fails : {true, false}) {
+    PerformanceSpecs tight = specs;
+    if (peak_fails)
+      tight.disturbance.peak_deviation = 0.99 * peak;
+    else
+      tight.disturbance.recovery_time_s = 0.99 * recovery;
+    const Verification missed = VerifyDesign(FirstOrderPlant(), HandPi({-1.0, 1.0}), {0.5}, tight, o);
+    EXPECT_FALSE(missed.meets_specs);
+    ASSERT_EQ(missed.failures.size(), 1u);
+    EXPECT_NE(missed.failures[0].find(peak_fails ? "peak_deviation" : "recovery_time_s"), std::string::npos)
+        << missed.failures[0];
+    EXPECT_NE(missed.failures[0].find("load step 0.2 at level 0.5"), std::string::npos) << missed.failures[0];
+  }
+
+  // Without a start time the load waits one run length at a level away from
+  // rest, and comes at once at rest.
+  o.load_steps = {{kLevel, kLoad, std::nullopt}, {0.0, kLoad, std::nullopt}};
+  const Verification defaults = VerifyDesign(FirstOrderPlant(), HandPi({-1.0, 1.0}), {0.5}, specs, o);
+  EXPECT_EQ(*defaults.load_steps[0].load.start_s, o.duration_s);
+  EXPECT_EQ(*defaults.load_steps[1].load.start_s, 0.0);
+}
+
+// qlc::CheckLoadHold's bound against the simulated saturated loop: the PI
+// loop holds the level 1.8 (of the 2 / (s + 1) plant, limits [-1, 1]) and
+// recovers from a load the bound says can be held, and never recovers from
+// one it says cannot (the integrator winds up against the limit).
+TEST(VerifyDesignTest, LoadStepRecoversExactlyWhenTheLoadHoldBoundAllowsIt) {
+  const lti::DcGain p0{false, kB / kA, 0};
+  const Saturation limits{-1.0, 1.0};
+  constexpr double kLevel = 1.8, kBand = 0.02;
+  VerifyOptions o;
+  o.duration_s = 60.0;
+  o.require_unsaturated = false;
+  o.recovery_band = kBand;
+  PerformanceSpecs specs;
+  specs.disturbance.recovery_time_s = 50.0;
+  // Holdable for d in [-0.11, 1.91]: (1.8 -+ 0.02) / 2 - d must meet [-1, 1].
+  for (double load : {-0.5, -0.12, -0.1, 0.05, 0.3, 1.5, 2.0}) {
+    o.load_steps = {{kLevel, load, 10.0}};
+    const Verification v = VerifyDesign(FirstOrderPlant(), HandPi(limits), {0.5}, specs, o);
+    const bool holdable = qlc::CheckLoadHold(p0, limits, kLevel, load, kBand).exists;
+    EXPECT_EQ(std::isfinite(v.load_steps[0].recovery_time_s), holdable) << load;
+    EXPECT_EQ(v.load_steps[0].meets_specs, holdable) << load;
+  }
+}
+
+// The load steps of a spec: each at rest and at both extremes of the step
+// reference, with the settling band of the largest step.
+TEST(VerifyDesignTest, VerifyOptionsForSpecVerifiesEachLoadStepAtEachLevel) {
+  Spec spec;
+  spec.reference.step_max = 2.0;
+  spec.reference.step_min = -1.0;
+  spec.load_steps = {{0.3, std::nullopt, ""}, {-0.1, 0.4, ""}};
+  const VerifyOptions o = VerifyOptionsForSpec(spec);
+  ASSERT_EQ(o.load_steps.size(), 6u);
+  EXPECT_EQ(o.load_steps[1].level, 2.0);
+  EXPECT_EQ(o.load_steps[2].level, -1.0);
+  EXPECT_EQ(o.load_steps[3].size, -0.1);
+  EXPECT_EQ(*o.load_steps[5].start_s, 0.4);
+  EXPECT_DOUBLE_EQ(o.recovery_band, 0.02 * 2.0);
 }
 
 TEST(VerifyDesignTest, RandomLoadDisturbanceIsDeterministic) {
