@@ -232,6 +232,9 @@ void PrintText(const std::string& path, const Problem& problem, const PlantFacts
   } else if (v.exists()) {
     out << fmt::format("existence:        a controller exists for steps {} .. {}; {}\n", HumanNumber(v.required_min),
                        HumanNumber(v.required_max), steps);
+    if (!spec.load_steps.empty() && spec.specs.disturbance.recovery_time_s)
+      out << "                  the load steps are not excluded (a necessary condition: the mean input that holds "
+             "each level against its load lies inside the limits)\n";
   } else if (v.existence.exists) {
     out << fmt::format("existence:        no controller exists: the steps {} .. {} are trackable, but {}\n",
                        HumanNumber(v.required_min), HumanNumber(v.required_max), v.load_reason);

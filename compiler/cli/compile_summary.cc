@@ -65,9 +65,7 @@ void PrintSuccess(const std::string& path, const driver::CompileRun& run, const 
                      ArchitectureLabel(spec.controller.architecture), v.arithmetic,
                      r.nonlinear ? " (nonlinear model)" : "");
   PrintVerification(v, verbose, out);
-  double usage = 0.0;  // over the declared steps: the transition may saturate
-  for (const auto& s : v.runs)
-    if (s.kind == verify::StepRun::Kind::kStep) usage = std::max(usage, s.effort.limit_usage);
+  const double usage = verify::PeakLimitUsage(v);  // the transition may saturate
   if (r.nonlinear) {
     out << fmt::format(
         "  peak use of the limits {} on the nonlinear model (inside the limits required; "

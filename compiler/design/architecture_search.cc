@@ -41,6 +41,8 @@ PerformanceSpecs WithSlack(const PerformanceSpecs& specs) {
   if (s.settling_time_s) *s.settling_time_s *= keep;
   if (s.rise_time_s) *s.rise_time_s *= keep;
   if (s.steady_state_error) *s.steady_state_error *= keep;
+  if (s.disturbance.peak_deviation) *s.disturbance.peak_deviation *= keep;
+  if (s.disturbance.recovery_time_s) *s.disturbance.recovery_time_s *= keep;
   return s;
 }
 
@@ -56,6 +58,7 @@ verify::VerifyOptions SearchVerifyOptions(const Problem& problem) {
   const double horizon = s.settling_time_s ? *s.settling_time_s : kRiseTimeRunMultiple * s.rise_time_s.value_or(1.0);
   o.duration_s =
       std::max(kSearchRunSettlingMultiple * horizon, kSearchRunSamples * problem.spec.implementation->sample_time_s);
+  if (s.disturbance.recovery_time_s) o.duration_s = std::max(o.duration_s, 3.0 * *s.disturbance.recovery_time_s);
   const double hi = problem.spec.reference.step_max;
   o.transition = verify::VerifyOptions::Transition{problem.spec.reference.step_min.value_or(-hi), hi};
   return o;
@@ -93,6 +96,7 @@ Judge::Judge(const Problem& problem, const lti::DiscreteStateSpace& plant_zoh, c
       plant_zoh_(plant_zoh),
       reference_class_(reference_class),
       plant_(verify::MakePlantFactory(problem)),
+      uncertain_(UncertainPlants(problem)),
       options_(SearchVerifyOptions(problem)),
       ladder_(SearchSteps(problem)),
       specs_(WithSlack(problem.spec.specs)) {}
@@ -116,13 +120,16 @@ SpeedCandidate Classify(const verify::Verification& v, const verify::VerifyOptio
       if (slow.find(key) == std::string::npos) slow += (slow.empty() ? "" : ", ") + key;
     }
   }
-  // A load step: too much effort means too fast, a deviation too large or a
-  // recovery too slow means too slow.
+  // A load step as a step run: too much effort, a run that never recovers
+  // or one that saturated while missing a bound means too fast; a deviation
+  // too large or a recovery too slow, too slow.
   for (const verify::LoadStepRun& run : v.load_steps) {
     for (const verify::SpecCheck& check : run.checks) {
       if (check.pass) continue;
       if (check.metric == verify::Metric::kSaturatedFraction || check.metric == verify::Metric::kLimitUsage)
         return {false, true, Constraint::kEffort, "load step"};
+      if (!std::isfinite(check.value) || run.effort.saturated_fraction > 0.0)
+        return {false, true, Constraint::kSimulatedSpecs, verify::MetricKey(check.metric)};
       const std::string key = verify::MetricKey(check.metric);
       if (slow.find(key) == std::string::npos) slow += (slow.empty() ? "" : ", ") + key;
     }
@@ -144,7 +151,14 @@ SpeedCandidate Judge::operator()(const DiscreteController& c) const {
     // The linear model first (exact ZOH, cheap): over the whole ladder.
     const SpeedCandidate linear =
         Classify(verify::VerifyDesign(problem_.plant_ss, c, ladder_, specs_, options_), options_);
-    if (!linear.admissible || problem_.spec.plant.kind != PlantSpec::Kind::kNonlinear) return linear;
+    if (!linear.admissible) return linear;
+    for (const UncertainPlant& p : uncertain_) {
+      SpeedCandidate on = Classify(verify::VerifyDesign(p.problem.plant_ss, c, ladder_, specs_, options_), options_);
+      if (on.admissible) continue;
+      on.detail = fmt::format("at plant gain {:.4g}{}{}", p.gain, on.detail.empty() ? "" : ": ", on.detail);
+      return on;
+    }
+    if (problem_.spec.plant.kind != PlantSpec::Kind::kNonlinear) return linear;
     // The nonlinear equations for what leaves the linearization's
     // neighbourhood: the extreme steps and the transition (the ladder's
     // small steps stay where the linear model holds).

@@ -12,6 +12,7 @@
 #include "compiler/design/speed_search.h"
 #include "compiler/lti/discretize.h"
 #include "compiler/spec/problem.h"
+#include "compiler/spec/uncertain_plants.h"
 #include "compiler/verify/plant_factory.h"
 
 namespace qlcc::design {
@@ -60,6 +61,9 @@ double MaxPoleModulus(const Eigen::VectorXcd& p);
 // limits with the margin. A miss says which way to move: instability, effort,
 // overshoot, a diverging run or a run that saturated while missing a spec
 // mean too fast; a missed settling, rise time or steady-state error too slow.
+// With plant.uncertainty a candidate the nominal plant accepts is judged on
+// every other plant of the gain range too (linear plants: the exact ZOH),
+// and the first miss says which way to move.
 class Judge {
  public:
   // The arguments must outlive the judge.
@@ -75,6 +79,8 @@ class Judge {
   const lti::DiscreteStateSpace& plant_zoh_;
   const RandomSignal& reference_class_;
   verify::PlantFactory plant_;
+  // plant.uncertainty's other plants: a candidate meets the specs on each.
+  std::vector<UncertainPlant> uncertain_;
   verify::VerifyOptions options_;
   std::vector<double> ladder_;
   PerformanceSpecs specs_;

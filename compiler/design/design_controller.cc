@@ -7,6 +7,7 @@
 #include <fmt/format.h>
 
 #include "compiler/design/architecture_search.h"
+#include "compiler/spec/uncertain_plants.h"
 #include "compiler/lti/numerical_error.h"
 
 namespace qlcc::design {
@@ -74,14 +75,43 @@ std::optional<Diagnostic> LoadHoldOutsideMargin(const Problem& problem) {
           "{:.3g} % of the limit {:.6g}; the inactive intent allows {:.3g} % (controller.effort_margin {:.6g})",
           level, load.size, v, 100.0 * usage, v >= 0.0 ? spec.saturation.max : spec.saturation.min, 100.0 * allowed,
           spec.controller.effort_margin);
-      d.hint = fmt::format(
-          "lower controller.effort_margin below {:.3g}, set controller.intent to \"boost\", or "
-          "reduce the load step",
-          1.0 - usage);
+      d.hint = usage > 1.0 ? std::string(
+                                 "the load is beyond the actuator's authority at this level: reduce the load "
+                                 "step or widen the actuator limits")
+                           : fmt::format(
+                                 "lower controller.effort_margin below {:.3g}, set controller.intent to "
+                                 "\"boost\", or reduce the load step",
+                                 1.0 - usage);
       return d;
     }
   }
   return std::nullopt;
+}
+
+// The design's own verification on every other plant of plant.uncertainty:
+// feasible only when each meets every spec.
+void VerifyOnUncertainPlants(const Problem& problem, const std::vector<double>& steps, DesignResult* r) {
+  for (const UncertainPlant& p : UncertainPlants(problem)) {
+    verify::VerifyOptions o = verify::VerifyOptionsForSpec(problem.spec);
+    o.keep_trajectories = false;
+    verify::PlantVerification pv{p.gain, p.kind, {}};
+    try {
+      pv.verification = verify::VerifyDesign(p.problem.plant_ss, *r->controller, steps, problem.spec.specs, o);
+    } catch (const NumericalError& e) {
+      pv.verification.meets_specs = false;
+      pv.verification.failures.push_back(e.what());
+    }
+    if (!pv.verification.meets_specs && r->feasible) {
+      r->feasible = false;
+      std::string f;
+      for (const std::string& line : pv.verification.failures) f += (f.empty() ? "" : "; ") + line;
+      r->reason = fmt::format(
+          "the design meets the specs on the nominal plant but not at the plant gain {:.6g} ({} "
+          "of plant.uncertainty): {}",
+          p.gain, p.kind, f);
+    }
+    r->uncertain_plants.push_back(std::move(pv));
+  }
 }
 
 // The designed architectures other than the spec's own, and the servo's
@@ -146,6 +176,20 @@ DesignResult DesignController(const Problem& problem, const DesignOptions& optio
     r.diagnostics.Error(r.existence.pointer == "/reference/step" ? "/reference" : r.existence.pointer, "infeasible",
                         r.existence.reason,
                         r.existence.hint.empty() ? "reduce the step or widen the limits" : r.existence.hint);
+    return r;
+  }
+  // Existence over the gain range: a corner with less gain tracks less.
+  for (const UncertainPlant& p : UncertainPlants(problem)) {
+    if (p.kind != "corner") continue;
+    const StepExistence corner = CheckStepExistence(p.problem);
+    if (corner.exists) continue;
+    r.existence.exists = false;
+    r.existence.reason = fmt::format("at the plant gain {:.6g} of plant.uncertainty: {}", p.gain, corner.reason);
+    r.existence.pointer = "/plant/uncertainty/gain";
+    r.existence.hint = "narrow the gain range, reduce the steps or loads, or widen the actuator limits";
+    r.failure = DesignFailureCode::kInfeasible;
+    r.reason = r.existence.reason;
+    r.diagnostics.Error(r.existence.pointer, "infeasible", r.existence.reason, r.existence.hint);
     return r;
   }
   if (!spec.implementation || !(spec.implementation->sample_time_s > 0.0)) {
@@ -222,6 +266,7 @@ DesignResult DesignController(const Problem& problem, const DesignOptions& optio
     r.feasible = false;
   }
   if (r.controller) r.controller->offsets = problem.offsets;
+  if (r.controller && r.feasible) VerifyOnUncertainPlants(problem, steps, &r);
   if (!r.feasible && r.failure == DesignFailureCode::kNone)
     r.failure = r.controller ? DesignFailureCode::kMissesSpecs : DesignFailureCode::kNoAdmissibleDesign;
   if (!r.feasible && !r.reason.empty()) {

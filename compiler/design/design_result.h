@@ -91,6 +91,9 @@ struct DesignResult {
   std::optional<DiscreteController> controller;
   std::optional<SampledQuasilinearResult> quasilinear;
   std::optional<verify::Verification> verification;
+  // With plant.uncertainty: the same verification on each other plant of the
+  // gain range; feasible needs every one to meet the specs.
+  std::vector<verify::PlantVerification> uncertain_plants;
   double effort_margin = 0.0;
   std::optional<double> n_min;
 };

@@ -129,6 +129,19 @@ class PidTuning {
         penalty += run.effort.saturated_fraction;
       }
     }
+    // The load step runs: each bound's excess, relative to the bound, and
+    // their effort as the steps'.
+    const DisturbanceSpecs& ds = s.disturbance;
+    for (const verify::LoadStepRun& run : v.load_steps) {
+      if (!std::isfinite(run.peak_deviation) || (ds.recovery_time_s && !std::isfinite(run.recovery_time_s)))
+        return kDivergedCost;
+      if (ds.peak_deviation) penalty += std::max(0.0, run.peak_deviation / *ds.peak_deviation - 1.0);
+      if (ds.recovery_time_s) penalty += std::max(0.0, run.recovery_time_s / *ds.recovery_time_s - 1.0);
+      if (options_.require_unsaturated) {
+        penalty += std::max(0.0, run.effort.limit_usage - (1.0 - options_.effort_margin));
+        penalty += run.effort.saturated_fraction;
+      }
+    }
     const double cost = time + kPenaltyWeight * penalty;
     return std::isfinite(cost) ? std::min(cost, kMaxStableCost) : kDivergedCost;
   }

@@ -78,7 +78,10 @@ StepExistence CheckStepExistence(const Problem& problem) {
                           r0, u_min, ex.plant_dc_gain, sat.min, sat.max, e.max_step, e.min_step);
     return ex;
   }
-  if (!problem.spec.specs.disturbance.recovery_time_s) return ex;
+  // The bound is the linear model's: on a plant given as equations it would
+  // be a claim about its linearization only.
+  if (!problem.spec.specs.disturbance.recovery_time_s || problem.spec.plant.kind == PlantSpec::Kind::kNonlinear)
+    return ex;
   const double band = verify::RecoveryBand(problem.spec.reference);
   for (const LoadStep& load : problem.spec.load_steps) {
     for (double level : verify::LoadStepLevels(problem.spec.reference)) {

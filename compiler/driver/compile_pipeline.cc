@@ -25,6 +25,7 @@
 #include "compiler/report/report_document.h"
 #include "compiler/report/theory_page.h"
 #include "compiler/report/write_report.h"
+#include "compiler/spec/uncertain_plants.h"
 #include "compiler/verify/nonlinear_check.h"
 #include "compiler/verify/plant_factory.h"
 #include "compiler/verify/recovery_limits.h"
@@ -281,6 +282,12 @@ PipelineFailure VerificationFailure(const design::DesignResult& d, const std::op
   if (results.shipped && !results.shipped->meets_specs)
     why += (why.empty() ? "" : "; ") +
            fmt::format("in the emitted {} arithmetic: {}", arithmetic, JoinFailures(*results.shipped));
+  for (const verify::PlantVerification& p : results.shipped_uncertain)
+    if (!p.verification.meets_specs)
+      why += (why.empty() ? "" : "; ") + fmt::format(
+                                             "in the emitted {} arithmetic at the plant gain {:.6g} ({} of "
+                                             "plant.uncertainty): {}",
+                                             arithmetic, p.gain, p.kind, JoinFailures(p.verification));
   if (!results.shipped_error.empty())
     why +=
         (why.empty() ? "" : "; ") + fmt::format("in the emitted {} arithmetic: {}", arithmetic, results.shipped_error);
@@ -413,6 +420,17 @@ void VerifyShipped(const Problem& problem, const design::DesignResult& d, const 
     results.shipped_error = e.what();
   }
   if (results.shipped) MeasureRecovery(problem, d, results);
+  // The same arithmetic on every other plant of plant.uncertainty.
+  for (const UncertainPlant& p : UncertainPlants(problem)) {
+    verify::PlantVerification pv{p.gain, p.kind, {}};
+    try {
+      pv.verification = VerifyRealization(p.problem, d, *results.codegen, numeric, false);
+    } catch (const NumericalError& e) {
+      pv.verification.meets_specs = false;
+      pv.verification.failures.push_back(e.what());
+    }
+    results.shipped_uncertain.push_back(std::move(pv));
+  }
   if (numeric == Numeric::kFloat64) return;
   // The same verification of the float64 update: the reference beside the
   // shipped loop, and what tells an arithmetic failure from a design's.
@@ -610,7 +628,9 @@ CompileRun RunCompilePipeline(const Problem& problem, const CompileOptions& opti
         Report(progress, "shipped arithmetic");
         VerifyShipped(problem, d, options, results);
       }
-      const bool shipped_ok = results.shipped && results.shipped->meets_specs && results.shipped_error.empty();
+      bool shipped_ok = results.shipped && results.shipped->meets_specs && results.shipped_error.empty();
+      for (const verify::PlantVerification& p : results.shipped_uncertain)
+        shipped_ok = shipped_ok && p.verification.meets_specs;
       if (verified && !shipped_ok) {
         verified = false;
         const bool arithmetic_only = results.shipped_reference && results.shipped_reference->meets_specs;

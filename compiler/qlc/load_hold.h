@@ -13,6 +13,12 @@
 //
 // A free integrator in the plant (P0 infinite) needs v = -d in [lo, hi]; a
 // plant with P0 = 0 holds y = 0 whatever v, so needs |L| <= band.
+//
+// The argument needs a linear plant whose realization is observable (bounded
+// y and v then bound the state) and, for a finite P0, no pole at 0. It is a
+// necessary condition: a load it does not exclude may still be impossible to
+// hold (an unstable plant pushed during the first samples, before the
+// controller sees the load).
 #include "compiler/lti/transfer_function.h"
 #include "compiler/spec/spec.h"
 

@@ -32,7 +32,9 @@ const verify::Verification* CompileResults::verdict_verification() const {
 bool CompileResults::meets_specs() const {
   if (!design || !design->verification) return false;
   const bool linear = design->verification->meets_specs;
-  const bool emitted = shipped && shipped->meets_specs && shipped_error.empty();
+  bool emitted = shipped && shipped->meets_specs && shipped_error.empty();
+  for (const verify::PlantVerification& p : shipped_uncertain) emitted = emitted && p.verification.meets_specs;
+  for (const verify::PlantVerification& p : design->uncertain_plants) emitted = emitted && p.verification.meets_specs;
   if (!nonlinear) return linear && emitted;
   return linear && emitted && nonlinear->meets_specs();
 }

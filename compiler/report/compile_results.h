@@ -58,6 +58,9 @@ struct CompileResults {
   // not be simulated to the end.
   std::optional<verify::Verification> shipped;
   std::string shipped_error;
+  // With plant.uncertainty: the shipped loop on each other plant of the gain
+  // range (the same runs, no trajectories).
+  std::vector<verify::PlantVerification> shipped_uncertain;
   // The same verification of the float64 update, when the C is not float64.
   std::optional<verify::Verification> shipped_reference;
   // A fixed-point loop that failed where the float64 update passes: the

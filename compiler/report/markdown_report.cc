@@ -55,6 +55,7 @@ enum Sec {
   kDesign,
   kPredicted,
   kDisturbance,
+  kRobustness,
   kBaselines,
   kCode
 };
@@ -76,6 +77,7 @@ class Writer {
     Design();
     Predicted();
     Disturbance();
+    Robustness();
     Baselines();
     Code();
     return out_.str();
@@ -294,6 +296,10 @@ class Writer {
       std::string form = Text(Get(plant, "kind"));
       const json& tf = Get(plant, "transfer_function");
       Row({"plant", (form.empty() ? "" : form + ": ") + (tf.is_string() ? "`" + Text(tf) + "`" : "")});
+      const json& gain = Get(plant, "gain_range");
+      if (gain.is_array() && gain.size() == 2)
+        Row({"plant uncertainty",
+             fmt::format("k G for k in [{}, {}] (plant.uncertainty.gain)", Num(gain[0]), Num(gain[1]))});
     }
     const json& sat = Get(spec, "saturation");
     const json& range = Get(spec, "actuator_range");
@@ -690,7 +696,7 @@ class Writer {
             "of the reference: the loop holds the level (r steps there at t = 0), then d steps at the time shown "
             "and stays. The figures are timed from the load step and measured on the fine grid relative to the "
             "level: the peak deviation max |y - level|, and the recovery time, after which |y - level| stays "
-            "within the band (the settling band of the largest reference step). Effort is over the samples "
+            "within the band (the settling band of the reference's largest positive step). Effort is over the samples "
             "from the load step on.\n\n";
     Header({"d", "level", "at (s)", "peak deviation", "peak at (s)", "recovery (s)", "band", "max abs u",
             "saturated fraction", "met"});
@@ -710,6 +716,37 @@ class Writer {
               "run's.\n";
     Plot("load_step_response.svg");
     Plot("load_step_effort.svg");
+  }
+
+  // plant.uncertainty: the verification on every plant of the gain range.
+  void Robustness() {
+    Heading(kRobustness);
+    const json& u = At(r_, "/verification/uncertain_plants");
+    if (!u.is_object())
+      return NotApplicable(Get(r_, "verification").is_object() ? "the spec declares no plant.uncertainty"
+                                                               : "the design was not verified");
+    out_ << "The same runs as above (the step ladder, the transition, the bumpless start, the load steps) on the "
+            "plant k G for every k below: the corners of plant.uncertainty.gain and seeded samples inside it (seed "
+         << Num(u, "gain_samples_seed") << "), in " << Text(Get(u, "loop"))
+         << ". The design is accepted only when every row meets every spec. The tightest check is the one closest "
+            "to its limit (value / limit).\n\n";
+    Header({"k", "plant", "overshoot (%)", "settling (s)", "rise (s)", "e_ss", "limit usage", "load peak",
+            "load recovery (s)", "tightest check", "met"});
+    for (const json& p : Get(u, "plants")) {
+      const json& t = Get(p, "tightest_check");
+      Row({Num(p, "gain"), Text(Get(p, "kind")), Num(p, "overshoot_pct"), Num(p, "settling_time_s"),
+           Num(p, "rise_time_s"), Num(p, "steady_state_error"), Num(p, "limit_usage"),
+           p.contains("load_peak_deviation") ? Num(p, "load_peak_deviation") : std::string("-"),
+           p.contains("load_recovery_time_s") ? Num(p, "load_recovery_time_s") : std::string("-"),
+           t.is_object() ? Text(Get(t, "metric")) + " at " + Num(t, "ratio") : std::string("-"),
+           YesNo(Get(p, "meets_specs"))});
+    }
+    const json& w = Get(u, "worst_plant");
+    const json& wt = Get(w, "tightest_check");
+    out_ << "\nWorst plant: k = " << Num(w, "gain") << " (" << Text(Get(w, "kind")) << ")";
+    if (wt.is_object())
+      out_ << ", where " << Text(Get(wt, "metric")) << " reaches " << Num(wt, "ratio") << " of its limit";
+    out_ << ".\n";
   }
 
   // Which arithmetic the runs above are in, and the float64 loops beside.
@@ -898,6 +935,7 @@ const std::vector<std::string>& MarkdownSectionTitles() {
                                                   "Design",
                                                   "Predicted against simulated",
                                                   "Disturbance rejection",
+                                                  "Robustness",
                                                   "Baseline designs",
                                                   "Code"};
   return titles;

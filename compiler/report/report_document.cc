@@ -12,6 +12,8 @@
 #include "compiler/qlc/trackable_domain.h"
 #include "compiler/report/format_number.h"
 #include "compiler/report/report_json.h"
+#include "compiler/spec/uncertain_plants.h"
+#include "compiler/verify/spec_miss.h"
 
 namespace qlcc::report {
 namespace {
@@ -110,6 +112,7 @@ json SpecEcho(const Spec& spec, const std::string& spec_file) {
             {"reference", reference},
             {"specs", specs},
             {"controller", controller}};
+  if (spec.plant.gain_range) e["plant"]["gain_range"] = {spec.plant.gain_range->first, spec.plant.gain_range->second};
   if (spec.plant.operating_point)
     e["plant"]["operating_point"] = {{"u0", spec.plant.operating_point->u0}, {"y0", spec.plant.operating_point->y0}};
   if (spec.actuator_range) e["actuator_range"] = {{"min", spec.actuator_range->min}, {"max", spec.actuator_range->max}};
@@ -364,6 +367,11 @@ StepFigures WorstFigures(const verify::Verification& v) {
     f.rise_time_s = std::max(f.rise_time_s, r.response.rise_time_s);
     f.steady_state_error = std::max(f.steady_state_error, r.response.steady_state_error);
     if (r.kind != verify::StepRun::Kind::kStep) continue;
+    f.max_abs_u = std::max(f.max_abs_u, r.effort.max_abs_u);
+    f.saturated_fraction = std::max(f.saturated_fraction, r.effort.saturated_fraction);
+  }
+  // The load step runs' effort is bounded as the steps' is.
+  for (const verify::LoadStepRun& r : v.load_steps) {
     f.max_abs_u = std::max(f.max_abs_u, r.effort.max_abs_u);
     f.saturated_fraction = std::max(f.saturated_fraction, r.effort.saturated_fraction);
   }
@@ -700,6 +708,55 @@ json VerificationRunsJson(const verify::Verification& v, const char* plant_integ
   return j;
 }
 
+// One plant of plant.uncertainty: the worst figures of its runs, its peak
+// limit usage, the load steps' worst figures, the tightest check.
+json PlantFiguresJson(double gain, const std::string& kind, const verify::Verification& v) {
+  json j = {{"gain", gain}, {"kind", kind}, {"meets_specs", v.meets_specs}};
+  PutFigures(WorstFigures(v), j);
+  j["limit_usage"] = Num(verify::PeakLimitUsage(v));
+  if (!v.load_steps.empty()) {
+    double peak = 0.0, recovery = 0.0;
+    for (const verify::LoadStepRun& r : v.load_steps) {
+      peak = std::max(peak, r.peak_deviation);
+      recovery = std::max(recovery, r.recovery_time_s);
+    }
+    j["load_peak_deviation"] = Num(peak);
+    j["load_recovery_time_s"] = Num(recovery);
+  }
+  const verify::TightestCheck t = verify::FindTightestCheck(v);
+  j["tightest_check"] =
+      t.metric ? json{{"metric", verify::MetricKey(*t.metric)}, {"ratio", Num(t.ratio)}} : json(nullptr);
+  return j;
+}
+
+// The nominal plant (the verdict's verification) and every other plant of
+// the gain range, and the worst of them: the one whose tightest check comes
+// closest to its limit or furthest beyond it.
+json UncertainPlantsJson(const verify::Verification& nominal, const std::vector<verify::PlantVerification>& plants,
+                         bool shipped) {
+  json rows = json::array();
+  rows.push_back(PlantFiguresJson(1.0, "nominal", nominal));
+  for (const verify::PlantVerification& p : plants) rows.push_back(PlantFiguresJson(p.gain, p.kind, p.verification));
+  std::size_t worst = 0;
+  double worst_ratio = -1.0;
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    const verify::TightestCheck t = verify::FindTightestCheck(i == 0 ? nominal : plants[i - 1].verification);
+    const bool failed = !(i == 0 ? nominal : plants[i - 1].verification).meets_specs;
+    const double ratio = failed && t.ratio <= 1.0 ? std::numeric_limits<double>::infinity() : t.ratio;
+    if (ratio > worst_ratio) {
+      worst_ratio = ratio;
+      worst = i;
+    }
+  }
+  return {{"loop", shipped ? "the emitted arithmetic (the shipped loop's runs)" : "the float64 design loop"},
+          {"gain_samples_seed", kGainSampleSeed},
+          {"plants", rows},
+          {"worst_plant",
+           {{"gain", rows[worst]["gain"]},
+            {"kind", rows[worst]["kind"]},
+            {"tightest_check", rows[worst]["tightest_check"]}}}};
+}
+
 constexpr const char* kExactZoh = "exact zero-order hold between samples";
 constexpr const char* kNonlinearIntegration =
     "the nonlinear equations of plant.nonlinear, adaptive Dormand-Prince 5(4), input held over each sub-step";
@@ -711,14 +768,6 @@ json StepLimitJson(const verify::LargestStepResult& r) {
           {"no_step_passes", r.smallest_fails},
           {"converged", r.converged},
           {"evaluations", r.evaluations}};
-}
-
-// Over the declared steps (the transition may saturate: WorstFigures).
-double PeakLimitUsage(const verify::Verification& v) {
-  double usage = 0.0;
-  for (const verify::StepRun& r : v.runs)
-    if (r.kind == verify::StepRun::Kind::kStep) usage = std::max(usage, r.effort.limit_usage);
-  return usage;
 }
 
 json VerificationJson(const CompileResults& run) {
@@ -757,6 +806,14 @@ json VerificationJson(const CompileResults& run) {
   }
   if (!run.shipped_error.empty()) v["failures"].push_back("emitted arithmetic: " + run.shipped_error);
   v["shipped"] = run.shipped.has_value();
+  const std::vector<verify::PlantVerification>& plants =
+      run.shipped_uncertain.empty() ? d.uncertain_plants : run.shipped_uncertain;
+  if (!plants.empty() && main) {
+    v["uncertain_plants"] = UncertainPlantsJson(*main, plants, !run.shipped_uncertain.empty());
+    for (const verify::PlantVerification& p : plants)
+      for (const std::string& f : p.verification.failures)
+        v["failures"].push_back(fmt::format("plant gain {}: {}", FormatNumber(p.gain), f));
+  }
   if (run.recovery) {
     const verify::RecoveryLimits& rl = *run.recovery;
     auto bound = [](const verify::RecoveryBound& b) {
@@ -815,7 +872,7 @@ json VerificationJson(const CompileResults& run) {
   v["meets_specs"] = run.meets_specs();
   v["require_unsaturated"] = main->require_unsaturated;
   v["sampled_loop"] = SampledLoopJson(linear.sampled_loop);
-  const double usage = PeakLimitUsage(*main);
+  const double usage = verify::PeakLimitUsage(*main);
   v["effort"] = {{"peak_limit_usage", Num(usage)},
                  {"effort_margin_required",
                   run.nonlinear && run.nonlinear->verification ? 0.0 : run.problem->spec.controller.effort_margin},

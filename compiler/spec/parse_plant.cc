@@ -520,7 +520,8 @@ std::optional<lti::TransferFunction> ParseTransferFunctionSpec(SpecFieldReader& 
 std::optional<PlantSpec> ParsePlantSpec(SpecFieldReader& reader, const SpecJson& j,
                                         const std::string& pointer) {
   const std::vector<std::string> forms = {"tf", "zpk", "ss", "nonlinear"};
-  if (!reader.Object(j, pointer, {"tf", "zpk", "ss", "nonlinear", "operating_point"}, "plant")) return std::nullopt;
+  if (!reader.Object(j, pointer, {"tf", "zpk", "ss", "nonlinear", "operating_point", "uncertainty"}, "plant"))
+    return std::nullopt;
   std::vector<std::string> given;
   for (const std::string& f : forms) {
     if (j.contains(f)) given.push_back(f);
@@ -576,6 +577,30 @@ std::optional<PlantSpec> ParsePlantSpec(SpecFieldReader& reader, const SpecJson&
     auto y0 = reader.RequiredNumber(*op, po, "y0");
     if (!u0 || !y0) return std::nullopt;
     plant.operating_point = OperatingPointSpec{*u0, *y0};
+  }
+  if (const SpecJson* u = reader.Optional(j, "uncertainty")) {
+    const std::string pu = JsonPointerAppend(pointer, "uncertainty");
+    if (plant.kind == PlantSpec::Kind::kNonlinear) {
+      reader.Error(pu, "not-applicable",
+                   "plant.uncertainty is a factor on a linear plant; ranges on a nonlinear plant's parameters "
+                   "are not supported",
+                   "verify the equations at each parameter value with its own spec");
+      return std::nullopt;
+    }
+    if (!reader.Object(*u, pu, {"gain"}, "plant.uncertainty")) return std::nullopt;
+    const SpecJson* g = reader.Required(*u, pu, "gain", "the range [lo, hi] of a factor on the plant");
+    if (!g) return std::nullopt;
+    const std::string pg = JsonPointerAppend(pu, "gain");
+    auto range = reader.Range(*g, pg);
+    if (!range) return std::nullopt;
+    if (!(range->first > 0.0) || !(range->first <= 1.0 && 1.0 <= range->second)) {
+      reader.Error(pg, "range",
+                   fmt::format("the gain range [{}, {}] must hold the nominal plant's 1 and be positive",
+                               FormatNumber(range->first), FormatNumber(range->second)),
+                   "the plant as given is the nominal one: e.g. [0.7, 1.3] for +-30 %");
+      return std::nullopt;
+    }
+    plant.gain_range = *range;
   }
   return plant;
 }

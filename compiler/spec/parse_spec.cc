@@ -675,8 +675,18 @@ ParseResult ParseSpec(const std::string& json_text) {
             "add {\"random\": {sigma, bandwidth}}, or a step \"reference\" to verify the load steps against");
     ok = false;
   }
-  if (section("specs", false, ParsePerformance, spec.specs) && spec.specs.disturbance.any() && disturbance_read &&
-      spec.load_steps.empty()) {
+  const bool specs_read = section("specs", false, ParsePerformance, spec.specs);
+  // A load step that comes before the reference's step has settled: its
+  // figures, relative to the level, include that step's own transient.
+  for (const LoadStep& load : spec.load_steps)
+    if (load.time_s && spec.specs.settling_time_s && *load.time_s < *spec.specs.settling_time_s)
+      r.diagnostics().Warning(load.pointer + "/time_s", "load-before-settling",
+                              fmt::format("the load step comes {} s after the reference's step, before the {} s "
+                                          "it may take to settle: at the levels away from rest its peak deviation "
+                                          "and recovery include that step's own transient",
+                                          FormatNumber(*load.time_s), FormatNumber(*spec.specs.settling_time_s)),
+                              "leave time_s out to apply the load once the step has settled");
+  if (specs_read && spec.specs.disturbance.any() && disturbance_read && spec.load_steps.empty()) {
     r.Error("/specs/disturbance", "not-applicable",
             "specs.disturbance bounds the response to a load step, and the spec declares none",
             "add {\"step\": {\"size\": ...}} to \"disturbance\"");

@@ -4,6 +4,7 @@
 #include <complex>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "compiler/lti/state_space.h"
@@ -56,6 +57,9 @@ struct PlantSpec {
   std::optional<NonlinearPlantSpec> nonlinear;
   std::optional<ZpkSpec> zpk;  // kZpk: as written
   std::optional<OperatingPointSpec> operating_point;  // kTf, kZpk, kSs
+  // plant.uncertainty.gain (kTf, kZpk, kSs): the plant is k G with k anywhere
+  // in [lo, hi], lo <= 1 <= hi (G as given is the nominal plant, k = 1).
+  std::optional<std::pair<double, double>> gain_range;
 };
 
 struct Saturation {
@@ -116,7 +120,7 @@ struct LoadStep {
 // Bounds on the response to each load step (specs.disturbance), measured
 // from the moment d steps, relative to the level the loop holds:
 // peak_deviation = max |y - level|; recovery_time_s = when |y - level| is
-// back inside the settling band (2 % of the largest reference step) for good.
+// back inside the settling band of reference.step.max (2 % of it) for good.
 struct DisturbanceSpecs {
   std::optional<double> peak_deviation;
   std::optional<double> recovery_time_s;

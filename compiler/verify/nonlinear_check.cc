@@ -21,7 +21,7 @@ NonlinearCheck CheckOnNonlinearPlant(const Problem& problem, const DiscreteContr
     return nl;
   }
   const Linearization& model = *lin.linearization;
-  VerifyOptions options = VerifyOptionsForController(problem.spec.controller);
+  VerifyOptions options = VerifyOptionsForSpec(problem.spec);
   options.effort_margin = 0.0;
   try {
     NonlinearPlantSimulator sim(model);

@@ -57,6 +57,22 @@ std::string WorstMissName(const SpecMiss& miss) {
   return miss.cause;
 }
 
+TightestCheck FindTightestCheck(const Verification& v) {
+  TightestCheck t;
+  auto account = [&t](const std::vector<SpecCheck>& checks) {
+    for (const SpecCheck& c : checks) {
+      const double ratio = c.limit > 0.0 ? c.value / c.limit : (c.pass ? 0.0 : kInf);
+      if (!t.metric || ratio > t.ratio || std::isnan(ratio)) {
+        t.metric = c.metric;
+        t.ratio = std::isnan(ratio) ? kInf : ratio;
+      }
+    }
+  };
+  for (const StepRun& run : v.runs) account(run.checks);
+  for (const LoadStepRun& run : v.load_steps) account(run.checks);
+  return t;
+}
+
 bool Less(const SpecMiss& a, const SpecMiss& b) {
   if (a.worst != b.worst) return a.worst < b.worst;
   return a.total < b.total;

@@ -42,4 +42,15 @@ SpecMiss UnsimulatedSpecMiss(const std::string& why);
 // Lexicographic on (worst, total).
 bool Less(const SpecMiss& a, const SpecMiss& b);
 
+// The check that comes closest to its limit, or goes furthest beyond it:
+// the largest value / limit over the checks with a positive limit (+inf for a
+// check with limit 0 that fails, such as a saturated fraction above 0). No
+// metric when the verification has no check. Comparing plants of a gain
+// range by it names the worst one also when every plant meets the specs.
+struct TightestCheck {
+  std::optional<Metric> metric;
+  double ratio = 0.0;
+};
+TightestCheck FindTightestCheck(const Verification& verification);
+
 }  // namespace qlcc::verify

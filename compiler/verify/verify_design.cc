@@ -30,6 +30,9 @@ double AutomaticDuration(const SampledLoopAnalysis& loop, double T, const Perfor
   const double rho = loop.max_pole_modulus;
   if (rho > 0.0 && rho < 1.0) duration = std::max(duration, 20.0 * (-T / std::log(rho)));
   if (specs.settling_time_s) duration = std::max(duration, 3.0 * *specs.settling_time_s);
+  // A load step run lasts its start plus this: long enough to see the
+  // recovery the spec allows.
+  if (specs.disturbance.recovery_time_s) duration = std::max(duration, 3.0 * *specs.disturbance.recovery_time_s);
   return std::min(duration, static_cast<double>(max_samples) * T);
 }
 
@@ -56,6 +59,14 @@ VerifyOptions VerifyOptionsForController(const ControllerSpec& controller) {
   o.require_unsaturated = controller.intent != Intent::kBoost;
   o.effort_margin = o.require_unsaturated ? controller.effort_margin : 0.0;
   return o;
+}
+
+double PeakLimitUsage(const Verification& v) {
+  double usage = 0.0;
+  for (const StepRun& r : v.runs)
+    if (r.kind == StepRun::Kind::kStep) usage = std::max(usage, r.effort.limit_usage);
+  for (const LoadStepRun& r : v.load_steps) usage = std::max(usage, r.effort.limit_usage);
+  return usage;
 }
 
 std::vector<double> LoadStepLevels(const Reference& reference) {
@@ -354,11 +365,27 @@ Verification VerifyDesign(PlantSimulator& plant, const lti::StateSpace& plant_mo
     scenario.disturbance.kind = LoadDisturbance::Kind::kStep;
     scenario.disturbance.step = load.size;
     scenario.disturbance.start_s = first * T;
-    LoopTrajectory tr = SimulateSampledLoop(plant, implementation, T, scenario, options.simulation);
-    LoadStepRun run = MeasureLoadStep(tr, first, load, specs, options, controller.limits);
-    run.meets_specs = passes(run.checks, LoadStepName(run));
+    LoadStepRun run;
+    try {
+      LoopTrajectory tr = SimulateSampledLoop(plant, implementation, T, scenario, options.simulation);
+      run = MeasureLoadStep(tr, first, load, specs, options, controller.limits);
+      if (options.keep_trajectories) run.trajectory = std::move(tr);
+    } catch (const NumericalError& e) {
+      // A run that diverges misses every bound (and stays a run of the report).
+      run = LoadStepRun{};
+      run.load = load;
+      run.load.start_s = first * T;
+      run.band = options.recovery_band;
+      run.peak_deviation = run.recovery_time_s = kInf;
+      run.effort.limit_usage = run.effort.saturated_fraction = kInf;
+      ver.failures.push_back(fmt::format("{}: {}", LoadStepName(run), e.what()));
+      if (specs.disturbance.peak_deviation)
+        run.checks.push_back(Check(Metric::kPeakDeviation, kInf, *specs.disturbance.peak_deviation));
+      if (specs.disturbance.recovery_time_s)
+        run.checks.push_back(Check(Metric::kRecoveryTime, kInf, *specs.disturbance.recovery_time_s));
+    }
+    run.meets_specs = passes(run.checks, LoadStepName(run)) && std::isfinite(run.peak_deviation);
     all_runs = all_runs && run.meets_specs;
-    if (options.keep_trajectories) run.trajectory = std::move(tr);
     ver.load_steps.push_back(std::move(run));
   }
 

@@ -84,7 +84,7 @@ struct VerifyOptions {
 VerifyOptions VerifyOptionsForController(const ControllerSpec& controller);
 // The controller's options plus the spec's load steps: each at rest and at
 // the extreme levels of a step reference (step_max and step_min), with the
-// settling band of the largest step (settling_band * step_max) as the
+// settling band of step_max (settling_band * step_max) as the
 // recovery band.
 VerifyOptions VerifyOptionsForSpec(const Spec& spec);
 // The levels a load step is verified at: 0, then step_max and step_min of a
@@ -195,6 +195,19 @@ struct Verification {
   bool require_unsaturated = true;
   bool meets_specs = false;
   std::vector<std::string> failures;  // one line per failed check, for the report
+};
+
+// The largest use of the limits over the step runs from rest and the load
+// step runs (the runs whose effort the inactive intent bounds; the
+// transition may saturate).
+double PeakLimitUsage(const Verification& v);
+
+// The verification of a design on one plant of plant.uncertainty
+// (spec/uncertain_plants.h): k G_P at a corner or a sample of the gain range.
+struct PlantVerification {
+  double gain = 1.0;
+  std::string kind;  // "corner" or "sample"
+  Verification verification;
 };
 
 // `plant_model` is the linear model for the sampled-loop check (for a linear

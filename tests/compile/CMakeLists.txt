@@ -44,6 +44,10 @@ set(golden_cases
   # once, one 0.3 s in) and a random load: each load step verified at rest
   # and at +-2 mm against specs.disturbance.
   "maglev-disturbance=examples/maglev/maglev-disturbance.json"
+  # A DC motor whose gain may be anywhere from 0.3 to 3 times the nominal:
+  # the ADRC designed for the nominal plant overshoots 14 % at 0.3; designed
+  # for the range, it meets every spec at the corners and the samples.
+  "dc-motor-gain-range=examples/dc-motor/dc-motor-gain-range.json"
   # The maglev with qlcc's PID in q31: meets every spec.
   "maglev-pid-q31=tests/compile/cases/maglev-pid-q31.json"
   "seed-fixed-e52-alpha25=examples/seed/fixed-e52-alpha25.json"

@@ -597,7 +597,7 @@ def load_steps(qlcc, src, spec, work):
         for c in x["checks"]:
             if c["metric"] in bounds and (x[c["metric"]] <= bounds[c["metric"]]) != c["met"]:
                 fail("load step %s: check %s" % (x, c))
-        if not x["meets_specs"] or {c["metric"] for c in x["checks"]} < set(bounds):
+        if not x["meets_specs"] or not set(bounds) <= {c["metric"] for c in x["checks"]}:
             fail("load step run %s" % x)
     md = read(os.path.join(out, "report.md"))
     if "## Disturbance rejection" not in md or "![Load step response" not in md \

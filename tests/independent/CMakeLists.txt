@@ -64,6 +64,7 @@ foreach(entry IN ITEMS
     "maglev=examples/maglev/maglev.json"
     "maglev-nonlinear=examples/maglev/maglev-nonlinear.json"
     "maglev-disturbance=examples/maglev/maglev-disturbance.json"
+    "dc-motor-gain-range=examples/dc-motor/dc-motor-gain-range.json"
     "seed-fixed-e52-alpha25=examples/seed/fixed-e52-alpha25.json"
     "seed-tf-e513-pi=examples/seed/tf-e513-pi.json"
     "seed-tf-e52-alpha25=examples/seed/tf-e52-alpha25.json")

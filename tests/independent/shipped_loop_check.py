@@ -40,6 +40,10 @@ Runs (report.json verification.runs; RUN_KINDS maps a kind to its reference):
       C's trajectory.
   verification.bumpless_start: re-simulated from the scipy plant's rest state
       at the level, the C started there, r held.
+  verification.uncertain_plants: every plant k G of plant.uncertainty but
+      the nominal one, re-simulated with the C over the same step and load
+      runs; its worst figures, and no row meets whose runs miss here
+      (check_uncertain_plants).
   verification.load_steps: the C holding the level from rest (r = level),
       the load step added to the plant input from the sub-step of start_s;
       peak deviation, recovery time and effort from start_s (check_load_step).
@@ -117,6 +121,20 @@ def plant_state_space(plant):
         return (np.array(s["A"], float), np.array(s["B"], float), np.array(s["C"], float),
                 np.array(s.get("D", [[0.0]]), float))
     raise ValueError("plant form not linear: %s" % sorted(plant))
+
+
+def scaled_plant(plant, k):
+    """The spec's linear plant times k (dsl-spec/README.md plant.uncertainty)."""
+    p = json.loads(json.dumps(plant))
+    if "tf" in p:
+        p["tf"]["num"] = [k * c for c in p["tf"]["num"]]
+    elif "zpk" in p:
+        p["zpk"]["gain"] = k * p["zpk"]["gain"]
+    else:
+        p["ss"]["C"] = [[k * c for c in row] for row in p["ss"]["C"]]
+        if "D" in p["ss"]:
+            p["ss"]["D"] = [[k * c for c in row] for row in p["ss"]["D"]]
+    return p
 
 
 class DiscretePlant:
@@ -385,6 +403,7 @@ def main():
         for index, run in enumerate(ver.get("load_steps", [])):
             verdicts.append(check_load_step(chk, index, run, ctrl, plant, T, sub, sim, spec, ctl_spec, numeric,
                                             lo, hi))
+        check_uncertain_plants(chk, ver, ctrl, T, sub, sim, spec, ctl_spec, numeric, lo, hi)
         bumpless = check_bumpless(chk, ver, ctrl, plant, T, sub, spec, numeric, lo, hi)
         if bumpless is not None:
             verdicts.append(bumpless)
@@ -535,7 +554,7 @@ def check_load_step(chk, index, run, ctrl, plant, T, sub, sim, spec, ctl_spec, n
     qy = 2.0 ** -ctrl.frac["y"] if ctrl.fixed else 0.0
     qu = 2.0 ** -ctrl.frac["u"] if ctrl.fixed else 0.0
     h = T / sub
-    scales = {"peak_deviation": (abs(size), qy), "peak_time_s": (sim["duration_s"], h),
+    scales = {"peak_deviation": (band, qy), "peak_time_s": (sim["duration_s"], h),
               "recovery_time_s": (sim["duration_s"], h), "max_abs_u": (hi - lo, qu), "min_u": (hi - lo, qu),
               "max_u": (hi - lo, qu), "limit_usage": (1.0, qu / min(hi, -lo)), "saturated_fraction": (1.0, 1.0 / n)}
     for k, (scale, quantum) in sorted(scales.items()):
@@ -562,6 +581,77 @@ def check_load_step(chk, index, run, ctrl, plant, T, sub, sim, spec, ctl_spec, n
     else:
         chk.fail("%s: meets_specs %s in the report, %s for the shipped loop" % (name, run["meets_specs"], verdict))
     return verdict
+
+
+def check_uncertain_plants(chk, ver, ctrl, T, sub, sim, spec, ctl_spec, numeric, lo, hi):
+    """verification.uncertain_plants: each row's worst figures, re-measured by
+    running the C over the report's step and load runs on the scipy plant
+    times the row's gain; a row that says it meets must have every run's
+    checks met here (a row that misses may do so on the hold or the bumpless
+    start, which are not re-run)."""
+    u = ver.get("uncertain_plants")
+    if u is None:
+        return
+    lo_k, hi_k = spec["plant"]["uncertainty"]["gain"]
+    corners = sorted(r["gain"] for r in u["plants"] if r["kind"] == "corner")
+    if corners == sorted(k for k in (lo_k, hi_k) if k != 1.0):
+        chk.ok()
+    else:
+        chk.fail("uncertain plants: corners %s, the spec's range [%g, %g]" % (corners, lo_k, hi_k))
+    for row in u["plants"]:
+        if row["kind"] == "nominal":
+            continue
+        k = float(row["gain"])
+        if not lo_k <= k <= hi_k:
+            chk.fail("uncertain plant k = %g outside [%g, %g]" % (k, lo_k, hi_k))
+        plant = DiscretePlant(scaled_plant(spec["plant"], k), T / sub)
+        worst = dict(overshoot_pct=0.0, settling_time_s=0.0, rise_time_s=0.0, steady_state_error=0.0,
+                     limit_usage=0.0)
+        met = True
+        for run in ver["runs"]:
+            kind = run.get("kind", "step")
+            setup = RUN_KINDS[kind](run, run.get("duration_s", sim["duration_s"]))
+            n = int(round(setup["length"] / T))
+            t, y, ts, uu = simulate(ctrl, plant, T, sub, n, setup["reference"])
+            seg, seg_u = t >= setup["t0"] - 1e-9 * T, ts >= setup["t0"] - 1e-9 * T
+            fig = step_metrics(t[seg] - setup["t0"], y[seg], setup["y0"], setup["step"], setup["duration"])
+            fig.update(effort_metrics(uu[seg_u], lo, hi))
+            for key in ("overshoot_pct", "settling_time_s", "rise_time_s", "steady_state_error"):
+                worst[key] = max(worst[key], fig[key])
+            if kind == "step":
+                worst["limit_usage"] = max(worst["limit_usage"], fig["limit_usage"])
+            met = met and all(recompute_checks(fig, spec.get("specs", {}), ctl_spec, kind).values())
+        band = 0.02 * float(spec["reference"]["step"]["max"])
+        bounds = spec.get("specs", {}).get("disturbance", {})
+        for run in ver.get("load_steps", []):
+            first = int(round(float(run["start_s"]) / T))
+            n = first + int(round(float(sim["duration_s"]) / T))
+            t, y, ts, uu = simulate(ctrl, plant, T, sub, n, lambda _t, lv=float(run["level"]): lv,
+                                    load=(float(run["size"]), first * sub))
+            fig = load_step_metrics(t, y, float(run["level"]), first * T, band)
+            fig.update(effort_metrics(uu[first:], lo, hi))
+            worst["limit_usage"] = max(worst["limit_usage"], fig["limit_usage"])
+            met = met and all(fig[b] <= bounds[b] for b in ("peak_deviation", "recovery_time_s") if b in bounds)
+            if ctl_spec["intent"] != "boost":
+                met = met and fig["saturated_fraction"] <= 0.0 and fig["limit_usage"] <= 1.0 - ctl_spec["effort_margin"]
+        scales = {"overshoot_pct": 100.0, "settling_time_s": sim["duration_s"], "rise_time_s": sim["duration_s"],
+                  "steady_state_error": 1.0, "limit_usage": 1.0}
+        for key, scale in sorted(scales.items()):
+            ref = float(row[key])
+            # A band crossing may move by a fine step when the plants differ by rounding.
+            quantum = T / sub if key.endswith("_s") else (2.0 ** -ctrl.frac["u"] / min(hi, -lo) if ctrl.fixed else 0.0)
+            tol = tolerance(numeric, ref, scale, quantum)
+            if math.isinf(ref) and math.isinf(worst[key]) or abs(worst[key] - ref) <= tol:
+                chk.ok()
+            else:
+                chk.fail("uncertain plant k = %.6g: %s = %.17g, report %.17g (tol %.3g)"
+                         % (k, key, worst[key], ref, tol))
+        # One way only: a row may also miss on what is not re-run here (the
+        # hold, the bumpless start, the sampled loop's stability).
+        if row["meets_specs"] and not met:
+            chk.fail("uncertain plant k = %.6g: meets_specs true in the report, the runs here miss a spec" % k)
+        else:
+            chk.ok()
 
 
 def hold_verdict(tr, a, b, resolution, u_range, y_tolerance):

@@ -6,6 +6,8 @@
 
 #include <gtest/gtest.h>
 
+#include "compiler/spec/uncertain_plants.h"
+#include "compiler/verify/verify_design.h"
 #include "design_test_plants.h"
 
 namespace qlcc::design {
@@ -240,6 +242,62 @@ TEST(DesignController, TfArchitectureNeedsAControllerTf) {
   ASSERT_FALSE(r.diagnostics.items().empty());
   EXPECT_EQ(r.diagnostics.items().front().code, "missing");
   EXPECT_EQ(r.diagnostics.items().front().pointer, "/controller/tf");
+}
+
+// plant.uncertainty: the motor 10 / (s (0.1 s + 1)) with ADRC, |u| <= 12, a
+// unit step, 5 % and 0.5 s. The nominal design is pushed until its effort
+// reaches the margin; on the plant with 0.3 of the gain the same controller
+// (its ESO's b0 now 3.3 times the plant's) overshoots by more than 10 %.
+// Designed for k in [0.3, 3], the search slows down until every plant of the
+// range meets every spec.
+TEST(DesignController, GainUncertaintyIsDesignedForAtEveryPlantOfTheRange) {
+  const lti::TransferFunction motor =
+      lti::MakeTransferFunction(Eigen::VectorXd::Constant(1, 10.0), (Eigen::VectorXd(3) << 0.1, 1, 0).finished());
+  Problem nominal = testing::MakeProblem(motor, {-12, 12}, 1.0, 5.0, 0.5, 0.001, Architecture::kAdrc);
+  const DesignResult n = DesignController(nominal);
+  ASSERT_TRUE(n.feasible) << n.reason;
+  EXPECT_TRUE(n.uncertain_plants.empty());
+  const Problem weak = ScaledPlant(nominal, 0.3);
+  const verify::Verification on_weak = verify::VerifyDesign(
+      weak.plant_ss, *n.controller, n.existence.steps, nominal.spec.specs, verify::VerifyOptionsForSpec(nominal.spec));
+  EXPECT_FALSE(on_weak.meets_specs);
+  double overshoot = 0.0;
+  for (const verify::StepRun& run : on_weak.runs) overshoot = std::max(overshoot, run.response.overshoot_pct);
+  EXPECT_GT(overshoot, 10.0);
+
+  Problem robust = nominal;
+  robust.spec.plant.gain_range = std::make_pair(0.3, 3.0);
+  const DesignResult r = DesignController(robust);
+  ASSERT_TRUE(r.feasible) << r.reason;
+  ASSERT_EQ(r.uncertain_plants.size(), 2u + kGainSamples);
+  EXPECT_EQ(r.uncertain_plants[0].gain, 0.3);
+  EXPECT_EQ(r.uncertain_plants[1].gain, 3.0);
+  for (const verify::PlantVerification& p : r.uncertain_plants) {
+    EXPECT_TRUE(p.verification.meets_specs) << p.gain;
+    EXPECT_GT(p.gain, 0.3 - 1e-15);
+    EXPECT_LT(p.gain, 3.0 + 1e-15);
+  }
+  EXPECT_LT(r.speed, n.speed);  // slower than the nominal design
+  // Its verification at k = 0.3, repeated here from the scaled plant.
+  const verify::Verification again = verify::VerifyDesign(weak.plant_ss, *r.controller, r.existence.steps,
+                                                          robust.spec.specs, verify::VerifyOptionsForSpec(robust.spec));
+  EXPECT_TRUE(again.meets_specs);
+  EXPECT_LE(verify::PeakLimitUsage(again), 0.9);
+}
+
+// A range whose weaker corner cannot hold the steps: no controller exists,
+// at the range.
+TEST(DesignController, GainRangeCornerThatCannotTrackTheStepsIsInfeasible) {
+  // 1 / (s + 1), |u| <= 1, steps of 0.9: at k = 0.8 the largest step is 0.8.
+  const lti::TransferFunction lag =
+      lti::MakeTransferFunction(Eigen::VectorXd::Constant(1, 1.0), (Eigen::VectorXd(2) << 1, 1).finished());
+  Problem p = testing::MakeProblem(lag, {-1, 1}, 0.9, 5.0, 1.0, 0.01, Architecture::kServo);
+  p.spec.specs.steady_state_error.reset();
+  p.spec.plant.gain_range = std::make_pair(0.8, 1.2);
+  const DesignResult r = DesignController(p);
+  EXPECT_FALSE(r.existence.exists);
+  EXPECT_EQ(r.failure, DesignFailureCode::kInfeasible);
+  EXPECT_EQ(r.existence.pointer, "/plant/uncertainty/gain");
 }
 
 }  // namespace
