@@ -233,6 +233,7 @@ void EmitCode(const CodegenInput& input, CodegenResult& result, const CodegenOpt
   vm.fixed = result.fixed_point ? &*result.fixed_point : nullptr;
   vm.loop = result.loop ? &*result.loop : nullptr;
   vm.layout = impl.layout;
+  vm.computation_delay = impl.computation_delay;
   vm.operating_point_source = input.spec.plant.kind == PlantSpec::Kind::kNonlinear
                                   ? "the equilibrium qlcc solved for the nonlinear plant"
                                   : "plant.operating_point of the spec";

@@ -8,6 +8,7 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <new>
 #include <chrono>
 #include <cstdlib>
 #include <cstring>
@@ -113,6 +114,10 @@ ToolRun Spawn(const std::vector<std::string>& argv, const fs::path& log, const T
   const int rc = posix_spawn(&pid, args[0], &actions, &attr, args.data(), env.data());
   posix_spawn_file_actions_destroy(&actions);
   posix_spawnattr_destroy(&attr);
+  // Out of memory or processes is qlcc's own resource failure, not a missing
+  // tool: it fails as any allocation does (nothing written), instead of
+  // writing a report that measures less than the same spec gives otherwise.
+  if (rc == ENOMEM || rc == EAGAIN) throw std::bad_alloc();
   if (rc != 0) return run;
   run.started = true;
   if (options.spawned) options.spawned(static_cast<long>(pid));

@@ -369,6 +369,7 @@ nlohmann::json BuildStateSpaceViewModel(const ViewModelInput& in) {
   const SignalOffsets& o = c.offsets;
   const bool offsets = o.any();
   m["has_offsets"] = offsets;
+  m["computation_delay"] = in.computation_delay == 1;
   m["u0_text"] = Readable(o.u0);
   m["y0_text"] = Readable(o.y0);
   m["operating_point_source"] = CommentSafe(in.operating_point_source);

@@ -30,6 +30,7 @@ struct ViewModelInput {
   // Where controller->offsets came from, for the header and README.
   std::string operating_point_source;
   ImplementationSpec::Layout layout = ImplementationSpec::Layout::kTables;
+  int computation_delay = 0;  // implementation.computation_delay: when to apply the command
 };
 
 nlohmann::json BuildStateSpaceViewModel(const ViewModelInput& in);

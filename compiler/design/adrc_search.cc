@@ -7,6 +7,7 @@
 #include <fmt/format.h>
 
 #include "compiler/design/architecture_search.h"
+#include "compiler/design/sampled_plant.h"
 #include "compiler/lti/numerical_error.h"
 
 namespace qlcc::design {
@@ -41,7 +42,7 @@ struct AdrcFamily {
 void DesignAdrcArchitecture(const Problem& problem, const DesignOptions& options,
                             const std::vector<double>& steps, DesignResult* r) {
   const double T = problem.spec.implementation->sample_time_s;
-  const lti::DiscreteStateSpace plant_zoh = lti::DiscretizeZoh(problem.plant_ss, T);
+  const lti::DiscreteStateSpace plant_zoh = SampledPlant(problem, T);
   r->speed_meaning = "wc / wn (wc = speed x dominant wn, rad/s)";
   const double ratio0 = problem.spec.controller.observer_bandwidth_ratio;
   const Judge judge(problem, plant_zoh, r->reference_class);

@@ -26,6 +26,7 @@
 #include <fmt/format.h>
 
 #include "compiler/design/architecture_search.h"
+#include "compiler/design/sampled_plant.h"
 #include "compiler/design/pid_design.h"
 #include "compiler/design/sampled_closed_loop.h"
 #include "compiler/design/servo_design.h"
@@ -248,7 +249,7 @@ std::pair<PidPoint, double> NelderMead(PidTuning& tuning, const PidPoint& start,
 void DesignPidArchitecture(const Problem& problem, const DesignOptions& /*options*/, const std::vector<double>& steps,
                            DesignResult* r) {
   const double T = problem.spec.implementation->sample_time_s;
-  const lti::DiscreteStateSpace plant_zoh = lti::DiscretizeZoh(problem.plant_ss, T);
+  const lti::DiscreteStateSpace plant_zoh = SampledPlant(problem, T);
   r->speed_meaning = "PID tuned on the simulated loop (speed: kp)";
   const Judge judge(problem, plant_zoh, r->reference_class);
   PidTuning tuning(problem, plant_zoh, judge);

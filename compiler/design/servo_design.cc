@@ -32,6 +32,95 @@ RestPoint SampledRestPointPerUnitOutput(const lti::DiscreteStateSpace& plant) {
   return rest;
 }
 
+namespace {
+
+// The servo of a loop whose command acts one sample late (ServoOptions::
+// computation_delay). Plant x_{k+1} = Ad x_k + Bd w_k, w_{k+1} = v_k. The
+// controller's states are the predicted estimate xbar (n), w (the command
+// being applied) and the integrator eta:
+//   xhat_k   = (I - L C) xbar_k + L y_k                  (current observer)
+//   u_k      = -K xhat_k - k_w w_k + k_i eta_k
+//   xbar_k+1 = Ad xhat_k + Bd w_k,  w_k+1 = v_k,  eta_k+1 = eta_k + T (r_k - y_k) + k_aw (v_k - u_k)
+// [K, k_w, -k_i] places [[Ad, Bd, 0], [0, 0, 0], [-T C, 0, 1]] with input
+// [0; 1; 0] at exp(poles T) and z = 0; the estimation error obeys
+// e+ = Ad (I - L C) e as without the delay, so L is placed the same way.
+ServoDesign DelayedServo(ServoDesign d, double T, const Saturation& limits,
+                         const Eigen::Ref<const Eigen::VectorXcd>& poles,
+                         const Eigen::Ref<const Eigen::VectorXcd>& observer_poles, const ServoOptions& options) {
+  const int n = d.plant_zoh.order();
+  const Eigen::MatrixXd& Ad = d.plant_zoh.A;
+  const Eigen::VectorXd Bd = d.plant_zoh.B.col(0);
+  const Eigen::RowVectorXd C = d.plant_zoh.C.row(0);
+  Eigen::MatrixXd A_aug = Eigen::MatrixXd::Zero(n + 2, n + 2);
+  A_aug.topLeftCorner(n, n) = Ad;
+  A_aug.block(0, n, n, 1) = Bd;
+  A_aug.block(n + 1, 0, 1, n) = -T * C;
+  A_aug(n + 1, n + 1) = 1.0;
+  Eigen::MatrixXd B_aug = Eigen::MatrixXd::Zero(n + 2, 1);
+  B_aug(n, 0) = 1.0;
+  d.poles_s = poles;
+  d.poles_z = Eigen::VectorXcd::Zero(n + 2);
+  d.poles_z.head(n + 1) = MapPolesToDiscrete(poles, T);
+  const Eigen::MatrixXd F = lti::PlacePoles(A_aug, B_aug, d.poles_z);
+  d.achieved_poles_z = lti::Eigenvalues(A_aug - B_aug * F);
+  d.K = options.gain_boost * F.block(0, 0, 1, n);
+  d.k_w = options.gain_boost * F(0, n);
+  d.k_i = -options.gain_boost * F(0, n + 1);
+  if (d.k_i == 0.0) {
+    throw NumericalError("the integral gain is zero: the integrator is not controllable",
+                         "the plant has a zero at s = 0");
+  }
+  d.observer_poles_s = observer_poles;
+  d.observer_poles_z = MapPolesToDiscrete(observer_poles, T);
+  const Eigen::MatrixXd CAd = C * Ad;
+  const Eigen::MatrixXd Lt = lti::PlacePoles(Ad.transpose(), CAd.transpose(), d.observer_poles_z);
+  d.L = Lt.transpose().col(0);
+  d.achieved_observer_poles_z = lti::Eigenvalues(Ad - d.L * CAd);
+  double slowest = std::abs(poles(0));
+  for (Eigen::Index i = 0; i < poles.size(); ++i) slowest = std::min(slowest, std::abs(poles(i)));
+  d.k_aw = (1.0 - std::exp(-T / (1.0 / (options.anti_windup_ratio * slowest)))) / d.k_i;
+
+  const Eigen::MatrixXd I_LC = Eigen::MatrixXd::Identity(n, n) - d.L * C;
+  DiscreteController& c = d.controller;
+  c.architecture = Architecture::kServo;
+  c.sample_time = T;
+  c.limits = limits;
+  const int w = n, eta = n + 1;
+  c.Cc = Eigen::RowVectorXd::Zero(n + 2);
+  c.Cc.head(n) = -d.K * I_LC;
+  c.Cc(w) = -d.k_w;
+  c.Cc(eta) = d.k_i;
+  c.Dr = 0.0;
+  c.Dy = -(d.K * d.L)(0);
+  c.Ac = Eigen::MatrixXd::Zero(n + 2, n + 2);
+  c.Ac.topLeftCorner(n, n) = Ad * I_LC;
+  c.Ac.block(0, w, n, 1) = Bd;
+  c.Ac.row(eta) = -d.k_aw * c.Cc;
+  c.Ac(eta, eta) += 1.0;
+  c.Br = Eigen::VectorXd::Zero(n + 2);
+  c.Br(eta) = T;
+  c.By = Eigen::VectorXd::Zero(n + 2);
+  c.By.head(n) = Ad * d.L;
+  c.By(eta) = -T - d.k_aw * c.Dy;
+  c.Bv = Eigen::VectorXd::Zero(n + 2);
+  c.Bv(w) = 1.0;
+  c.Bv(eta) = d.k_aw;
+
+  // At rest at y = 1: the plant at its rest state, w = its rest input.
+  const RestPoint rest = SampledRestPointPerUnitOutput(d.plant_zoh);
+  c.init_per_y = Eigen::VectorXd::Zero(n + 2);
+  c.init_per_y.head(n) = rest.x;
+  c.init_per_y(w) = rest.u;
+  c.init_per_y(eta) = (rest.u + (d.K * rest.x)(0) + d.k_w * rest.u) / d.k_i;
+  c.state_names.clear();
+  for (int i = 0; i < n; ++i) c.state_names.push_back("xhat" + std::to_string(i + 1));
+  c.state_names.push_back("u_prev");
+  c.state_names.push_back("eta");
+  return d;
+}
+
+}  // namespace
+
 ServoDesign DesignServo(const lti::StateSpace& plant, double sample_time,
                         const Saturation& limits, const Eigen::Ref<const Eigen::VectorXcd>& poles,
                         const Eigen::Ref<const Eigen::VectorXcd>& observer_poles,
@@ -55,6 +144,7 @@ ServoDesign DesignServo(const lti::StateSpace& plant, double sample_time,
   const Eigen::MatrixXd& Ad = d.plant_zoh.A;
   const Eigen::VectorXd Bd = d.plant_zoh.B.col(0);
   const Eigen::RowVectorXd C = d.plant_zoh.C.row(0);
+  if (options.computation_delay) return DelayedServo(d, T, limits, poles, observer_poles, options);
 
   // State feedback with the discrete integrator.
   Eigen::MatrixXd A_aug = Eigen::MatrixXd::Zero(n + 1, n + 1);

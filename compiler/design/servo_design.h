@@ -53,6 +53,12 @@ struct ServoOptions {
   // Intent "boost" (section 6): K and k_i multiplied by 1/N after placement,
   // so that the QUASILINEAR loop (v = N u) has the requested poles.
   double gain_boost = 1.0;
+  // A computation delay of one sample (implementation.computation_delay): the
+  // plant receives v_{k-1} over [t_k, t_{k+1}). The controller then keeps that
+  // command as a state w (it knows it exactly), predicts the plant with it,
+  // and feeds it back: u = -K xhat - k_w w + k_i eta, placed on the plant
+  // augmented by w with one more pole, at z = 0 (the delay's own).
+  bool computation_delay = false;
 };
 
 struct ServoDesign {
@@ -60,6 +66,7 @@ struct ServoDesign {
   double k_i = 0.0;      // integral gain (u = -K x + k_i eta)
   Eigen::VectorXd L;     // n, current-observer gain
   double k_aw = 0.0;     // back-calculation gain
+  double k_w = 0.0;      // with a computation delay: the gain on the command being applied
   Eigen::VectorXcd poles_s;           // requested continuous poles (n + 1)
   Eigen::VectorXcd poles_z;           // requested discrete poles exp(s T)
   Eigen::VectorXcd achieved_poles_z;  // eig(A_aug - B_aug F)

@@ -7,6 +7,7 @@
 #include <fmt/format.h>
 
 #include "compiler/design/architecture_search.h"
+#include "compiler/design/sampled_plant.h"
 #include "compiler/design/sampled_closed_loop.h"
 #include "compiler/lti/numerical_error.h"
 
@@ -76,6 +77,7 @@ struct ServoFamily {
     const Eigen::VectorXcd obs = shape.observer_ratio * SelectClosedLoopPoles(shape.pair, scale, n, shape.poles);
     ServoOptions so = options.servo;
     so.gain_boost = gain_boost;
+    so.computation_delay = problem.spec.implementation && problem.spec.implementation->computation_delay == 1;
     return DesignServo(problem.plant_ss, sample_time, problem.spec.saturation, poles, obs, so);
   }
   // Largest |pole| at scale 1 (the observer's fastest).
@@ -243,7 +245,7 @@ void SearchShape(const Problem& problem, ServoFamily& family, const lti::Discret
 void DesignServoArchitecture(const Problem& problem, const DesignOptions& options, const std::vector<double>& steps,
                              DesignResult* r) {
   const double T = problem.spec.implementation->sample_time_s;
-  const lti::DiscreteStateSpace plant_zoh = lti::DiscretizeZoh(problem.plant_ss, T);
+  const lti::DiscreteStateSpace plant_zoh = SampledPlant(problem, T);
   r->speed_meaning = "scale of every pole (dominant wn x scale)";
   const std::vector<ServoShape> shapes = ServoShapes(r->pair, options);
 

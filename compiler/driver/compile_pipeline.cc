@@ -14,6 +14,7 @@
 #include "compiler/design/architecture_search.h"
 #include "compiler/design/baselines.h"
 #include "compiler/design/design_controller.h"
+#include "compiler/design/sampled_plant.h"
 #include "compiler/design/tf_loci.h"
 #include "compiler/driver/simulator_loop_runner.h"
 #include "compiler/lti/controllability.h"
@@ -58,7 +59,8 @@ std::optional<verify::Verification> PredictUnsaturated(const Problem& problem, c
   DiscreteController linear = *d.controller;
   linear.limits.min = -std::numeric_limits<double>::infinity();
   linear.limits.max = std::numeric_limits<double>::infinity();
-  verify::VerifyOptions o = verify::VerifyOptionsForController(problem.spec.controller);
+  verify::VerifyOptions o = verify::VerifyOptionsForSpec(problem.spec);
+  o.load_steps.clear();
   o.require_unsaturated = false;
   o.keep_trajectories = false;
   if (d.verification) o.duration_s = d.verification->duration_s;
@@ -95,6 +97,7 @@ void RunMonteCarlo(const Problem& problem, const design::DesignResult& d, double
                                                        d.reference_class, std::nullopt, mo);
     } else {
       verify::SampledMonteCarloOptions so;
+      so.computation_delay = problem.spec.implementation->computation_delay;
       so.horizon_time_constants *= fraction;
       so.max_samples = static_cast<std::int64_t>(static_cast<double>(so.max_samples) * fraction);
       results.monte_carlo = verify::SimulateSampledSaturatedLoop(problem.plant_ss, *d.controller, d.reference_class,
@@ -107,8 +110,9 @@ void RunMonteCarlo(const Problem& problem, const design::DesignResult& d, double
 
 using verify::MakePlantFactory;
 
+// The plant as the controller sees it (with the computation delay's state).
 codegen::DiscretePlant ZohPlant(const Problem& problem, double T) {
-  const lti::DiscreteStateSpace zoh = lti::DiscretizeZoh(problem.plant_ss, T);
+  const lti::DiscreteStateSpace zoh = design::SampledPlant(problem, T);
   return {zoh.A, zoh.B.col(0), zoh.C.row(0)};
 }
 
@@ -407,6 +411,7 @@ void MeasureRecovery(const Problem& problem, const design::DesignResult& d, repo
   o.run_s = results.shipped->duration_s;
   o.band = verify::StepMetricsOptions{}.settling_band * spec.reference.step_max;
   o.pulse_scale = spec.saturation.max - spec.saturation.min;
+  o.computation_delay = spec.implementation->computation_delay;
   o.deviation_scale = spec.reference.step_max;
   results.recovery = verify::MeasureRecoveryLimits(MakePlantFactory(problem), *shipped, T, o);
 }
@@ -456,7 +461,8 @@ codegen::CodegenInput MakeCodegenInput(const Problem& problem, const design::Des
   input.plant = ZohPlant(problem, d.controller->sample_time);
   input.runner = MakeSimulatorLoopRunner(
       MakePlantFactory(problem), d.controller->sample_time,
-      codegen::DefaultLoopScenarios(problem.spec.reference, codegen::CodegenOptions{}.loop_steps));
+      codegen::DefaultLoopScenarios(problem.spec.reference, codegen::CodegenOptions{}.loop_steps),
+      problem.spec.implementation->computation_delay);
   input.forced = forced;
   return input;
 }
@@ -486,7 +492,10 @@ bool Realize(const codegen::CodegenInput& input, ProgressSink* progress, Compile
 // given as equations (the runs are on the integrated nonlinear model, which
 // the program does not carry) or when the shipped loop was not simulated.
 std::optional<codegen::SilScenario> SilScenarioOf(const Problem& problem, const report::CompileResults& results) {
-  if (problem.spec.plant.kind == PlantSpec::Kind::kNonlinear || !results.shipped) return std::nullopt;
+  // Nor with a computation delay: the program applies each command at once.
+  if (problem.spec.plant.kind == PlantSpec::Kind::kNonlinear || !results.shipped ||
+      problem.spec.implementation->computation_delay != 0)
+    return std::nullopt;
   const verify::Verification& v = *results.shipped;
   const double T = v.sample_time;
   codegen::SilScenario sil;

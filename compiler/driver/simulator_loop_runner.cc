@@ -8,9 +8,9 @@
 namespace qlcc::driver {
 
 codegen::ClosedLoopRunner MakeSimulatorLoopRunner(PlantFactory make_plant, double sample_time,
-                                                  std::vector<codegen::LoopScenario> scenarios) {
-  return [make_plant = std::move(make_plant), sample_time,
-          scenarios = std::move(scenarios)](const codegen::ControllerCallable& controller) {
+                                                  std::vector<codegen::LoopScenario> scenarios, int computation_delay) {
+  return [make_plant = std::move(make_plant), sample_time, scenarios = std::move(scenarios),
+          computation_delay](const codegen::ControllerCallable& controller) {
     std::vector<codegen::LoopTrace> traces;
     for (const codegen::LoopScenario& s : scenarios) {
       std::unique_ptr<verify::PlantSimulator> plant = make_plant();
@@ -23,6 +23,7 @@ codegen::ClosedLoopRunner MakeSimulatorLoopRunner(PlantFactory make_plant, doubl
       codegen::LoopTrace t;
       t.name = s.name;
       controller.init(y_rest);
+      double held = plant->RestInput();
       for (int k = 0; k < s.steps; ++k) {
         const double y = plant->Output();
         if (!std::isfinite(y)) {
@@ -33,7 +34,9 @@ codegen::ClosedLoopRunner MakeSimulatorLoopRunner(PlantFactory make_plant, doubl
         t.r.push_back(s.r);
         t.y.push_back(y);
         t.u.push_back(v);
-        plant->Advance(v, sample_time);
+        if (computation_delay == 0) held = v;
+        plant->Advance(held, sample_time);
+        held = v;
       }
       traces.push_back(std::move(t));
     }

@@ -23,7 +23,10 @@ namespace qlcc::driver {
 
 using verify::PlantFactory;
 
+// computation_delay 1: the command of sample k acts from t_{k+1} (the plant
+// holds its rest input over the first sample).
 codegen::ClosedLoopRunner MakeSimulatorLoopRunner(PlantFactory make_plant, double sample_time,
-                                                  std::vector<codegen::LoopScenario> scenarios);
+                                                  std::vector<codegen::LoopScenario> scenarios,
+                                                  int computation_delay = 0);
 
 }  // namespace qlcc::driver

@@ -1,5 +1,6 @@
 #include "compiler/lti/discretize.h"
 
+#include <cassert>
 #include <cmath>
 #include <stdexcept>
 
@@ -17,6 +18,23 @@ void RequirePositiveSampleTime(double sample_time) {
 }
 
 }  // namespace
+
+DiscreteStateSpace WithOneSampleInputDelay(const DiscreteStateSpace& sys) {
+  assert(sys.B.cols() == 1 && sys.C.rows() == 1);
+  const Eigen::Index n = sys.A.rows();
+  DiscreteStateSpace d;
+  d.sample_time = sys.sample_time;
+  d.A = Eigen::MatrixXd::Zero(n + 1, n + 1);
+  d.A.topLeftCorner(n, n) = sys.A;
+  d.A.topRightCorner(n, 1) = sys.B;
+  d.B = Eigen::MatrixXd::Zero(n + 1, 1);
+  d.B(n, 0) = 1.0;
+  d.C = Eigen::MatrixXd::Zero(1, n + 1);
+  d.C.leftCols(n) = sys.C;
+  d.C(0, n) = sys.D.size() ? sys.D(0, 0) : 0.0;
+  d.D = Eigen::MatrixXd::Zero(1, 1);
+  return d;
+}
 
 DiscreteStateSpace DiscretizeZoh(const StateSpace& sys, double sample_time) {
   RequirePositiveSampleTime(sample_time);

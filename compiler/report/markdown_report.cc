@@ -349,7 +349,11 @@ class Writer {
     }
     const json& impl = Get(spec, "implementation");
     if (impl.is_object())
-      Row({"implementation", fmt::format("sample time {} s, {}", Num(impl, "sample_time_s"), Text(Get(impl, "numeric")))});
+      Row({"implementation",
+           fmt::format("sample time {} s, {}{}", Num(impl, "sample_time_s"), Text(Get(impl, "numeric")),
+                       Get(impl, "computation_delay") == 1
+                           ? ", computation delay of one sample (the command acts from the next sample)"
+                           : "")});
   }
 
   void Plant() {

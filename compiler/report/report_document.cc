@@ -130,6 +130,7 @@ json SpecEcho(const Spec& spec, const std::string& spec_file) {
   if (spec.implementation) {
     const ImplementationSpec& im = *spec.implementation;
     json impl = {{"sample_time_s", im.sample_time_s},
+                 {"computation_delay", im.computation_delay},
                  {"numeric", codegen::NumericName(im.numeric)},
                  {"prefix", im.prefix},
                  {"force", im.force}};
@@ -480,6 +481,8 @@ json Gains(const design::DesignResult& d) {
   if (d.servo()) {
     for (Eigen::Index i = 0; i < d.servo()->K.size(); ++i) g[fmt::format("K{}", i + 1)] = Num(d.servo()->K(i));
     g["k_i"] = Num(d.servo()->k_i);
+    if (d.servo()->controller.state_names.size() > static_cast<std::size_t>(d.servo()->K.size()) + 1)
+      g["k_w"] = Num(d.servo()->k_w);
     g["k_aw"] = Num(d.servo()->k_aw);
     for (Eigen::Index i = 0; i < d.servo()->L.size(); ++i) g[fmt::format("L{}", i + 1)] = Num(d.servo()->L(i));
   } else if (d.adrc()) {

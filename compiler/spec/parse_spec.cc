@@ -492,7 +492,8 @@ std::optional<std::vector<BaselineSpec>> ParseBaselines(SpecFieldReader& r, cons
 
 std::optional<ImplementationSpec> ParseImplementation(SpecFieldReader& r, const SpecJson& j) {
   const std::string p = "/implementation";
-  if (!r.Object(j, p, {"sample_time_s", "numeric", "prefix", "y_range", "r_range", "force", "layout"},
+  if (!r.Object(j, p,
+                {"sample_time_s", "numeric", "prefix", "y_range", "r_range", "force", "layout", "computation_delay"},
                 "implementation")) {
     return std::nullopt;
   }
@@ -575,6 +576,16 @@ std::optional<ImplementationSpec> ParseImplementation(SpecFieldReader& r, const 
       r.Error(
           p + "/layout", "enum", fmt::format("unknown layout \"{}\"", *s),
           close.empty() ? fmt::format("use one of {}", QuotedList(names)) : fmt::format("did you mean \"{}\"?", close));
+      ok = false;
+    }
+  }
+  if (const SpecJson* delay = r.Optional(j, "computation_delay")) {
+    if (delay->is_number_integer() && (delay->get<long long>() == 0 || delay->get<long long>() == 1)) {
+      impl.computation_delay = static_cast<int>(delay->get<long long>());
+    } else {
+      r.Error(p + "/computation_delay", "enum",
+              fmt::format("computation_delay must be 0 or 1 (samples), got {}", delay->dump()),
+              "1: the command computed from y at sample k is applied at sample k + 1");
       ok = false;
     }
   }

@@ -178,6 +178,10 @@ struct ImplementationSpec {
   // every multiply-accumulate written out (floating point: always written out).
   enum class Layout { kTables, kUnrolled };
   Layout layout = Layout::kTables;
+  // Samples between the measurement and the command taking effect: 0 (u
+  // computed from y_k acts from t_k) or 1 (it acts from t_{k+1}, as when the
+  // firmware writes the command at the start of the next interrupt).
+  int computation_delay = 0;
 };
 
 // A controller the report compares the design with (spec "baselines"), each

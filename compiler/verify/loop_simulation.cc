@@ -49,6 +49,9 @@ LoopTrajectory SimulateSampledLoop(PlantSimulator& plant, ControllerImplementati
   tr.d_fine.reserve(samples * sub);
   tr.t_fine.push_back(0.0);
   tr.y_fine.push_back(plant.Output());
+  // With a computation delay the plant holds its rest input until the first
+  // command takes effect.
+  double held = plant.RestInput();
   for (long k = 0; k < samples; ++k) {
     const double y = plant.Output();
     const double r = tr.y0 + (k < switch_sample ? scenario.initial_reference : scenario.reference_step);
@@ -58,6 +61,9 @@ LoopTrajectory SimulateSampledLoop(PlantSimulator& plant, ControllerImplementati
     tr.y.push_back(y);
     tr.u.push_back(step.u);
     tr.v.push_back(step.v);
+    if (options.computation_delay == 0) held = step.v;
+    const double applied = held;
+    held = step.v;
     for (int j = 0; j < sub; ++j) {
       const long index = k * sub + j;  // sub-step [index dt, (index + 1) dt)
       double d = 0.0;
@@ -69,7 +75,7 @@ LoopTrajectory SimulateSampledLoop(PlantSimulator& plant, ControllerImplementati
         d = noise->Value();
         noise->Advance();
       }
-      plant.Advance(step.v + d, dt);
+      plant.Advance(applied + d, dt);
       tr.d_fine.push_back(d);
       tr.t_fine.push_back((index + 1) * dt);
       tr.y_fine.push_back(plant.Output());

@@ -4,8 +4,9 @@
 // sample time T against the continuous plant behind a PlantSimulator:
 //
 //   at t_k = k T:   y_k = plant output,  (u_k, v_k) = ControllerUpdate(r_k, y_k)
-//   on [t_k, t_k + T): plant input v_k + d(t), integrated in `sub_steps`
-//                     equal sub-steps with d held over each sub-step
+//   on [t_k, t_k + T): plant input v_k + d(t) (v_{k-1} + d(t) with a
+//                     computation delay), integrated in `sub_steps` equal
+//                     sub-steps with d held over each sub-step
 //
 // The loop starts at rest: plant Reset() (or, for a bumpless start away from
 // the origin, at rest at y0 + rest_output), y0 = its output, controller
@@ -50,6 +51,9 @@ struct LoopScenario {
 
 struct LoopSimulationOptions {
   int sub_steps = 10;  // plant sub-steps per sample (1: the output at the samples only)
+  // 1: the command of sample k is applied over [t_{k+1}, t_{k+2}) (the plant
+  // holds the previous command, at first the rest input, over [t_k, t_{k+1})).
+  int computation_delay = 0;
 };
 
 struct LoopTrajectory {

@@ -27,7 +27,10 @@ LinearPlantSimulator::LinearPlantSimulator(const lti::StateSpace& plant) : plant
   Reset();
 }
 
-void LinearPlantSimulator::Reset() { x_ = Eigen::VectorXd::Zero(plant_.order()); }
+void LinearPlantSimulator::Reset() {
+  x_ = Eigen::VectorXd::Zero(plant_.order());
+  rest_input_ = 0.0;
+}
 
 bool LinearPlantSimulator::ResetToOutput(double y) {
   const Eigen::Index n = plant_.order();
@@ -41,6 +44,7 @@ bool LinearPlantSimulator::ResetToOutput(double y) {
   // A residual at the rounding level of the product, relative to its size.
   if (!rest.allFinite() || (lhs * rest - rhs).norm() > 1e-10 * (lhs.norm() * rest.norm() + std::abs(y))) return false;
   x_ = rest.head(n);
+  rest_input_ = rest(n);
   return true;
 }
 

@@ -31,6 +31,9 @@ class PlantSimulator {
   // is y; false, state unchanged, when the simulator has none or cannot
   // find it. The default: no such state.
   virtual bool ResetToOutput(double /*y*/) { return false; }
+  // The constant input of the rest state the last Reset or ResetToOutput
+  // put the plant in (what it was held at before the run).
+  virtual double RestInput() const { return 0.0; }
   // Integrates over [t, t + dt] with `input` constant; dt > 0.
   virtual void Advance(double input, double dt) = 0;
 };
@@ -48,6 +51,7 @@ class LinearPlantSimulator final : public PlantSimulator {
   // solution of [A B; C 0] [x; u] = [0; y], accepted when its residual is
   // within 1e-10 (|M| |[x; u]| + |y|), M the matrix.
   bool ResetToOutput(double y) override;
+  double RestInput() const override { return rest_input_; }
   void Advance(double input, double dt) override;
   const Eigen::VectorXd& state() const { return x_; }
 
@@ -55,6 +59,7 @@ class LinearPlantSimulator final : public PlantSimulator {
   const lti::DiscreteStateSpace& Discretization(double dt);
   lti::StateSpace plant_;
   Eigen::VectorXd x_;
+  double rest_input_ = 0.0;
   Eigen::VectorXd next_;  // scratch of Advance: a step allocates nothing
   std::vector<std::pair<double, lti::DiscreteStateSpace>> cache_;  // (dt, ZOH)
 };

@@ -49,6 +49,7 @@ RecoveryLimits MeasureRecoveryLimits(const PlantFactory& make_plant, ControllerI
   limits.run_s = o.run_s;
   LoopSimulationOptions sim;
   sim.sub_steps = o.sub_steps;
+  sim.computation_delay = o.computation_delay;
   auto run = [&](const LoopScenario& scenario) {
     try {
       const std::unique_ptr<PlantSimulator> plant = make_plant();

@@ -47,6 +47,7 @@ struct RecoveryOptions {
   double deviation_scale = 1.0;           // the largest declared step
   int bisections = 14;
   int sub_steps = 10;
+  int computation_delay = 0;  // LoopSimulationOptions::computation_delay
 };
 
 RecoveryLimits MeasureRecoveryLimits(const PlantFactory& make_plant, ControllerImplementation& controller,

@@ -39,7 +39,7 @@ struct DiscreteLoop {
   }
 };
 
-DiscreteLoop BuildLoop(const lti::StateSpace& plant, const DiscreteController& c) {
+DiscreteLoop BuildLoop(const lti::StateSpace& plant, const DiscreteController& c, int computation_delay = 0) {
   if (plant.B.cols() != 1 || plant.C.rows() != 1) {
     throw NumericalError("sampled-loop check: the plant must be SISO",
                          "select one input and one measured output");
@@ -54,7 +54,8 @@ DiscreteLoop BuildLoop(const lti::StateSpace& plant, const DiscreteController& c
   }
   DiscreteLoop loop;
   loop.T = c.sample_time;
-  const lti::DiscreteStateSpace pd = lti::DiscretizeZoh(plant, c.sample_time);
+  const lti::DiscreteStateSpace zoh = lti::DiscretizeZoh(plant, c.sample_time);
+  const lti::DiscreteStateSpace pd = computation_delay ? lti::WithOneSampleInputDelay(zoh) : zoh;
   loop.Ap = pd.A;
   loop.Bp = pd.B.col(0);
   loop.Cp = pd.C.row(0);
@@ -99,7 +100,7 @@ std::complex<double> SampledLoopGain(const lti::StateSpace& plant,
 SampledLoopAnalysis AnalyzeSampledLoop(const lti::StateSpace& plant,
                                        const DiscreteController& c,
                                        const SampledLoopOptions& options) {
-  const DiscreteLoop loop = BuildLoop(plant, c);
+  const DiscreteLoop loop = BuildLoop(plant, c, options.computation_delay);
   SampledLoopAnalysis a;
 
   const Eigen::Index np = loop.Ap.rows(), nc = c.Ac.rows();

@@ -3,7 +3,8 @@
 // of the plant sampled by zero-order hold at the controller's sample time T
 // and the discrete controller.
 //
-// Plant: xp_{k+1} = Ad xp_k + Bd v_k, y_k = Cd xp_k  (lti::DiscretizeZoh).
+// Plant: xp_{k+1} = Ad xp_k + Bd v_k, y_k = Cd xp_k  (lti::DiscretizeZoh; with
+// a computation delay, its lti::WithOneSampleInputDelay).
 // Controller from y to u with its own v = u fed back (r = 0):
 //   K(z) = Cc (zI - Ac - Bv Cc)^-1 (By + Bv Dy) + Dy.
 // Closed loop (r = 0): [xp; x]_{k+1} = [[Ad + Bd Dy Cd, Bd Cc],
@@ -34,6 +35,9 @@ struct SampledLoopOptions {
   int frequency_points = 4000;
   double lowest_frequency_fraction = 1e-5;  // grid from this fraction of pi/T up to pi/T
   double stability_tolerance = 0.0;         // stable when max |pole| < 1 - tolerance
+  // 1: the command acts one sample late (lti::WithOneSampleInputDelay on the
+  // sampled plant; L(z) gains the factor z^-1).
+  int computation_delay = 0;
 };
 
 struct SampledLoopAnalysis {

@@ -61,6 +61,7 @@ qlc::MonteCarloResult SimulateSampledSaturatedLoop(const lti::StateSpace& plant,
   std::vector<double> b_mu_u, b_sigma_u, b_sigma_e, b_mu_e;
   Moments u_batch, e_batch;
   const Saturation& sat = controller.limits;
+  double held = 0.0;  // the command the plant holds over the sample (at first its rest input)
   for (std::int64_t k = 0; k < burn_in + samples; ++k) {
     const double r = noise.Value();
     const double y = sim.Output();
@@ -70,7 +71,9 @@ qlc::MonteCarloResult SimulateSampledSaturatedLoop(const lti::StateSpace& plant,
                                        static_cast<double>(k) * T),
                            "the design is not stable under this random reference");
     }
-    sim.Advance(step.v, T);
+    if (options.computation_delay == 0) held = step.v;
+    sim.Advance(held, T);
+    held = step.v;
     noise.Advance();
     if (k < burn_in) continue;
     const double e = r - y;

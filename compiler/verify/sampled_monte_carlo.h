@@ -34,6 +34,8 @@ struct SampledMonteCarloOptions {
   std::int64_t max_samples = 1000000;
   int batches = 20;
   int histogram_bins = 60;
+  // 1: the command of sample k acts from t_{k+1} (implementation.computation_delay).
+  int computation_delay = 0;
 };
 
 // time_constant_s: the slowest time constant of the loop and the reference

@@ -80,6 +80,9 @@ double RecoveryBand(const Reference& reference, const StepMetricsOptions& metric
 
 VerifyOptions VerifyOptionsForSpec(const Spec& spec) {
   VerifyOptions o = VerifyOptionsForController(spec.controller);
+  const int delay = spec.implementation ? spec.implementation->computation_delay : 0;
+  o.simulation.computation_delay = delay;
+  o.sampled_loop.computation_delay = delay;
   o.recovery_band = RecoveryBand(spec.reference, o.metrics);
   for (const LoadStep& load : spec.load_steps)
     for (double level : LoadStepLevels(spec.reference)) o.load_steps.push_back({level, load.size, load.time_s});

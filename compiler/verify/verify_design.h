@@ -82,7 +82,8 @@ struct VerifyOptions {
 // Options for a controller spec: "inactive" requires unsaturated runs with
 // its effort_margin; "boost" accepts saturation.
 VerifyOptions VerifyOptionsForController(const ControllerSpec& controller);
-// The controller's options plus the spec's load steps: each at rest and at
+// The controller's options plus the spec's computation delay (in the loop
+// simulation and the sampled-loop analysis) and its load steps: each at rest and at
 // the extreme levels of a step reference (step_max and step_min), with the
 // settling band of step_max (settling_band * step_max) as the
 // recovery band.

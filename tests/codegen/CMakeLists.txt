@@ -53,7 +53,9 @@ set(variants
   "maglev-pid-float32=tests/compile/cases/maglev-pid-float32.json"
   "maglev-pid-float64=tests/compile/cases/maglev-pid-float64.json"
   "maglev-pid-q15=tests/compile/failing/maglev-pid-q15.json+force"
-  "maglev-pid-q31=tests/compile/cases/maglev-pid-q31.json")
+  "maglev-pid-q31=tests/compile/cases/maglev-pid-q31.json"
+  # The servo with a computation delay of one sample (its u_prev state).
+  "maglev-servo-delay-float32=tests/compile/cases/maglev-servo-delay-float32.json")
 add_executable(qlcc_example_fixture example_fixture.cc)
 target_link_libraries(qlcc_example_fixture PRIVATE qlcc::driver GTest::gtest)
 target_compile_definitions(qlcc_example_fixture PRIVATE

@@ -110,7 +110,7 @@ INSTANTIATE_TEST_SUITE_P(Examples, MaglevBackToBack,
                          ::testing::Values("maglev", "maglev-servo-float32", "maglev-servo-float64", "maglev-servo-q15",
                                            "maglev-adrc-float32", "maglev-adrc-float64", "maglev-adrc-q15",
                                            "maglev-adrc-q31", "maglev-pid-float32", "maglev-pid-float64",
-                                           "maglev-pid-q15", "maglev-pid-q31"),
+                                           "maglev-pid-q15", "maglev-pid-q31", "maglev-servo-delay-float32"),
                          [](const ::testing::TestParamInfo<const char*>& info) {
                            std::string name = info.param;
                            std::replace(name.begin(), name.end(), '-', '_');

@@ -362,8 +362,8 @@ def variant(out, src, spec, gcc):
     expected = {prefix + ".h", prefix + ".c", "CMakeLists.txt", "README.md", "codegen-model.json"}
     if numeric in ("q15", "q31"):
         expected.add("qlcc_fixed.h")
-    if "nonlinear" not in spec_json["plant"]:
-        expected.add(prefix + "_sil.c")  # software in the loop: linear plants only
+    if "nonlinear" not in spec_json["plant"] and not spec_json["implementation"].get("computation_delay"):
+        expected.add(prefix + "_sil.c")  # software in the loop: linear plants, no computation delay
     listed = {f["name"] for f in r["codegen"]["files"]}
     if listed != expected or not expected <= set(os.listdir(out)):
         fail("codegen files %s, expected %s" % (sorted(listed), sorted(expected)))

@@ -47,7 +47,8 @@ if(DEFINED QLCC_MAGLEV_VARIANTS_DIR)
       "maglev-adrc-q31=tests/compile/cases/maglev-adrc-q31.json"
       "maglev-pid-float32=tests/compile/cases/maglev-pid-float32.json"
       "maglev-pid-float64=tests/compile/cases/maglev-pid-float64.json"
-      "maglev-pid-q31=tests/compile/cases/maglev-pid-q31.json")
+      "maglev-pid-q31=tests/compile/cases/maglev-pid-q31.json"
+      "maglev-servo-delay-float32=tests/compile/cases/maglev-servo-delay-float32.json")
     string(REPLACE "=" ";" pair ${entry})
     list(GET pair 0 case)
     list(GET pair 1 spec)

@@ -159,6 +159,7 @@ class DiscretePlant:
         z = np.linalg.lstsq(m, rhs, rcond=None)[0]
         if np.linalg.norm(m @ z - rhs) > 1e-9 * (1.0 + abs(y)):
             return None
+        self.rest_input = float(z[n])  # the input that holds it there
         return z[:n]
 
 
@@ -252,10 +253,16 @@ def transition_kind(run, duration):
 RUN_KINDS = {"step": step_kind, "transition": transition_kind}
 
 
-def simulate(ctrl, plant, T, sub, n_samples, reference, x0=None, load=None):
+# implementation.computation_delay of the spec being checked (main sets it):
+# 1 applies the command of sample k over [t_{k+1}, t_{k+2}).
+COMPUTATION_DELAY = 0
+
+
+def simulate(ctrl, plant, T, sub, n_samples, reference, x0=None, load=None, held=0.0):
     """Closed loop from rest (at the origin, or at the state x0 with the
     controller started at its output): (t_fine, y_fine, t_samples, u_samples).
-    load = (size, first sub-step): a load step added to the plant input."""
+    load = (size, first sub-step): a load step added to the plant input.
+    held: the input the plant rests with (applied first under a delay)."""
     x = np.zeros(plant.ad.shape[0]) if x0 is None else np.array(x0, float)
     ctrl.start(float(plant.cd @ x))
     y_fine, u_samples = [float(plant.cd @ x)], []
@@ -263,9 +270,11 @@ def simulate(ctrl, plant, T, sub, n_samples, reference, x0=None, load=None):
         y = float(plant.cd @ x)  # the measurement at kT (D = 0: strictly proper, checked)
         u = ctrl.step(reference(k * T), y)
         u_samples.append(u)
+        applied = held if COMPUTATION_DELAY else u
+        held = u
         for j in range(sub):
             d = load[0] if load is not None and k * sub + j >= load[1] else 0.0
-            x = plant.ad @ x + plant.bd * (u + d)
+            x = plant.ad @ x + plant.bd * (applied + d)
             y_fine.append(float(plant.cd @ x + plant.dd * u))
     h = T / sub
     return np.arange(n_samples * sub + 1) * h, np.array(y_fine), np.arange(n_samples) * T, np.array(u_samples)
@@ -362,6 +371,8 @@ def main():
         return 0
     impl = spec["implementation"]
     prefix, T = impl["prefix"], impl["sample_time_s"]
+    global COMPUTATION_DELAY
+    COMPUTATION_DELAY = int(impl.get("computation_delay", 0))
     numeric = impl.get("numeric", "float64")
     if not (report.get("codegen", {}).get("emitted")
             and os.path.exists(os.path.join(args.dir, prefix + ".c"))):
@@ -725,7 +736,7 @@ def check_bumpless(chk, ver, ctrl, plant, T, sub, spec, numeric, lo, hi):
         chk.fail("bumpless start: the scipy plant has no rest at %g, the report ran one" % level)
         return False
     n = int(round(float(ver["simulation"]["duration_s"]) / T))
-    t, y, ts, u = simulate(ctrl, plant, T, sub, n, lambda _t: level, x0)
+    t, y, ts, u = simulate(ctrl, plant, T, sub, n, lambda _t: level, x0, held=plant.rest_input)
     peak = float(np.max(np.abs(y - level)))
     tol = tolerance(numeric, float(b["peak_deviation"]), abs(level), 2.0 ** -ctrl.frac["y"] if ctrl.fixed else 0.0)
     tol = max(tol, 1e-12 * abs(level))  # a deviation at the rounding level of the rest state

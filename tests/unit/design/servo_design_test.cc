@@ -6,6 +6,7 @@
 
 #include "compiler/design/pole_selection.h"
 #include "compiler/design/sampled_closed_loop.h"
+#include "compiler/lti/discretize.h"
 #include "compiler/lti/eigenvalues.h"
 #include "design_test_plants.h"
 
@@ -41,6 +42,41 @@ TEST(ServoDesign, MaglevClosedLoopEigenvaluesAreTheRequestedDiscretePoles) {
   for (Eigen::Index i = 0; i < d.observer_poles_s.size(); ++i) {
     EXPECT_LT(NearestRelative(eig, std::exp(d.observer_poles_s(i) * 0.0002)), 1e-8) << i;
   }
+}
+
+// With a computation delay: the loop of the plant that receives each command
+// one sample late (lti::WithOneSampleInputDelay) has the placed poles, the
+// delay's own pole at z = 0 and the observer poles, and the controller's
+// rest state is a fixed point of that loop.
+TEST(ServoDesign, ComputationDelayIsPlacedWithThePlantThatSeesItLate) {
+  const lti::StateSpace plant = lti::ToStateSpace(testing::MaglevMm());
+  const DominantPair pair{0.7, 40.0, "test"};
+  ServoOptions o;
+  o.computation_delay = true;
+  const double T = 0.0002;
+  const ServoDesign d = DesignServo(plant, T, {-1.2, 10.8}, SelectClosedLoopPoles(pair, 3.0, 4),
+                                    4.0 * SelectClosedLoopPoles(pair, 3.0, 3), o);
+  const lti::DiscreteStateSpace late = lti::WithOneSampleInputDelay(lti::DiscretizeZoh(plant, T));
+  const Eigen::VectorXcd eig = lti::Eigenvalues(SampledClosedLoop(late, d.controller, 1.0).A);
+  ASSERT_EQ(eig.size(), 4 + 5);  // plant and delay, controller (xhat, u_prev, eta)
+  for (Eigen::Index i = 0; i < d.poles_s.size(); ++i)
+    EXPECT_LT(NearestRelative(eig, std::exp(d.poles_s(i) * T)), 1e-8) << i;
+  for (Eigen::Index i = 0; i < d.observer_poles_s.size(); ++i)
+    EXPECT_LT(NearestRelative(eig, std::exp(d.observer_poles_s(i) * T)), 1e-8) << i;
+  double near_zero = 1e300;
+  for (Eigen::Index i = 0; i < eig.size(); ++i) near_zero = std::min(near_zero, std::abs(eig(i)));
+  EXPECT_LT(near_zero, 1e-6);
+  // Rest at y0 = 1.5, r = y0: the plant at its rest state holding its rest input.
+  const RestPoint rest = SampledRestPointPerUnitOutput(d.plant_zoh);
+  Eigen::VectorXd xp(5);
+  xp << 1.5 * rest.x, 1.5 * rest.u;
+  ControllerState s = InitControllerState(d.controller, 1.5);
+  const Eigen::VectorXd x0 = s.x;
+  for (int k = 0; k < 50; ++k) {
+    const ControllerStep step = ControllerUpdate(d.controller, &s, 1.5, (late.C * xp)(0));
+    xp = late.A * xp + late.B.col(0) * step.v;
+  }
+  EXPECT_LT((s.x - x0).norm(), 1e-9 * (1.0 + x0.norm()));
 }
 
 // Bumpless start: at rest at y0 with r = y0 the loop state is a fixed point.

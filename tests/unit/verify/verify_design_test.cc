@@ -76,6 +76,50 @@ TEST(LoopSimulationTest, MatchesAHandSimulationOfThePiLoop) {
   EXPECT_GT(tr.u[0], 1.0);  // it did saturate
 }
 
+// A computation delay of one sample against a hand simulation: the plant
+// holds the previous command (0, its rest input, over the first sample).
+TEST(LoopSimulationTest, ComputationDelayAppliesEachCommandOneSampleLate) {
+  const Saturation limits{-1.0, 1.0};
+  LinearPlantSimulator plant(FirstOrderPlant());
+  LoopScenario sc;
+  sc.reference_step = 0.8;
+  sc.duration_s = 6.0;
+  LoopSimulationOptions opt;
+  opt.sub_steps = 1;
+  opt.computation_delay = 1;
+  const LoopTrajectory tr = SimulateSampledLoop(plant, HandPi(limits), sc, opt);
+  const double phi = std::exp(-kA * kT), g = kB / kA * (1.0 - phi);
+  double y = 0.0, x = 0.0, held = 0.0;
+  for (int k = 0; k < 60; ++k) {
+    const double e = 0.8 - y;
+    const double u = kKi * x + kKp * e;
+    x += kT * e;
+    EXPECT_NEAR(tr.y[k], y, 1e-12) << k;
+    EXPECT_NEAR(tr.u[k], u, 1e-12) << k;
+    y = phi * y + g * held;
+    held = std::min(std::max(u, -1.0), 1.0);
+  }
+  // Without the delay the same loop is another trajectory.
+  opt.computation_delay = 0;
+  const LoopTrajectory at_once = SimulateSampledLoop(plant, HandPi(limits), sc, opt);
+  EXPECT_GT(std::abs(at_once.y[5] - tr.y[5]), 1e-3);
+}
+
+// The delay z^-1 has unit gain and phase -w T: the gain crossover stays, and
+// the phase margin drops by exactly w_c T (in degrees); the closed loop has
+// one more pole.
+TEST(SampledLoopAnalysisTest, ComputationDelayTakesWcTFromThePhaseMargin) {
+  const DiscreteController c = HandPi({-1.0, 1.0});
+  const SampledLoopAnalysis a = AnalyzeSampledLoop(FirstOrderPlant(), c);
+  SampledLoopOptions o;
+  o.computation_delay = 1;
+  const SampledLoopAnalysis d = AnalyzeSampledLoop(FirstOrderPlant(), c, o);
+  ASSERT_TRUE(std::isfinite(a.gain_crossover_rad_s));
+  EXPECT_NEAR(d.gain_crossover_rad_s, a.gain_crossover_rad_s, 1e-9 * a.gain_crossover_rad_s);
+  EXPECT_NEAR(d.phase_margin_deg, a.phase_margin_deg - a.gain_crossover_rad_s * kT * 180.0 / std::numbers::pi, 1e-6);
+  EXPECT_EQ(d.closed_loop_poles.size(), a.closed_loop_poles.size() + 1);
+}
+
 TEST(SampledLoopAnalysisTest, PiLoopPolesAndPhaseMarginFromTheZTransferFunction) {
   const DiscreteController c = HandPi({-1.0, 1.0});
   const SampledLoopAnalysis a = AnalyzeSampledLoop(FirstOrderPlant(), c);
