@@ -19,8 +19,8 @@ double Binomial(int n, int k) {
 }
 
 // One attempt at a given observer ratio.
-AdrcDesign DesignAtRatio(const lti::TransferFunction& plant_tf, const lti::StateSpace& plant_ss,
-                         double T, const Saturation& limits, double wc, double b0, double ratio) {
+AdrcDesign DesignAtRatio(const lti::TransferFunction& plant_tf, const lti::StateSpace& plant_ss, double T,
+                         const Saturation& limits, double wc, double b0, double ratio, bool computation_delay) {
   const int n = lti::RelativeDegree(plant_tf);
   const int ne = n + 1;
   AdrcDesign d;
@@ -89,9 +89,12 @@ AdrcDesign DesignAtRatio(const lti::TransferFunction& plant_tf, const lti::State
 
   // The loops with the real plant.
   d.closed_loop_poles_s = lti::Eigenvalues(ContinuousClosedLoop(plant_ss, cc, 1.0).A);
-  d.closed_loop_poles_z = lti::Eigenvalues(SampledClosedLoop(plant_zoh, c, 1.0).A);
-  d.stable = lti::IsHurwitz(ContinuousClosedLoop(plant_ss, cc, 1.0).A) &&
-             lti::IsSchur(SampledClosedLoop(plant_zoh, c, 1.0).A);
+  // The sampled loop as it runs: with a computation delay the plant sees
+  // each command one sample late.
+  const lti::DiscreteStateSpace seen = computation_delay ? lti::WithOneSampleInputDelay(plant_zoh) : plant_zoh;
+  d.closed_loop_poles_z = lti::Eigenvalues(SampledClosedLoop(seen, c, 1.0).A);
+  d.stable =
+      lti::IsHurwitz(ContinuousClosedLoop(plant_ss, cc, 1.0).A) && lti::IsSchur(SampledClosedLoop(seen, c, 1.0).A);
   return d;
 }
 
@@ -113,7 +116,7 @@ AdrcDesign DesignAdrc(const lti::TransferFunction& plant_tf, const lti::StateSpa
     throw NumericalError("ADRC: wc and the sample time must be positive");
   }
   double ratio = options.observer_bandwidth_ratio;
-  AdrcDesign d = DesignAtRatio(plant_tf, plant_ss, sample_time, limits, wc, b0, ratio);
+  AdrcDesign d = DesignAtRatio(plant_tf, plant_ss, sample_time, limits, wc, b0, ratio, options.computation_delay);
   while (!d.stable) {
     ratio *= options.ratio_growth;
     if (ratio > options.max_observer_bandwidth_ratio) {
@@ -129,7 +132,7 @@ AdrcDesign DesignAdrc(const lti::TransferFunction& plant_tf, const lti::StateSpa
               " (sampled-loop eigenvalue " + lti::FormatEigenvalue(worst) + ")",
           "try another wc, check the sign of b0, or use the servo architecture");
     }
-    d = DesignAtRatio(plant_tf, plant_ss, sample_time, limits, wc, b0, ratio);
+    d = DesignAtRatio(plant_tf, plant_ss, sample_time, limits, wc, b0, ratio, options.computation_delay);
   }
   return d;
 }

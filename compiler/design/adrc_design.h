@@ -48,6 +48,9 @@ struct AdrcOptions {
   // ratio is multiplied by ratio_growth up to max_observer_bandwidth_ratio.
   double ratio_growth = 1.5;
   double max_observer_bandwidth_ratio = 60.0;
+  // The loop's stability is judged with the command acting one sample late
+  // (implementation.computation_delay = 1).
+  bool computation_delay = false;
 };
 
 struct AdrcDesign {

@@ -32,6 +32,7 @@ struct AdrcFamily {
     o.b0 = problem.spec.controller.b0;
     o.observer_bandwidth_ratio = ratio;
     o.max_observer_bandwidth_ratio = ratio;  // no growth inside the search
+    o.computation_delay = problem.spec.implementation->computation_delay == 1;
     return DesignAdrc(problem.plant_tf, problem.plant_ss, sample_time, problem.spec.saturation,
                       scale * pair.wn, o);
   }

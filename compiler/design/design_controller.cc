@@ -183,7 +183,7 @@ DesignResult DesignController(const Problem& problem, const DesignOptions& optio
     if (p.kind != "corner") continue;
     const StepExistence corner = CheckStepExistence(p.problem);
     if (corner.exists) continue;
-    r.existence.exists = false;
+    r.existence = corner;  // the corner's figures: its trackable steps and domain
     r.existence.reason = fmt::format("at the plant gain {:.6g} of plant.uncertainty: {}", p.gain, corner.reason);
     r.existence.pointer = "/plant/uncertainty/gain";
     r.existence.hint = "narrow the gain range, reduce the steps or loads, or widen the actuator limits";

@@ -273,6 +273,13 @@ std::string WhatToChange(const Spec& spec, const design::DesignResult& d) {
   return hint;
 }
 
+// No plant of plant.uncertainty but the nominal one misses in the shipped arithmetic.
+bool NominalMissOnly(const report::CompileResults& results) {
+  for (const verify::PlantVerification& p : results.shipped_uncertain)
+    if (!p.verification.meets_specs) return false;
+  return true;
+}
+
 PipelineFailure VerificationFailure(const design::DesignResult& d, const std::optional<verify::NonlinearCheck>& nl,
                                     const report::CompileResults& results) {
   std::string why = d.reason;
@@ -295,8 +302,10 @@ PipelineFailure VerificationFailure(const design::DesignResult& d, const std::op
   if (!results.shipped_error.empty())
     why +=
         (why.empty() ? "" : "; ") + fmt::format("in the emitted {} arithmetic: {}", arithmetic, results.shipped_error);
-  const bool arithmetic_only =
-      d.feasible && (!nl || nl->meets_specs()) && results.shipped_reference && results.shipped_reference->meets_specs;
+  // Only the nominal plant has a float64 reference of the shipped runs: a miss
+  // on another plant of plant.uncertainty is not called the arithmetic's.
+  const bool arithmetic_only = NominalMissOnly(results) && d.feasible && (!nl || nl->meets_specs()) &&
+                               results.shipped_reference && results.shipped_reference->meets_specs;
   std::string hint;
   if (arithmetic_only) {
     hint = fmt::format("the float64 update meets every spec and the {} C does not", arithmetic);
@@ -642,7 +651,8 @@ CompileRun RunCompilePipeline(const Problem& problem, const CompileOptions& opti
         shipped_ok = shipped_ok && p.verification.meets_specs;
       if (verified && !shipped_ok) {
         verified = false;
-        const bool arithmetic_only = results.shipped_reference && results.shipped_reference->meets_specs;
+        const bool arithmetic_only =
+            NominalMissOnly(results) && results.shipped_reference && results.shipped_reference->meets_specs;
         if (!arithmetic_only && d.alternatives.empty())
           results.design->alternatives = design::DesignAlternatives(problem);
         if (!results.failure) {

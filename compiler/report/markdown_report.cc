@@ -726,11 +726,17 @@ class Writer {
   void Robustness() {
     Heading(kRobustness);
     const json& u = At(r_, "/verification/uncertain_plants");
-    if (!u.is_object())
+    if (!u.is_object()) {
+      if (At(r_, "/spec/plant/gain_range").is_array())
+        return NotApplicable(
+            "the other plants of plant.uncertainty were not verified: the design missed the specs "
+            "on the nominal plant, or was not verified");
       return NotApplicable(Get(r_, "verification").is_object() ? "the spec declares no plant.uncertainty"
                                                                : "the design was not verified");
-    out_ << "The same runs as above (the step ladder, the transition, the bumpless start, the load steps) on the "
-            "plant k G for every k below: the corners of plant.uncertainty.gain and seeded samples inside it (seed "
+    }
+    out_ << "The runs of the verification on the plant k G for every k below (in the emitted arithmetic: the "
+            "step ladder, the transition, the bumpless start and the load steps; in the float64 design loop: the "
+            "steps and the load steps): the corners of plant.uncertainty.gain and seeded samples inside it (seed "
          << Num(u, "gain_samples_seed") << "), in " << Text(Get(u, "loop"))
          << ". The design is accepted only when every row meets every spec. The tightest check is the one closest "
             "to its limit (value / limit).\n\n";

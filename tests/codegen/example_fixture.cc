@@ -15,6 +15,7 @@
 #include <nlohmann/json.hpp>
 
 #include "compiler/driver/compile_pipeline.h"
+#include "compiler/design/sampled_plant.h"
 #include "compiler/lti/discretize.h"
 #include "compiler/spec/parse_spec.h"
 #include "tests/codegen/codegen_harness.h"
@@ -65,7 +66,7 @@ int main(int argc, char** argv) {
     for (const auto& [file, content] : run.files) Write(dir / file, content);
 
     const DiscreteController& controller = *run.results.design->controller;
-    const lti::DiscreteStateSpace zoh = lti::DiscretizeZoh(problem.plant_ss, controller.sample_time);
+    const lti::DiscreteStateSpace zoh = design::SampledPlant(problem, controller.sample_time);
     const Numeric numeric = problem.spec.implementation->numeric;
     const Case c = MakeCaseFromGenerated(*run.results.codegen, controller, problem.spec.reference, numeric,
                                          codegen::DiscretePlant{zoh.A, zoh.B.col(0), zoh.C.row(0)},

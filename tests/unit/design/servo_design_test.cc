@@ -68,7 +68,7 @@ TEST(ServoDesign, ComputationDelayIsPlacedWithThePlantThatSeesItLate) {
   EXPECT_LT(near_zero, 1e-6);
   // Rest at y0 = 1.5, r = y0: the plant at its rest state holding its rest input.
   const RestPoint rest = SampledRestPointPerUnitOutput(d.plant_zoh);
-  Eigen::VectorXd xp(5);
+  Eigen::VectorXd xp(late.order());
   xp << 1.5 * rest.x, 1.5 * rest.u;
   ControllerState s = InitControllerState(d.controller, 1.5);
   const Eigen::VectorXd x0 = s.x;

@@ -105,6 +105,24 @@ TEST(LoopSimulationTest, ComputationDelayAppliesEachCommandOneSampleLate) {
   EXPECT_GT(std::abs(at_once.y[5] - tr.y[5]), 1e-3);
 }
 
+// A bumpless start at rest away from the origin with the delay: the plant
+// holds its rest input (RestInput, from ResetToOutput) until the first
+// command acts, so the loop stays exactly at rest.
+TEST(LoopSimulationTest, ComputationDelayStartsFromTheRestInput) {
+  LinearPlantSimulator plant(FirstOrderPlant());
+  LoopScenario sc;
+  sc.rest_output = 0.6;
+  sc.duration_s = 3.0;
+  LoopSimulationOptions opt;
+  opt.computation_delay = 1;
+  DiscreteController pi = HandPi({-1.0, 1.0});
+  // At rest at y: u = kA / kB y, held by the integrator x = u / kKi.
+  pi.init_per_y = Eigen::VectorXd::Constant(1, kA / kB / kKi);
+  const LoopTrajectory tr = SimulateSampledLoop(plant, pi, sc, opt);
+  EXPECT_DOUBLE_EQ(plant.RestInput(), kA / kB * 0.6);
+  for (double y : tr.y_fine) EXPECT_NEAR(y, 0.6, 1e-12);
+}
+
 // The delay z^-1 has unit gain and phase -w T: the gain crossover stays, and
 // the phase margin drops by exactly w_c T (in degrees); the closed loop has
 // one more pole.
