@@ -17,6 +17,7 @@
 #include "compiler/lti/state_space.h"
 #include "compiler/design/step_existence.h"
 #include "compiler/qlc/trackable_domain.h"
+#include "compiler/spec/uncertain_plants.h"
 
 namespace qlcc::cli {
 
@@ -105,7 +106,10 @@ struct Verdict {
   // The steps are trackable but a load step cannot be recovered from
   // (design::CheckStepExistence, qlc/load_hold.h): the diagnostic's pointer
   // and reason; empty otherwise.
+  // Or a corner of plant.uncertainty's gain range fails existence (its steps
+  // or its loads): violated "plant_gain".
   std::string load_pointer, load_reason, load_hint;
+  std::string load_violated = "load_step";
   bool exists() const { return existence.exists && load_reason.empty(); }
 };
 
@@ -130,6 +134,15 @@ Verdict ComputeVerdict(const Problem& problem) {
       v.load_pointer = load.pointer;
       v.load_reason = load.reason;
       v.load_hint = load.hint;
+    }
+    for (const UncertainPlant& p : UncertainPlants(problem)) {
+      if (p.kind != "corner" || !v.load_reason.empty()) continue;
+      const design::StepExistence corner = design::CheckStepExistence(p.problem);
+      if (corner.exists) continue;
+      v.load_violated = "plant_gain";
+      v.load_pointer = "/plant/uncertainty/gain";
+      v.load_reason = fmt::format("at the plant gain {} of plant.uncertainty: {}", HumanNumber(p.gain), corner.reason);
+      v.load_hint = "narrow the gain range, reduce the steps or loads, or widen the actuator limits";
     }
   }
   return v;
@@ -172,8 +185,8 @@ OutputJson CheckJson(const Problem& problem, const PlantFacts& f, const Verdict&
     existence["required_min"] = v.required_min;
     if (!v.existence.exists) existence["violated"] = v.existence.violated;
     if (!v.load_reason.empty()) {
-      existence["violated"] = "load_step";
-      existence["load_step"] = {{"pointer", v.load_pointer}, {"reason", v.load_reason}};
+      existence["violated"] = v.load_violated;
+      existence[v.load_violated] = {{"pointer", v.load_pointer}, {"reason", v.load_reason}};
     }
   }
   existence["steady_state_error"] = v.e_ss;
