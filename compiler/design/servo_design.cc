@@ -34,6 +34,30 @@ RestPoint SampledRestPointPerUnitOutput(const lti::DiscreteStateSpace& plant) {
 
 namespace {
 
+// What both servos share once K and k_i are placed (d.k_i checked non-zero):
+// the current observer, eig(Ad - L (C Ad)) = exp(observer_poles T) by
+// duality on d.plant_zoh, and the back-calculation gain from the tracking
+// time T_t = 1 / (anti_windup_ratio |slowest target pole|).
+void PlaceObserverAndAntiWindup(double T, const Eigen::Ref<const Eigen::VectorXcd>& poles,
+                                const Eigen::Ref<const Eigen::VectorXcd>& observer_poles, const ServoOptions& options,
+                                ServoDesign& d) {
+  if (d.k_i == 0.0) {
+    throw NumericalError("the integral gain is zero: the integrator is not controllable",
+                         "the plant has a zero at s = 0");
+  }
+  const Eigen::MatrixXd& Ad = d.plant_zoh.A;
+  const Eigen::MatrixXd CAd = d.plant_zoh.C.row(0) * Ad;
+  d.observer_poles_s = observer_poles;
+  d.observer_poles_z = MapPolesToDiscrete(observer_poles, T);
+  const Eigen::MatrixXd Lt = lti::PlacePoles(Ad.transpose(), CAd.transpose(), d.observer_poles_z);
+  d.L = Lt.transpose().col(0);
+  d.achieved_observer_poles_z = lti::Eigenvalues(Ad - d.L * CAd);
+  double slowest = std::abs(poles(0));
+  for (Eigen::Index i = 0; i < poles.size(); ++i) slowest = std::min(slowest, std::abs(poles(i)));
+  const double tracking_time = 1.0 / (options.anti_windup_ratio * slowest);
+  d.k_aw = (1.0 - std::exp(-T / tracking_time)) / d.k_i;
+}
+
 // The servo of a loop whose command acts one sample late (ServoOptions::
 // computation_delay). Plant x_{k+1} = Ad x_k + Bd w_k, w_{k+1} = v_k. The
 // controller's states are the predicted estimate xbar (n), w (the command
@@ -66,19 +90,7 @@ ServoDesign DelayedServo(ServoDesign d, double T, const Saturation& limits,
   d.K = options.gain_boost * F.block(0, 0, 1, n);
   d.k_w = options.gain_boost * F(0, n);
   d.k_i = -options.gain_boost * F(0, n + 1);
-  if (d.k_i == 0.0) {
-    throw NumericalError("the integral gain is zero: the integrator is not controllable",
-                         "the plant has a zero at s = 0");
-  }
-  d.observer_poles_s = observer_poles;
-  d.observer_poles_z = MapPolesToDiscrete(observer_poles, T);
-  const Eigen::MatrixXd CAd = C * Ad;
-  const Eigen::MatrixXd Lt = lti::PlacePoles(Ad.transpose(), CAd.transpose(), d.observer_poles_z);
-  d.L = Lt.transpose().col(0);
-  d.achieved_observer_poles_z = lti::Eigenvalues(Ad - d.L * CAd);
-  double slowest = std::abs(poles(0));
-  for (Eigen::Index i = 0; i < poles.size(); ++i) slowest = std::min(slowest, std::abs(poles(i)));
-  d.k_aw = (1.0 - std::exp(-T / (1.0 / (options.anti_windup_ratio * slowest)))) / d.k_i;
+  PlaceObserverAndAntiWindup(T, poles, observer_poles, options, d);
 
   const Eigen::MatrixXd I_LC = Eigen::MatrixXd::Identity(n, n) - d.L * C;
   DiscreteController& c = d.controller;
@@ -159,24 +171,7 @@ ServoDesign DesignServo(const lti::StateSpace& plant, double sample_time,
   d.achieved_poles_z = lti::Eigenvalues(A_aug - B_aug * F);
   d.K = options.gain_boost * F.block(0, 0, 1, n);
   d.k_i = -options.gain_boost * F(0, n);
-  if (d.k_i == 0.0) {
-    throw NumericalError("the integral gain is zero: the integrator is not controllable",
-                         "the plant has a zero at s = 0");
-  }
-
-  // Current observer: eig(Ad - L (C Ad)) by duality.
-  d.observer_poles_s = observer_poles;
-  d.observer_poles_z = MapPolesToDiscrete(observer_poles, T);
-  const Eigen::MatrixXd CAd = C * Ad;
-  const Eigen::MatrixXd Lt = lti::PlacePoles(Ad.transpose(), CAd.transpose(), d.observer_poles_z);
-  d.L = Lt.transpose().col(0);
-  d.achieved_observer_poles_z = lti::Eigenvalues(Ad - d.L * CAd);
-
-  // Back-calculation: T_t from the slowest target pole.
-  double slowest = std::abs(poles(0));
-  for (Eigen::Index i = 0; i < poles.size(); ++i) slowest = std::min(slowest, std::abs(poles(i)));
-  const double tracking_time = 1.0 / (options.anti_windup_ratio * slowest);
-  d.k_aw = (1.0 - std::exp(-T / tracking_time)) / d.k_i;
+  PlaceObserverAndAntiWindup(T, poles, observer_poles, options, d);
 
   // The realization (header comment).
   const Eigen::MatrixXd I_LC = Eigen::MatrixXd::Identity(n, n) - d.L * C;
