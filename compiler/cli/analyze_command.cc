@@ -370,6 +370,11 @@ int RunAnalyze(const std::vector<std::string>& args, CommandIo& io) {
                              "the quasilinear analysis takes the random signals only: this load step is verified "
                              "by qlcc compile, not here",
                              "run qlcc compile for its peak deviation and recovery");
+  if (spec.noise)
+    loop.diagnostics.Warning("/noise", "noise-not-analysed",
+                             "the continuous-time analysis here does not take the sensor noise: qlcc compile "
+                             "predicts and simulates it on the sampled loop",
+                             "run qlcc compile for the predicted and simulated sigma_u and N under the noise");
   if (spec.reference.kind == Reference::Kind::kStep) loop.existence = StepVerdict(problem);
   if (!rc) {
     loop.reference_class.source = "step";

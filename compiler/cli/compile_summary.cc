@@ -52,6 +52,12 @@ void PrintVerification(const verify::Verification& v, bool verbose, std::ostream
                        r.meets_specs ? "" : "  -- misses a spec");
     if (verbose) PrintChecks(r.checks, out);
   }
+  for (const verify::RandomRun& r : v.random_runs) {
+    out << fmt::format("  random inputs at level {:+g}: sigma_u {}, sigma_y {}, u inside the limits {} of the time{}\n",
+                       r.level, HumanNumber(r.sigma_u.mean), HumanNumber(r.sigma_y.mean), HumanNumber(r.N_effective),
+                       r.meets_specs ? "" : "  -- misses a spec");
+    if (verbose) PrintChecks(r.checks, out);
+  }
 }
 
 }  // namespace

@@ -6,6 +6,7 @@
 
 #include <fmt/format.h>
 
+#include "compiler/design/random_input_gain.h"
 #include "compiler/design/sampled_closed_loop.h"
 #include "compiler/lti/numerical_error.h"
 
@@ -43,12 +44,18 @@ PerformanceSpecs WithSlack(const PerformanceSpecs& specs) {
   if (s.steady_state_error) *s.steady_state_error *= keep;
   if (s.disturbance.peak_deviation) *s.disturbance.peak_deviation *= keep;
   if (s.disturbance.recovery_time_s) *s.disturbance.recovery_time_s *= keep;
+  if (s.disturbance.sigma_y) *s.disturbance.sigma_y *= keep;
+  if (s.noise.sigma_u) *s.noise.sigma_u *= keep;
+  if (s.noise.sigma_u_pct) *s.noise.sigma_u_pct *= keep;
   return s;
 }
 
 verify::VerifyOptions SearchVerifyOptions(const Problem& problem) {
   verify::VerifyOptions o = verify::VerifyOptionsForSpec(problem.spec);
   o.keep_trajectories = false;
+  // The random runs are long: the judge predicts them instead (ClassifyRandomInputs).
+  o.random_inputs = {};
+  o.random_levels.clear();
   o.simulation.sub_steps = 2;
   o.sampled_loop.frequency_points = 200;
   // Runs of a fixed length: a slow candidate's long time constant would
@@ -138,6 +145,32 @@ SpeedCandidate Classify(const verify::Verification& v, const verify::VerifyOptio
   return {true, true, Constraint::kStability, ""};
 }
 
+// The random inputs' predicted response of the unsaturated loop against
+// specs.noise and specs.disturbance.sigma_y (one Lyapunov equation instead of
+// the verification's long runs, which judge the final design): a command too
+// noisy means too fast, an output too noisy too slow.
+SpeedCandidate ClassifyRandomInputs(const Spec& spec, const PerformanceSpecs& specs, const lti::StateSpace& plant,
+                                    const DiscreteController& c) {
+  const RandomInputs inputs = verify::SpecRandomInputs(spec);
+  const std::optional<double> sigma_u_limit = SigmaULimit(specs.noise, c.limits);
+  const bool bound_y = specs.disturbance.sigma_y && inputs.load;
+  if (!inputs.any() || (!sigma_u_limit && !bound_y)) return {true, true, Constraint::kStability, ""};
+  RandomInputOptions o;
+  o.computation_delay = spec.implementation ? spec.implementation->computation_delay : 0;
+  const RandomInputSolution s = RandomInputStatistics(plant, c, inputs, 1.0, o);
+  if (sigma_u_limit && !(s.sigma_u <= *sigma_u_limit))
+    return {false, true, Constraint::kRandomInputs,
+            fmt::format("sigma_u {:.4g} > {:.4g} (specs.noise less the search's slack): a faster loop passes more "
+                        "of the random inputs to u",
+                        s.sigma_u, *sigma_u_limit)};
+  if (bound_y && !(s.sigma_y <= *specs.disturbance.sigma_y))
+    return {false, false, Constraint::kRandomInputs,
+            fmt::format("sigma_y {:.4g} > {:.4g} (specs.disturbance.sigma_y less the search's slack): a slower "
+                        "loop rejects less of the random load",
+                        s.sigma_y, *specs.disturbance.sigma_y)};
+  return {true, true, Constraint::kStability, ""};
+}
+
 }  // namespace
 
 SpeedCandidate Judge::operator()(const DiscreteController& c) const {
@@ -152,8 +185,11 @@ SpeedCandidate Judge::operator()(const DiscreteController& c) const {
     const SpeedCandidate linear =
         Classify(verify::VerifyDesign(problem_.plant_ss, c, ladder_, specs_, options_), options_);
     if (!linear.admissible) return linear;
+    const SpeedCandidate random = ClassifyRandomInputs(problem_.spec, specs_, problem_.plant_ss, c);
+    if (!random.admissible) return random;
     for (const UncertainPlant& p : uncertain_) {
       SpeedCandidate on = Classify(verify::VerifyDesign(p.problem.plant_ss, c, ladder_, specs_, options_), options_);
+      if (on.admissible) on = ClassifyRandomInputs(problem_.spec, specs_, p.problem.plant_ss, c);
       if (on.admissible) continue;
       on.detail = fmt::format("at plant gain {:.4g}{}{}", p.gain, on.detail.empty() ? "" : ": ", on.detail);
       return on;

@@ -12,6 +12,8 @@ const char* ConstraintKeyword(Constraint constraint) {
     case Constraint::kSteadyStateError: return "steady_state_error";
     case Constraint::kSampleRate: return "sample_rate";
     case Constraint::kSimulatedSpecs: return "simulated";
+    case Constraint::kRandomInputs:
+      return "random_inputs";
     case Constraint::kNumerical: return "numerical";
   }
   return "?";
@@ -21,6 +23,8 @@ std::string DescribeConstraint(Constraint constraint, const std::string& detail)
   switch (constraint) {
     case Constraint::kSimulatedSpecs: return "simulated " + detail;
     case Constraint::kNumerical: return "numerical: " + detail;
+    case Constraint::kRandomInputs:
+      return "predicted " + detail;
     default: return ConstraintKeyword(constraint);
   }
 }

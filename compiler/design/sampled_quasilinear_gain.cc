@@ -5,6 +5,7 @@
 #include <limits>
 #include <numbers>
 
+#include "compiler/design/quasilinear_gain_roots.h"
 #include "compiler/design/sampled_closed_loop.h"
 #include "compiler/lti/lyapunov.h"
 #include "compiler/lti/non_finite.h"
@@ -12,23 +13,6 @@
 #include "compiler/qlc/stochastic_linearization.h"
 
 namespace qlcc::design {
-namespace {
-
-// mu_u with F_M(sigma, mu_u) = target, by bisection (F_M increases with mu).
-double MeanInput(const Saturation& s, double sigma, double target) {
-  if (!(target > s.min && target < s.max)) return target > 0 ? kInf : -kInf;
-  double a = s.min - 10.0 * sigma - 1.0, b = s.max + 10.0 * sigma + 1.0;
-  while (qlc::LinearizeSaturation(s.min, s.max, a, sigma).M > target) a = 2.0 * a - b;
-  while (qlc::LinearizeSaturation(s.min, s.max, b, sigma).M < target) b = 2.0 * b - a;
-  for (int i = 0; i < 200 && b - a > 1e-14 * (1.0 + std::abs(a) + std::abs(b)); ++i) {
-    const double c = 0.5 * (a + b);
-    if (qlc::LinearizeSaturation(s.min, s.max, c, sigma).M < target) a = c; else b = c;
-  }
-  return 0.5 * (a + b);
-}
-
-}  // namespace
-
 SampledQuasilinearSolution SampledLoopStatistics(const lti::DiscreteStateSpace& plant_zoh,
                                                  const DiscreteController& controller,
                                                  const RandomSignal& reference, double N) {
@@ -78,31 +62,16 @@ SampledQuasilinearResult SolveSampledQuasilinearGain(const lti::DiscreteStateSpa
   auto evaluate = [&](double N, SampledQuasilinearSolution* sol) {
     *sol = SampledLoopStatistics(plant_zoh, controller, reference, N);
     if (!std::isfinite(sol->sigma_u)) return -N;
-    sol->mu_u = MeanInput(s, sol->sigma_u, target);
+    sol->mu_u = qlc::MeanForSaturatedMean(s.min, s.max, sol->sigma_u, target);
     if (!std::isfinite(sol->mu_u)) return -N;
     return qlc::LinearizeSaturation(s.min, s.max, sol->mu_u, sol->sigma_u).N - N;
   };
 
-  SampledQuasilinearSolution sol_hi, sol_lo, sol_mid;
-  double N_hi = 1.0;
-  double g_hi = evaluate(N_hi, &sol_hi);
-  for (int j = options.grid - 1; j >= 1; --j) {
-    const double N_lo = static_cast<double>(j) / options.grid;
-    const double g_lo = evaluate(N_lo, &sol_lo);
-    if (g_hi == 0.0) {
-      result.solutions.push_back(sol_hi);
-    } else if ((g_lo > 0.0) != (g_hi > 0.0)) {
-      double a = N_lo, b = N_hi, ga = g_lo;
-      for (int i = 0; i < options.bisection_steps; ++i) {
-        const double c = 0.5 * (a + b);
-        const double gc = evaluate(c, &sol_mid);
-        if ((gc > 0.0) == (ga > 0.0)) { a = c; ga = gc; } else { b = c; }
-      }
-      evaluate(0.5 * (a + b), &sol_mid);
-      result.solutions.push_back(sol_mid);
-    }
-    N_hi = N_lo;
-    g_hi = g_lo;
+  SampledQuasilinearSolution sol;
+  const auto g = [&](double N) { return evaluate(N, &sol); };
+  for (double N : QuasilinearGainRoots(g, options.grid, options.bisection_steps)) {
+    evaluate(N, &sol);
+    result.solutions.push_back(sol);
   }
   if (!result.solutions.empty()) {
     result.principal = result.solutions.front();

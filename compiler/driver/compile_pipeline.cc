@@ -61,6 +61,7 @@ std::optional<verify::Verification> PredictUnsaturated(const Problem& problem, c
   linear.limits.max = std::numeric_limits<double>::infinity();
   verify::VerifyOptions o = verify::VerifyOptionsForSpec(problem.spec);
   o.load_steps.clear();
+  o.random_inputs = {};
   o.require_unsaturated = false;
   o.keep_trajectories = false;
   if (d.verification) o.duration_s = d.verification->duration_s;
@@ -69,6 +70,25 @@ std::optional<verify::Verification> PredictUnsaturated(const Problem& problem, c
   } catch (const NumericalError&) {
     return std::nullopt;
   }
+}
+
+// The quasilinear prediction of the random runs: the design's loop on the
+// nominal linear model, the inputs held as the verification holds them.
+std::vector<design::RandomInputPrediction> PredictRandomRuns(const Problem& problem, const design::DesignResult& d) {
+  std::vector<design::RandomInputPrediction> out;
+  const verify::VerifyOptions vo = verify::VerifyOptionsForSpec(problem.spec);
+  if (!vo.random_inputs.any()) return out;
+  design::RandomInputOptions o;
+  o.sub_steps = vo.simulation.sub_steps;
+  o.computation_delay = vo.simulation.computation_delay;
+  try {
+    for (double level : vo.random_levels)
+      out.push_back(
+          design::PredictRandomInputs(problem.plant_ss, problem.plant_dc, *d.controller, vo.random_inputs, level, o));
+  } catch (const NumericalError&) {
+    out.clear();
+  }
+  return out;
 }
 
 // The slowest time constant of the sampled loop and of the reference filter.
@@ -265,6 +285,10 @@ std::string WhatToChange(const Spec& spec, const design::DesignResult& d) {
   if (spec.controller.n_min)
     changes.push_back("remove controller.n_min (a veto on the quasilinear gain beyond what the simulated loop needs)");
   if (!d.limiting_constraint.empty()) changes.push_back("the constraint that binds is " + d.limiting_constraint);
+  if (d.limiting_constraint.find("sigma_u") != std::string::npos)
+    changes.push_back(
+        "a quieter sensor (noise.sigma), a noise bandwidth below the loop's (noise.bandwidth) or a larger "
+        "specs.noise.sigma_u lets the loop be faster");
   changes.push_back(
       "relax the specs (a slower settling time, more overshoot) or widen the actuator limits; --force emits the C "
       "anyway");
@@ -603,6 +627,7 @@ CompileRun RunCompilePipeline(const Problem& problem, const CompileOptions& opti
     bool verified = d.feasible;
     Report(progress, "analysis");
     results.predicted = PredictUnsaturated(problem, d);
+    results.random_predictions = PredictRandomRuns(problem, d);
     // The Monte Carlo checks the quasilinear prediction of the design that
     // ships; a design that misses (the closest found, often a slow loop whose
     // time constants would set a long horizon) is not run.

@@ -1,6 +1,7 @@
 #include "compiler/qlc/stochastic_linearization.h"
 
 #include <cmath>
+#include <limits>
 #include <numbers>
 
 #include <fmt/format.h>
@@ -63,6 +64,22 @@ StochasticLinearization LinearizeSaturation(double lo, double hi, double mu, dou
   r.dM_dmu = r.N;
   r.dM_dsigma = phi_a - phi_b;
   return r;
+}
+
+double MeanForSaturatedMean(double lo, double hi, double sigma, double target) {
+  if (!(target > lo && target < hi))
+    return target > 0 ? std::numeric_limits<double>::infinity() : -std::numeric_limits<double>::infinity();
+  double a = lo - 10.0 * sigma - 1.0, b = hi + 10.0 * sigma + 1.0;
+  while (LinearizeSaturation(lo, hi, a, sigma).M > target) a = 2.0 * a - b;
+  while (LinearizeSaturation(lo, hi, b, sigma).M < target) b = 2.0 * b - a;
+  for (int i = 0; i < 200 && b - a > 1e-14 * (1.0 + std::abs(a) + std::abs(b)); ++i) {
+    const double c = 0.5 * (a + b);
+    if (LinearizeSaturation(lo, hi, c, sigma).M < target)
+      a = c;
+    else
+      b = c;
+  }
+  return 0.5 * (a + b);
 }
 
 }  // namespace qlcc::qlc

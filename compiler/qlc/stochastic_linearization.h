@@ -34,6 +34,12 @@ struct StochasticLinearization {
 
 StochasticLinearization LinearizeSaturation(double lo, double hi, double mu, double sigma);
 
+// The mean mu with E[sat(u)] = M(mu, sigma) = target, by bisection (M
+// increases with mu): the mean balance of a loop with integral action, whose
+// saturated mean input must equal what holds the plant. +inf (-inf) when the
+// target lies at or beyond hi (lo): no mean inside the limits delivers it.
+double MeanForSaturatedMean(double lo, double hi, double sigma, double target);
+
 // Standard normal CDF and its complement, accurate in both tails.
 double NormalCdf(double x);
 double NormalSf(double x);  // 1 - Phi(x)

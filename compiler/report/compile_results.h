@@ -11,6 +11,7 @@
 #include "compiler/codegen/word_length_diagnosis.h"
 #include "compiler/design/baselines.h"
 #include "compiler/design/design_controller.h"
+#include "compiler/design/random_input_gain.h"
 #include "compiler/design/tf_loci.h"
 #include "compiler/qlc/monte_carlo.h"
 #include "compiler/spec/diagnostic.h"
@@ -48,6 +49,10 @@ struct CompileResults {
   std::optional<verify::NonlinearCheck> nonlinear;
   std::optional<qlc::MonteCarloResult> monte_carlo;
   std::string monte_carlo_note;  // why there is none
+  // With sensor noise or a random load: the quasilinear prediction of the
+  // design's loop at each level of the random runs
+  // (design/random_input_gain.h), set against the shipped loop's runs.
+  std::vector<design::RandomInputPrediction> random_predictions;
   std::optional<std::vector<design::BaselineRow>> baselines;
   // The S-root and tracking-error loci of a `tf` design, also of a failed one
   // (its locus says why no K works).

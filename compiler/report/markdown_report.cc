@@ -55,6 +55,7 @@ enum Sec {
   kDesign,
   kPredicted,
   kDisturbance,
+  kNoise,
   kRobustness,
   kBaselines,
   kCode
@@ -77,6 +78,7 @@ class Writer {
     Design();
     Predicted();
     Disturbance();
+    Noise();
     Robustness();
     Baselines();
     Code();
@@ -694,7 +696,8 @@ class Writer {
            << "), one run of the verified loop at rest: y deviates by " << Num(random, "rms_deviation")
            << " rms and at most " << Num(random, "peak_deviation") << ", u reaches [" << Num(random, "min_u") << ", "
            << Num(random, "max_u") << "] with saturated fraction " << Num(random, "saturated_fraction")
-           << ". No spec bounds it, so it does not enter the verdict.\n\n";
+           << ". This run shows its trajectory; its statistics at every level, and the bound specs.disturbance.sigma_y "
+              "puts on them, are in the section Noise.\n\n";
     if (!loads.is_array() || loads.empty()) return;
     out_ << "Each load step d at the plant input, in the loop verified above, at rest and at the extreme levels "
             "of the reference: the loop holds the level (r steps there at t = 0), then d steps at the time shown "
@@ -720,6 +723,62 @@ class Writer {
               "run's.\n";
     Plot("load_step_response.svg");
     Plot("load_step_effort.svg");
+  }
+
+  // The random runs of the verdict's verification, beside the quasilinear
+  // prediction of each.
+  void Noise() {
+    Heading(kNoise);
+    const json& v = Get(r_, "verification");
+    const json& ri = v.is_object() ? Get(v, "random_inputs") : json();
+    if (!ri.is_object())
+      return NotApplicable(v.is_object() ? "the spec declares no sensor noise and no random load"
+                                         : "the design was not verified");
+    const json& n = Get(ri, "noise");
+    const json& d = Get(ri, "load");
+    out_ << "The random inputs:";
+    if (n.is_object())
+      out_ << " sensor noise of sigma " << Num(n, "sigma")
+           << (Get(n, "bandwidth").is_number() ? ", bandwidth " + Num(n, "bandwidth") + " rad/s" : ", white samples")
+           << " (seed " << Num(n, "seed") << ")" << (d.is_object() ? ";" : ".");
+    if (d.is_object())
+      out_ << " a random load at the plant input of sigma " << Num(d, "sigma") << ", mean " << Num(d, "mean")
+           << ", bandwidth " << Num(d, "bandwidth") << " rad/s (seed " << Num(d, "seed") << ").";
+    out_ << " One long run per level of the verified loop (r steps to the level, the loop settles for one run "
+            "length, then the statistics of the samples), with both inputs on; the step and load step runs above "
+            "are noise-free. Simulated sigma_u is std(u) of the unsaturated command, N the fraction of samples "
+            "inside the limits, sigma_y the RMS of y - level; +- is the 95 % half-width from 20 batch means. "
+            "Predicted: "
+         << Text(Get(ri, "prediction_model")) << ", " << Theory(2) << " with every random input; linear: the same "
+         << "loop with N = 1.\n\n";
+    const json& runs = Get(v, "random_runs");
+    const json& predicted = Get(ri, "predicted");
+    Header({"level", "N predicted", "N simulated", "sigma_u predicted", "sigma_u simulated", "sigma_u linear",
+            "sigma_y predicted", "sigma_y simulated", "mu_u simulated", "met"});
+    for (std::size_t i = 0; runs.is_array() && i < runs.size(); ++i) {
+      const json& r = runs[i];
+      const json& p = predicted.is_array() && i < predicted.size() ? Get(predicted[i], "principal") : json();
+      const json& lin = predicted.is_array() && i < predicted.size() ? Get(predicted[i], "linear") : json();
+      auto estimate = [&](const char* key) {
+        const json& e = Get(r, key);
+        return Num(e, "value") + " +- " + Num(e, "half_width_95");
+      };
+      auto pred = [&](const json& o, const char* key) { return o.is_object() ? Num(o, key) : std::string("n/a"); };
+      Row({Num(r, "level"), pred(p, "N"), Num(r, "N"), pred(p, "sigma_u"), estimate("sigma_u"), pred(lin, "sigma_u"),
+           pred(p, "sigma_y"), estimate("sigma_y"), estimate("mu_u"), YesNo(Get(r, "meets_specs"))});
+    }
+    const json& limit_u = At(r_, "/spec/specs/noise/sigma_u_limit");
+    const json& limit_y = At(r_, "/spec/specs/disturbance/sigma_y");
+    if (limit_u.is_number() || limit_y.is_number()) {
+      out_ << "\nRequired at every level:";
+      if (limit_u.is_number()) out_ << " sigma_u at most " << Num(limit_u) << " (specs.noise)";
+      if (limit_u.is_number() && limit_y.is_number()) out_ << ",";
+      if (limit_y.is_number()) out_ << " sigma_y at most " << Num(limit_y) << " (specs.disturbance.sigma_y)";
+      out_ << ".\n";
+    } else {
+      out_ << "\nNo spec bounds sigma_u or sigma_y (specs.noise, specs.disturbance.sigma_y): the runs are "
+              "reported and do not enter the verdict.\n";
+    }
   }
 
   // plant.uncertainty: the verification on every plant of the gain range.
@@ -945,6 +1004,7 @@ const std::vector<std::string>& MarkdownSectionTitles() {
                                                   "Design",
                                                   "Predicted against simulated",
                                                   "Disturbance rejection",
+                                                  "Noise",
                                                   "Robustness",
                                                   "Baseline designs",
                                                   "Code"};

@@ -90,11 +90,19 @@ json SpecEcho(const Spec& spec, const std::string& spec_file) {
   if (spec.specs.settling_time_s) specs["settling_time_s"] = *spec.specs.settling_time_s;
   if (spec.specs.rise_time_s) specs["rise_time_s"] = *spec.specs.rise_time_s;
   if (spec.specs.steady_state_error) specs["steady_state_error"] = *spec.specs.steady_state_error;
-  if (spec.specs.disturbance.any()) {
+  if (spec.specs.disturbance.any() || spec.specs.disturbance.sigma_y) {
     json d = json::object();
     if (spec.specs.disturbance.peak_deviation) d["peak_deviation"] = *spec.specs.disturbance.peak_deviation;
     if (spec.specs.disturbance.recovery_time_s) d["recovery_time_s"] = *spec.specs.disturbance.recovery_time_s;
+    if (spec.specs.disturbance.sigma_y) d["sigma_y"] = *spec.specs.disturbance.sigma_y;
     specs["disturbance"] = d;
+  }
+  if (spec.specs.noise.any()) {
+    json n = json::object();
+    if (spec.specs.noise.sigma_u) n["sigma_u"] = *spec.specs.noise.sigma_u;
+    if (spec.specs.noise.sigma_u_pct) n["sigma_u_pct"] = *spec.specs.noise.sigma_u_pct;
+    n["sigma_u_limit"] = *SigmaULimit(spec.specs.noise, spec.saturation);
+    specs["noise"] = n;
   }
   const ControllerSpec& c = spec.controller;
   json controller = {{"architecture", ArchitectureKeyword(c.architecture)},
@@ -121,6 +129,9 @@ json SpecEcho(const Spec& spec, const std::string& spec_file) {
                         {"mean", spec.disturbance->mean},
                         {"bandwidth", spec.disturbance->bandwidth}};
   }
+  if (spec.noise)
+    e["noise"] = {{"sigma", spec.noise->sigma},
+                  {"bandwidth", spec.noise->bandwidth ? json(*spec.noise->bandwidth) : json(nullptr)}};
   if (!spec.load_steps.empty()) {
     json steps = json::array();
     for (const LoadStep& l : spec.load_steps)
@@ -621,6 +632,60 @@ json LoadStepJson(const verify::LoadStepRun& r) {
           {"meets_specs", r.meets_specs}};
 }
 
+json EstimateJson(const qlc::MonteCarloEstimate& e) {
+  return {{"value", Num(e.mean)}, {"half_width_95", Num(e.half_width_95)}};
+}
+
+json RandomRunJson(const verify::RandomRun& r) {
+  return {{"level", r.level},
+          {"settle_s", r.settle_s},
+          {"samples", r.samples},
+          {"sigma_u", EstimateJson(r.sigma_u)},
+          {"mu_u", EstimateJson(r.mu_u)},
+          {"sigma_y", EstimateJson(r.sigma_y)},
+          {"saturated_fraction", Num(r.saturated_fraction)},
+          {"N", Num(r.N_effective)},
+          {"checks", ChecksJson(r.checks)},
+          {"meets_specs", r.meets_specs}};
+}
+
+json RandomSolutionJson(const design::RandomInputSolution& s) {
+  return {{"N", Num(s.N)},
+          {"mu_u", Num(s.mu_u)},
+          {"sigma_u", Num(s.sigma_u)},
+          {"sigma_y", Num(s.sigma_y)},
+          {"saturated_fraction", Num(s.saturated_fraction)}};
+}
+
+// The random inputs, the seeds of their runs and the quasilinear prediction
+// at each level of the random runs.
+json RandomInputsJson(const Spec& spec, const std::vector<design::RandomInputPrediction>& predictions) {
+  json j;
+  j["noise"] = spec.noise ? json{{"sigma", spec.noise->sigma},
+                                 {"bandwidth", spec.noise->bandwidth ? json(*spec.noise->bandwidth) : json(nullptr)},
+                                 {"seed", verify::MeasurementNoise{}.seed}}
+                          : json(nullptr);
+  j["load"] = spec.disturbance ? json{{"sigma", spec.disturbance->sigma},
+                                      {"mean", spec.disturbance->mean},
+                                      {"bandwidth", spec.disturbance->bandwidth},
+                                      {"seed", verify::LoadDisturbance{}.seed}}
+                               : json(nullptr);
+  json levels = json::array();
+  for (const design::RandomInputPrediction& p : predictions) {
+    json solutions = json::array();
+    for (const design::RandomInputSolution& s : p.solutions) solutions.push_back(RandomSolutionJson(s));
+    levels.push_back({{"level", p.level},
+                      {"linear", RandomSolutionJson(p.linear)},
+                      {"principal", RandomSolutionJson(p.principal)},
+                      {"solutions", solutions}});
+  }
+  j["predicted"] = levels;
+  j["prediction_model"] =
+      "the design's float64 loop on the nominal linear model, the saturation replaced by its quasilinear gain "
+      "(design/random_input_gain.h)";
+  return j;
+}
+
 json RunJson(const verify::StepRun& r) {
   const json checks = ChecksJson(r.checks);
   return {{"kind", r.kind == verify::StepRun::Kind::kTransition ? "transition" : "step"},
@@ -684,6 +749,11 @@ json VerificationRunsJson(const verify::Verification& v, const char* plant_integ
     for (const verify::LoadStepRun& r : v.load_steps) loads.push_back(LoadStepJson(r));
     j["load_steps"] = loads;
   }
+  if (!v.random_runs.empty()) {
+    json randoms = json::array();
+    for (const verify::RandomRun& r : v.random_runs) randoms.push_back(RandomRunJson(r));
+    j["random_runs"] = randoms;
+  }
   j["simulation"] = {{"duration_s", v.duration_s}, {"sub_steps", v.sub_steps}, {"plant_integration", plant_integration}};
   j["failures"] = v.failures;
   if (v.disturbance) {
@@ -725,6 +795,15 @@ json PlantFiguresJson(double gain, const std::string& kind, const verify::Verifi
     }
     j["load_peak_deviation"] = Num(peak);
     j["load_recovery_time_s"] = Num(recovery);
+  }
+  if (!v.random_runs.empty()) {
+    double sigma_u = 0.0, sigma_y = 0.0;
+    for (const verify::RandomRun& r : v.random_runs) {
+      sigma_u = std::max(sigma_u, r.sigma_u.mean);
+      sigma_y = std::max(sigma_y, r.sigma_y.mean);
+    }
+    j["random_sigma_u"] = Num(sigma_u);
+    j["random_sigma_y"] = Num(sigma_y);
   }
   const verify::TightestCheck t = verify::FindTightestCheck(v);
   j["tightest_check"] =
@@ -809,6 +888,8 @@ json VerificationJson(const CompileResults& run) {
   }
   if (!run.shipped_error.empty()) v["failures"].push_back("emitted arithmetic: " + run.shipped_error);
   v["shipped"] = run.shipped.has_value();
+  if (verify::SpecRandomInputs(run.problem->spec).any())
+    v["random_inputs"] = RandomInputsJson(run.problem->spec, run.random_predictions);
   const std::vector<verify::PlantVerification>& plants =
       run.shipped_uncertain.empty() ? d.uncertain_plants : run.shipped_uncertain;
   if (!plants.empty() && main) {

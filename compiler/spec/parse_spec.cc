@@ -241,19 +241,52 @@ bool ReadOptionalPositive(SpecFieldReader& r, const SpecJson& j, const std::stri
 }
 
 std::optional<DisturbanceSpecs> ParseDisturbanceSpecs(SpecFieldReader& r, const SpecJson& j, const std::string& p) {
-  if (!r.Object(j, p, {"peak_deviation", "recovery_time_s"}, "specs.disturbance")) return std::nullopt;
+  if (!r.Object(j, p, {"peak_deviation", "recovery_time_s", "sigma_y"}, "specs.disturbance")) return std::nullopt;
   DisturbanceSpecs d;
   bool ok = true;
   auto read = [&](const char* key, std::optional<double>& out) { ok = ReadOptionalPositive(r, j, p, key, out) && ok; };
   read("peak_deviation", d.peak_deviation);
   read("recovery_time_s", d.recovery_time_s);
+  read("sigma_y", d.sigma_y);
   if (!ok) return std::nullopt;
   return d;
 }
 
+std::optional<NoiseSpecs> ParseNoiseSpecs(SpecFieldReader& r, const SpecJson& j, const std::string& p) {
+  if (!r.Object(j, p, {"sigma_u", "sigma_u_pct"}, "specs.noise")) return std::nullopt;
+  NoiseSpecs n;
+  bool ok = true;
+  auto read = [&](const char* key, std::optional<double>& out) { ok = ReadOptionalPositive(r, j, p, key, out) && ok; };
+  read("sigma_u", n.sigma_u);
+  read("sigma_u_pct", n.sigma_u_pct);
+  if (ok && n.sigma_u && n.sigma_u_pct) {
+    r.Error(p + "/sigma_u_pct", "exclusive", "specs.noise gives both sigma_u and sigma_u_pct",
+            "give the bound once: in the input's units (sigma_u) or in percent of half the actuator's span");
+    ok = false;
+  } else if (ok && !n.any()) {
+    r.Error(p, "missing-field", "specs.noise needs sigma_u or sigma_u_pct");
+    ok = false;
+  }
+  if (!ok) return std::nullopt;
+  return n;
+}
+
+// The sensor noise: {"sigma": s} (white samples) or {"sigma": s, "bandwidth": w}.
+std::optional<SensorNoise> ParseNoise(SpecFieldReader& r, const SpecJson& j) {
+  const std::string p = "/noise";
+  if (!r.Object(j, p, {"sigma", "bandwidth"}, "noise")) return std::nullopt;
+  SensorNoise n;
+  auto sigma = r.RequiredNumber(j, p, "sigma");
+  bool ok = sigma && r.CheckPositive(*sigma, p + "/sigma", "the noise's sigma");
+  ok = ReadOptionalPositive(r, j, p, "bandwidth", n.bandwidth) && ok;
+  if (!ok) return std::nullopt;
+  n.sigma = *sigma;
+  return n;
+}
+
 std::optional<PerformanceSpecs> ParsePerformance(SpecFieldReader& r, const SpecJson& j) {
   const std::string p = "/specs";
-  if (!r.Object(j, p, {"overshoot_pct", "settling_time_s", "rise_time_s", "steady_state_error", "disturbance"},
+  if (!r.Object(j, p, {"overshoot_pct", "settling_time_s", "rise_time_s", "steady_state_error", "disturbance", "noise"},
                 "specs")) {
     return std::nullopt;
   }
@@ -267,6 +300,12 @@ std::optional<PerformanceSpecs> ParsePerformance(SpecFieldReader& r, const SpecJ
   if (j.contains("disturbance")) {
     if (std::optional<DisturbanceSpecs> d = ParseDisturbanceSpecs(r, j.at("disturbance"), p + "/disturbance"))
       specs.disturbance = *d;
+    else
+      ok = false;
+  }
+  if (j.contains("noise")) {
+    if (std::optional<NoiseSpecs> n = ParseNoiseSpecs(r, j.at("noise"), p + "/noise"))
+      specs.noise = *n;
     else
       ok = false;
   }
@@ -603,8 +642,8 @@ ParseResult ParseSpec(const std::string& json_text) {
   const SpecJson& j = *doc.json;
   SpecFieldReader r(result.diagnostics);
   if (!r.Object(j, "",
-                {"qlcc", "name", "plant", "actuator", "reference", "disturbance", "specs",
-                 "controller", "implementation", "baselines"},
+                {"qlcc", "name", "plant", "actuator", "reference", "disturbance", "noise", "specs", "controller",
+                 "implementation", "baselines"},
                 "the spec")) {
     return result;
   }
@@ -686,7 +725,24 @@ ParseResult ParseSpec(const std::string& json_text) {
             "add {\"random\": {sigma, bandwidth}}, or a step \"reference\" to verify the load steps against");
     ok = false;
   }
+  if (j.contains("noise")) {
+    SensorNoise n;
+    if (section("noise", false, ParseNoise, n)) spec.noise = n;
+  }
   const bool specs_read = section("specs", false, ParsePerformance, spec.specs);
+  if (specs_read && spec.specs.noise.any() && !j.contains("noise")) {
+    r.Error("/specs/noise", "not-applicable",
+            "specs.noise bounds the command's response to the sensor noise, and the spec has no \"noise\"",
+            "add \"noise\": {\"sigma\": ...} (the measurement's noise, the output's units)");
+    ok = false;
+  }
+  if (specs_read && spec.specs.disturbance.sigma_y &&
+      (!j.contains("disturbance") || (disturbance_read && !spec.disturbance))) {
+    r.Error("/specs/disturbance/sigma_y", "not-applicable",
+            "specs.disturbance.sigma_y bounds the response to a random load, and the spec declares none",
+            "add {\"random\": {\"sigma\": ..., \"bandwidth\": ...}} to \"disturbance\"");
+    ok = false;
+  }
   // A load step that comes before the reference's step has settled: its
   // figures, relative to the level, include that step's own transient.
   for (const LoadStep& load : spec.load_steps)

@@ -121,11 +121,45 @@ struct LoadStep {
 // from the moment d steps, relative to the level the loop holds:
 // peak_deviation = max |y - level|; recovery_time_s = when |y - level| is
 // back inside the settling band of reference.step.max (2 % of it) for good.
+// sigma_y bounds the standard deviation of y about the level held under the
+// random load (and the sensor noise, when there is some), in the output's units.
 struct DisturbanceSpecs {
   std::optional<double> peak_deviation;
   std::optional<double> recovery_time_s;
+  std::optional<double> sigma_y;
+  // The bounds on load step runs (sigma_y bounds the random runs).
   bool any() const { return peak_deviation || recovery_time_s; }
 };
+
+// Sensor noise added to every sample of the measurement the controller reads:
+// white (independent samples of standard deviation sigma) without a
+// bandwidth, else Gaussian of standard deviation sigma coloured by the unit-H2
+// third-order Butterworth filter of `bandwidth` rad/s, sampled exactly.
+struct SensorNoise {
+  double sigma = 0.0;
+  std::optional<double> bandwidth;
+};
+
+// The random inputs of a loop, either or both: the sensor noise and the
+// random load at the plant input.
+struct RandomInputs {
+  std::optional<SensorNoise> noise;
+  std::optional<RandomSignal> load;
+  bool any() const { return noise || load; }
+};
+
+// specs.noise: the standard deviation of the controller's command u under
+// the random inputs (sensor noise and random load), in the input's units
+// (sigma_u) or in percent of half the actuator's span (sigma_u_pct), at most
+// one of the two.
+struct NoiseSpecs {
+  std::optional<double> sigma_u;
+  std::optional<double> sigma_u_pct;
+  bool any() const { return sigma_u || sigma_u_pct; }
+};
+// The bound on sigma_u in the input's units: sigma_u, or sigma_u_pct / 100
+// of (max - min) / 2; none without either.
+std::optional<double> SigmaULimit(const NoiseSpecs& specs, const Saturation& saturation);
 
 struct PerformanceSpecs {
   std::optional<double> overshoot_pct;
@@ -133,6 +167,7 @@ struct PerformanceSpecs {
   std::optional<double> rise_time_s;      // 10-90 %
   std::optional<double> steady_state_error;  // relative to the step
   DisturbanceSpecs disturbance;
+  NoiseSpecs noise;
   bool any_transient() const { return overshoot_pct || settling_time_s || rise_time_s; }
 };
 
@@ -215,6 +250,7 @@ struct Spec {
   // takes one) and the load steps, all at the plant input.
   std::optional<RandomSignal> disturbance;
   std::vector<LoadStep> load_steps;
+  std::optional<SensorNoise> noise;  // at the sensor
   PerformanceSpecs specs;
   ControllerSpec controller;
   std::optional<ImplementationSpec> implementation;

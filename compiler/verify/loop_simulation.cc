@@ -26,6 +26,20 @@ LoopTrajectory SimulateSampledLoop(PlantSimulator& plant, ControllerImplementati
   if (dist.kind == LoadDisturbance::Kind::kRandom)
     noise = std::make_unique<ColoredNoise>(dist.random, dt, dist.seed);
 
+  std::unique_ptr<ColoredNoise> coloured_measurement;
+  std::unique_ptr<GaussianGenerator> white_measurement;
+  double measurement_sigma = 0.0;
+  if (scenario.measurement_noise) {
+    const SensorNoise& n = scenario.measurement_noise->noise;
+    if (n.bandwidth) {
+      coloured_measurement =
+          std::make_unique<ColoredNoise>(RandomSignal{n.sigma, 0.0, *n.bandwidth}, T, scenario.measurement_noise->seed);
+    } else {
+      white_measurement = std::make_unique<GaussianGenerator>(scenario.measurement_noise->seed);
+      measurement_sigma = n.sigma;
+    }
+  }
+
   LoopTrajectory tr;
   tr.sample_time = T;
   plant.Reset();
@@ -44,18 +58,28 @@ LoopTrajectory SimulateSampledLoop(PlantSimulator& plant, ControllerImplementati
   controller.Init(tr.y0);
 
   for (std::vector<double>* at_samples : {&tr.t, &tr.r, &tr.y, &tr.u, &tr.v}) at_samples->reserve(samples);
-  tr.t_fine.reserve(samples * sub + 1);
-  tr.y_fine.reserve(samples * sub + 1);
-  tr.d_fine.reserve(samples * sub);
-  tr.t_fine.push_back(0.0);
-  tr.y_fine.push_back(plant.Output());
+  const bool fine = options.record_fine_grid;
+  if (fine) {
+    tr.t_fine.reserve(samples * sub + 1);
+    tr.y_fine.reserve(samples * sub + 1);
+    tr.d_fine.reserve(samples * sub);
+    tr.t_fine.push_back(0.0);
+    tr.y_fine.push_back(plant.Output());
+  }
   // With a computation delay the plant holds its rest input until the first
   // command takes effect.
   double held = plant.RestInput();
   for (long k = 0; k < samples; ++k) {
     const double y = plant.Output();
     const double r = tr.y0 + (k < switch_sample ? scenario.initial_reference : scenario.reference_step);
-    const ControllerStep step = controller.Step(r, y);
+    double measured = y;
+    if (coloured_measurement) {
+      measured += coloured_measurement->Value();
+      coloured_measurement->Advance();
+    } else if (white_measurement) {
+      measured += measurement_sigma * white_measurement->Next();
+    }
+    const ControllerStep step = controller.Step(r, measured);
     tr.t.push_back(k * T);
     tr.r.push_back(r);
     tr.y.push_back(y);
@@ -76,11 +100,13 @@ LoopTrajectory SimulateSampledLoop(PlantSimulator& plant, ControllerImplementati
         noise->Advance();
       }
       plant.Advance(applied + d, dt);
-      tr.d_fine.push_back(d);
-      tr.t_fine.push_back((index + 1) * dt);
-      tr.y_fine.push_back(plant.Output());
+      if (fine) {
+        tr.d_fine.push_back(d);
+        tr.t_fine.push_back((index + 1) * dt);
+        tr.y_fine.push_back(plant.Output());
+      }
     }
-    if (!std::isfinite(tr.y_fine.back())) {
+    if (!std::isfinite(plant.Output())) {
       throw NumericalError(
           fmt::format("verification: the simulated loop diverged at t = {} s", (k + 1) * T),
           "the sampled loop is unstable: check the closed-loop poles of the design");

@@ -3,7 +3,7 @@
 // (design/discrete_controller.h, the same update the emitted C runs) at its
 // sample time T against the continuous plant behind a PlantSimulator:
 //
-//   at t_k = k T:   y_k = plant output,  (u_k, v_k) = ControllerUpdate(r_k, y_k)
+//   at t_k = k T:   y_k = plant output,  (u_k, v_k) = ControllerUpdate(r_k, y_k + n_k)
 //   on [t_k, t_k + T): plant input v_k + d(t) (v_{k-1} + d(t) with a
 //                     computation delay), integrated in `sub_steps` equal
 //                     sub-steps with d held over each sub-step
@@ -16,6 +16,7 @@
 // overshoot between samples is not missed.
 #include <cstdint>
 #include <limits>
+#include <optional>
 #include <vector>
 
 #include "compiler/controller/controller_implementation.h"
@@ -36,6 +37,14 @@ struct LoadDisturbance {
   std::uint64_t seed = 20261212;  // kRandom
 };
 
+// Noise added to each sample of the measurement the controller reads (the
+// recorded y stays the plant's output): white samples of standard deviation
+// sigma, or the coloured noise of verify/colored_noise.h sampled at T.
+struct MeasurementNoise {
+  SensorNoise noise;
+  std::uint64_t seed = 20261213;
+};
+
 struct LoopScenario {
   double reference_step = 0.0;     // r = y0 + reference_step for t >= step_time_s
   double initial_reference = 0.0;  // r = y0 + initial_reference for t < step_time_s
@@ -47,6 +56,7 @@ struct LoopScenario {
   bool displaced_start = false;
   double duration_s = 0.0;         // number of samples: round(duration_s / T), at least 1
   LoadDisturbance disturbance;
+  std::optional<MeasurementNoise> measurement_noise;
 };
 
 struct LoopSimulationOptions {
@@ -54,6 +64,9 @@ struct LoopSimulationOptions {
   // 1: the command of sample k is applied over [t_{k+1}, t_{k+2}) (the plant
   // holds the previous command, at first the rest input, over [t_k, t_{k+1})).
   int computation_delay = 0;
+  // false: the fine grid (t_fine, y_fine, d_fine) is not recorded, for the
+  // long random runs whose figures come from the samples.
+  bool record_fine_grid = true;
 };
 
 struct LoopTrajectory {

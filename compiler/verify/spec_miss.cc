@@ -40,6 +40,7 @@ SpecMiss MeasureSpecMiss(const Verification& v) {
   };
   for (const StepRun& run : v.runs) account(run.checks, run.step);
   for (const LoadStepRun& run : v.load_steps) account(run.checks, run.load.size);
+  for (const RandomRun& run : v.random_runs) account(run.checks, run.level);
   return m;
 }
 
@@ -70,6 +71,7 @@ TightestCheck FindTightestCheck(const Verification& v) {
   };
   for (const StepRun& run : v.runs) account(run.checks);
   for (const LoadStepRun& run : v.load_steps) account(run.checks);
+  for (const RandomRun& run : v.random_runs) account(run.checks);
   return t;
 }
 

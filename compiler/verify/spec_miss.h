@@ -1,7 +1,7 @@
 #pragma once
 // How far a verification misses its specs: the closest figure a design that
 // cannot meet them reaches. For each check c of each run
-// (verify_design.h), step runs and load step runs, in units of the spec:
+// (verify_design.h), step runs, load step runs and random runs, in units of the spec:
 //
 //     miss_c = 0                                   when c passes
 //            = (value_c - limit_c) / limit_c       when limit_c > 0
@@ -27,7 +27,7 @@ struct SpecMiss {
   // "sampled_loop" for an unstable sampled loop, or why the design could not
   // be simulated; empty when a check (or nothing) misses.
   std::string cause;
-  double step = 0.0;  // its run's step, or a load step's size (0 for the sampled-loop stability)
+  double step = 0.0;  // its run's step, a load step's size or a random run's level (0 for the sampled-loop stability)
   int failed_checks = 0;
 };
 

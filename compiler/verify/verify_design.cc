@@ -36,6 +36,44 @@ double AutomaticDuration(const SampledLoopAnalysis& loop, double T, const Perfor
   return std::min(duration, static_cast<double>(max_samples) * T);
 }
 
+// The statistics of a random run from the samples after `settle`, in
+// batches of equal length (the last samples that do not fill one are left out).
+void MeasureRandomRun(const LoopTrajectory& tr, long settle, const Saturation& limits, RandomRun* run) {
+  constexpr int kBatches = 20;
+  const long n = static_cast<long>(tr.u.size()) - settle;
+  const long per = n / kBatches;
+  assert(per > 1);
+  const double y_level = tr.y0 + run->level;
+  std::vector<double> batch_sigma_u, batch_mu_u, batch_sigma_y;
+  double sum_u = 0.0, sum_uu = 0.0, sum_yy = 0.0;
+  long outside = 0;
+  for (int b = 0; b < kBatches; ++b) {
+    double bu = 0.0, buu = 0.0, byy = 0.0;
+    for (long k = settle + b * per; k < settle + (b + 1) * per; ++k) {
+      const double u = tr.u[k], dy = tr.y[k] - y_level;
+      bu += u;
+      buu += u * u;
+      byy += dy * dy;
+      if (u < limits.min || u > limits.max) ++outside;
+    }
+    const double mean = bu / per;
+    batch_mu_u.push_back(mean);
+    batch_sigma_u.push_back(std::sqrt(std::max(0.0, buu / per - mean * mean)));
+    batch_sigma_y.push_back(std::sqrt(byy / per));
+    sum_u += bu;
+    sum_uu += buu;
+    sum_yy += byy;
+  }
+  const double total = static_cast<double>(per) * kBatches;
+  const double mu = sum_u / total;
+  run->samples = static_cast<long>(total);
+  run->mu_u = qlc::BatchMeansEstimate(batch_mu_u, mu);
+  run->sigma_u = qlc::BatchMeansEstimate(batch_sigma_u, std::sqrt(std::max(0.0, sum_uu / total - mu * mu)));
+  run->sigma_y = qlc::BatchMeansEstimate(batch_sigma_y, std::sqrt(sum_yy / total));
+  run->saturated_fraction = outside / total;
+  run->N_effective = 1.0 - run->saturated_fraction;
+}
+
 }  // namespace
 
 const char* MetricKey(Metric metric) {
@@ -50,6 +88,10 @@ const char* MetricKey(Metric metric) {
       return "peak_deviation";
     case Metric::kRecoveryTime:
       return "recovery_time_s";
+    case Metric::kSigmaU:
+      return "sigma_u";
+    case Metric::kSigmaY:
+      return "sigma_y";
   }
   return "?";
 }
@@ -86,7 +128,22 @@ VerifyOptions VerifyOptionsForSpec(const Spec& spec) {
   o.recovery_band = RecoveryBand(spec.reference, o.metrics);
   for (const LoadStep& load : spec.load_steps)
     for (double level : LoadStepLevels(spec.reference)) o.load_steps.push_back({level, load.size, load.time_s});
+  o.random_inputs = SpecRandomInputs(spec);
+  if (o.random_inputs.any()) o.random_levels = LoadStepLevels(spec.reference);
   return o;
+}
+
+RandomInputs SpecRandomInputs(const Spec& spec) { return RandomInputs{spec.noise, spec.disturbance}; }
+
+long RandomRunSamples(double max_pole_modulus, double sample_time, const RandomInputs& inputs) {
+  constexpr double kTimeConstants = 2000.0;
+  constexpr long kMin = 20000, kMax = 100000;
+  double tau = sample_time;
+  if (max_pole_modulus > 0.0 && max_pole_modulus < 1.0) tau = std::max(tau, -sample_time / std::log(max_pole_modulus));
+  if (inputs.noise && inputs.noise->bandwidth) tau = std::max(tau, 1.0 / *inputs.noise->bandwidth);
+  if (inputs.load) tau = std::max(tau, 1.0 / inputs.load->bandwidth);
+  const double samples = kTimeConstants * tau / sample_time;
+  return samples >= static_cast<double>(kMax) ? kMax : std::max(kMin, static_cast<long>(std::ceil(samples)));
 }
 
 std::vector<double> StepsToVerify(const Reference& reference) {
@@ -390,6 +447,45 @@ Verification VerifyDesign(PlantSimulator& plant, const lti::StateSpace& plant_mo
     run.meets_specs = passes(run.checks, LoadStepName(run)) && std::isfinite(run.peak_deviation);
     all_runs = all_runs && run.meets_specs;
     ver.load_steps.push_back(std::move(run));
+  }
+
+  if (options.random_inputs.any()) {
+    const std::optional<double> sigma_u_limit = SigmaULimit(specs.noise, controller.limits);
+    const long samples = options.random_samples > 0
+                             ? options.random_samples
+                             : RandomRunSamples(ver.sampled_loop.max_pole_modulus, T, options.random_inputs);
+    const long settle = std::max(1L, std::lround(ver.duration_s / T));
+    for (double level : options.random_levels) {
+      RandomRun run;
+      run.level = level;
+      run.samples = samples;
+      run.settle_s = settle * T;
+      LoopScenario scenario;
+      scenario.reference_step = level;
+      scenario.duration_s = (settle + samples) * T;
+      if (options.random_inputs.load) {
+        scenario.disturbance.kind = LoadDisturbance::Kind::kRandom;
+        scenario.disturbance.random = *options.random_inputs.load;
+      }
+      if (options.random_inputs.noise) scenario.measurement_noise = MeasurementNoise{*options.random_inputs.noise};
+      LoopSimulationOptions sim = options.simulation;
+      sim.record_fine_grid = false;
+      const std::string name = fmt::format("random run at level {:g}", level);
+      try {
+        const LoopTrajectory tr = SimulateSampledLoop(plant, implementation, T, scenario, sim);
+        MeasureRandomRun(tr, settle, controller.limits, &run);
+      } catch (const NumericalError& e) {
+        run.sigma_u.mean = run.sigma_y.mean = kInf;
+        run.saturated_fraction = 1.0;
+        ver.failures.push_back(fmt::format("{}: {}", name, e.what()));
+      }
+      if (sigma_u_limit) run.checks.push_back(Check(Metric::kSigmaU, run.sigma_u.mean, *sigma_u_limit));
+      if (specs.disturbance.sigma_y && options.random_inputs.load)
+        run.checks.push_back(Check(Metric::kSigmaY, run.sigma_y.mean, *specs.disturbance.sigma_y));
+      run.meets_specs = passes(run.checks, name) && std::isfinite(run.sigma_u.mean);
+      all_runs = all_runs && run.meets_specs;
+      ver.random_runs.push_back(std::move(run));
+    }
   }
 
   ver.meets_specs = all_runs && bumpless_ok && ver.sampled_loop.stable;

@@ -21,7 +21,11 @@
 // (LoadStepCase): its peak deviation and recovery time are checked against
 // specs.disturbance, its effort as a step run's, and a miss fails the verdict.
 // A random load disturbance (`disturbance`) is simulated in its own run
-// (loop at rest, r = y0) and reported; no spec bounds it.
+// (loop at rest, r = y0) and reported. The random inputs together (the
+// sensor noise and the random load) are simulated in a long run at each
+// level of the reference (RandomRun), whose sigma_u and sigma_y are checked
+// against specs.noise and specs.disturbance.sigma_y; the step and load step
+// runs are noise-free (their figures are the deterministic response).
 #include <optional>
 #include <string>
 #include <vector>
@@ -29,6 +33,7 @@
 #include "compiler/controller/controller_implementation.h"
 #include "compiler/controller/discrete_controller.h"
 #include "compiler/lti/state_space.h"
+#include "compiler/qlc/monte_carlo.h"
 #include "compiler/spec/spec.h"
 #include "compiler/verify/loop_simulation.h"
 #include "compiler/verify/hold_analysis.h"
@@ -77,6 +82,12 @@ struct VerifyOptions {
   std::optional<double> bumpless_level;
   // A limit cycle in the hold of a run fails the verdict.
   bool check_hold = false;
+  // A random run at each of these levels (relative to the rest output) when
+  // random_inputs has any; random_samples samples of statistics each after
+  // one run length of settling (0 = automatic, RandomRunSamples).
+  RandomInputs random_inputs;
+  std::vector<double> random_levels;
+  long random_samples = 0;
 };
 
 // Options for a controller spec: "inactive" requires unsaturated runs with
@@ -86,8 +97,16 @@ VerifyOptions VerifyOptionsForController(const ControllerSpec& controller);
 // simulation and the sampled-loop analysis) and its load steps: each at rest and at
 // the extreme levels of a step reference (step_max and step_min), with the
 // settling band of step_max (settling_band * step_max) as the
-// recovery band.
+// recovery band; and its random inputs (noise, the random disturbance), run
+// at the same levels.
 VerifyOptions VerifyOptionsForSpec(const Spec& spec);
+// The random inputs a spec declares.
+RandomInputs SpecRandomInputs(const Spec& spec);
+// The automatic length of a random run's statistics: 2000 time constants of
+// the loop (tau = -T / ln max|closed-loop pole|) and of a coloured input's
+// filter (1 / bandwidth), between 20000 and 100000 samples (each run
+// reports the 95 % half-width of its estimates).
+long RandomRunSamples(double max_pole_modulus, double sample_time, const RandomInputs& inputs);
 // The levels a load step is verified at: 0, then step_max and step_min of a
 // step reference.
 std::vector<double> LoadStepLevels(const Reference& reference);
@@ -120,10 +139,12 @@ enum class Metric {
   kLimitUsage,
   kPeakDeviation,  // of a load step run
   kRecoveryTime,   // of a load step run
+  kSigmaU,         // of a random run: std(u)
+  kSigmaY,         // of a random run: RMS of y - level
 };
 // Its name in report.json and in messages: "overshoot_pct", "settling_time_s",
 // "rise_time_s", "steady_state_error", "saturated_fraction", "limit_usage",
-// "peak_deviation", "recovery_time_s".
+// "peak_deviation", "recovery_time_s", "sigma_u", "sigma_y".
 const char* MetricKey(Metric metric);
 
 struct SpecCheck {
@@ -181,6 +202,24 @@ struct LoadStepRun {
   std::optional<LoopTrajectory> trajectory;
 };
 
+// A random run: r steps to `level` at t = 0 with the random inputs on from
+// the start; after one run length of settling, the statistics of `samples`
+// samples: u about its mean (sigma_u, mu_u, in the deviations of the
+// limits), y about the level (sigma_y: the RMS of y - level at the samples),
+// the fraction of samples outside the limits, and E[sat'(u)], the fraction
+// inside (the simulated quasilinear gain N). Confidence half-widths from
+// batch means (qlc::BatchMeansEstimate, 20 batches).
+struct RandomRun {
+  double level = 0.0;
+  long samples = 0;
+  double settle_s = 0.0;
+  qlc::MonteCarloEstimate sigma_u, mu_u, sigma_y;
+  double saturated_fraction = 0.0;
+  double N_effective = 0.0;
+  std::vector<SpecCheck> checks;
+  bool meets_specs = false;
+};
+
 struct Verification {
   std::string arithmetic = "float64";  // of the controller simulated (ControllerImplementation)
   double command_resolution = 0.0;
@@ -189,6 +228,7 @@ struct Verification {
   std::string bumpless_note;  // why a requested bumpless start was not run
   std::optional<DisturbanceRun> disturbance;
   std::vector<LoadStepRun> load_steps;
+  std::vector<RandomRun> random_runs;
   SampledLoopAnalysis sampled_loop;
   double sample_time = 0.0;
   double duration_s = 0.0;

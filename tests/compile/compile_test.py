@@ -575,7 +575,10 @@ def load_steps(qlcc, src, spec, work):
     naming peak_deviation; a load beyond the actuator's authority has no
     controller (existence, at the load's field); a load whose steady effort
     leaves the margin has no design under the inactive intent, even with no
-    bound on the response."""
+    bound on the response. The random runs (sensor noise and random load) at
+    the same levels meet specs.noise and specs.disturbance.sigma_y as the
+    quasilinear prediction says; a sigma_u bound no design reaches fails
+    naming sigma_u."""
     shutil.rmtree(work, ignore_errors=True)
     os.makedirs(work)
     base = json.loads(read(os.path.join(src, spec)))
@@ -592,7 +595,7 @@ def load_steps(qlcc, src, spec, work):
     expected = [(l["size"], level) for l in loads for level in levels]
     if [(x["size"], x["level"]) for x in runs] != expected:
         fail("load step runs %s, expected %s" % ([(x["size"], x["level"]) for x in runs], expected))
-    bounds = base["specs"]["disturbance"]
+    bounds = {k: v for k, v in base["specs"]["disturbance"].items() if k in ("peak_deviation", "recovery_time_s")}
     for x in runs:
         for c in x["checks"]:
             if c["metric"] in bounds and (x[c["metric"]] <= bounds[c["metric"]]) != c["met"]:
@@ -605,6 +608,31 @@ def load_steps(qlcc, src, spec, work):
         fail("report.md has no load step section or plot")
     ok("%d load step runs (%d loads at levels %s) meet specs.disturbance, in report.json and report.md"
        % (len(runs), len(loads), levels))
+
+    # The sensor noise and the random load together, one run per level,
+    # checked against specs.noise.sigma_u and specs.disturbance.sigma_y.
+    randoms = r["verification"]["random_runs"]
+    if [x["level"] for x in randoms] != levels:
+        fail("random runs at %s, expected %s" % ([x["level"] for x in randoms], levels))
+    limits = {"sigma_u": base["specs"]["noise"]["sigma_u"], "sigma_y": base["specs"]["disturbance"]["sigma_y"]}
+    predicted = r["verification"]["random_inputs"]["predicted"]
+    for x, p in zip(randoms, predicted):
+        checks = {c["metric"]: c for c in x["checks"]}
+        if set(checks) != set(limits) or not x["meets_specs"]:
+            fail("random run %s" % x)
+        for key, limit in limits.items():
+            if checks[key]["limit"] != limit or checks[key]["met"] != (x[key]["value"] <= limit):
+                fail("random run at %s: check %s" % (x["level"], checks[key]))
+            # White sensor noise through the servo's gains keeps u close to
+            # Gaussian, where stochastic linearization is accurate
+            # (qlc-theory.md section 9): the prediction within 3 % plus the
+            # run's own 95 % half-width.
+            if abs(p["principal"][key] - x[key]["value"]) > x[key]["half_width_95"] + 0.03 * x[key]["value"]:
+                fail("random run at %s: %s predicted %s, simulated %s" % (x["level"], key, p["principal"][key], x[key]))
+    if "## Noise" not in md or "| level | N predicted |" not in md:
+        fail("report.md has no noise section")
+    ok("%d random runs (sensor noise and random load) meet specs.noise and sigma_y, as predicted"
+       % len(randoms))
 
     def variant(name, edit):
         j = json.loads(json.dumps(base))
@@ -620,12 +648,25 @@ def load_steps(qlcc, src, spec, work):
         return report_of(o + ".failed"), err
 
     # The servo's fastest admissible speed leaves a peak deviation of 0.07 mm.
-    r, err = variant("tight-peak", lambda j: j["specs"]["disturbance"].update(peak_deviation=0.05))
+    def tight_peak(j):
+        # Without the noise bounds, so that the message's visible part names the peak.
+        j["specs"]["disturbance"] = {"peak_deviation": 0.05, "recovery_time_s": 0.1}
+        del j["specs"]["noise"]
+    r, err = variant("tight-peak", tight_peak)
     failure = r["verdict"]["failure"]
     if failure["stage"] not in ("design", "verification") or r["verdict"]["exists"] is not True \
             or "peak_deviation" not in failure["message"] or "peak_deviation" not in err:
         fail("tight peak: %s" % failure)
     ok("a peak deviation no design reaches: qlcc found no design, naming peak_deviation")
+
+    # The servo that meets the step specs passes at least 0.2 V rms of the
+    # 0.02 mm sensor noise to u.
+    r, err = variant("noisy-sensor", lambda j: j["specs"]["noise"].update(sigma_u=0.1))
+    failure = r["verdict"]["failure"]
+    if failure["stage"] not in ("design", "verification") or r["verdict"]["exists"] is not True \
+            or "sigma_u" not in failure["message"] or "noise.sigma" not in failure["hint"]:
+        fail("noisy sensor: %s" % failure)
+    ok("a sigma_u bound no design reaches: qlcc found no design, naming sigma_u and the sensor noise")
 
     # +1.5 V of load needs -1.5 V at rest, and the driver's floor is 1.2 V below the rest input.
     r, err = variant("beyond-authority", lambda j: j["disturbance"][0]["step"].update(size=1.5))

@@ -47,6 +47,11 @@ Runs (report.json verification.runs; RUN_KINDS maps a kind to its reference):
   verification.load_steps: the C holding the level from rest (r = level),
       the load step added to the plant input from the sub-step of start_s;
       peak deviation, recovery time and effort from start_s (check_load_step).
+  verification.random_runs: the C holding the level under sensor noise and
+      the random load drawn here by numpy (another realization, the colouring
+      filter sampled here by Van Loan), the statistics after settle_s against
+      the report's within twice the combined 95 % half-widths
+      (check_random_runs).
 Each run's checks and meets_specs are recomputed from the shipped loop's
 figures against the spec's specs (and, for a step from rest unless intent is
 "boost", no sample on a limit and limit usage <= 1 - effort_margin), then
@@ -98,7 +103,7 @@ import sys
 import tempfile
 
 import numpy as np
-from scipy import signal
+from scipy import linalg, signal
 
 REPORT_MD_DIGITS = 5  # report.md prints figures with %.5g
 CONTROLLER_DEFAULTS = {"intent": "inactive", "effort_margin": 0.1}  # dsl-spec/README.md
@@ -414,6 +419,7 @@ def main():
         for index, run in enumerate(ver.get("load_steps", [])):
             verdicts.append(check_load_step(chk, index, run, ctrl, plant, T, sub, sim, spec, ctl_spec, numeric,
                                             lo, hi))
+        verdicts += check_random_runs(chk, ver, ctrl, plant, T, sub, spec, lo, hi)
         check_uncertain_plants(chk, ver, ctrl, T, sub, sim, spec, ctl_spec, numeric, lo, hi)
         bumpless = check_bumpless(chk, ver, ctrl, plant, T, sub, spec, numeric, lo, hi)
         if bumpless is not None:
@@ -592,6 +598,145 @@ def check_load_step(chk, index, run, ctrl, plant, T, sub, sim, spec, ctl_spec, n
     else:
         chk.fail("%s: meets_specs %s in the report, %s for the shipped loop" % (name, run["meets_specs"], verdict))
     return verdict
+
+
+def butterworth_sampled(omega, h):
+    """The unit-H2 third-order Butterworth colouring filter of qlc-theory.md
+    section 2, F(s) = sqrt(3/omega) omega^3 / (s^3 + 2 omega s^2 + 2 omega^2 s
+    + omega^3), sampled exactly at step h for unit white noise (Van Loan):
+    (Ad, G, C) with x+ = Ad x + G w, w ~ N(0, I), value = C x, and its
+    stationary covariance P for the first state."""
+    a, b, c, _ = signal.tf2ss([math.sqrt(3.0 / omega) * omega ** 3], [1.0, 2 * omega, 2 * omega ** 2, omega ** 3])
+    n = a.shape[0]
+    m = np.zeros((2 * n, 2 * n))
+    m[:n, :n], m[:n, n:], m[n:, n:] = -a, b @ b.T, a.T
+    e = linalg.expm(m * h)
+    ad = e[n:, n:].T
+    qd = ad @ e[:n, n:]
+    w, v = np.linalg.eigh(0.5 * (qd + qd.T))
+    g = v @ np.diag(np.sqrt(np.clip(w, 0.0, None)))
+    p = linalg.solve_continuous_lyapunov(a, -b @ b.T)
+    return ad, g, c[0], p
+
+
+def coloured_noise(rng, sigma, omega, h, count):
+    """count samples of sigma (F w) at step h, from its stationary state; the
+    recursion x+ = Ad x + G w as three IIR filters (scipy.signal.lfilter), one
+    per component of w."""
+    ad, g, c, p = butterworth_sampled(omega, h)
+    w = rng.standard_normal((count, 3))
+    out = np.zeros(count)
+    x0 = np.linalg.cholesky(p + 1e-300 * np.eye(3)) @ rng.standard_normal(3)
+    for i in range(3):
+        # value_k = C x_k with x_k = sum_{j<k} Ad^(k-1-j) G w_j (+ Ad^k x0): the
+        # strictly proper C (zI - Ad)^-1 G of each component, its delay included.
+        num, den = signal.ss2tf(ad, g[:, i:i + 1], c[np.newaxis, :], [[0.0]])
+        out += signal.lfilter(num[0], den, w[:, i])
+    xk = x0.copy()
+    for k in range(min(count, 4000)):  # the start's decay (|eig Ad| < 1: gone after a few time constants)
+        out[k] += c @ xk
+        xk = ad @ xk
+    return sigma * out
+
+
+def check_random_runs(chk, ver, ctrl, plant, T, sub, spec, lo, hi):
+    """verification.random_runs (dsl-spec/README.md `noise`): the C against the
+    scipy plant with sensor noise and the random load drawn here (numpy's
+    generator, not qlcc's), at each level: r = level from t = 0, statistics
+    after settle_s over the same number of samples. Another realization of the
+    same random inputs, so the report's figures must agree within twice the
+    combined 95 % half-widths (batch means here too); its checks are recomputed
+    from the spec."""
+    runs = ver.get("random_runs", [])
+    if not runs:
+        return []
+    noise = spec.get("noise")
+    load = next((d["random"] for d in (spec["disturbance"] if isinstance(spec.get("disturbance"), list)
+                                       else [spec.get("disturbance", {})]) if "random" in d), None)
+    rng = np.random.default_rng(20240601)
+    h = T / sub
+    ad_t = np.linalg.matrix_power(plant.ad, sub)
+    bd_t = sum(np.linalg.matrix_power(plant.ad, j) @ plant.bd for j in range(sub))
+    # The load held over sub-step j of a sample reaches the state at the next sample through Ad^(sub-1-j) Bd.
+    paths = np.array([np.linalg.matrix_power(plant.ad, sub - 1 - j) @ plant.bd for j in range(sub)])
+    bounds = {"sigma_u": spec.get("specs", {}).get("noise", {}).get("sigma_u"),
+              "sigma_y": spec.get("specs", {}).get("disturbance", {}).get("sigma_y")}
+    if spec.get("specs", {}).get("noise", {}).get("sigma_u_pct") is not None:
+        bounds["sigma_u"] = spec["specs"]["noise"]["sigma_u_pct"] / 100.0 * 0.5 * (hi - lo)
+    verdicts = []
+    for run in runs:
+        level = float(run["level"])
+        settle = int(round(float(run["settle_s"]) / T))
+        count = int(run["samples"])
+        n = settle + count
+        d = coloured_noise(rng, load["sigma"], load["bandwidth"], h, n * sub) + load.get("mean", 0.0) \
+            if load else np.zeros(n * sub)
+        pushes = d.reshape(n, sub) @ paths
+        if noise is None:
+            meas = np.zeros(n)
+        elif "bandwidth" in noise:
+            meas = coloured_noise(rng, noise["sigma"], noise["bandwidth"], T, n)
+        else:
+            meas = noise["sigma"] * rng.standard_normal(n)
+        x = np.zeros(plant.ad.shape[0])
+        ctrl.start(0.0)
+        held, us, ys = 0.0, np.zeros(n), np.zeros(n)
+        for k in range(n):
+            y = float(plant.cd @ x)
+            v = ctrl.step(level, y + meas[k])
+            us[k], ys[k] = v, y
+            applied = held if COMPUTATION_DELAY else v
+            held = v
+            x = ad_t @ x + bd_t * applied + pushes[k]
+        name = "random run at level %g" % level
+        # The C returns v = sat(u): the samples on a limit stand for those
+        # outside it (u itself is not observable here), so sigma_u is compared
+        # only where the run saturates less than 1 % of the time.
+        u, yd = us[settle:settle + count], ys[settle:settle + count] - level
+        per = count // 20
+        batches = [slice(i * per, (i + 1) * per) for i in range(20)]
+        def estimate(f):
+            values = np.array([f(b) for b in batches])
+            return f(slice(0, 20 * per)), 2.093 * values.std(ddof=1) / math.sqrt(20)
+        mine = {"sigma_u": estimate(lambda b: u[b].std()), "mu_u": estimate(lambda b: u[b].mean()),
+                "sigma_y": estimate(lambda b: math.sqrt(np.mean(yd[b] ** 2)))}
+        inside = float(np.mean((u > lo) & (u < hi)))
+        for key, (value, hw) in mine.items():
+            if key != "sigma_y" and run["saturated_fraction"] > 0.01:
+                continue
+            ref = run[key]
+            allowed = 2.0 * math.hypot(hw, ref["half_width_95"])
+            if abs(value - ref["value"]) <= allowed:
+                chk.ok()
+            else:
+                chk.fail("%s: %s = %.6g +- %.3g here, report %.6g +- %.3g (|diff| %.3g > %.3g)"
+                         % (name, key, value, hw, ref["value"], ref["half_width_95"], abs(value - ref["value"]),
+                            allowed))
+        # The fraction inside the limits: a binomial proportion of correlated
+        # samples; within 0.01 plus five of its naive standard errors.
+        naive = math.sqrt(max(inside * (1.0 - inside), 1e-12) / count)
+        if abs(inside - run["N"]) <= 0.01 + 5.0 * naive:
+            chk.ok()
+        else:
+            chk.fail("%s: fraction inside the limits %.6g here, report N %.6g" % (name, inside, run["N"]))
+        met = {k: run[k]["value"] <= b for k, b in bounds.items() if b is not None and (k != "sigma_y" or load)}
+        mine_met = {k: mine[k][0] <= b for k, b in bounds.items() if b is not None and (k != "sigma_y" or load)}
+        reported = {c["metric"]: c["met"] for c in run["checks"]}
+        if reported == met:
+            chk.ok()
+        else:
+            chk.fail("%s: checks %s in the report, %s from its own figures" % (name, reported, met))
+        # A bound within the statistical spread of the estimate cannot tell
+        # the two realizations apart; elsewhere they must agree.
+        for k, b in bounds.items():
+            if k in met and abs(run[k]["value"] - b) > 2.0 * math.hypot(mine[k][1], run[k]["half_width_95"]):
+                if met[k] == mine_met[k]:
+                    chk.ok()
+                else:
+                    chk.fail("%s: %s %.6g here against the bound %g, the report says %s" % (name, k, mine[k][0], b,
+                                                                                       met[k]))
+        verdicts.append(all(mine_met.values()))
+    return verdicts
 
 
 def check_uncertain_plants(chk, ver, ctrl, T, sub, sim, spec, ctl_spec, numeric, lo, hi):

@@ -424,6 +424,54 @@ TEST(ParseSpec, RejectsBadLoadDisturbancesAtTheirField) {
             (Errs{{"/specs/disturbance/recovery_time_s", "range"}}));
 }
 
+// Sensor noise, white or coloured, and the bounds on the random runs.
+TEST(ParseSpec, ReadsSensorNoiseAndTheBoundsOfTheRandomRuns) {
+  ordered_json j = MaglevDocument();
+  j["disturbance"] = ordered_json::parse(R"({"random": {"sigma": 0.1, "bandwidth": 20}})");
+  j["noise"] = {{"sigma", 0.02}};
+  j["specs"]["noise"] = {{"sigma_u_pct", 5}};
+  j["specs"]["disturbance"] = {{"sigma_y", 0.05}};
+  ParseResult r = Parse(j);
+  ASSERT_TRUE(r.spec.has_value()) << Render("maglev.json", r.diagnostics);
+  ASSERT_TRUE(r.spec->noise.has_value());
+  EXPECT_EQ(r.spec->noise->sigma, 0.02);
+  EXPECT_FALSE(r.spec->noise->bandwidth.has_value());
+  EXPECT_EQ(*r.spec->specs.disturbance.sigma_y, 0.05);
+  EXPECT_FALSE(r.spec->specs.disturbance.any());  // sigma_y bounds the random runs, not the load steps
+  // 5 % of half the span of the document's limits [-18, 18].
+  EXPECT_DOUBLE_EQ(*SigmaULimit(r.spec->specs.noise, r.spec->saturation), 0.9);
+
+  j["noise"] = {{"sigma", 0.02}, {"bandwidth", 300}};
+  j["specs"]["noise"] = {{"sigma_u", 0.4}};
+  r = Parse(j);
+  ASSERT_TRUE(r.spec.has_value()) << Render("maglev.json", r.diagnostics);
+  EXPECT_EQ(*r.spec->noise->bandwidth, 300.0);
+  EXPECT_EQ(*SigmaULimit(r.spec->specs.noise, r.spec->saturation), 0.4);
+}
+
+TEST(ParseSpec, RejectsBadNoiseAtItsField) {
+  auto errors = [](const char* noise, const char* noise_specs, const char* disturbance = nullptr,
+                   const char* disturbance_specs = nullptr) {
+    ordered_json j = MaglevDocument();
+    if (noise) j["noise"] = ordered_json::parse(noise);
+    if (noise_specs) j["specs"]["noise"] = ordered_json::parse(noise_specs);
+    if (disturbance) j["disturbance"] = ordered_json::parse(disturbance);
+    if (disturbance_specs) j["specs"]["disturbance"] = ordered_json::parse(disturbance_specs);
+    return Errors(Parse(j));
+  };
+  EXPECT_EQ(errors(R"({"sigma": 0})", nullptr), (Errs{{"/noise/sigma", "range"}}));
+  EXPECT_EQ(errors(R"({"sigma": 1, "bandwidth": -1})", nullptr), (Errs{{"/noise/bandwidth", "range"}}));
+  EXPECT_EQ(errors(R"({"sigma": 1, "mean": 1})", nullptr), (Errs{{"/noise/mean", "unknown-key"}}));
+  EXPECT_EQ(errors(nullptr, R"({"sigma_u": 1})"), (Errs{{"/specs/noise", "not-applicable"}}));
+  EXPECT_EQ(errors(R"({"sigma": 1})", R"({"sigma_u": 1, "sigma_u_pct": 5})"),
+            (Errs{{"/specs/noise/sigma_u_pct", "exclusive"}}));
+  EXPECT_EQ(errors(R"({"sigma": 1})", R"({})"), (Errs{{"/specs/noise", "missing-field"}}));
+  EXPECT_EQ(errors(nullptr, nullptr, R"({"step": {"size": 1}})", R"({"sigma_y": 1})"),
+            (Errs{{"/specs/disturbance/sigma_y", "not-applicable"}}));
+  EXPECT_EQ(errors(nullptr, nullptr, nullptr, R"({"sigma_y": 1})"),
+            (Errs{{"/specs/disturbance/sigma_y", "not-applicable"}}));
+}
+
 TEST(ParseSpec, WithoutAReferenceTheDisturbanceMustBeRandom) {
   ordered_json j = MaglevDocument();
   j.erase("reference");
