@@ -155,8 +155,11 @@ SpeedCandidate ClassifyRandomInputs(const Spec& spec, const PerformanceSpecs& sp
   const std::optional<double> sigma_u_limit = SigmaULimit(specs.noise, c.limits);
   const bool bound_y = specs.disturbance.sigma_y && inputs.load;
   if (!inputs.any() || (!sigma_u_limit && !bound_y)) return {true, true, Constraint::kStability, ""};
+  // The inputs held as the verification's random runs hold them.
+  const verify::VerifyOptions vo = verify::VerifyOptionsForSpec(spec);
   RandomInputOptions o;
-  o.computation_delay = spec.implementation ? spec.implementation->computation_delay : 0;
+  o.sub_steps = vo.simulation.sub_steps;
+  o.computation_delay = vo.simulation.computation_delay;
   const RandomInputSolution s = RandomInputStatistics(plant, c, inputs, 1.0, o);
   if (sigma_u_limit && !(s.sigma_u <= *sigma_u_limit))
     return {false, true, Constraint::kRandomInputs,

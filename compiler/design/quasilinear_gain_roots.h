@@ -1,8 +1,8 @@
 #pragma once
 // The roots of a quasilinear gain equation g(N) = F_N(sigma_u(N), mu_u) - N
-// on (0, 1] (qlc-theory.md section 2): the sign changes of g on a grid of N
-// from 1 down to 1/grid, each refined by bisection, in descending N. Every
-// root is returned (the "jumping" phenomenon).
+// (qlc-theory.md section 2): the sign changes of g on a grid of N from 1
+// down to 1/grid, each refined by bisection, in descending N. Every root the
+// grid brackets is returned (the "jumping" phenomenon); one below 1/grid is not.
 #include <functional>
 #include <vector>
 

@@ -8,6 +8,7 @@
 #include "compiler/lti/discretize.h"
 #include "compiler/lti/lyapunov.h"
 #include "compiler/lti/non_finite.h"
+#include "compiler/lti/numerical_error.h"
 #include "compiler/qlc/coloring_filter.h"
 #include "compiler/qlc/stochastic_linearization.h"
 
@@ -133,7 +134,14 @@ RandomInputSolution RandomInputStatistics(const lti::StateSpace& plant, const Di
     g.segment(nz, nc) += c.By;
     Q += white * white * g * g.transpose();
   }
-  const Eigen::MatrixXd P = lti::SolveDiscreteLyapunov(A, Q);
+  Eigen::MatrixXd P;
+  try {
+    P = lti::SolveDiscreteLyapunov(A, Q);
+  } catch (const NumericalError&) {
+    // Poles nearly reciprocal (a loop at the edge of stability): no finite variance.
+    out.sigma_u = out.sigma_y = kInf;
+    return out;
+  }
   Eigen::RowVectorXd cy = Eigen::RowVectorXd::Zero(n);
   cy.head(nz) = Cz;
   const double var_u = (cu * P * cu.transpose())(0) + c.Dy * c.Dy * white * white;

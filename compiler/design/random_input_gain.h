@@ -18,10 +18,14 @@
 //
 //   sigma_u(N)^2 = c_u P c_u' + Dy^2 sigma_n^2 (white noise),  sigma_y(N)^2 = c_y P c_y'.
 //
-// The mean balance of a loop with integral action: E[sat(u)] = M(mu_u,
-// sigma_u) holds the level, level / P0 - mu_d (-mu_d when P0 is infinite).
-// Then N = F_N(sigma_u(N), mu_u), every root on (0, 1]
-// (design/quasilinear_gain_roots.h). N is the fraction of time u spends
+// The mean balance of a loop with integral action (the servo, the ESO's
+// disturbance estimate, the PID's integrator; a tf controller without one
+// gets a mean the loop does not hold): E[sat(u)] = M(mu_u, sigma_u) holds
+// the level, level / P0 - mu_d (-mu_d when P0 is infinite or 0, a plant
+// that holds no level with a constant input). Then N = F_N(sigma_u(N),
+// mu_u), every root the grid of N in [1/grid, 1] brackets
+// (design/quasilinear_gain_roots.h). sigma_y is the standard deviation of y,
+// its RMS about the level when the mean balance holds. N is the fraction of time u spends
 // inside the limits that a Gaussian u would give: the prediction of the
 // noise-driven saturation. The plant is the linear model (for a nonlinear
 // plant, its linearization at the operating point).

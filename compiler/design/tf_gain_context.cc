@@ -183,6 +183,9 @@ TfGainContext MakeTfGainContext(const lti::TransferFunction& plant, const lti::T
   ctx.C0 = qlc::DcGainValue(lti::ComputeDcGain(structure));
   ctx.search_verify = options.verify;
   ctx.search_verify.keep_trajectories = false;
+  // The long random runs judge the final design, not every K probed.
+  ctx.search_verify.random_inputs = {};
+  ctx.search_verify.random_levels.clear();
   ctx.search_verify.simulation.sub_steps = 2;
   ctx.search_verify.sampled_loop.frequency_points = 200;
   return ctx;

@@ -696,8 +696,8 @@ class Writer {
            << "), one run of the verified loop at rest: y deviates by " << Num(random, "rms_deviation")
            << " rms and at most " << Num(random, "peak_deviation") << ", u reaches [" << Num(random, "min_u") << ", "
            << Num(random, "max_u") << "] with saturated fraction " << Num(random, "saturated_fraction")
-           << ". This run shows its trajectory; its statistics at every level, and the bound specs.disturbance.sigma_y "
-              "puts on them, are in the section Noise.\n\n";
+           << ". This run shows its trajectory; its statistics at every level (and the bound of "
+              "specs.disturbance.sigma_y, when given) are in the section Noise.\n\n";
     if (!loads.is_array() || loads.empty()) return;
     out_ << "Each load step d at the plant input, in the loop verified above, at rest and at the extreme levels "
             "of the reference: the loop holds the level (r steps there at t = 0), then d steps at the time shown "

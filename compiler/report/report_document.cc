@@ -681,8 +681,8 @@ json RandomInputsJson(const Spec& spec, const std::vector<design::RandomInputPre
   }
   j["predicted"] = levels;
   j["prediction_model"] =
-      "the design's float64 loop on the nominal linear model, the saturation replaced by its quasilinear gain "
-      "(design/random_input_gain.h)";
+      "the design's float64 loop on the nominal linear model, the saturation replaced by its quasilinear gain, "
+      "the mean balance of integral action (design/random_input_gain.h)";
   return j;
 }
 

@@ -730,9 +730,11 @@ ParseResult ParseSpec(const std::string& json_text) {
     if (section("noise", false, ParseNoise, n)) spec.noise = n;
   }
   const bool specs_read = section("specs", false, ParsePerformance, spec.specs);
-  if (specs_read && spec.specs.noise.any() && !j.contains("noise")) {
+  if (specs_read && spec.specs.noise.any() && !j.contains("noise") &&
+      (!j.contains("disturbance") || (disturbance_read && !spec.disturbance))) {
     r.Error("/specs/noise", "not-applicable",
-            "specs.noise bounds the command's response to the sensor noise, and the spec has no \"noise\"",
+            "specs.noise bounds the command's response to the random inputs, and the spec has none (no \"noise\", "
+            "no random \"disturbance\")",
             "add \"noise\": {\"sigma\": ...} (the measurement's noise, the output's units)");
     ok = false;
   }

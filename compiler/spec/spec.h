@@ -121,8 +121,8 @@ struct LoadStep {
 // from the moment d steps, relative to the level the loop holds:
 // peak_deviation = max |y - level|; recovery_time_s = when |y - level| is
 // back inside the settling band of reference.step.max (2 % of it) for good.
-// sigma_y bounds the standard deviation of y about the level held under the
-// random load (and the sensor noise, when there is some), in the output's units.
+// sigma_y bounds the RMS of y - level in the random runs, under the random
+// load (and the sensor noise, when there is some), in the output's units.
 struct DisturbanceSpecs {
   std::optional<double> peak_deviation;
   std::optional<double> recovery_time_s;
@@ -148,7 +148,7 @@ struct RandomInputs {
   bool any() const { return noise || load; }
 };
 
-// specs.noise: the standard deviation of the controller's command u under
+// specs.noise (with noise or a random load): the standard deviation of the controller's command u under
 // the random inputs (sensor noise and random load), in the input's units
 // (sigma_u) or in percent of half the actuator's span (sigma_u_pct), at most
 // one of the two.

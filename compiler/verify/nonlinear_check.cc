@@ -31,6 +31,9 @@ NonlinearCheck CheckOnNonlinearPlant(const Problem& problem, const DiscreteContr
   }
   VerifyOptions fast = options;
   fast.keep_trajectories = false;
+  // The random runs do not depend on the step probed: the verification above has them.
+  fast.random_inputs = {};
+  fast.random_levels.clear();
   const auto passes = [&](double step) {
     NonlinearPlantSimulator sim(model);
     return VerifyDesign(sim, problem.plant_ss, controller, {step}, problem.spec.specs, fast).meets_specs;

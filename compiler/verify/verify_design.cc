@@ -140,8 +140,9 @@ long RandomRunSamples(double max_pole_modulus, double sample_time, const RandomI
   constexpr long kMin = 20000, kMax = 100000;
   double tau = sample_time;
   if (max_pole_modulus > 0.0 && max_pole_modulus < 1.0) tau = std::max(tau, -sample_time / std::log(max_pole_modulus));
-  if (inputs.noise && inputs.noise->bandwidth) tau = std::max(tau, 1.0 / *inputs.noise->bandwidth);
-  if (inputs.load) tau = std::max(tau, 1.0 / inputs.load->bandwidth);
+  // The Butterworth filter's slowest mode decays as exp(-Omega t / 2).
+  if (inputs.noise && inputs.noise->bandwidth) tau = std::max(tau, 2.0 / *inputs.noise->bandwidth);
+  if (inputs.load) tau = std::max(tau, 2.0 / inputs.load->bandwidth);
   const double samples = kTimeConstants * tau / sample_time;
   return samples >= static_cast<double>(kMax) ? kMax : std::max(kMin, static_cast<long>(std::ceil(samples)));
 }
@@ -451,8 +452,10 @@ Verification VerifyDesign(PlantSimulator& plant, const lti::StateSpace& plant_mo
 
   if (options.random_inputs.any()) {
     const std::optional<double> sigma_u_limit = SigmaULimit(specs.noise, controller.limits);
+    // At least two samples per batch of the statistics.
+    constexpr long kFewestSamples = 40;
     const long samples = options.random_samples > 0
-                             ? options.random_samples
+                             ? std::max(kFewestSamples, options.random_samples)
                              : RandomRunSamples(ver.sampled_loop.max_pole_modulus, T, options.random_inputs);
     const long settle = std::max(1L, std::lround(ver.duration_s / T));
     for (double level : options.random_levels) {

@@ -104,7 +104,7 @@ VerifyOptions VerifyOptionsForSpec(const Spec& spec);
 RandomInputs SpecRandomInputs(const Spec& spec);
 // The automatic length of a random run's statistics: 2000 time constants of
 // the loop (tau = -T / ln max|closed-loop pole|) and of a coloured input's
-// filter (1 / bandwidth), between 20000 and 100000 samples (each run
+// filter (2 / bandwidth), between 20000 and 100000 samples (each run
 // reports the 95 % half-width of its estimates).
 long RandomRunSamples(double max_pole_modulus, double sample_time, const RandomInputs& inputs);
 // The levels a load step is verified at: 0, then step_max and step_min of a

@@ -616,6 +616,8 @@ def load_steps(qlcc, src, spec, work):
         fail("random runs at %s, expected %s" % ([x["level"] for x in randoms], levels))
     limits = {"sigma_u": base["specs"]["noise"]["sigma_u"], "sigma_y": base["specs"]["disturbance"]["sigma_y"]}
     predicted = r["verification"]["random_inputs"]["predicted"]
+    if [p["level"] for p in predicted] != levels:
+        fail("predictions at %s, expected %s" % ([p["level"] for p in predicted], levels))
     for x, p in zip(randoms, predicted):
         checks = {c["metric"]: c for c in x["checks"]}
         if set(checks) != set(limits) or not x["meets_specs"]:

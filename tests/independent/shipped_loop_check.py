@@ -620,23 +620,21 @@ def butterworth_sampled(omega, h):
 
 
 def coloured_noise(rng, sigma, omega, h, count):
-    """count samples of sigma (F w) at step h, from its stationary state; the
-    recursion x+ = Ad x + G w as three IIR filters (scipy.signal.lfilter), one
-    per component of w."""
-    ad, g, c, p = butterworth_sampled(omega, h)
-    w = rng.standard_normal((count, 3))
-    out = np.zeros(count)
-    x0 = np.linalg.cholesky(p + 1e-300 * np.eye(3)) @ rng.standard_normal(3)
+    """count samples of sigma (F w) at step h, stationary: the recursion
+    x+ = Ad x + G w from x = 0 as three IIR filters (scipy.signal.lfilter),
+    one per component of w, after a warm-up of 40 / omega (twenty times the
+    slowest mode's 2 / omega) that is dropped."""
+    ad, g, c, _ = butterworth_sampled(omega, h)
+    warm = int(math.ceil(40.0 / (omega * h)))
+    total = count + warm
+    w = rng.standard_normal((total, 3))
+    out = np.zeros(total)
     for i in range(3):
         # value_k = C x_k with x_k = sum_{j<k} Ad^(k-1-j) G w_j (+ Ad^k x0): the
         # strictly proper C (zI - Ad)^-1 G of each component, its delay included.
         num, den = signal.ss2tf(ad, g[:, i:i + 1], c[np.newaxis, :], [[0.0]])
         out += signal.lfilter(num[0], den, w[:, i])
-    xk = x0.copy()
-    for k in range(min(count, 4000)):  # the start's decay (|eig Ad| < 1: gone after a few time constants)
-        out[k] += c @ xk
-        xk = ad @ xk
-    return sigma * out
+    return sigma * out[warm:]
 
 
 def check_random_runs(chk, ver, ctrl, plant, T, sub, spec, lo, hi):
@@ -648,11 +646,19 @@ def check_random_runs(chk, ver, ctrl, plant, T, sub, spec, lo, hi):
     combined 95 % half-widths (batch means here too); its checks are recomputed
     from the spec."""
     runs = ver.get("random_runs", [])
-    if not runs:
-        return []
     noise = spec.get("noise")
     load = next((d["random"] for d in (spec["disturbance"] if isinstance(spec.get("disturbance"), list)
                                        else [spec.get("disturbance", {})]) if "random" in d), None)
+    if noise is None and load is None:
+        if runs:
+            chk.fail("random runs in the report, and the spec has no noise and no random disturbance")
+        return []
+    step = spec["reference"].get("step")
+    levels = [0.0, step["max"], step.get("min", -step["max"])] if step else [0.0]
+    if [float(r["level"]) for r in runs] == levels:
+        chk.ok()
+    else:
+        chk.fail("random runs at levels %s, the spec's levels are %s" % ([r["level"] for r in runs], levels))
     rng = np.random.default_rng(20240601)
     h = T / sub
     ad_t = np.linalg.matrix_power(plant.ad, sub)
@@ -666,6 +672,10 @@ def check_random_runs(chk, ver, ctrl, plant, T, sub, spec, lo, hi):
     verdicts = []
     for run in runs:
         level = float(run["level"])
+        if any(not isinstance(run[k]["value"], (int, float)) for k in ("sigma_u", "mu_u", "sigma_y")):
+            chk.fail("random run at level %g: no figures in the report (%s)" % (level, run["sigma_u"]))
+            verdicts.append(False)
+            continue
         settle = int(round(float(run["settle_s"]) / T))
         count = int(run["samples"])
         n = settle + count
@@ -727,15 +737,26 @@ def check_random_runs(chk, ver, ctrl, plant, T, sub, spec, lo, hi):
         else:
             chk.fail("%s: checks %s in the report, %s from its own figures" % (name, reported, met))
         # A bound within the statistical spread of the estimate cannot tell
-        # the two realizations apart; elsewhere they must agree.
+        # the two realizations apart (the report's own realization decides
+        # there); elsewhere they must agree.
+        verdict = {}
         for k, b in bounds.items():
-            if k in met and abs(run[k]["value"] - b) > 2.0 * math.hypot(mine[k][1], run[k]["half_width_95"]):
+            if k not in met:
+                continue
+            if abs(run[k]["value"] - b) > 2.0 * math.hypot(mine[k][1], run[k]["half_width_95"]):
                 if met[k] == mine_met[k]:
                     chk.ok()
                 else:
                     chk.fail("%s: %s %.6g here against the bound %g, the report says %s" % (name, k, mine[k][0], b,
                                                                                        met[k]))
-        verdicts.append(all(mine_met.values()))
+                verdict[k] = mine_met[k]
+            else:
+                verdict[k] = met[k]
+        if run["meets_specs"] == all(verdict.values()):
+            chk.ok()
+        else:
+            chk.fail("%s: meets_specs %s in the report, checks %s" % (name, run["meets_specs"], verdict))
+        verdicts.append(all(verdict.values()))
     return verdicts
 
 

@@ -65,10 +65,10 @@ TEST(RandomInputGain, WhiteSensorNoiseThroughAStaticGainIsTheClosedForm) {
   EXPECT_NEAR(h.sigma_y, std::sqrt(var_xh), 1e-12 * std::sqrt(var_xh));
 }
 
-// The same loop with the command applied one sample late: x+ = x - K T w,
-// w+ = -K (x + n), a second-order recursion whose stationary variance is the
-// discrete Lyapunov solution written out: with a = K T, the covariance of
-// (x, w) solves P = F P F' + G G' sigma^2, F = [1, T; -K, 0], G = [0; -K].
+// The same loop with the command applied one sample late: w holds the last
+// command, x+ = x + T w, w+ = -K (x + n), a second-order recursion whose
+// covariance of (x, w) solves P = F P F' + G G' sigma^2, F = [1, T; -K, 0],
+// G = [0; -K].
 TEST(RandomInputGain, TheComputationDelayAddsTheHeldCommandAsAState) {
   const double K = 10.0, T = 0.01, sigma = 0.05;
   const DiscreteController c = StaticGain(K, T, {-100.0, 100.0});

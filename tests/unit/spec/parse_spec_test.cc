@@ -463,6 +463,10 @@ TEST(ParseSpec, RejectsBadNoiseAtItsField) {
   EXPECT_EQ(errors(R"({"sigma": 1, "bandwidth": -1})", nullptr), (Errs{{"/noise/bandwidth", "range"}}));
   EXPECT_EQ(errors(R"({"sigma": 1, "mean": 1})", nullptr), (Errs{{"/noise/mean", "unknown-key"}}));
   EXPECT_EQ(errors(nullptr, R"({"sigma_u": 1})"), (Errs{{"/specs/noise", "not-applicable"}}));
+  EXPECT_EQ(errors(nullptr, R"({"sigma_u": 1})", R"({"step": {"size": 1}})"),
+            (Errs{{"/specs/noise", "not-applicable"}}));
+  // A random load alone is a random input whose command noise may be bounded.
+  EXPECT_EQ(errors(nullptr, R"({"sigma_u": 1})", R"({"random": {"sigma": 1, "bandwidth": 2}})"), Errs{});
   EXPECT_EQ(errors(R"({"sigma": 1})", R"({"sigma_u": 1, "sigma_u_pct": 5})"),
             (Errs{{"/specs/noise/sigma_u_pct", "exclusive"}}));
   EXPECT_EQ(errors(R"({"sigma": 1})", R"({})"), (Errs{{"/specs/noise", "missing-field"}}));
