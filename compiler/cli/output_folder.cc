@@ -7,6 +7,7 @@
 #include <cstring>
 #include <cctype>
 #include <cstdint>
+#include <new>
 #include <optional>
 #include <random>
 #include <set>
@@ -180,6 +181,9 @@ std::optional<std::set<std::string>> ReadManifest(const fs::path& dir) {
 std::string OwnershipProblem(const fs::path& dir) {
   std::error_code ec;
   fs::directory_iterator it(dir, ec);
+  // Out of memory is the machine's failure, not the folder's (exit 3, as any
+  // allocation failure).
+  if (ec == std::errc::not_enough_memory) throw std::bad_alloc();
   if (ec) return fmt::format("it cannot be listed ({})", ec.message());
   std::vector<std::string> entries;
   for (const fs::directory_entry& e : it) entries.push_back(e.path().filename().string());

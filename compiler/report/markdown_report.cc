@@ -184,6 +184,8 @@ class Writer {
   // " (r0 = 2)" for a step from rest, " (-2 -> 2)" for the transition.
   static std::string RunLabel(const json& r) {
     if (Get(r, "kind") == "transition") return " (" + Get(r, "from").dump() + " -> " + Get(r, "to").dump() + ")";
+    if (r.contains("from") && r["from"].is_number() && r["from"] != 0 && r.contains("step"))
+      return " (r0 = " + r["step"].dump() + " from rest at " + r["from"].dump() + ")";
     return r.contains("step") ? " (r0 = " + r["step"].dump() + ")" : "";
   }
   // The quasilinear solution the design uses, or null.
@@ -659,7 +661,10 @@ class Writer {
             Get(h, "limit_cycle") == true
                 ? (Get(h, "period_s").is_number() ? "yes, period " + Num(h, "period_s") + " s" : std::string("yes"))
                 : std::string("no");
-        Row({Get(s, "kind") == "transition" ? Num(s, "from") + " -> " + Num(s, "to") : Num(s, "step"),
+        const bool from_level = Get(s, "kind") != "transition" && Get(s, "from").is_number() && Get(s, "from") != 0;
+        Row({Get(s, "kind") == "transition" ? Num(s, "from") + " -> " + Num(s, "to")
+             : from_level                   ? Num(s, "step") + " from rest at " + Num(s, "from")
+                                            : Num(s, "step"),
              Num(s, "overshoot_pct"), Num(s, "settling_time_s"), Num(s, "rise_time_s"), Num(s, "steady_state_error"),
              Num(s, "max_abs_u"), Num(s, "saturated_fraction"), Num(h, "peak_to_peak_y"), Num(h, "peak_to_peak_u"),
              cycle, YesNo(Get(s, "meets_specs"))});
@@ -784,8 +789,12 @@ class Writer {
   // plant.uncertainty: the verification on every plant of the gain range.
   void Robustness() {
     Heading(kRobustness);
+    const json& range = At(r_, "/verification/operating_range");
+    if (range.is_object()) return OperatingRange(range);
     const json& u = At(r_, "/verification/uncertain_plants");
     if (!u.is_object()) {
+      if (At(r_, "/spec/plant/operating_range").is_object())
+        return NotApplicable("the design was not verified over plant.uncertainty.operating_point");
       if (At(r_, "/spec/plant/gain_range").is_array())
         return NotApplicable(
             "the other plants of plant.uncertainty were not verified: the design missed the specs "
@@ -816,6 +825,24 @@ class Writer {
     if (wt.is_object())
       out_ << ", where " << Text(Get(wt, "metric")) << " reaches " << Num(wt, "ratio") << " of its limit";
     out_ << ".\n";
+  }
+
+  // plant.uncertainty.operating_point: the step runs from rest at every
+  // point of the range, on the plant's equations.
+  void OperatingRange(const json& range) {
+    out_ << "The loop verified above, on the plant's equations, from rest at every point below of "
+            "plant.uncertainty.operating_point: its corners and seeded samples inside (seed "
+         << Num(range, "samples_seed") << "). At each point the equations are solved for the equilibrium ("
+         << Text(Get(range, "name"))
+         << " moved, the rest as the spec gives it), the plant starts at rest there with the controller bumpless, "
+            "and r steps by the reference's extreme steps; each run is judged as a step from rest (the runs "
+            "table above lists them as \"from rest at\" the level). The design is accepted only when every row "
+            "meets every spec.\n\n";
+    Header({Text(Get(range, "name")), "point", "level (y)", "rest input", "overshoot (%)", "settling (s)", "rise (s)",
+            "limit usage", "met"});
+    for (const json& p : Get(range, "points"))
+      Row({Num(p, "value"), Text(Get(p, "kind")), Num(p, "level"), Num(p, "rest_input"), Num(p, "overshoot_pct"),
+           Num(p, "settling_time_s"), Num(p, "rise_time_s"), Num(p, "limit_usage"), YesNo(Get(p, "meets_specs"))});
   }
 
   // Which arithmetic the runs above are in, and the float64 loops beside.

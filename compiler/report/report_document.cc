@@ -121,6 +121,9 @@ json SpecEcho(const Spec& spec, const std::string& spec_file) {
             {"specs", specs},
             {"controller", controller}};
   if (spec.plant.gain_range) e["plant"]["gain_range"] = {spec.plant.gain_range->first, spec.plant.gain_range->second};
+  if (spec.plant.operating_range)
+    e["plant"]["operating_range"] = {{"name", spec.plant.operating_range->name},
+                                     {"range", {spec.plant.operating_range->lo, spec.plant.operating_range->hi}}};
   if (spec.plant.operating_point)
     e["plant"]["operating_point"] = {{"u0", spec.plant.operating_point->u0}, {"y0", spec.plant.operating_point->y0}};
   if (spec.actuator_range) e["actuator_range"] = {{"min", spec.actuator_range->min}, {"max", spec.actuator_range->max}};
@@ -657,6 +660,39 @@ json RandomSolutionJson(const design::RandomInputSolution& s) {
           {"saturated_fraction", Num(s.saturated_fraction)}};
 }
 
+// Each point of plant.uncertainty.operating_point with the worst figures of
+// the step runs from rest there (the verification's runs whose `from` is
+// the point's level).
+json OperatingRangeJson(const PlantSpec& plant, const verify::Verification& v) {
+  json points = json::array();
+  for (const PlantSpec::OperatingLevel& l : plant.operating_levels) {
+    double overshoot = 0.0, settling = 0.0, rise = 0.0, usage = 0.0;
+    bool met = true, any = false;
+    for (const verify::StepRun& r : v.runs) {
+      if (r.kind != verify::StepRun::Kind::kStep || r.from != l.level) continue;
+      any = true;
+      overshoot = std::max(overshoot, r.response.overshoot_pct);
+      settling = std::max(settling, r.response.settling_time_s);
+      rise = std::max(rise, r.response.rise_time_s);
+      usage = std::max(usage, r.effort.limit_usage);
+      met = met && r.meets_specs;
+    }
+    points.push_back({{"value", l.value},
+                      {"kind", l.kind},
+                      {"level", l.level},
+                      {"rest_input", l.u},
+                      {"overshoot_pct", any ? Num(overshoot) : json(nullptr)},
+                      {"settling_time_s", any ? Num(settling) : json(nullptr)},
+                      {"rise_time_s", any ? Num(rise) : json(nullptr)},
+                      {"limit_usage", any ? Num(usage) : json(nullptr)},
+                      {"meets_specs", any && met}});
+  }
+  return {{"name", plant.operating_range->name},
+          {"range", {plant.operating_range->lo, plant.operating_range->hi}},
+          {"samples_seed", kGainSampleSeed},
+          {"points", points}};
+}
+
 // The random inputs, the seeds of their runs and the quasilinear prediction
 // at each level of the random runs.
 json RandomInputsJson(const Spec& spec, const std::vector<design::RandomInputPrediction>& predictions) {
@@ -888,6 +924,8 @@ json VerificationJson(const CompileResults& run) {
   }
   if (!run.shipped_error.empty()) v["failures"].push_back("emitted arithmetic: " + run.shipped_error);
   v["shipped"] = run.shipped.has_value();
+  if (!run.problem->spec.plant.operating_levels.empty() && main)
+    v["operating_range"] = OperatingRangeJson(run.problem->spec.plant, *main);
   if (verify::SpecRandomInputs(run.problem->spec).any())
     v["random_inputs"] = RandomInputsJson(run.problem->spec, run.random_predictions);
   const std::vector<verify::PlantVerification>& plants =

@@ -581,11 +581,43 @@ std::optional<PlantSpec> ParsePlantSpec(SpecFieldReader& reader, const SpecJson&
   if (const SpecJson* u = reader.Optional(j, "uncertainty")) {
     const std::string pu = JsonPointerAppend(pointer, "uncertainty");
     if (plant.kind == PlantSpec::Kind::kNonlinear) {
-      reader.Error(pu, "not-applicable",
-                   "plant.uncertainty is a factor on a linear plant; ranges on a nonlinear plant's parameters "
-                   "are not supported",
-                   "verify the equations at each parameter value with its own spec");
-      return std::nullopt;
+      if (!reader.Object(*u, pu, {"gain", "operating_point"}, "plant.uncertainty")) return std::nullopt;
+      if (u->contains("gain") || !u->contains("operating_point")) {
+        reader.Error(u->contains("gain") ? JsonPointerAppend(pu, "gain") : pu, "not-applicable",
+                     "a nonlinear plant's uncertainty is a range of its operating point; a gain factor is for "
+                     "linear plants, and ranges on parameters are not supported",
+                     "give \"operating_point\": {\"<name>\": [lo, hi]} for a value the operating point gives");
+        return std::nullopt;
+      }
+      const std::string po = JsonPointerAppend(pu, "operating_point");
+      const SpecJson& op = u->at("operating_point");
+      if (!op.is_object() || op.size() != 1) {
+        reader.Error(po, "type", "plant.uncertainty.operating_point is an object with one name and its range",
+                     "e.g. {\"h\": [0.015, 0.025]}");
+        return std::nullopt;
+      }
+      if (!plant.nonlinear) return std::nullopt;
+      const std::string name = op.begin().key();
+      const std::string pn = JsonPointerAppend(po, name);
+      const auto& given = plant.nonlinear->operating_point;
+      const auto nominal = std::find_if(given.begin(), given.end(), [&](const auto& kv) { return kv.first == name; });
+      if (nominal == given.end()) {
+        reader.Error(pn, "unknown-name", fmt::format("\"{}\" is not a value the operating point gives", name),
+                     "range a name of plant.nonlinear.operating_point, whose value is the nominal one");
+        return std::nullopt;
+      }
+      auto range = reader.Range(op.begin().value(), pn);
+      if (!range) return std::nullopt;
+      if (!(range->first < range->second) || !(range->first <= nominal->second && nominal->second <= range->second)) {
+        reader.Error(
+            pn, "range",
+            fmt::format("the range [{}, {}] of {} must hold its nominal value {} and be wider than a point",
+                        FormatNumber(range->first), FormatNumber(range->second), name, FormatNumber(nominal->second)),
+            "the operating point as given is the nominal one");
+        return std::nullopt;
+      }
+      plant.operating_range = PlantSpec::OperatingRange{name, range->first, range->second, pn};
+      return plant;
     }
     if (!reader.Object(*u, pu, {"gain"}, "plant.uncertainty")) return std::nullopt;
     const SpecJson* g = reader.Required(*u, pu, "gain", "the range [lo, hi] of a factor on the plant");

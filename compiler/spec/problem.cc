@@ -11,6 +11,8 @@
 #include "compiler/lti/dense_decompositions.h"
 #include "compiler/lti/polynomial.h"
 #include "compiler/spec/nonlinear_plant.h"
+#include "compiler/spec/spec_field_reader.h"
+#include "compiler/spec/uncertain_plants.h"
 
 namespace qlcc {
 
@@ -128,6 +130,37 @@ bool CheckHiddenModes(Problem& problem, Diagnostics& diagnostics) {
   return true;
 }
 
+// plant.uncertainty.operating_point: the equilibrium at each corner and
+// sample of the range (the named value moved, the others as the spec gives
+// them, the rest solved), its output relative to the nominal one and the
+// input that holds it. An error at the range when the equations have no
+// equilibrium there.
+bool FindOperatingLevels(PlantSpec& plant, double nominal_y0, Diagnostics& diagnostics) {
+  const PlantSpec::OperatingRange& range = *plant.operating_range;
+  std::vector<std::pair<double, std::string>> values = {{range.lo, "corner"}, {range.hi, "corner"}};
+  for (double v : RangeSamples(range.lo, range.hi)) values.emplace_back(v, "sample");
+  plant.operating_levels.clear();
+  for (const auto& [value, kind] : values) {
+    NonlinearPlantSpec moved = *plant.nonlinear;
+    for (auto& [name, given] : moved.operating_point)
+      if (name == range.name) given = value;
+    const LinearizationResult at = LinearizeNonlinearPlant(moved);
+    if (!at.linearization) {
+      diagnostics.Error(
+          range.pointer, "no-equilibrium",
+          fmt::format("the equations have no isolated equilibrium at {} = {}: {}", range.name, FormatNumber(value),
+                      at.diagnostics.items().empty() ? std::string("Newton did not converge")
+                                                     : at.diagnostics.items().front().message),
+          "narrow the range to operating points the plant can rest at");
+      return false;
+    }
+    plant.operating_levels.push_back({value,
+                                      plant.nonlinear->output_scale * at.linearization->operating_point.y - nominal_y0,
+                                      at.linearization->operating_point.u, kind});
+  }
+  return true;
+}
+
 // The deviation limits of the design from actuator.range and the operating
 // point's input, and the absolute limits the emitted C clamps to. The
 // operating point must lie strictly inside the range: at a limit, or
@@ -195,6 +228,7 @@ LowerResult Lower(const Spec& spec) {
       problem.plant_tf = lti::ToTransferFunction(problem.plant_ss);
       problem.offsets.u0 = linearized.linearization->operating_point.u;
       problem.offsets.y0 = plant.nonlinear->output_scale * linearized.linearization->operating_point.y;
+      if (plant.operating_range && !FindOperatingLevels(plant, problem.offsets.y0, result.diagnostics)) return result;
       break;
     }
   }
@@ -203,6 +237,18 @@ LowerResult Lower(const Spec& spec) {
     problem.offsets.y0 = plant.operating_point->y0;
   }
   if (!ResolveActuatorLimits(problem, result.diagnostics)) return result;
+  // Every point of an operating range must be one the actuator can hold:
+  // where its input lies outside the limits no controller rests there.
+  for (const PlantSpec::OperatingLevel& l : plant.operating_levels) {
+    if (l.u > problem.offsets.u_min && l.u < problem.offsets.u_max) continue;
+    result.diagnostics.Error(plant.operating_range->pointer, "operating-point-outside-range",
+                             fmt::format("at {} = {} the plant rests only with the input {:.6g}, outside the "
+                                         "actuator's [{:.6g}, {:.6g}]: no controller holds it there",
+                                         plant.operating_range->name, FormatNumber(l.value), l.u, problem.offsets.u_min,
+                                         problem.offsets.u_max),
+                             "narrow the range, or widen the actuator's");
+    return result;
+  }
   if (!CheckHiddenModes(problem, result.diagnostics)) return result;
   plant.tf = problem.plant_tf;
   problem.plant_dc = lti::ComputeDcGain(problem.plant_tf);

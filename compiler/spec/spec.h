@@ -60,6 +60,23 @@ struct PlantSpec {
   // plant.uncertainty.gain (kTf, kZpk, kSs): the plant is k G with k anywhere
   // in [lo, hi], lo <= 1 <= hi (G as given is the nominal plant, k = 1).
   std::optional<std::pair<double, double>> gain_range;
+  // plant.uncertainty.operating_point (kNonlinear): one value the operating
+  // point gives, `name`, anywhere in [lo, hi] (the maglev's gap): the loop
+  // must meet the specs from rest at each such point. Lower fills
+  // operating_levels: the corners, then seeded samples inside.
+  struct OperatingRange {
+    std::string name;
+    double lo = 0.0, hi = 0.0;
+    std::string pointer;  // of the range in the spec
+  };
+  struct OperatingLevel {
+    double value = 0.0;  // of `name`
+    double level = 0.0;  // the output there, relative to the nominal operating point's
+    double u = 0.0;      // the input that holds it, absolute
+    std::string kind;    // "corner" or "sample"
+  };
+  std::optional<OperatingRange> operating_range;
+  std::vector<OperatingLevel> operating_levels;
 };
 
 struct Saturation {

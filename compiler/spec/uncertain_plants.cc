@@ -35,11 +35,14 @@ std::vector<UncertainPlant> UncertainPlants(const Problem& nominal) {
   const auto [lo, hi] = *range;
   for (double k : {lo, hi})
     if (k != 1.0) out.push_back({k, "corner", ScaledPlant(nominal, k)});
+  for (double k : RangeSamples(lo, hi)) out.push_back({k, "sample", ScaledPlant(nominal, k)});
+  return out;
+}
+
+std::vector<double> RangeSamples(double lo, double hi) {
+  std::vector<double> out;
   std::uint64_t state = kGainSampleSeed;
-  for (int i = 0; i < kGainSamples; ++i) {
-    const double k = lo + (hi - lo) * Uniform(state);
-    out.push_back({k, "sample", ScaledPlant(nominal, k)});
-  }
+  for (int i = 0; i < kGainSamples; ++i) out.push_back(lo + (hi - lo) * Uniform(state));
   return out;
 }
 

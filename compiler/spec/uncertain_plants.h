@@ -21,6 +21,11 @@ struct UncertainPlant {
   Problem problem;   // its spec has no uncertainty left
 };
 
+// kGainSamples seeded uniform draws in [lo, hi) (splitmix64 from
+// kGainSampleSeed), in draw order: the samples of a gain range and of an
+// operating-point range.
+std::vector<double> RangeSamples(double lo, double hi);
+
 // Empty without plant.uncertainty. Corners first (lo, then hi), then the
 // samples in draw order.
 std::vector<UncertainPlant> UncertainPlants(const Problem& nominal);

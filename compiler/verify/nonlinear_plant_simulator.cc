@@ -5,6 +5,7 @@
 
 #include <fmt/format.h>
 
+#include "compiler/lti/dense_decompositions.h"
 #include "compiler/lti/numerical_error.h"
 
 namespace qlcc::verify {
@@ -30,7 +31,59 @@ NonlinearPlantSimulator::NonlinearPlantSimulator(const Linearization& linearizat
 void NonlinearPlantSimulator::Reset() {
   x_ = x0_;
   t_ = 0.0;
+  rest_input_ = 0.0;
   integrator_.ResetStepSize();
+}
+
+bool NonlinearPlantSimulator::ResetToOutput(double y) {
+  const int n = static_cast<int>(x0_.size());
+  std::vector<double> values(n + 1);
+  // [f(x, u); output_scale (h(x) - h(x0)) - target] at z = [x; u].
+  const auto residual = [&](const Eigen::VectorXd& z, double target) {
+    for (int k = 0; k <= n; ++k) values[k] = z(k);
+    Eigen::VectorXd r(n + 1);
+    for (int k = 0; k < n; ++k) r(k) = derivatives_[k].Evaluate(values.data());
+    r(n) = output_scale_ * (output_.Evaluate(values.data()) - y0_) - target;
+    return r;
+  };
+  constexpr int kParts = 10, kIterations = 60;
+  Eigen::VectorXd z(n + 1);
+  z << x0_, u0_;
+  for (int part = 1; part <= kParts; ++part) {
+    const double target = y * part / kParts;
+    bool converged = false;
+    for (int it = 0; it < kIterations && !converged; ++it) {
+      const Eigen::VectorXd r = residual(z, target);
+      if (!r.allFinite()) return false;
+      Eigen::MatrixXd J(n + 1, n + 1);
+      for (int j = 0; j <= n; ++j) {
+        const double h = 1e-7 * std::max(std::abs(z(j)), 1e-3);
+        Eigen::VectorXd zp = z, zm = z;
+        zp(j) += h;
+        zm(j) -= h;
+        J.col(j) = (residual(zp, target) - residual(zm, target)) / (2.0 * h);
+      }
+      if (!J.allFinite() || !lti::FullPivLuInvertible(J)) return false;
+      const Eigen::VectorXd dz = lti::FullPivLuSolve(J, Eigen::VectorXd(-r));
+      // Halve the step until the residual decreases (or the step is tiny).
+      double lambda = 1.0;
+      Eigen::VectorXd next = z + dz;
+      while (lambda > 1e-4 && !(residual(next, target).norm() < r.norm())) {
+        lambda *= 0.5;
+        next = z + lambda * dz;
+      }
+      converged = (next - z).lpNorm<Eigen::Infinity>() <= 1e-13 * (1.0 + z.lpNorm<Eigen::Infinity>());
+      z = next;
+    }
+    if (!converged) return false;
+  }
+  const Eigen::VectorXd r = residual(z, y);
+  if (!r.allFinite() || std::abs(r(n)) > 1e-9 * (1.0 + std::abs(y))) return false;
+  x_ = z.head(n);
+  rest_input_ = z(n) - u0_;
+  t_ = 0.0;
+  integrator_.ResetStepSize();
+  return true;
 }
 
 double NonlinearPlantSimulator::Output() const {

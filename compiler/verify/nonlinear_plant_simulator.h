@@ -36,6 +36,13 @@ class NonlinearPlantSimulator final : public PlantSimulator {
 
   void Reset() override;
   double Output() const override;
+  // The equilibrium f(x, u) = 0 with output y (deviation units): damped
+  // Newton on [f(x, u); output_scale (h(x) - h(x0)) - y] in (x, u), central-
+  // difference Jacobian, the target moved from the operating point to y in
+  // ten equal parts so that each solve starts near its root. False, state
+  // unchanged, when a part does not converge or the Jacobian is singular.
+  bool ResetToOutput(double y) override;
+  double RestInput() const override { return rest_input_; }
   // Throws NumericalError when the state leaves the domain of the equations
   // (e.g. the maglev's gap reaches 0) or the step size underflows.
   void Advance(double input, double dt) override;
@@ -55,6 +62,7 @@ class NonlinearPlantSimulator final : public PlantSimulator {
   DormandPrince45 integrator_;
   Eigen::VectorXd x_;
   double t_ = 0.0;
+  double rest_input_ = 0.0;     // deviation from u0 of the last rest state
   std::vector<double> values_;  // [x; u] scratch for the compiled expressions
 };
 

@@ -130,6 +130,11 @@ VerifyOptions VerifyOptionsForSpec(const Spec& spec) {
     for (double level : LoadStepLevels(spec.reference)) o.load_steps.push_back({level, load.size, load.time_s});
   o.random_inputs = SpecRandomInputs(spec);
   if (o.random_inputs.any()) o.random_levels = LoadStepLevels(spec.reference);
+  // A point at the nominal level is the nominal runs themselves.
+  for (const PlantSpec::OperatingLevel& l : spec.plant.operating_levels)
+    if (l.level != 0.0) o.operating_levels.push_back(l.level);
+  if (!o.operating_levels.empty() && spec.reference.kind == Reference::Kind::kStep)
+    o.level_steps = StepsToVerify(spec.reference);
   return o;
 }
 
@@ -261,6 +266,7 @@ std::string LoadStepName(const LoadStepRun& run) {
 std::string RunName(const StepRun& run) {
   if (run.kind == StepRun::Kind::kTransition)
     return fmt::format("transition {:g} -> {:g}", run.from, run.from + run.step);
+  if (run.from != 0.0) return fmt::format("step {:g} from rest at {:g}", run.step, run.from);
   return fmt::format("step {:g}", run.step);
 }
 
@@ -333,6 +339,20 @@ Verification VerifyDesign(PlantSimulator& plant, const lti::StateSpace& plant_mo
     LoopTrajectory tr = SimulateSampledLoop(plant, implementation, T, scenario, options.simulation);
     StepRun run = MeasureRun(tr, 0, 0.0, step, specs, options, true, resolution, controller.limits);
     judge(std::move(run), std::move(tr));
+  }
+
+  // From rest at each operating level (the plant's simulator finds the rest
+  // state there; the controller starts bumpless), r steps by `step`.
+  for (double level : options.operating_levels) {
+    for (double step : options.level_steps) {
+      LoopScenario scenario;
+      scenario.rest_output = level;
+      scenario.reference_step = step;
+      scenario.duration_s = ver.duration_s;
+      LoopTrajectory tr = SimulateSampledLoop(plant, implementation, T, scenario, options.simulation);
+      StepRun run = MeasureRun(tr, 0, level, step, specs, options, true, resolution, controller.limits);
+      judge(std::move(run), std::move(tr));
+    }
   }
 
   if (options.transition && options.transition->to != options.transition->from) {

@@ -88,6 +88,11 @@ struct VerifyOptions {
   RandomInputs random_inputs;
   std::vector<double> random_levels;
   long random_samples = 0;
+  // Step runs from rest at each of these levels (relative to the rest
+  // output; the points of plant.uncertainty.operating_point), one per
+  // level_steps entry, judged as the step runs from rest.
+  std::vector<double> operating_levels;
+  std::vector<double> level_steps;
 };
 
 // Options for a controller spec: "inactive" requires unsaturated runs with
@@ -97,8 +102,9 @@ VerifyOptions VerifyOptionsForController(const ControllerSpec& controller);
 // simulation and the sampled-loop analysis) and its load steps: each at rest and at
 // the extreme levels of a step reference (step_max and step_min), with the
 // settling band of step_max (settling_band * step_max) as the
-// recovery band; and its random inputs (noise, the random disturbance), run
-// at the same levels.
+// recovery band; its random inputs (noise, the random disturbance), run
+// at the same levels; and the extreme steps from rest at every point of an
+// operating range (PlantSpec::operating_levels).
 VerifyOptions VerifyOptionsForSpec(const Spec& spec);
 // The random inputs a spec declares.
 RandomInputs SpecRandomInputs(const Spec& spec);
@@ -158,7 +164,9 @@ struct SpecCheck {
 struct StepRun {
   enum class Kind { kStep, kTransition };
   Kind kind = Kind::kStep;
-  double from = 0.0;             // the level the step starts from (0 for a step from rest)
+  // The level the step starts from: a transition's settled level, or the
+  // rest level of a step from an operating point (0: from the nominal rest).
+  double from = 0.0;
   double step_time_s = 0.0;      // when r steps (0 for a step from rest); the figures are timed from it
   double step = 0.0;             // the change of r
   StepResponseMetrics response;  // on the fine grid of the plant output

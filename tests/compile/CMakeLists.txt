@@ -48,6 +48,9 @@ set(golden_cases
   # the ADRC designed for the nominal plant overshoots 14 % at 0.3; designed
   # for the range, it meets every spec at the corners and the samples.
   "dc-motor-gain-range=examples/dc-motor/dc-motor-gain-range.json"
+  # The maglev's equations over gaps from 15 to 25 mm (PID, float32): every
+  # corner and sample of the range verified from rest there.
+  "maglev-gap-range=examples/maglev/maglev-gap-range.json"
   # The maglev with qlcc's PID in q31: meets every spec.
   "maglev-pid-q31=tests/compile/cases/maglev-pid-q31.json"
   "seed-fixed-e52-alpha25=examples/seed/fixed-e52-alpha25.json"
@@ -122,6 +125,8 @@ qlcc_compile_test(stale_temporaries e2e stale ${qlcc} ${src} examples/maglev/mag
 qlcc_compile_test(usage e2e usage ${qlcc} ${src} examples/maglev/maglev.json ${work}/usage)
 qlcc_compile_test(force e2e force ${qlcc} ${src} examples/maglev/maglev.json ${work}/force)
 qlcc_compile_test(load_steps e2e load_steps ${qlcc} ${src} examples/maglev/maglev-disturbance.json ${work}/load_steps)
+qlcc_compile_test(operating_range e2e operating_range ${qlcc} ${src} examples/maglev/maglev-gap-range.json
+                  ${work}/operating_range)
 qlcc_compile_test(killed_mid_write e2e killed ${qlcc} ${src} examples/maglev/maglev.json
                   tests/compile/cases/maglev-servo-float64.json ${work}/killed)
 

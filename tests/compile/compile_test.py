@@ -33,6 +33,7 @@ Each prints "N passed, 0 failed" or "FAIL: ..." and exits 1.
 import difflib
 import filecmp
 import json
+import math
 import os
 import re
 import shutil
@@ -690,6 +691,67 @@ def load_steps(qlcc, src, spec, work):
     ok("a load whose steady effort leaves the margin: no design under the inactive intent, at the load's size")
 
 
+def operating_range(qlcc, src, spec, work):
+    """plant.uncertainty.operating_point on the nonlinear maglev: every
+    corner and sample of the gap range has its equilibrium (the closed form
+    i = h sqrt(m g / kL), v = R i), its extreme steps from rest there in the
+    verification, each met; the servo, whose speed that meets the step specs
+    at one end of the range misses them at the other, fails naming a run from
+    rest at a point of the range."""
+    shutil.rmtree(work, ignore_errors=True)
+    os.makedirs(work)
+    base = json.loads(read(os.path.join(src, spec)))
+    nl = base["plant"]["nonlinear"]
+    p = nl["parameters"]
+    name, (lo, hi) = next(iter(base["plant"]["uncertainty"]["operating_point"].items()))
+    h0 = nl["operating_point"][name]
+    out = os.path.join(work, "met")
+    code, _, err = compile_spec(qlcc, src, spec, out, "-q")
+    if code != 0:
+        fail("%s: exit %d:\n%s" % (spec, code, err))
+    r = report_of(out)
+    rng = r["verification"]["operating_range"]
+    points = rng["points"]
+    if [x["kind"] for x in points] != ["corner", "corner", "sample", "sample", "sample"] \
+            or [points[0]["value"], points[1]["value"]] != [lo, hi]:
+        fail("operating range points %s" % points)
+    steps = [base["reference"]["step"]["max"], base["reference"]["step"].get("min", -base["reference"]["step"]["max"])]
+    for x in points:
+        h = x["value"]
+        if not lo <= h <= hi:
+            fail("point %s outside [%s, %s]" % (h, lo, hi))
+        # The equilibrium in closed form (w = 0, kL (i/h)^2 = m g, v = R i).
+        v = p["R"] * h * math.sqrt(p["m"] * p["g"] / p["kL"])
+        level = nl["output_scale"] * (h - h0)
+        if abs(x["rest_input"] - v) > 1e-9 * v or abs(x["level"] - level) > 1e-9 * max(1.0, abs(level)):
+            fail("point %s: rest input %s, level %s; the closed form gives %s, %s"
+                 % (h, x["rest_input"], x["level"], v, level))
+        runs = [run for run in r["verification"]["runs"] if run["kind"] == "step" and run["from"] == x["level"]]
+        if sorted(run["step"] for run in runs) != sorted(steps) or not all(run["meets_specs"] for run in runs) \
+                or not x["meets_specs"]:
+            fail("point %s: runs %s" % (h, [(run["step"], run["meets_specs"]) for run in runs]))
+    md = read(os.path.join(out, "report.md"))
+    if "| h | point | level (y) |" not in md or "from rest at" not in md:
+        fail("report.md has no operating range table or runs from rest at its points")
+    ok("%d points of %s in [%s, %s]: equilibria as the closed form, extreme steps from rest at each met"
+       % (len(points), name, lo, hi))
+
+    j = json.loads(json.dumps(base))
+    j["name"] = "gap-range-servo"
+    j["controller"] = {"architecture": "servo"}
+    path = os.path.join(work, "servo.json")
+    with open(path, "w") as f:
+        json.dump(j, f, indent=2)
+    o = os.path.join(work, "servo")
+    code, _, err = compile_spec(qlcc, src, path, o, "-q")
+    if code != 1 or os.path.exists(o):
+        fail("servo over the gap range: exit %d:\n%s" % (code, err))
+    failure = report_of(o + ".failed")["verdict"]["failure"]
+    if "from rest at" not in failure["message"]:
+        fail("servo over the gap range: %s" % failure)
+    ok("the servo over the gap range: qlcc found no design, naming a run from rest at a point of the range")
+
+
 def killed(qlcc, src, old, new, work):
     import signal
     import time
@@ -737,7 +799,8 @@ def main(argv):
         fail(__doc__)
     what, args = argv[1], argv[2:]
     {"golden": golden, "variant": variant, "sanitize": sanitize, "deterministic": deterministic, "failed": failed,
-     "stale": stale, "usage": usage, "force": force, "killed": killed, "load_steps": load_steps}[what](*args)
+     "stale": stale, "usage": usage, "force": force, "killed": killed, "load_steps": load_steps,
+     "operating_range": operating_range}[what](*args)
     print("%d passed, 0 failed" % passed)
 
 

@@ -83,7 +83,7 @@ TEST(UncertainPlants, TheRangeIsCheckedAtItsField) {
             (V{"/plant/uncertainty/poles unknown-key", "/plant/uncertainty missing-field"}));
   EXPECT_EQ(errors(R"({"nonlinear": {"states": ["x"], "input": "u", "output": "x", "equations": ["-x + u"]},
                        "uncertainty": {"gain": [0.5, 2]}})"),
-            (V{"/plant/uncertainty not-applicable"}));
+            (V{"/plant/uncertainty/gain not-applicable"}));
 }
 
 }  // namespace

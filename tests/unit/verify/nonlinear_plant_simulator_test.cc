@@ -65,6 +65,31 @@ TEST(NonlinearPlantSimulator, RestsAtTheOperatingPoint) {
 // Open loop, tiny ZOH input: the nonlinear and the linear (exact ZOH) runs
 // agree, and their difference shrinks like the square of the input (the
 // linearization error is second order): an independent check of A, B, C.
+// The maglev's equilibrium at gap h in closed form: w = 0, kL (i/h)^2 = m g
+// gives i = h sqrt(m g / kL), and (v - R i) / L = 0 gives v = R i. The rest
+// state at output y (mm from the 20 mm operating point) is that at
+// h = 0.02 + y / 1000, held by v - v0 (the deviation input); it stays at rest.
+TEST(NonlinearPlantSimulator, RestsAtAnotherOutputAtTheClosedFormEquilibrium) {
+  NonlinearPlantSimulator sim(Linearize(1000.0));
+  const double m = 0.00564, R = 60.0, kL = 2.7636 * 0.02, g = 9.8;
+  const double v0 = R * 0.02 * std::sqrt(m * g / kL);
+  for (double y : {-5.0, 5.0, 1.2}) {
+    SCOPED_TRACE(y);
+    ASSERT_TRUE(sim.ResetToOutput(y));
+    const double h = 0.02 + y / 1000.0;
+    const double i = h * std::sqrt(m * g / kL);
+    EXPECT_NEAR(sim.state()(0), h, 1e-12);
+    EXPECT_NEAR(sim.state()(1), 0.0, 1e-12);
+    EXPECT_NEAR(sim.state()(2), i, 1e-12);
+    EXPECT_NEAR(sim.RestInput(), R * i - v0, 1e-10);
+    EXPECT_NEAR(sim.Output(), y, 1e-9);
+    for (int k = 0; k < 100; ++k) sim.Advance(sim.RestInput(), 1e-4);
+    EXPECT_NEAR(sim.Output(), y, 1e-7);
+  }
+  sim.Reset();
+  EXPECT_EQ(sim.RestInput(), 0.0);
+}
+
 TEST(NonlinearPlantSimulator, MatchesLinearZohForTinyInputs) {
   const Linearization lin = Linearize(1000.0);
   const double T = 2e-4;
