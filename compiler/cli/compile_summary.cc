@@ -34,7 +34,8 @@ void PrintVerification(const verify::Verification& v, bool verbose, std::ostream
   for (const verify::StepRun& r : v.runs) {
     const std::string name = r.kind == verify::StepRun::Kind::kTransition
                                  ? fmt::format("transition {:+g} -> {:+g}", r.from, r.from + r.step)
-                                 : fmt::format("step {:+g}", r.step);
+                             : r.from != 0.0 ? fmt::format("step {:+g} from rest at {:+g}", r.step, r.from)
+                                             : fmt::format("step {:+g}", r.step);
     out << fmt::format(
         "  {}: overshoot {} %, settling {} s, rise {} s, steady-state error {}, "
         "u in [{}, {}] (limit usage {}){}{}\n",

@@ -56,8 +56,6 @@ verify::VerifyOptions SearchVerifyOptions(const Problem& problem) {
   // The random runs are long: the judge predicts them instead (ClassifyRandomInputs).
   o.random_inputs = {};
   o.random_levels.clear();
-  // The corners of an operating range (the samples judge the final design).
-  if (o.operating_levels.size() > 2) o.operating_levels.resize(2);
   o.simulation.sub_steps = 2;
   o.sampled_loop.frequency_points = 200;
   // Runs of a fixed length: a slow candidate's long time constant would
@@ -107,12 +105,12 @@ Judge::Judge(const Problem& problem, const lti::DiscreteStateSpace& plant_zoh, c
       plant_(verify::MakePlantFactory(problem)),
       uncertain_(UncertainPlants(problem)),
       options_(SearchVerifyOptions(problem)),
-      linear_options_(options_),
+      nonlinear_options_(options_),
       ladder_(SearchSteps(problem)),
       specs_(WithSlack(problem.spec.specs)) {
-  // The linear model is the same at every level: the operating range is
-  // judged on the plant's own simulator.
-  linear_options_.operating_levels.clear();
+  // An operating range is judged on the plant's own simulator, at its
+  // corners (the samples judge the final design).
+  verify::AddOperatingLevels(problem.spec, true, &nonlinear_options_);
 }
 
 namespace {
@@ -193,13 +191,12 @@ SpeedCandidate Judge::operator()(const DiscreteController& c) const {
     }
     // The linear model first (exact ZOH, cheap): over the whole ladder.
     const SpeedCandidate linear =
-        Classify(verify::VerifyDesign(problem_.plant_ss, c, ladder_, specs_, linear_options_), linear_options_);
+        Classify(verify::VerifyDesign(problem_.plant_ss, c, ladder_, specs_, options_), options_);
     if (!linear.admissible) return linear;
     const SpeedCandidate random = ClassifyRandomInputs(problem_.spec, specs_, problem_.plant_ss, c);
     if (!random.admissible) return random;
     for (const UncertainPlant& p : uncertain_) {
-      SpeedCandidate on =
-          Classify(verify::VerifyDesign(p.problem.plant_ss, c, ladder_, specs_, linear_options_), linear_options_);
+      SpeedCandidate on = Classify(verify::VerifyDesign(p.problem.plant_ss, c, ladder_, specs_, options_), options_);
       if (on.admissible) on = ClassifyRandomInputs(problem_.spec, specs_, p.problem.plant_ss, c);
       if (on.admissible) continue;
       on.detail = fmt::format("at plant gain {:.4g}{}{}", p.gain, on.detail.empty() ? "" : ": ", on.detail);
@@ -211,8 +208,8 @@ SpeedCandidate Judge::operator()(const DiscreteController& c) const {
     // small steps stay where the linear model holds).
     const std::unique_ptr<verify::PlantSimulator> plant = plant_();
     return Classify(verify::VerifyDesign(*plant, problem_.plant_ss, c, verify::StepsToVerify(problem_.spec.reference),
-                                         specs_, options_),
-                    options_);
+                                         specs_, nonlinear_options_),
+                    nonlinear_options_);
   } catch (const NumericalError& e) {
     // A run that leaves the equations' domain or diverges: too fast.
     return {false, true, Constraint::kNumerical, e.what()};

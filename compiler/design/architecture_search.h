@@ -82,7 +82,7 @@ class Judge {
   // plant.uncertainty's other plants: a candidate meets the specs on each.
   std::vector<UncertainPlant> uncertain_;
   verify::VerifyOptions options_;
-  verify::VerifyOptions linear_options_;  // for the linear models: no operating levels
+  verify::VerifyOptions nonlinear_options_;  // options_ with an operating range's corners
   std::vector<double> ladder_;
   PerformanceSpecs specs_;
 };

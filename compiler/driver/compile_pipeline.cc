@@ -369,6 +369,7 @@ verify::VerifyOptions ShippedOptions(const Problem& problem, const design::Desig
   o.transition = verify::VerifyOptions::Transition{lo, hi};
   o.bumpless_level = hi;
   o.check_hold = true;
+  verify::AddOperatingLevels(spec, false, &o);
   // A random load disturbance: one seeded run, reported (no spec bounds it).
   if (spec.disturbance) {
     o.disturbance = verify::LoadDisturbance{};
@@ -446,6 +447,7 @@ void MeasureRecovery(const Problem& problem, const design::DesignResult& d, repo
   o.pulse_scale = spec.saturation.max - spec.saturation.min;
   o.computation_delay = spec.implementation->computation_delay;
   o.deviation_scale = spec.reference.step_max;
+  o.input_limits = d.controller->limits;
   results.recovery = verify::MeasureRecoveryLimits(MakePlantFactory(problem), *shipped, T, o);
 }
 

@@ -834,8 +834,9 @@ class Writer {
             "plant.uncertainty.operating_point: its corners and seeded samples inside (seed "
          << Num(range, "samples_seed") << "). At each point the equations are solved for the equilibrium ("
          << Text(Get(range, "name"))
-         << " moved, the rest as the spec gives it), the plant starts at rest there with the controller bumpless, "
-            "and r steps by the reference's extreme steps; each run is judged as a step from rest (the runs "
+         << " moved, the rest as the spec gives it), the plant starts at rest there (held by an input inside the "
+            "limits), the controller is started by its init at the measured output as the firmware starts it, and r "
+            "steps by the reference's extreme steps; each run is judged as a step from rest (the runs "
             "table above lists them as \"from rest at\" the level). The design is accepted only when every row "
             "meets every spec.\n\n";
     Header({Text(Get(range, "name")), "point", "level (y)", "rest input", "overshoot (%)", "settling (s)", "rise (s)",

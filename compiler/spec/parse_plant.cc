@@ -582,8 +582,13 @@ std::optional<PlantSpec> ParsePlantSpec(SpecFieldReader& reader, const SpecJson&
     const std::string pu = JsonPointerAppend(pointer, "uncertainty");
     if (plant.kind == PlantSpec::Kind::kNonlinear) {
       if (!reader.Object(*u, pu, {"gain", "operating_point"}, "plant.uncertainty")) return std::nullopt;
-      if (u->contains("gain") || !u->contains("operating_point")) {
-        reader.Error(u->contains("gain") ? JsonPointerAppend(pu, "gain") : pu, "not-applicable",
+      if (!u->contains("gain") && !u->contains("operating_point")) {
+        reader.Error(pu, "missing-field", "plant.uncertainty of a nonlinear plant needs \"operating_point\"",
+                     "give \"operating_point\": {\"<name>\": [lo, hi]} for a value the operating point gives");
+        return std::nullopt;
+      }
+      if (u->contains("gain")) {
+        reader.Error(JsonPointerAppend(pu, "gain"), "not-applicable",
                      "a nonlinear plant's uncertainty is a range of its operating point; a gain factor is for "
                      "linear plants, and ranges on parameters are not supported",
                      "give \"operating_point\": {\"<name>\": [lo, hi]} for a value the operating point gives");
@@ -596,7 +601,6 @@ std::optional<PlantSpec> ParsePlantSpec(SpecFieldReader& reader, const SpecJson&
                      "e.g. {\"h\": [0.015, 0.025]}");
         return std::nullopt;
       }
-      if (!plant.nonlinear) return std::nullopt;
       const std::string name = op.begin().key();
       const std::string pn = JsonPointerAppend(po, name);
       const auto& given = plant.nonlinear->operating_point;
@@ -618,6 +622,13 @@ std::optional<PlantSpec> ParsePlantSpec(SpecFieldReader& reader, const SpecJson&
       }
       plant.operating_range = PlantSpec::OperatingRange{name, range->first, range->second, pn};
       return plant;
+    }
+    if (u->is_object() && u->contains("operating_point")) {
+      reader.Error(JsonPointerAppend(pu, "operating_point"), "not-applicable",
+                   "a range of operating points is for a plant given by its equations (plant.nonlinear): a linear "
+                   "model is the same at every operating point",
+                   "give the plant as equations, or the range of its gain as \"gain\": [lo, hi]");
+      return std::nullopt;
     }
     if (!reader.Object(*u, pu, {"gain"}, "plant.uncertainty")) return std::nullopt;
     const SpecJson* g = reader.Required(*u, pu, "gain", "the range [lo, hi] of a factor on the plant");

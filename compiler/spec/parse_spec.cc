@@ -730,6 +730,19 @@ ParseResult ParseSpec(const std::string& json_text) {
     if (section("noise", false, ParseNoise, n)) spec.noise = n;
   }
   const bool specs_read = section("specs", false, ParsePerformance, spec.specs);
+  if (spec.plant.operating_range && has_reference && spec.reference.kind != Reference::Kind::kStep) {
+    r.Error(spec.plant.operating_range->pointer, "not-applicable",
+            "a range of operating points is verified by steps from rest at each point, and the reference is not a "
+            "step",
+            "give \"reference\": {\"step\": {...}}");
+    ok = false;
+  } else if (spec.plant.operating_range && !has_reference) {
+    r.Error(spec.plant.operating_range->pointer, "not-applicable",
+            "a range of operating points is verified by steps from rest at each point, and the spec has no "
+            "reference",
+            "give \"reference\": {\"step\": {...}}");
+    ok = false;
+  }
   if (specs_read && spec.specs.noise.any() && !j.contains("noise") &&
       (!j.contains("disturbance") || (disturbance_read && !spec.disturbance))) {
     r.Error("/specs/noise", "not-applicable",

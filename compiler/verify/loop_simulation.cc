@@ -48,6 +48,14 @@ LoopTrajectory SimulateSampledLoop(PlantSimulator& plant, ControllerImplementati
     throw NumericalError(fmt::format("verification: the plant cannot rest at output {}", scenario.rest_output),
                          "start the run at the operating point");
   }
+  if (scenario.rest_output != 0.0 && scenario.rest_input_limits &&
+      !(plant.RestInput() > scenario.rest_input_limits->min && plant.RestInput() < scenario.rest_input_limits->max)) {
+    throw NumericalError(fmt::format("verification: the plant rests at output {} only with the input {} (a "
+                                     "deviation), outside the limits [{}, {}]",
+                                     scenario.rest_output, plant.RestInput(), scenario.rest_input_limits->min,
+                                     scenario.rest_input_limits->max),
+                         "start the run where the actuator can hold the plant");
+  }
   tr.y0 = scenario.displaced_start ? origin : plant.Output();
   const long switch_sample = std::lround(scenario.step_time_s / T);
   // The sub-steps [first, last) a step disturbance acts on (integers, so that

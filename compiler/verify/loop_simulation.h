@@ -55,6 +55,10 @@ struct LoopScenario {
   // it (an initial deviation), instead of a bumpless start at rest_output.
   bool displaced_start = false;
   double duration_s = 0.0;         // number of samples: round(duration_s / T), at least 1
+  // With rest_output: the input limits (deviations) the rest state's input
+  // must lie strictly inside. A rest state the actuator cannot hold is not
+  // one the loop starts from (e.g. the maglev's gap crossing zero).
+  std::optional<Saturation> rest_input_limits;
   LoadDisturbance disturbance;
   std::optional<MeasurementNoise> measurement_noise;
 };

@@ -22,6 +22,7 @@ NonlinearCheck CheckOnNonlinearPlant(const Problem& problem, const DiscreteContr
   }
   const Linearization& model = *lin.linearization;
   VerifyOptions options = VerifyOptionsForSpec(problem.spec);
+  AddOperatingLevels(problem.spec, false, &options);
   options.effort_margin = 0.0;
   try {
     NonlinearPlantSimulator sim(model);
@@ -34,6 +35,7 @@ NonlinearCheck CheckOnNonlinearPlant(const Problem& problem, const DiscreteContr
   // The random runs do not depend on the step probed: the verification above has them.
   fast.random_inputs = {};
   fast.random_levels.clear();
+  fast.operating_levels.clear();
   const auto passes = [&](double step) {
     NonlinearPlantSimulator sim(model);
     return VerifyDesign(sim, problem.plant_ss, controller, {step}, problem.spec.specs, fast).meets_specs;

@@ -46,39 +46,61 @@ bool NonlinearPlantSimulator::ResetToOutput(double y) {
     r(n) = output_scale_ * (output_.Evaluate(values.data()) - y0_) - target;
     return r;
   };
-  constexpr int kParts = 10, kIterations = 60;
+  const auto jacobian = [&](const Eigen::VectorXd& z, double target) {
+    Eigen::MatrixXd J(n + 1, n + 1);
+    for (int j = 0; j <= n; ++j) {
+      const double h = 1e-7 * std::max(std::abs(z(j)), 1e-3);
+      Eigen::VectorXd zp = z, zm = z;
+      zp(j) += h;
+      zm(j) -= h;
+      J.col(j) = (residual(zp, target) - residual(zm, target)) / (2.0 * h);
+    }
+    return J;
+  };
+  // Newton from z towards the equilibrium with output `target`: true when
+  // the full step becomes negligible and every equation holds against the
+  // scale of its terms (|J| |z|), z moved there; false (z unchanged) when a
+  // line search fails or it does not converge.
+  const auto solve = [&](Eigen::VectorXd& z, double target) {
+    Eigen::VectorXd w = z;
+    for (int it = 0; it < 60; ++it) {
+      const Eigen::VectorXd r = residual(w, target);
+      const Eigen::MatrixXd J = jacobian(w, target);
+      if (!r.allFinite() || !J.allFinite() || !lti::FullPivLuInvertible(J)) return false;
+      const Eigen::VectorXd dz = lti::FullPivLuSolve(J, Eigen::VectorXd(-r));
+      const double scale = (J.cwiseAbs() * w.cwiseAbs()).maxCoeff() + std::abs(target) + 1e-300;
+      if (dz.lpNorm<Eigen::Infinity>() <= 1e-12 * (1.0 + w.lpNorm<Eigen::Infinity>()) &&
+          r.lpNorm<Eigen::Infinity>() <= 1e-9 * scale) {
+        z = w;
+        return true;
+      }
+      double lambda = 1.0;
+      Eigen::VectorXd next = w + dz;
+      while (!(residual(next, target).norm() < r.norm())) {
+        lambda *= 0.5;
+        if (lambda < 1e-4) return false;
+        next = w + lambda * dz;
+      }
+      w = next;
+    }
+    return false;
+  };
+  // Continuation from the operating point: a part that fails is halved, one
+  // that succeeds lets the next grow, so that each solve starts near its
+  // root and the path follows one branch of equilibria.
   Eigen::VectorXd z(n + 1);
   z << x0_, u0_;
-  for (int part = 1; part <= kParts; ++part) {
-    const double target = y * part / kParts;
-    bool converged = false;
-    for (int it = 0; it < kIterations && !converged; ++it) {
-      const Eigen::VectorXd r = residual(z, target);
-      if (!r.allFinite()) return false;
-      Eigen::MatrixXd J(n + 1, n + 1);
-      for (int j = 0; j <= n; ++j) {
-        const double h = 1e-7 * std::max(std::abs(z(j)), 1e-3);
-        Eigen::VectorXd zp = z, zm = z;
-        zp(j) += h;
-        zm(j) -= h;
-        J.col(j) = (residual(zp, target) - residual(zm, target)) / (2.0 * h);
-      }
-      if (!J.allFinite() || !lti::FullPivLuInvertible(J)) return false;
-      const Eigen::VectorXd dz = lti::FullPivLuSolve(J, Eigen::VectorXd(-r));
-      // Halve the step until the residual decreases (or the step is tiny).
-      double lambda = 1.0;
-      Eigen::VectorXd next = z + dz;
-      while (lambda > 1e-4 && !(residual(next, target).norm() < r.norm())) {
-        lambda *= 0.5;
-        next = z + lambda * dz;
-      }
-      converged = (next - z).lpNorm<Eigen::Infinity>() <= 1e-13 * (1.0 + z.lpNorm<Eigen::Infinity>());
-      z = next;
+  double reached = 0.0, part = y / 10.0;
+  while (reached != y) {
+    if (std::abs(part) < 1e-6 * std::abs(y)) return false;
+    const double target = std::abs(y - reached) <= std::abs(part) ? y : reached + part;
+    if (solve(z, target)) {
+      reached = target;
+      part *= 1.5;
+    } else {
+      part *= 0.5;
     }
-    if (!converged) return false;
   }
-  const Eigen::VectorXd r = residual(z, y);
-  if (!r.allFinite() || std::abs(r(n)) > 1e-9 * (1.0 + std::abs(y))) return false;
   x_ = z.head(n);
   rest_input_ = z(n) - u0_;
   t_ = 0.0;

@@ -38,9 +38,11 @@ class NonlinearPlantSimulator final : public PlantSimulator {
   double Output() const override;
   // The equilibrium f(x, u) = 0 with output y (deviation units): damped
   // Newton on [f(x, u); output_scale (h(x) - h(x0)) - y] in (x, u), central-
-  // difference Jacobian, the target moved from the operating point to y in
-  // ten equal parts so that each solve starts near its root. False, state
-  // unchanged, when a part does not converge or the Jacobian is singular.
+  // difference Jacobian, continued from the operating point in parts (a
+  // tenth of y at first, halved when a solve fails). False, state unchanged,
+  // when the parts become too small. An equilibrium of the equations need
+  // not be physical (the maglev's has a negative gap beyond h = 0): callers
+  // bound the rest input by the actuator (LoopScenario::rest_input_limits).
   bool ResetToOutput(double y) override;
   double RestInput() const override { return rest_input_; }
   // Throws NumericalError when the state leaves the domain of the equations

@@ -87,6 +87,7 @@ RecoveryLimits MeasureRecoveryLimits(const PlantFactory& make_plant, ControllerI
           LoopScenario s;
           s.duration_s = o.run_s;
           s.rest_output = sign * size;
+          s.rest_input_limits = o.input_limits;
           s.displaced_start = true;
           return run(s);
         },

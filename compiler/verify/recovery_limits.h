@@ -48,6 +48,9 @@ struct RecoveryOptions {
   int bisections = 14;
   int sub_steps = 10;
   int computation_delay = 0;  // LoopSimulationOptions::computation_delay
+  // The initial deviations start from rest states whose input lies inside
+  // these (LoopScenario::rest_input_limits); none: any rest state.
+  std::optional<Saturation> input_limits;
 };
 
 RecoveryLimits MeasureRecoveryLimits(const PlantFactory& make_plant, ControllerImplementation& controller,

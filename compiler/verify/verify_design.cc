@@ -130,12 +130,17 @@ VerifyOptions VerifyOptionsForSpec(const Spec& spec) {
     for (double level : LoadStepLevels(spec.reference)) o.load_steps.push_back({level, load.size, load.time_s});
   o.random_inputs = SpecRandomInputs(spec);
   if (o.random_inputs.any()) o.random_levels = LoadStepLevels(spec.reference);
+  return o;
+}
+
+void AddOperatingLevels(const Spec& spec, bool corners_only, VerifyOptions* options) {
+  options->operating_levels.clear();
+  options->level_steps.clear();
+  if (spec.reference.kind != Reference::Kind::kStep) return;
   // A point at the nominal level is the nominal runs themselves.
   for (const PlantSpec::OperatingLevel& l : spec.plant.operating_levels)
-    if (l.level != 0.0) o.operating_levels.push_back(l.level);
-  if (!o.operating_levels.empty() && spec.reference.kind == Reference::Kind::kStep)
-    o.level_steps = StepsToVerify(spec.reference);
-  return o;
+    if (l.level != 0.0 && (!corners_only || l.kind == "corner")) options->operating_levels.push_back(l.level);
+  if (!options->operating_levels.empty()) options->level_steps = StepsToVerify(spec.reference);
 }
 
 RandomInputs SpecRandomInputs(const Spec& spec) { return RandomInputs{spec.noise, spec.disturbance}; }
@@ -347,6 +352,7 @@ Verification VerifyDesign(PlantSimulator& plant, const lti::StateSpace& plant_mo
     for (double step : options.level_steps) {
       LoopScenario scenario;
       scenario.rest_output = level;
+      scenario.rest_input_limits = controller.limits;
       scenario.reference_step = step;
       scenario.duration_s = ver.duration_s;
       LoopTrajectory tr = SimulateSampledLoop(plant, implementation, T, scenario, options.simulation);
@@ -378,6 +384,7 @@ Verification VerifyDesign(PlantSimulator& plant, const lti::StateSpace& plant_mo
     } else {
       LoopScenario scenario;
       scenario.rest_output = level;
+      scenario.rest_input_limits = controller.limits;
       scenario.duration_s = ver.duration_s;
       BumplessStart b;
       b.level = level;

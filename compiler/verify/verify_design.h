@@ -102,10 +102,14 @@ VerifyOptions VerifyOptionsForController(const ControllerSpec& controller);
 // simulation and the sampled-loop analysis) and its load steps: each at rest and at
 // the extreme levels of a step reference (step_max and step_min), with the
 // settling band of step_max (settling_band * step_max) as the
-// recovery band; its random inputs (noise, the random disturbance), run
-// at the same levels; and the extreme steps from rest at every point of an
-// operating range (PlantSpec::operating_levels).
+// recovery band; and its random inputs (noise, the random disturbance), run
+// at the same levels.
 VerifyOptions VerifyOptionsForSpec(const Spec& spec);
+// The extreme steps of a step reference from rest at every point of an
+// operating range (PlantSpec::operating_levels; those at the nominal level
+// are the nominal runs), or at its corners only: for the verifications on
+// the plant's own simulator (a linear model is the same at every level).
+void AddOperatingLevels(const Spec& spec, bool corners_only, VerifyOptions* options);
 // The random inputs a spec declares.
 RandomInputs SpecRandomInputs(const Spec& spec);
 // The automatic length of a random run's statistics: 2000 time constants of

@@ -62,9 +62,6 @@ TEST(NonlinearPlantSimulator, RestsAtTheOperatingPoint) {
   EXPECT_NEAR(plant.time(), 0.02, 1e-15);
 }
 
-// Open loop, tiny ZOH input: the nonlinear and the linear (exact ZOH) runs
-// agree, and their difference shrinks like the square of the input (the
-// linearization error is second order): an independent check of A, B, C.
 // The maglev's equilibrium at gap h in closed form: w = 0, kL (i/h)^2 = m g
 // gives i = h sqrt(m g / kL), and (v - R i) / L = 0 gives v = R i. The rest
 // state at output y (mm from the 20 mm operating point) is that at
@@ -90,6 +87,9 @@ TEST(NonlinearPlantSimulator, RestsAtAnotherOutputAtTheClosedFormEquilibrium) {
   EXPECT_EQ(sim.RestInput(), 0.0);
 }
 
+// Open loop, tiny ZOH input: the nonlinear and the linear (exact ZOH) runs
+// agree, and their difference shrinks like the square of the input (the
+// linearization error is second order): an independent check of A, B, C.
 TEST(NonlinearPlantSimulator, MatchesLinearZohForTinyInputs) {
   const Linearization lin = Linearize(1000.0);
   const double T = 2e-4;
