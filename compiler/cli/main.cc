@@ -5,6 +5,7 @@
 
 #include <exception>
 #include <iostream>
+#include <new>
 #include <string>
 #include <vector>
 
@@ -125,6 +126,12 @@ int main(int argc, char** argv) {
   } catch (const qlcc::report::PlotDeviceError& e) {
     std::cerr << "qlcc: error: " << e.what() << "\n"
               << "qlcc: note: the report's plots need PLplot's svg driver; nothing was written\n";
+    code = kExitInternal;
+  } catch (const std::bad_alloc&) {
+    // The machine's limit, not a bug: nothing was written (the output is
+    // replaced only by a complete new one).
+    std::cerr << "qlcc: internal error: out of memory (std::bad_alloc)\n"
+              << "qlcc: note: nothing was written; run with more memory\n";
     code = kExitInternal;
   } catch (const std::exception& e) {
     std::cerr << "qlcc: internal error: " << e.what() << "\n"

@@ -66,6 +66,17 @@ sigset_t CleanupSignals() {
   ::_exit(128 + sig);  // not reached
 }
 
+// The clean-up thread, once it runs (for ForwardToCleanup).
+pthread_t g_cleanup_thread;
+
+// A thread that does not block the signals (one a library started before
+// main, e.g. a sanitizer's or a thread pool's) may be the one a
+// process-directed signal is delivered to; without a handler its default
+// action would end the process with the temporaries in place. The handler
+// hands the signal to the clean-up thread, whose sigwait takes it
+// (pthread_kill is async-signal-safe).
+extern "C" void ForwardToCleanup(int sig) { pthread_kill(g_cleanup_thread, sig); }
+
 void* WaitForSignals(void*) {
   const sigset_t set = CleanupSignals();
   for (;;) {
@@ -90,7 +101,16 @@ void InstallSignalCleanup() {
   const int rc = pthread_create(&thread, &attr, &WaitForSignals, nullptr);
   pthread_attr_destroy(&attr);
   // No thread (no memory for it): the signals keep their default action.
-  if (rc != 0) pthread_sigmask(SIG_UNBLOCK, &set, nullptr);
+  if (rc != 0) {
+    pthread_sigmask(SIG_UNBLOCK, &set, nullptr);
+    return;
+  }
+  g_cleanup_thread = thread;
+  struct sigaction forward = {};
+  forward.sa_handler = &ForwardToCleanup;
+  sigemptyset(&forward.sa_mask);
+  forward.sa_flags = SA_RESTART;
+  for (int sig : {SIGINT, SIGTERM, SIGHUP}) sigaction(sig, &forward, nullptr);
 }
 
 void KillOnSignal(long process_group) {

@@ -784,6 +784,7 @@ class Writer {
       out_ << "\nNo spec bounds sigma_u or sigma_y (specs.noise, specs.disturbance.sigma_y): the runs are "
               "reported and do not enter the verdict.\n";
     }
+    Plot("random_u_histogram.svg");
   }
 
   // plant.uncertainty: the verification on every plant of the gain range.
@@ -840,10 +841,20 @@ class Writer {
             "table above lists them as \"from rest at\" the level). The design is accepted only when every row "
             "meets every spec.\n\n";
     Header({Text(Get(range, "name")), "point", "level (y)", "rest input", "overshoot (%)", "settling (s)", "rise (s)",
-            "limit usage", "met"});
-    for (const json& p : Get(range, "points"))
+            "limit usage", "tightest check", "met"});
+    for (const json& p : Get(range, "points")) {
+      const json& t = Get(p, "tightest_check");
       Row({Num(p, "value"), Text(Get(p, "kind")), Num(p, "level"), Num(p, "rest_input"), Num(p, "overshoot_pct"),
-           Num(p, "settling_time_s"), Num(p, "rise_time_s"), Num(p, "limit_usage"), YesNo(Get(p, "meets_specs"))});
+           Num(p, "settling_time_s"), Num(p, "rise_time_s"), Num(p, "limit_usage"),
+           t.is_object() ? Text(Get(t, "metric")) + " at " + Num(t, "ratio") : std::string("-"),
+           YesNo(Get(p, "meets_specs"))});
+    }
+    const json& w = Get(range, "worst_point");
+    const json& wt = Get(w, "tightest_check");
+    out_ << "\nWorst point: " << Text(Get(range, "name")) << " = " << Num(w, "value");
+    if (wt.is_object())
+      out_ << ", where " << Text(Get(wt, "metric")) << " reaches " << Num(wt, "ratio") << " of its limit";
+    out_ << ".\n";
   }
 
   // Which arithmetic the runs above are in, and the float64 loops beside.

@@ -50,6 +50,9 @@ struct PlotData {
   std::optional<RootLocusPlotData> root_locus;
   std::optional<TrackingErrorLocusPlotData> tracking_error_locus;
   std::optional<HistogramPlotData> u_histogram;
+  // The random run at rest (sensor noise, random load) against the
+  // quasilinear prediction of the same loop (design/random_input_gain.h).
+  std::optional<HistogramPlotData> random_u_histogram;
   // Units for the axis labels (the spec's signals have no declared unit, so
   // the default says so).
   std::string output_unit = "output units";

@@ -665,12 +665,20 @@ json RandomSolutionJson(const design::RandomInputSolution& s) {
 // the point's level).
 json OperatingRangeJson(const PlantSpec& plant, const verify::Verification& v) {
   json points = json::array();
+  std::size_t worst = 0;
+  double worst_ratio = -1.0;
   for (const PlantSpec::OperatingLevel& l : plant.operating_levels) {
     double overshoot = 0.0, settling = 0.0, rise = 0.0, usage = 0.0;
     bool met = true, any = false;
+    // The check closest to its limit (value / limit) over the point's runs.
+    verify::TightestCheck tightest;
     for (const verify::StepRun& r : v.runs) {
       if (r.kind != verify::StepRun::Kind::kStep || r.from != l.level) continue;
       any = true;
+      verify::Verification one;
+      one.runs.push_back(r);
+      const verify::TightestCheck t = verify::FindTightestCheck(one);
+      if (t.metric && (!tightest.metric || t.ratio > tightest.ratio)) tightest = t;
       overshoot = std::max(overshoot, r.response.overshoot_pct);
       settling = std::max(settling, r.response.settling_time_s);
       rise = std::max(rise, r.response.rise_time_s);
@@ -685,12 +693,21 @@ json OperatingRangeJson(const PlantSpec& plant, const verify::Verification& v) {
                       {"settling_time_s", any ? Num(settling) : json(nullptr)},
                       {"rise_time_s", any ? Num(rise) : json(nullptr)},
                       {"limit_usage", any ? Num(usage) : json(nullptr)},
+                      {"tightest_check", tightest.metric ? json{{"metric", verify::MetricKey(*tightest.metric)},
+                                                                {"ratio", Num(tightest.ratio)}}
+                                                         : json(nullptr)},
                       {"meets_specs", any && met}});
+    const double ratio = !(any && met) ? std::numeric_limits<double>::infinity() : tightest.ratio;
+    if (ratio > worst_ratio) {
+      worst_ratio = ratio;
+      worst = points.size() - 1;
+    }
   }
   return {{"name", plant.operating_range->name},
           {"range", {plant.operating_range->lo, plant.operating_range->hi}},
           {"samples_seed", kGainSampleSeed},
-          {"points", points}};
+          {"points", points},
+          {"worst_point", {{"value", points[worst]["value"]}, {"tightest_check", points[worst]["tightest_check"]}}}};
 }
 
 // The random inputs, the seeds of their runs and the quasilinear prediction
@@ -1238,6 +1255,21 @@ PlotData BuildPlotData(const CompileResults& run) {
     h.u_min = run.problem->spec.saturation.min;
     h.u_max = run.problem->spec.saturation.max;
     plots.u_histogram = h;
+  }
+  const verify::Verification* v = run.verdict_verification();
+  if (v && !v->random_runs.empty() && !v->random_runs.front().u_histogram_counts.empty()) {
+    const verify::RandomRun& r = v->random_runs.front();
+    HistogramPlotData h;
+    h.edges = r.u_histogram_edges;
+    h.counts = r.u_histogram_counts;
+    if (!run.random_predictions.empty()) {
+      const design::RandomInputSolution& p = run.random_predictions.front().principal;
+      h.predicted_mu_u = std::isfinite(p.mu_u) ? p.mu_u : 0.0;
+      h.predicted_sigma_u = std::isfinite(p.sigma_u) ? p.sigma_u : 0.0;
+    }
+    h.u_min = run.problem->spec.saturation.min;
+    h.u_max = run.problem->spec.saturation.max;
+    plots.random_u_histogram = h;
   }
   return plots;
 }

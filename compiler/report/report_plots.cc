@@ -235,11 +235,11 @@ Figure TrackingErrorLocusFigure(const TrackingErrorLocusPlotData& d, const std::
   return f;
 }
 
-Figure UHistogramFigure(const HistogramPlotData& d, const std::string& input_unit) {
+Figure UHistogramFigure(const HistogramPlotData& d, const std::string& input_unit, const std::string& title) {
   if (d.edges.size() != d.counts.size() + 1 || d.counts.empty())
     throw PlotError(fmt::format("histogram: {} edges for {} bins", d.edges.size(), d.counts.size()));
   Figure f;
-  f.title = "Monte Carlo: distribution of u against the quasilinear Gaussian";
+  f.title = title;
   f.x_label = fmt::format("controller output u ({})", input_unit);
   f.y_label = fmt::format("probability density (1/{})", input_unit);
   double total = 0.0;
@@ -324,6 +324,12 @@ std::vector<NamedPlot> ReportPlots(const PlotData& data, const ReportPlotOptions
   if (data.u_histogram && !data.u_histogram->counts.empty())
     plots.push_back({"u_histogram.svg", "Monte Carlo histogram of u against the predicted Gaussian",
                      UHistogramFigure(*data.u_histogram, data.input_unit)});
+  if (data.random_u_histogram && !data.random_u_histogram->counts.empty())
+    plots.push_back({"random_u_histogram.svg",
+                     "Histogram of u under the sensor noise and the random load at rest, against the predicted "
+                     "Gaussian",
+                     UHistogramFigure(*data.random_u_histogram, data.input_unit,
+                                      "Random inputs at rest: distribution of u against the quasilinear Gaussian")});
   return plots;
 }
 

@@ -32,7 +32,8 @@ Figure SRootLocusFigure(const RootLocusPlotData& d);
 Figure TrackingErrorLocusFigure(const TrackingErrorLocusPlotData& d, const std::string& input_unit,
                                 const std::string& output_unit);
 // Histogram of u as a density, the predicted Gaussian density, the limits.
-Figure UHistogramFigure(const HistogramPlotData& d, const std::string& input_unit);
+Figure UHistogramFigure(const HistogramPlotData& d, const std::string& input_unit,
+                        const std::string& title = "Monte Carlo: distribution of u against the quasilinear Gaussian");
 
 struct NamedPlot {
   std::string file;     // "step_response.svg"

@@ -72,6 +72,17 @@ void MeasureRandomRun(const LoopTrajectory& tr, long settle, const Saturation& l
   run->sigma_y = qlc::BatchMeansEstimate(batch_sigma_y, std::sqrt(sum_yy / total));
   run->saturated_fraction = outside / total;
   run->N_effective = 1.0 - run->saturated_fraction;
+  constexpr int kBins = 60;
+  const auto first = tr.u.begin() + settle, last = first + static_cast<long>(total);
+  const auto [lo, hi] = std::minmax_element(first, last);
+  if (*hi > *lo) {
+    const double width = (*hi - *lo) / kBins;
+    run->u_histogram_edges.resize(kBins + 1);
+    for (int b = 0; b <= kBins; ++b) run->u_histogram_edges[b] = *lo + b * width;
+    run->u_histogram_counts.assign(kBins, 0);
+    for (auto it = first; it != last; ++it)
+      ++run->u_histogram_counts[std::min(kBins - 1, static_cast<int>((*it - *lo) / width))];
+  }
 }
 
 }  // namespace

@@ -26,6 +26,7 @@
 // level of the reference (RandomRun), whose sigma_u and sigma_y are checked
 // against specs.noise and specs.disturbance.sigma_y; the step and load step
 // runs are noise-free (their figures are the deterministic response).
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <vector>
@@ -228,6 +229,10 @@ struct RandomRun {
   qlc::MonteCarloEstimate sigma_u, mu_u, sigma_y;
   double saturated_fraction = 0.0;
   double N_effective = 0.0;
+  // Histogram of u over the statistics' samples: 60 equal bins from the
+  // smallest to the largest u (for the report's plot).
+  std::vector<double> u_histogram_edges;
+  std::vector<std::int64_t> u_histogram_counts;
   std::vector<SpecCheck> checks;
   bool meets_specs = false;
 };

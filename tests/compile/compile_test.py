@@ -165,6 +165,8 @@ def svg_labels(report):
         "control_effort.svg": ["time t (s)", "actuator input (input units)",
                                "umax = " + fmt(hi), "umin = " + fmt(lo)],
         "u_histogram.svg": ["controller output u (input units)", "probability density (1/input units)"],
+        "random_u_histogram.svg": ["controller output u (input units)", "probability density (1/input units)",
+                                   "simulated (histogram)"],
         "s_root_locus.svg": locus_labels(report, fmt),
         "tracking_error_locus.svg": tracking_error_labels(report, fmt),
     }
@@ -730,8 +732,12 @@ def operating_range(qlcc, src, spec, work):
         if sorted(run["step"] for run in runs) != sorted(steps) or not all(run["meets_specs"] for run in runs) \
                 or not x["meets_specs"]:
             fail("point %s: runs %s" % (h, [(run["step"], run["meets_specs"]) for run in runs]))
+    worst = rng["worst_point"]
+    ratios = [x["tightest_check"]["ratio"] for x in points]
+    if worst["value"] != points[ratios.index(max(ratios))]["value"]:
+        fail("worst point %s, the largest tightest-check ratio is at %s" % (worst, points[ratios.index(max(ratios))]))
     md = read(os.path.join(out, "report.md"))
-    if "| h | point | level (y) |" not in md or "from rest at" not in md:
+    if "| h | point | level (y) |" not in md or "from rest at" not in md or "Worst point: h = " not in md:
         fail("report.md has no operating range table or runs from rest at its points")
     ok("%d points of %s in [%s, %s]: equilibria as the closed form, extreme steps from rest at each met"
        % (len(points), name, lo, hi))

@@ -128,6 +128,11 @@ TEST(RandomInputGain, UnsaturatedPredictionAgreesWithTheSimulatedLoop) {
     EXPECT_NEAR(r.mu_u.mean, 0.5, r.mu_u.half_width_95 + 0.01);
     EXPECT_GT(p.principal.N, 1.0 - 1e-9);
     EXPECT_EQ(r.saturated_fraction, 0.0);
+    // The report's histogram holds every sample of the statistics.
+    ASSERT_EQ(r.u_histogram_edges.size(), r.u_histogram_counts.size() + 1);
+    std::int64_t counted = 0;
+    for (std::int64_t c : r.u_histogram_counts) counted += c;
+    EXPECT_EQ(counted, r.samples);
   }
 }
 
