@@ -29,23 +29,6 @@ lti::StateSpace FirstOrder(double a) {  // 1 / (s + a)
   return g;
 }
 
-// u = Kp (r - y) + Ki x, x+ = x + T (r - y): a PI without anti-windup.
-DiscreteController Pi(double kp, double ki, double T, Saturation limits) {
-  DiscreteController c;
-  c.architecture = Architecture::kPid;
-  c.sample_time = T;
-  c.Ac = Eigen::MatrixXd::Ones(1, 1);
-  c.Br = Eigen::VectorXd::Constant(1, T);
-  c.By = Eigen::VectorXd::Constant(1, -T);
-  c.Bv = Eigen::VectorXd::Zero(1);
-  c.Cc = Eigen::RowVectorXd::Constant(1, ki);
-  c.Dr = kp;
-  c.Dy = -kp;
-  c.limits = limits;
-  c.init_per_y = Eigen::VectorXd::Zero(1);
-  return c;
-}
-
 // Integrator plant, u = -K (y + n), white n: x+ = (1 - K T) x - K T n, so
 // var x = (K T sigma)^2 / (1 - (1 - K T)^2) and sigma_u^2 = K^2 (var x + sigma^2).
 TEST(RandomInputGain, WhiteSensorNoiseThroughAStaticGainIsTheClosedForm) {
@@ -107,7 +90,7 @@ verify::Verification Simulate(const lti::StateSpace& plant, const DiscreteContro
 // white or coloured sensor noise, a coloured random load with a mean, the delay.
 TEST(RandomInputGain, UnsaturatedPredictionAgreesWithTheSimulatedLoop) {
   const lti::StateSpace g = FirstOrder(2.0);
-  const DiscreteController c = Pi(4.0, 20.0, 0.01, {-50.0, 50.0});
+  const DiscreteController c = DiscretePi(4.0, 20.0, 0.01, {-50.0, 50.0});
   RandomInputs in;
   for (int variant : {0, 1, 2}) {
     SCOPED_TRACE(variant);
@@ -154,7 +137,7 @@ TEST(RandomInputGain, NoiseDrivenSaturationAgreesWithTheSimulatedLoop) {
   for (const Case& k :
        {Case{{-1.5, 1.5}, 0.0}, Case{{-1.0, 1.0}, 0.0}, Case{{-0.8, 0.8}, 0.0}, Case{{-1.0, 2.2}, 0.5}}) {
     SCOPED_TRACE(::testing::Message() << "limits [" << k.limits.min << ", " << k.limits.max << "], level " << k.level);
-    const DiscreteController c = Pi(4.0, 20.0, 0.01, k.limits);
+    const DiscreteController c = DiscretePi(4.0, 20.0, 0.01, k.limits);
     RandomInputs in;
     in.noise = SensorNoise{0.2, std::nullopt};
     in.load = RandomSignal{0.5, 0.0, 20.0};

@@ -31,20 +31,7 @@ lti::StateSpace FirstOrderPlant() {
   return p;
 }
 
-DiscreteController HandPi(Saturation limits) {
-  DiscreteController c;
-  c.sample_time = kT;
-  c.Ac = Eigen::MatrixXd::Identity(1, 1);
-  c.Br = Eigen::VectorXd::Constant(1, kT);
-  c.By = Eigen::VectorXd::Constant(1, -kT);
-  c.Bv = Eigen::VectorXd::Zero(1);
-  c.Cc = Eigen::RowVectorXd::Constant(1, kKi);
-  c.Dr = kKp;
-  c.Dy = -kKp;
-  c.limits = limits;
-  c.state_names = {"integral"};
-  return c;
-}
+DiscreteController HandPi(Saturation limits) { return DiscretePi(kKp, kKi, kT, limits); }
 
 TEST(LoopSimulationTest, MatchesAHandSimulationOfThePiLoop) {
   const Saturation limits{-1.0, 1.0};
