@@ -790,6 +790,63 @@ class Writer {
   // plant.uncertainty: the verification on every plant of the gain range.
   void Robustness() {
     Heading(kRobustness);
+    if (At(r_, "/verification/sampled_loop").is_object()) {
+      StabilityMargins();
+      out_ << "\n### Over the plant's uncertainty\n\n";
+    }
+    UncertaintySet();
+  }
+
+  // The margins of the sampled linear loop, every crossover, the plots.
+  void StabilityMargins() {
+    const json& m = At(r_, "/verification/sampled_loop");
+    out_ << "### Stability margins\n\n"
+            "Of the sampled linear loop (the plant's linear model sampled by zero-order hold, the design's "
+            "controller, no saturation: N = 1), broken at the plant input: L = -K P, the closed loop 1 + L = 0, "
+            "S = 1 / (1 + L), T = L / (1 + L). Frequencies up to the Nyquist frequency "
+         << Num(m, "nyquist_rad_s")
+         << " rad/s. The disk margin alpha is the balanced one: every simultaneous gain and phase change "
+            "inside the stated ranges keeps the loop stable.\n\n";
+    Header({"margin", "value", "at w (rad/s)", "meaning"});
+    Row({"gain, upper", Num(m, "gain_margin_db") + " dB", Num(m, "phase_crossover_rad_s"),
+         "loop gain increase that destabilizes"});
+    Row({"gain, lower", Num(m, "lower_gain_margin_db") + " dB", Num(m, "lower_phase_crossover_rad_s"),
+         "loop gain decrease that destabilizes (-inf: none)"});
+    Row({"phase", Num(m, "phase_margin_deg") + " deg", Num(m, "gain_crossover_rad_s"),
+         "least over the gain crossovers"});
+    const json& gc = Get(m, "gain_crossovers");
+    const json& pc = Get(m, "phase_crossovers");
+    std::string delay_at = "-";  // the crossover whose delay margin is the loop's
+    if (gc.is_array())
+      for (const json& c : gc)
+        if (Get(c, "delay_margin_s") == Get(m, "delay_margin_s")) delay_at = Num(c, "w_rad_s");
+    Row({"delay", Num(m, "delay_margin_s") + " s (" + Num(m, "delay_margin_samples") + " samples)", delay_at,
+         "added delay that destabilizes"});
+    Row({"modulus", Num(m, "modulus_margin"), Num(m, "modulus_margin_rad_s"), "min abs(1 + L) = 1 / max abs(S)"});
+    const json& disk = Get(m, "disk_margin");
+    if (disk.is_object())
+      Row({"disk", "alpha = " + Num(disk, "alpha"), Num(disk, "w_rad_s"),
+           "gain from " + Num(disk, "gain_margin_lower_db") + " to " + Num(disk, "gain_margin_upper_db") +
+               " dB together with phase +-" + Num(disk, "phase_margin_deg") + " deg"});
+    if (gc.is_array() && !gc.empty()) {
+      out_ << "\nGain crossovers (abs(L) = 1):";
+      for (const json& c : gc)
+        out_ << " " << Num(c, "w_rad_s") << " rad/s (phase margin " << Num(c, "phase_margin_deg")
+             << " deg, delay margin " << Num(c, "delay_margin_s") << " s);";
+      out_ << "\n";
+    }
+    if (pc.is_array() && !pc.empty()) {
+      out_ << "\nPhase crossovers (L real negative):";
+      for (const json& c : pc) out_ << " " << Num(c, "w_rad_s") << " rad/s (" << Num(c, "gain_margin_db") << " dB);";
+      out_ << "\n";
+    }
+    Plot("loop_bode_magnitude.svg");
+    Plot("loop_bode_phase.svg");
+    Plot("nyquist.svg");
+  }
+
+  // The runs over plant.uncertainty: the gain range or the operating range.
+  void UncertaintySet() {
     const json& range = At(r_, "/verification/operating_range");
     if (range.is_object()) return OperatingRange(range);
     const json& u = At(r_, "/verification/uncertain_plants");

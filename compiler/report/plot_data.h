@@ -42,6 +42,18 @@ struct HistogramPlotData {
   double u_max = 0.0;
 };
 
+// The frequency response of the sampled linear loop, broken at the plant
+// input (verify/sampled_loop_analysis.h): L(e^{j w T}) on a logarithmic grid
+// up to the Nyquist frequency, and the points the margins are read at.
+struct LoopResponsePlotData {
+  std::vector<double> w;                // rad/s, increasing, > 0
+  std::vector<std::complex<double>> L;  // same size
+  double gain_crossover_rad_s = 0.0;    // of the phase margin (NaN when none)
+  double phase_crossover_rad_s = 0.0;   // of the gain margin (NaN when none)
+  double modulus_margin = 0.0;          // min |1 + L| (drawn as a circle about -1)
+  bool stable = false;                  // the closed loop's poles inside the unit circle
+};
+
 struct PlotData {
   std::optional<StepPlotData> step;
   // The load step runs from the moment d steps: y as its deviation from the
@@ -53,6 +65,7 @@ struct PlotData {
   // The random run at rest (sensor noise, random load) against the
   // quasilinear prediction of the same loop (design/random_input_gain.h).
   std::optional<HistogramPlotData> random_u_histogram;
+  std::optional<LoopResponsePlotData> loop_response;
   // Units for the axis labels (the spec's signals have no declared unit, so
   // the default says so).
   std::string output_unit = "output units";

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <numbers>
 
 #include <fmt/format.h>
 
@@ -763,7 +764,14 @@ json RunJson(const verify::StepRun& r) {
           {"meets_specs", r.meets_specs}};
 }
 
-json SampledLoopJson(const verify::SampledLoopAnalysis& s) {
+json SampledLoopJson(const verify::SampledLoopAnalysis& s, double sample_time) {
+  json gain_crossovers = json::array(), phase_crossovers = json::array();
+  for (const verify::GainCrossover& c : s.gain_crossovers)
+    gain_crossovers.push_back({{"w_rad_s", Num(c.w_rad_s)},
+                               {"phase_margin_deg", Num(c.phase_margin_deg)},
+                               {"delay_margin_s", Num(c.delay_margin_s)}});
+  for (const verify::PhaseCrossover& c : s.phase_crossovers)
+    phase_crossovers.push_back({{"w_rad_s", Num(c.w_rad_s)}, {"gain_margin_db", Num(c.gain_margin_db)}});
   return {{"stable", s.stable},
           {"max_pole_modulus", Num(s.max_pole_modulus)},
           {"closed_loop_poles_z", ComplexList(s.closed_loop_poles)},
@@ -772,7 +780,19 @@ json SampledLoopJson(const verify::SampledLoopAnalysis& s) {
           {"gain_margin_db", Num(s.gain_margin_db)},
           {"phase_crossover_rad_s", Num(s.phase_crossover_rad_s)},
           {"lower_gain_margin_db", Num(s.lower_gain_margin_db)},
+          {"lower_phase_crossover_rad_s", Num(s.lower_phase_crossover_rad_s)},
+          {"delay_margin_s", Num(s.delay_margin_s)},
+          {"delay_margin_samples", Num(s.delay_margin_s / sample_time)},
           {"modulus_margin", Num(s.modulus_margin)},
+          {"modulus_margin_rad_s", Num(s.modulus_margin_rad_s)},
+          {"disk_margin",
+           {{"alpha", Num(s.disk_margin)},
+            {"w_rad_s", Num(s.disk_margin_rad_s)},
+            {"gain_margin_lower_db", Num(s.disk_gain_margin_lower_db)},
+            {"gain_margin_upper_db", Num(s.disk_gain_margin_upper_db)},
+            {"phase_margin_deg", Num(s.disk_phase_margin_deg)}}},
+          {"gain_crossovers", gain_crossovers},
+          {"phase_crossovers", phase_crossovers},
           {"nyquist_rad_s", Num(s.nyquist_rad_s)},
           {"loop_break", "plant input (L = -K P, ZOH plant, controller sees its own v = u)"}};
 }
@@ -1010,7 +1030,9 @@ json VerificationJson(const CompileResults& run) {
   }
   v["meets_specs"] = run.meets_specs();
   v["require_unsaturated"] = main->require_unsaturated;
-  v["sampled_loop"] = SampledLoopJson(linear.sampled_loop);
+  v["sampled_loop"] =
+      SampledLoopJson(linear.sampled_loop,
+                      d.controller ? d.controller->sample_time : std::numbers::pi / linear.sampled_loop.nyquist_rad_s);
   const double usage = verify::PeakLimitUsage(*main);
   v["effort"] = {{"peak_limit_usage", Num(usage)},
                  {"effort_margin_required",
@@ -1255,6 +1277,17 @@ PlotData BuildPlotData(const CompileResults& run) {
     h.u_min = run.problem->spec.saturation.min;
     h.u_max = run.problem->spec.saturation.max;
     plots.u_histogram = h;
+  }
+  if (d.verification && !d.verification->sampled_loop.response_w_rad_s.empty()) {
+    const verify::SampledLoopAnalysis& a = d.verification->sampled_loop;
+    LoopResponsePlotData loop;
+    loop.w = a.response_w_rad_s;
+    loop.L = a.response_loop;
+    loop.gain_crossover_rad_s = a.gain_crossover_rad_s;
+    loop.phase_crossover_rad_s = a.phase_crossover_rad_s;
+    loop.modulus_margin = a.modulus_margin;
+    loop.stable = a.stable;
+    plots.loop_response = loop;
   }
   const verify::Verification* v = run.verdict_verification();
   if (v && !v->random_runs.empty() && !v->random_runs.front().u_histogram_counts.empty()) {

@@ -287,6 +287,159 @@ Figure UHistogramFigure(const HistogramPlotData& d, const std::string& input_uni
   return f;
 }
 
+namespace {
+
+void CheckLoopResponse(const LoopResponsePlotData& d) {
+  if (d.w.size() != d.L.size() || d.w.size() < 2)
+    throw PlotError(fmt::format("loop response: {} frequencies and {} values", d.w.size(), d.L.size()));
+}
+
+double Db(std::complex<double> x) { return 20.0 * std::log10(std::abs(x)); }
+
+// Phase in degrees along w, continued without 360-degree jumps.
+std::vector<double> UnwrappedDegrees(const std::vector<std::complex<double>>& values) {
+  std::vector<double> out;
+  double previous = 0.0;
+  for (std::size_t i = 0; i < values.size(); ++i) {
+    double deg = std::arg(values[i]) * 180.0 / std::numbers::pi;
+    if (i > 0) deg += 360.0 * std::round((previous - deg) / 360.0);
+    out.push_back(deg);
+    previous = deg;
+  }
+  return out;
+}
+
+// S and T from L at each frequency.
+struct Sensitivities {
+  std::vector<std::complex<double>> S, T;
+};
+Sensitivities SensitivitiesOf(const LoopResponsePlotData& d) {
+  Sensitivities s;
+  for (const std::complex<double>& l : d.L) {
+    s.S.push_back(1.0 / (1.0 + l));
+    s.T.push_back(l / (1.0 + l));
+  }
+  return s;
+}
+
+PlotSeries Curve(std::string label, const std::vector<double>& x, std::vector<double> y, int color) {
+  PlotSeries s;
+  s.label = std::move(label);
+  s.x = x;
+  s.y = std::move(y);
+  s.color = color;
+  return s;
+}
+
+template <typename F>
+std::vector<double> Map(const std::vector<std::complex<double>>& v, F f) {
+  std::vector<double> out;
+  out.reserve(v.size());
+  for (const std::complex<double>& x : v) out.push_back(f(x));
+  return out;
+}
+
+}  // namespace
+
+Figure LoopMagnitudeFigure(const LoopResponsePlotData& d) {
+  CheckLoopResponse(d);
+  const Sensitivities st = SensitivitiesOf(d);
+  Figure f;
+  f.title = "Bode magnitude of the sampled loop at the plant input";
+  f.x_label = "frequency #gw (rad/s)";
+  f.y_label = "magnitude (dB)";
+  f.log_x = true;
+  f.series.push_back(Curve("loop L", d.w, Map(d.L, Db), 0));
+  f.series.push_back(Curve("sensitivity S = 1/(1 + L)", d.w, Map(st.S, Db), 1));
+  f.series.push_back(Curve("complementary sensitivity T = L/(1 + L)", d.w, Map(st.T, Db), 2));
+  // The view: the sensitivities and the loop near 0 dB; a loop gain of
+  // +-200 dB at the ends would flatten everything else.
+  double lo = 0.0, hi = 0.0;
+  for (const auto* v : {&st.S, &st.T})
+    for (const std::complex<double>& x : *v) {
+      lo = std::min(lo, Db(x));
+      hi = std::max(hi, Db(x));
+    }
+  lo = std::max(lo, -80.0);
+  hi = std::max(hi, 20.0);
+  f.y_range = std::pair{lo - 0.05 * (hi - lo), hi + 0.05 * (hi - lo)};
+  f.reference_lines.push_back({ReferenceLine::Orientation::kHorizontal, 0.0, "0 dB"});
+  if (std::isfinite(d.gain_crossover_rad_s))
+    f.reference_lines.push_back({ReferenceLine::Orientation::kVertical, d.gain_crossover_rad_s,
+                                 "#gw#dc#u = " + FormatNumber(d.gain_crossover_rad_s)});
+  return f;
+}
+
+Figure LoopPhaseFigure(const LoopResponsePlotData& d) {
+  CheckLoopResponse(d);
+  const Sensitivities st = SensitivitiesOf(d);
+  Figure f;
+  f.title = "Bode phase of the sampled loop at the plant input";
+  f.x_label = "frequency #gw (rad/s)";
+  f.y_label = "phase (deg)";
+  f.log_x = true;
+  const std::vector<double> phase_l = UnwrappedDegrees(d.L);
+  f.series.push_back(Curve("loop L", d.w, phase_l, 0));
+  f.series.push_back(Curve("sensitivity S", d.w, UnwrappedDegrees(st.S), 1));
+  f.series.push_back(Curve("complementary sensitivity T", d.w, UnwrappedDegrees(st.T), 2));
+  // The odd multiples of 180 deg the loop's phase passes: where |L| is read
+  // for a gain margin.
+  const auto [lo, hi] = std::minmax_element(phase_l.begin(), phase_l.end());
+  for (int k = static_cast<int>(std::ceil((*lo - 180.0) / 360.0)); 360.0 * k + 180.0 <= *hi; ++k)
+    f.reference_lines.push_back(
+        {ReferenceLine::Orientation::kHorizontal, 360.0 * k + 180.0, FormatNumber(360.0 * k + 180.0) + " deg"});
+  if (std::isfinite(d.phase_crossover_rad_s))
+    f.reference_lines.push_back({ReferenceLine::Orientation::kVertical, d.phase_crossover_rad_s,
+                                 "#gw#d180#u = " + FormatNumber(d.phase_crossover_rad_s)});
+  return f;
+}
+
+Figure NyquistFigure(const LoopResponsePlotData& d) {
+  CheckLoopResponse(d);
+  Figure f;
+  f.title = "Nyquist curve of the sampled loop L(e#uj#gwT#d)";
+  f.x_label = "Re L";
+  f.y_label = "Im L";
+  f.equal_aspect = true;
+  PlotSeries positive =
+      Points("L, #gw from " + FormatNumber(d.w.front()) + " to the Nyquist frequency", d.L, Marker::kNone, 0);
+  positive.line = true;
+  positive.width = 2.0;
+  f.series.push_back(std::move(positive));
+  std::vector<std::complex<double>> mirror;
+  for (const std::complex<double>& l : d.L) mirror.push_back(std::conj(l));
+  PlotSeries negative = Points("negative #gw (mirror image)", mirror, Marker::kNone, 0);
+  negative.line = true;
+  negative.style = LineStyle::kDashed;
+  negative.width = 1.0;
+  f.series.push_back(std::move(negative));
+  auto circle = [](std::complex<double> centre, double radius) {
+    std::vector<std::complex<double>> c;
+    for (int i = 0; i <= 180; ++i) c.push_back(centre + std::polar(radius, 2.0 * std::numbers::pi * i / 180));
+    return c;
+  };
+  PlotSeries unit = Points("unit circle", circle(0.0, 1.0), Marker::kNone, 8);
+  unit.line = true;
+  unit.style = LineStyle::kDotted;
+  unit.width = 1.0;
+  f.series.push_back(std::move(unit));
+  if (d.stable && std::isfinite(d.modulus_margin) && d.modulus_margin > 0.0) {
+    PlotSeries disk = Points("min |1 + L| = " + FormatNumber(d.modulus_margin) + " about -1",
+                             circle(-1.0, d.modulus_margin), Marker::kNone, 3);
+    disk.line = true;
+    disk.style = LineStyle::kDashed;
+    disk.width = 1.0;
+    f.series.push_back(std::move(disk));
+  }
+  f.series.push_back(Points("critical point -1", {std::complex<double>(-1.0, 0.0)}, Marker::kCross, 4));
+  // The critical region: -1, the origin and the unit circle with room
+  // around them, widened to the curve's nearest approach when that is far.
+  const double reach = std::max(2.5, 1.5 * (1.0 + (std::isfinite(d.modulus_margin) ? d.modulus_margin : 0.0)));
+  f.x_range = std::pair{-1.0 - reach, -1.0 + reach};
+  f.y_range = std::pair{-reach, reach};
+  return f;
+}
+
 std::vector<NamedPlot> ReportPlots(const PlotData& data, const ReportPlotOptions& options) {
   std::vector<NamedPlot> plots;
   if (data.step && !data.step->steps.empty()) {
@@ -330,6 +483,15 @@ std::vector<NamedPlot> ReportPlots(const PlotData& data, const ReportPlotOptions
                      "Gaussian",
                      UHistogramFigure(*data.random_u_histogram, data.input_unit,
                                       "Random inputs at rest: distribution of u against the quasilinear Gaussian")});
+  if (data.loop_response && !data.loop_response->w.empty()) {
+    plots.push_back({"loop_bode_magnitude.svg",
+                     "Bode magnitude of the loop L, of S and of T (sampled loop, plant input)",
+                     LoopMagnitudeFigure(*data.loop_response)});
+    plots.push_back(
+        {"loop_bode_phase.svg", "Bode phase of the loop L, of S and of T", LoopPhaseFigure(*data.loop_response)});
+    plots.push_back({"nyquist.svg", "Nyquist curve of the loop, zoomed on the critical point -1",
+                     NyquistFigure(*data.loop_response)});
+  }
   return plots;
 }
 

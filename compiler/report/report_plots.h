@@ -35,6 +35,20 @@ Figure TrackingErrorLocusFigure(const TrackingErrorLocusPlotData& d, const std::
 Figure UHistogramFigure(const HistogramPlotData& d, const std::string& input_unit,
                         const std::string& title = "Monte Carlo: distribution of u against the quasilinear Gaussian");
 
+// Bode magnitude in dB of the loop L, the sensitivity S = 1 / (1 + L) and the
+// complementary sensitivity T = L / (1 + L), on a logarithmic w axis; 0 dB
+// and the gain crossover marked.
+Figure LoopMagnitudeFigure(const LoopResponsePlotData& d);
+// Their phases in degrees, each unwrapped along w from its principal value
+// at the lowest frequency; the phase crossover marked.
+Figure LoopPhaseFigure(const LoopResponsePlotData& d);
+// Nyquist curve of L for w from the grid's lowest frequency to the Nyquist
+// frequency (solid) and its mirror image for negative w (dashed), the
+// critical point -1, the unit circle and the circle of radius min |1 + L|
+// about -1. Zoomed on the critical region (equal axis scales): far parts of
+// the curve leave the window.
+Figure NyquistFigure(const LoopResponsePlotData& d);
+
 struct NamedPlot {
   std::string file;     // "step_response.svg"
   std::string caption;  // for report.md

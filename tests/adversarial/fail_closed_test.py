@@ -213,6 +213,18 @@ def main():
             if r.returncode == 127 and "error while loading shared libraries" in err:
                 print(label + ": the loader cannot map the libraries (qlcc never ran)")
                 continue
+            # A library's static initializer (GiNaC's CLN allocates its
+            # tables) can run out of memory after the loader mapped
+            # everything and before qlcc's main runs: std::terminate, which
+            # qlcc cannot catch. That needs less memory than any failure
+            # inside main, so it is accepted only below the first limit at
+            # which qlcc itself reported one (exit 3), with the output intact.
+            if (r.returncode == -signal.SIGABRT and internal == 0
+                    and err.startswith("terminate called after throwing an instance of 'St9bad_alloc'")):
+                if snapshot(out) != good:
+                    failures.append("%s changed the earlier output" % label)
+                print(label + ": a library's initializer ran out of memory before main (qlcc never ran)")
+                continue
             if r.returncode == 3:
                 internal += 1
                 if "qlcc: internal error:" not in err:

@@ -4,6 +4,8 @@
 # discretized by scipy (not by qlcc), must reproduce the figures report.json
 # states for its verification runs. One ctest per case, reading the folders
 # the compile tests write; "SKIP: ..." (nonlinear plant, no C) is a ctest skip.
+# Beside each, loop_margins_check.py recomputes the report's stability
+# margins from the spec's plant and the design's controller.
 #
 # The golden cases' folders are fixtures of tests/compile (golden_<case>).
 if(NOT TARGET qlcc)
@@ -23,6 +25,7 @@ find_program(QLCC_INDEPENDENT_GCC gcc)
 qlcc_require(QLCC_INDEPENDENT_GCC gcc "gcc")
 
 set(script ${CMAKE_CURRENT_SOURCE_DIR}/shipped_loop_check.py)
+set(margins_script ${CMAKE_CURRENT_SOURCE_DIR}/loop_margins_check.py)
 set(src ${PROJECT_SOURCE_DIR})
 
 function(qlcc_shipped_loop_test name spec dir)
@@ -30,6 +33,11 @@ function(qlcc_shipped_loop_test name spec dir)
     COMMAND ${QLCC_INDEPENDENT_PYTHON} ${script} ${src}/${spec} ${dir} --gcc ${QLCC_INDEPENDENT_GCC})
   set_tests_properties(independent.shipped_loop.${name} PROPERTIES
     LABELS toolchain TIMEOUT 120 SKIP_REGULAR_EXPRESSION "^SKIP: " ${ARGN})
+  # The margins of the same report (loop_margins_check.py): no C needed.
+  add_test(NAME independent.loop_margins.${name}
+    COMMAND ${QLCC_INDEPENDENT_PYTHON} ${margins_script} ${src}/${spec} ${dir})
+  set_tests_properties(independent.loop_margins.${name} PROPERTIES
+    LABELS golden TIMEOUT 120 SKIP_REGULAR_EXPRESSION "^SKIP: " ${ARGN})
 endfunction()
 
 # The maglev variants fixture (tests/codegen/CMakeLists.txt). Not its q15

@@ -133,7 +133,8 @@ TEST(ReportDocument, ControllerDcGainOfATfDesign) {
 // aggregates), the real parts of a conjugate pair, the requested poles and
 // the achieved ones of an exact placement, a gain and the realization's
 // coefficient it becomes; and the linear prediction, a different loop whose
-// figures equal the simulation's while the saturation stays inactive.
+// figures equal the simulation's while the saturation stays inactive; and a
+// crossover's margin and frequency, the least of which is the loop's margin.
 TEST(ReportDocument, EachFigureOnce) {
   const json doc = CompleteReport(testing::GoodSample().document, {});
   std::map<double, std::set<std::string>> where;
@@ -151,7 +152,8 @@ TEST(ReportDocument, EachFigureOnce) {
       // Runs of either sign share figures; so do the float64 reference's.
       if (p.rfind("/verification/runs/", 0) == 0 || p.rfind("/verification/float64_reference/", 0) == 0 ||
           p.rfind("/verification/design_loop/", 0) == 0 || p.rfind("/design/predicted/", 0) == 0 ||
-          p.rfind("/design/controller/", 0) == 0)
+          p.rfind("/design/controller/", 0) == 0 || p.rfind("/verification/sampled_loop/gain_crossovers/", 0) == 0 ||
+          p.rfind("/verification/sampled_loop/phase_crossovers/", 0) == 0)
         return;
       where[x].insert(p);
     }

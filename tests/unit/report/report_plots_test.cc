@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <limits>
+#include <numbers>
 #include <set>
 
 #include <gtest/gtest.h>
@@ -173,14 +174,61 @@ TEST(TrackingErrorLocusFigure, SkipsNonFinitePointsOnTheLogAxis) {
   EXPECT_THROW(TrackingErrorLocusFigure(d, "V", "m"), PlotError);
 }
 
+// A loop of three samples' delay, L = 0.5 e^{-3 j w T}: |L| = -6.02 dB at
+// every w, |S| = 1 / |1 + L| between 2/3 and 2, the phase of L falls
+// linearly to -540 deg at the Nyquist frequency, unwrapped without jumps.
+LoopResponsePlotData DelayLoop() {
+  LoopResponsePlotData d;
+  const double T = 0.01, nyquist = std::numbers::pi / T;
+  for (int i = 0; i <= 200; ++i) {
+    const double w = nyquist * std::pow(10.0, -3.0 + 3.0 * i / 200);
+    d.w.push_back(w);
+    d.L.push_back(std::polar(0.5, -3.0 * w * T));
+  }
+  d.gain_crossover_rad_s = std::numeric_limits<double>::quiet_NaN();
+  d.phase_crossover_rad_s = nyquist / 3.0;
+  d.modulus_margin = 0.5;
+  d.stable = true;
+  return d;
+}
+
+TEST(LoopResponseFigures, MagnitudesPhasesUnwrappedAndTheCriticalPoint) {
+  const LoopResponsePlotData d = DelayLoop();
+  const Figure mag = LoopMagnitudeFigure(d);
+  ASSERT_EQ(mag.series.size(), 3u);
+  for (double y : mag.series[0].y) EXPECT_NEAR(y, 20.0 * std::log10(0.5), 1e-12);
+  for (double y : mag.series[1].y) {
+    EXPECT_GE(y, 20.0 * std::log10(2.0 / 3.0) - 1e-9);
+    EXPECT_LE(y, 20.0 * std::log10(2.0) + 1e-9);
+  }
+  const Figure phase = LoopPhaseFigure(d);
+  const std::vector<double>& p = phase.series[0].y;
+  for (std::size_t i = 0; i < p.size(); ++i)
+    EXPECT_NEAR(p[i], -3.0 * d.w[i] * 0.01 * 180.0 / std::numbers::pi, 1e-9) << i;
+  std::set<double> lines;
+  for (const ReferenceLine& l : phase.reference_lines)
+    if (l.orientation == ReferenceLine::Orientation::kHorizontal) lines.insert(l.value);
+  EXPECT_EQ(lines, (std::set<double>{-540.0, -180.0}));
+  const Figure nyquist = NyquistFigure(d);
+  ASSERT_TRUE(nyquist.x_range && nyquist.y_range);
+  EXPECT_LT(nyquist.x_range->first, -1.0 - 0.5);
+  EXPECT_GT(nyquist.x_range->second, 1.0);
+  auto root = ParseXml(RenderSvg(nyquist));
+  EXPECT_TRUE(HasText(*root, "critical point -1"));
+  EXPECT_TRUE(HasText(*root, "min |1 + L| = 0.5 about -1"));
+  LoopResponsePlotData bad = d;
+  bad.L.pop_back();
+  EXPECT_THROW(NyquistFigure(bad), PlotError);
+}
+
 TEST(ReportPlots, OnlyThePlotsWithData) {
   PlotData empty;
   EXPECT_TRUE(ReportPlots(empty).empty());
   PlotData all = testing::WithLoci(testing::GoodSample().plots);
-  ASSERT_EQ(ReportPlots(all).size(), 5u);
+  ASSERT_EQ(ReportPlots(all).size(), 8u);
   all.root_locus.reset();
   auto plots = ReportPlots(all);
-  ASSERT_EQ(plots.size(), 4u);
+  ASSERT_EQ(plots.size(), 7u);
   EXPECT_EQ(plots[2].file, "tracking_error_locus.svg");
 }
 

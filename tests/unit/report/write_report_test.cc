@@ -19,7 +19,8 @@ TEST(WriteReport, FilesJsonAndPlotsOfTheSample) {
   const ReportFiles files = WriteReport(sample.document, plots);
   std::vector<std::string> names;
   for (const auto& [name, content] : files) names.push_back(name);
-  EXPECT_EQ(names, (std::vector<std::string>{"control_effort.svg", "report.json", "report.md", "s_root_locus.svg",
+  EXPECT_EQ(names, (std::vector<std::string>{"control_effort.svg", "loop_bode_magnitude.svg", "loop_bode_phase.svg",
+                                             "nyquist.svg", "report.json", "report.md", "s_root_locus.svg",
                                              "step_response.svg", "tracking_error_locus.svg", "u_histogram.svg"}));
   const json report = json::parse(files.at("report.json"));
   for (const char* key : {"existence", "adjoint_bandwidth", "quasilinear", "design", "verification", "codegen",
@@ -29,7 +30,8 @@ TEST(WriteReport, FilesJsonAndPlotsOfTheSample) {
   std::vector<std::string> listed;
   for (const json& p : report["plots"]) listed.push_back(p["file"]);
   EXPECT_EQ(listed, (std::vector<std::string>{"step_response.svg", "control_effort.svg", "s_root_locus.svg",
-                                              "tracking_error_locus.svg", "u_histogram.svg"}));
+                                              "tracking_error_locus.svg", "u_histogram.svg", "loop_bode_magnitude.svg",
+                                              "loop_bode_phase.svg", "nyquist.svg"}));
   for (const auto& p : listed) {
     EXPECT_NE(files.at("report.md").find("](" + p + ")"), std::string::npos) << p;
     EXPECT_NO_THROW(testing::ParseXml(files.at(p))) << p;
