@@ -42,6 +42,7 @@ BaselineRow Measure(const std::string& name, const std::string& note, const Prob
     row.stable = false;
     row.note += std::string("; diverges: ") + e.what();
   }
+  row.random_load = MeasureUnderRandomLoad(problem, c);
   return row;
 }
 

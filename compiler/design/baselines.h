@@ -16,10 +16,13 @@
 // Every table ends with "qlcc PID" (the pid architecture's design) unless
 // the spec lists a pid row itself.
 // A loop that diverges is reported with stable = false and the figures absent.
+// With a random load, each row is also run in the comparison of
+// random_load_comparison.h.
 #include <string>
 #include <vector>
 
 #include "compiler/design/design_controller.h"
+#include "compiler/design/random_load_comparison.h"
 #include "compiler/spec/problem.h"
 
 namespace qlcc::design {
@@ -31,6 +34,10 @@ struct BaselineRow {
   double overshoot_pct = 0.0, settling_time_s = 0.0, rise_time_s = 0.0;
   double steady_state_error = 0.0, max_abs_u = 0.0, saturated_fraction = 0.0;
   bool meets_specs = false;
+  // With a random load beside the step reference: the same controller in
+  // the comparison run of random_load_comparison.h (absent when no loop
+  // could be built).
+  std::optional<RandomLoadRun> random_load;
 };
 
 // A baseline's run: at least kBaselineMinDuration seconds and

@@ -650,6 +650,7 @@ CompileRun RunCompilePipeline(const Problem& problem, const CompileOptions& opti
       results.design->alternatives = design::DesignAlternatives(problem);
     Report(progress, "baselines");
     results.baselines = design::MeasureBaselines(problem, d);
+    results.design_random_load = design::MeasureUnderRandomLoad(problem, *d.controller);
     // A design that failed says so first, whatever code generation does
     // after it under --force.
     if (!verified) {

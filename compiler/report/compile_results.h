@@ -54,6 +54,9 @@ struct CompileResults {
   // (design/random_input_gain.h), set against the shipped loop's runs.
   std::vector<design::RandomInputPrediction> random_predictions;
   std::optional<std::vector<design::BaselineRow>> baselines;
+  // The design's float64 update in the baselines' comparison under the
+  // random load (design/random_load_comparison.h), beside their rows.
+  std::optional<design::RandomLoadRun> design_random_load;
   // The S-root and tracking-error loci of a `tf` design, also of a failed one
   // (its locus says why no K works).
   std::optional<design::TfLoci> tf_loci;

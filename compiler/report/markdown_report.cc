@@ -981,6 +981,35 @@ class Writer {
       Row({Text(Get(row, "name")), Num(row, "overshoot_pct"), Num(row, "settling_time_s"), Num(row, "rise_time_s"),
            Num(row, "steady_state_error"), Num(row, "max_abs_u"), Num(row, "saturated_fraction"),
            YesNo(Get(row, "meets_specs")), Text(Get(row, "note"))});
+    Comparison();
+  }
+
+  // The same controllers in one run under the step and the random load.
+  void Comparison() {
+    const json& c = Get(r_, "comparison");
+    if (!c.is_object()) return;
+    const json& s = Get(c, "scenario");
+    const json& load = Get(s, "random_load");
+    out_ << "\n### The step and the random load together\n\n"
+         << "Every controller above in one run: r steps by " << Num(s, "step")
+         << " at t = 0 while the random load (sigma " << Num(load, "sigma") << ", mean " << Num(load, "mean")
+         << ", bandwidth " << Num(load, "bandwidth") << " rad/s, seed " << Num(s, "load_seed") << ")";
+    const json& noise = Get(s, "noise");
+    if (noise.is_object())
+      out_ << " and the sensor noise (sigma " << Num(noise, "sigma") << ", seed " << Num(noise, "seed") << ")";
+    out_ << " act from t = 0, for " << Num(s, "duration_s")
+         << " s; the same realization for every row, each controller's float64 update on the saturated sampled "
+            "loop. Overshoot and rise time (10-90 %) are of y as a step response; no settling time, since under the "
+            "random load y leaves any fixed band now and then; max abs u and the saturated fraction over the "
+            "run; the rms of y - r and sigma_u from "
+         << Num(s, "window_start_s") << " s on.\n\n";
+    Header(
+        {"design", "overshoot (%)", "rise (s)", "max abs u", "saturated fraction", "rms of y - r", "sigma_u", "note"});
+    for (const json& row : Get(c, "rows"))
+      Row({Text(Get(row, "name")), Num(row, "overshoot_pct"), Num(row, "rise_time_s"), Num(row, "max_abs_u"),
+           Num(row, "saturated_fraction"), Num(row, "deviation_rms"), Num(row, "sigma_u"), Text(Get(row, "note"))});
+    Plot("comparison_response.svg");
+    Plot("comparison_effort.svg");
   }
 
   void Code() {

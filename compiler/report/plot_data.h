@@ -54,6 +54,18 @@ struct LoopResponsePlotData {
   bool stable = false;                  // the closed loop's poles inside the unit circle
 };
 
+// The comparison under the step and the random load
+// (design/random_load_comparison.h): one run per controller, at the samples,
+// y and r as deviations from the rest output.
+struct ComparisonTrajectory {
+  std::string label;
+  std::vector<double> t, r, y, u;
+};
+struct ComparisonPlotData {
+  std::vector<ComparisonTrajectory> runs;  // the design first
+  double u_min = 0.0, u_max = 0.0;         // actuator limits
+};
+
 struct PlotData {
   std::optional<StepPlotData> step;
   // The load step runs from the moment d steps: y as its deviation from the
@@ -66,6 +78,7 @@ struct PlotData {
   // quasilinear prediction of the same loop (design/random_input_gain.h).
   std::optional<HistogramPlotData> random_u_histogram;
   std::optional<LoopResponsePlotData> loop_response;
+  std::optional<ComparisonPlotData> comparison;
   // Units for the axis labels (the spec's signals have no declared unit, so
   // the default says so).
   std::string output_unit = "output units";

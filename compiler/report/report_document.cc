@@ -1064,6 +1064,53 @@ json BaselinesJson(const std::vector<design::BaselineRow>& rows) {
   return a;
 }
 
+// The baselines and the design in one run under the step and the random
+// load (design/random_load_comparison.h); null without that scenario.
+json ComparisonJson(const CompileResults& run) {
+  const std::optional<design::RandomLoadScenario> s = design::RandomLoadComparisonScenario(*run.problem);
+  if (!s || !run.baselines || !run.design_random_load) return nullptr;
+  const Spec& spec = run.problem->spec;
+  json scenario = {
+      {"step", Num(s->step)},
+      {"duration_s", Num(s->duration_s)},
+      {"window_start_s", Num(s->window_start_s)},
+      {"random_load",
+       {{"sigma", Num(spec.disturbance->sigma)},
+        {"mean", Num(spec.disturbance->mean)},
+        {"bandwidth", Num(spec.disturbance->bandwidth)}}},
+      {"load_seed", verify::LoadDisturbance{}.seed},
+      {"noise", nullptr},
+      {"meaning",
+       "every row: r steps by `step` at t = 0 while the random load (and the sensor noise) act from "
+       "t = 0, one realization (the seeds) for every row, the controller's float64 update on the "
+       "saturated sampled loop; overshoot and rise time (10-90 %) of y as a step response (no settling "
+       "time: under the random load y leaves any fixed band now and then), max_abs_u and saturated_fraction of u "
+       "over the run, deviation_rms of y - r and sigma_u of u from window_start_s on"}};
+  if (spec.noise) {
+    scenario["noise"] = {{"sigma", Num(spec.noise->sigma)},
+                         {"bandwidth", spec.noise->bandwidth ? Num(*spec.noise->bandwidth) : json(nullptr)},
+                         {"seed", verify::MeasurementNoise{}.seed}};
+  }
+  json rows = json::array();
+  auto row = [&](const std::string& name, const std::optional<design::RandomLoadRun>& r, const std::string& why) {
+    const bool ok = r && r->stable;
+    auto figure = [&](double x) { return ok ? Num(x) : json(nullptr); };
+    rows.push_back({{"name", name},
+                    {"stable", ok},
+                    {"note", r ? r->note : why},
+                    {"overshoot_pct", figure(ok ? r->overshoot_pct : 0.0)},
+                    {"rise_time_s", figure(ok ? r->rise_time_s : 0.0)},
+                    {"max_abs_u", figure(ok ? r->max_abs_u : 0.0)},
+                    {"saturated_fraction", figure(ok ? r->saturated_fraction : 0.0)},
+                    {"deviation_rms", figure(ok ? r->deviation_rms : 0.0)},
+                    {"sigma_u", figure(ok ? r->sigma_u : 0.0)}});
+  };
+  row("qlcc design", run.design_random_load, "");
+  for (const design::BaselineRow& b : *run.baselines)
+    row(b.name, b.random_load, "no loop was built (the note of its baseline row says why)");
+  return {{"scenario", scenario}, {"rows", rows}};
+}
+
 json FixedSignalJson(const codegen::FixedSignal& s, int word_bits) {
   // Q<integer bits>.<fraction bits> of a signed word (the sign bit not counted).
   return {{"name", s.name},
@@ -1228,6 +1275,7 @@ json BuildReportDocument(const CompileResults& run) {
     doc["verification"] = VerificationJson(run);
   }
   if (run.baselines) doc["baselines"] = BaselinesJson(*run.baselines);
+  doc["comparison"] = ComparisonJson(run);
   doc["codegen"] = CodegenJson(run);
   doc["verdict"] = VerdictJson(run, doc);
   return doc;
@@ -1277,6 +1325,24 @@ PlotData BuildPlotData(const CompileResults& run) {
     h.u_min = run.problem->spec.saturation.min;
     h.u_max = run.problem->spec.saturation.max;
     plots.u_histogram = h;
+  }
+  if (run.design_random_load && run.baselines) {
+    ComparisonPlotData c;
+    c.u_min = run.problem->spec.saturation.min;
+    c.u_max = run.problem->spec.saturation.max;
+    auto add = [&](const std::string& name, const std::optional<design::RandomLoadRun>& r) {
+      if (!r || !r->stable || r->t.empty()) return;
+      ComparisonTrajectory tr;
+      tr.label = name;
+      tr.t = r->t;
+      tr.r = r->r;
+      tr.y = r->y;
+      tr.u = r->u;
+      c.runs.push_back(std::move(tr));
+    };
+    add("qlcc design", run.design_random_load);
+    for (const design::BaselineRow& b : *run.baselines) add(b.name, b.random_load);
+    if (!c.runs.empty()) plots.comparison = c;
   }
   if (d.verification && !d.verification->sampled_loop.response_w_rad_s.empty()) {
     const verify::SampledLoopAnalysis& a = d.verification->sampled_loop;

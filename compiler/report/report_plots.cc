@@ -440,6 +440,61 @@ Figure NyquistFigure(const LoopResponsePlotData& d) {
   return f;
 }
 
+Figure ComparisonResponseFigure(const ComparisonPlotData& d, const std::string& output_unit,
+                                const ReportPlotOptions& options) {
+  Figure f;
+  f.title = "The step and the random load together, every controller (simulated)";
+  f.x_label = "time t (s)";
+  f.y_label = fmt::format("output y ({})", output_unit);
+  // The design (the first run) drawn last, on top of the others.
+  for (std::size_t j = 1; j <= d.runs.size(); ++j) {
+    const std::size_t i = j % d.runs.size();
+    const ComparisonTrajectory& run = d.runs[i];
+    if (run.y.size() != run.t.size() || run.r.size() != run.t.size())
+      throw PlotError(fmt::format("comparison '{}': t, r and y differ in length", run.label));
+    PlotSeries y = Series("y, " + run.label, run.t, run.y, options.max_points_per_series);
+    y.color = static_cast<int>(i % 8);
+    y.width = i == 0 ? 2.5 : 1.5;
+    f.series.push_back(std::move(y));
+  }
+  if (!d.runs.empty()) {
+    PlotSeries r = Series("r", d.runs.front().t, d.runs.front().r, options.max_points_per_series);
+    r.style = LineStyle::kDashed;
+    r.width = 1.0;
+    r.color = 8;
+    f.series.push_back(std::move(r));
+  }
+  return f;
+}
+
+Figure ComparisonEffortFigure(const ComparisonPlotData& d, const std::string& input_unit,
+                              const ReportPlotOptions& options) {
+  Figure f;
+  f.title = "Commanded u under the step and the random load, every controller";
+  f.x_label = "time t (s)";
+  f.y_label = fmt::format("controller output u ({})", input_unit);
+  // The design (the first run) drawn last, on top of the others.
+  for (std::size_t j = 1; j <= d.runs.size(); ++j) {
+    const std::size_t i = j % d.runs.size();
+    const ComparisonTrajectory& run = d.runs[i];
+    if (run.u.size() != run.t.size())
+      throw PlotError(fmt::format("comparison '{}': t and u differ in length", run.label));
+    PlotSeries u = Series("u, " + run.label, run.t, run.u, options.max_points_per_series);
+    u.color = static_cast<int>(i % 8);
+    u.width = i == 0 ? 2.5 : 1.5;
+    f.series.push_back(std::move(u));
+  }
+  if (d.u_min < d.u_max) {
+    const double span = d.u_max - d.u_min;
+    f.y_range = std::pair{d.u_min - span, d.u_max + span};
+    f.reference_lines.push_back(
+        {ReferenceLine::Orientation::kHorizontal, d.u_max, "u#dmax#u = " + FormatNumber(d.u_max)});
+    f.reference_lines.push_back(
+        {ReferenceLine::Orientation::kHorizontal, d.u_min, "u#dmin#u = " + FormatNumber(d.u_min)});
+  }
+  return f;
+}
+
 std::vector<NamedPlot> ReportPlots(const PlotData& data, const ReportPlotOptions& options) {
   std::vector<NamedPlot> plots;
   if (data.step && !data.step->steps.empty()) {
@@ -483,6 +538,13 @@ std::vector<NamedPlot> ReportPlots(const PlotData& data, const ReportPlotOptions
                      "Gaussian",
                      UHistogramFigure(*data.random_u_histogram, data.input_unit,
                                       "Random inputs at rest: distribution of u against the quasilinear Gaussian")});
+  if (data.comparison && !data.comparison->runs.empty()) {
+    plots.push_back({"comparison_response.svg", "The step and the random load together: y of every controller",
+                     ComparisonResponseFigure(*data.comparison, data.output_unit, options)});
+    plots.push_back({"comparison_effort.svg",
+                     "The step and the random load together: the commanded u of every controller, with the limits",
+                     ComparisonEffortFigure(*data.comparison, data.input_unit, options)});
+  }
   if (data.loop_response && !data.loop_response->w.empty()) {
     plots.push_back({"loop_bode_magnitude.svg",
                      "Bode magnitude of the loop L, of S and of T (sampled loop, plant input)",

@@ -49,6 +49,15 @@ Figure LoopPhaseFigure(const LoopResponsePlotData& d);
 // the curve leave the window.
 Figure NyquistFigure(const LoopResponsePlotData& d);
 
+// y(t) of every controller of the comparison under the step and the random
+// load, the reference dashed; and their commanded u(t) with the limits, the
+// u axis limited to the limits' span on either side of them (a controller
+// that commands far more leaves the window, its peak is in the table).
+Figure ComparisonResponseFigure(const ComparisonPlotData& d, const std::string& output_unit,
+                                const ReportPlotOptions& options = {});
+Figure ComparisonEffortFigure(const ComparisonPlotData& d, const std::string& input_unit,
+                              const ReportPlotOptions& options = {});
+
 struct NamedPlot {
   std::string file;     // "step_response.svg"
   std::string caption;  // for report.md

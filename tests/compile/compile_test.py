@@ -167,6 +167,12 @@ def svg_labels(report):
         "u_histogram.svg": ["controller output u (input units)", "probability density (1/input units)"],
         "random_u_histogram.svg": ["controller output u (input units)", "probability density (1/input units)",
                                    "simulated (histogram)"],
+        "loop_bode_magnitude.svg": ["frequency \u03c9 (rad/s)", "magnitude (dB)", "0 dB"],
+        "loop_bode_phase.svg": ["frequency \u03c9 (rad/s)", "phase (deg)"],
+        "nyquist.svg": ["Re L", "Im L", "critical point -1"],
+        "comparison_response.svg": ["time t (s)", "output y (output units)", "y, qlcc design"],
+        "comparison_effort.svg": ["time t (s)", "controller output u (input units)", "u, qlcc design",
+                                  "umax = " + fmt(hi), "umin = " + fmt(lo)],
         "s_root_locus.svg": locus_labels(report, fmt),
         "tracking_error_locus.svg": tracking_error_labels(report, fmt),
     }
@@ -638,6 +644,27 @@ def load_steps(qlcc, src, spec, work):
         fail("report.md has no noise section")
     ok("%d random runs (sensor noise and random load) meet specs.noise and sigma_y, as predicted"
        % len(randoms))
+
+    # The comparison under the step and the random load together: the design
+    # and every baseline row, in that order. The design keeps the rms of
+    # y - r inside the sigma_y bound (its random run at the level says so,
+    # and the step's transient is over in the window); its sigma_u is that
+    # of the random run at the step's level within the statistics'
+    # tolerance (the same loop, another stretch of the same inputs).
+    comp = r["comparison"]
+    names = [x["name"] for x in comp["rows"]]
+    if names != ["qlcc design"] + [b["name"] for b in r["baselines"]]:
+        fail("comparison rows %s, baselines %s" % (names, [b["name"] for b in r["baselines"]]))
+    design = comp["rows"][0]
+    at_step = next(x for x in randoms if x["level"] == comp["scenario"]["step"])
+    if not design["stable"] or design["deviation_rms"] > limits["sigma_y"]:
+        fail("comparison: the design's row %s" % design)
+    if abs(design["sigma_u"] - at_step["sigma_u"]["value"]) > 0.1 * at_step["sigma_u"]["value"]:
+        fail("comparison: the design's sigma_u %s against its random run's %s" % (design["sigma_u"], at_step["sigma_u"]))
+    if "### The step and the random load together" not in md or "comparison_response.svg" not in md:
+        fail("report.md has no comparison under the random load")
+    ok("the comparison under the step and the random load: %d rows, the design's rms %.3g, sigma_u %.3g"
+       % (len(names), design["deviation_rms"], design["sigma_u"]))
 
     def variant(name, edit):
         j = json.loads(json.dumps(base))
