@@ -36,7 +36,13 @@ std::optional<RandomLoadRun> MeasureUnderRandomLoad(const Problem& problem, cons
   try {
     verify::LinearPlantSimulator plant(problem.plant_ss);
     const verify::LoopTrajectory tr = verify::SimulateSampledLoop(plant, controller, scenario, o.simulation);
-    const verify::StepResponseMetrics m = verify::ComputeStepResponseMetrics(tr.t_fine, tr.y_fine, tr.y0, s->step);
+    // The step's transient: the fine grid up to the window.
+    std::vector<double> t_first, y_first;
+    for (std::size_t j = 0; j < tr.t_fine.size() && tr.t_fine[j] <= s->window_start_s; ++j) {
+      t_first.push_back(tr.t_fine[j]);
+      y_first.push_back(tr.y_fine[j]);
+    }
+    const verify::StepResponseMetrics m = verify::ComputeStepResponseMetrics(t_first, y_first, tr.y0, s->step);
     run.overshoot_pct = m.overshoot_pct;
     run.rise_time_s = m.rise_time_s;
     const verify::EffortMetrics e = verify::ComputeEffortMetrics(tr.u, controller.limits);
@@ -63,7 +69,6 @@ std::optional<RandomLoadRun> MeasureUnderRandomLoad(const Problem& problem, cons
     for (double y : tr.y) run.y.push_back(y - tr.y0);
     for (double r : tr.r) run.r.push_back(r - tr.y0);
     run.u = tr.u;
-    run.v = tr.v;
   } catch (const NumericalError& e) {
     run = RandomLoadRun{};
     run.stable = false;

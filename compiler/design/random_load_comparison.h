@@ -8,6 +8,7 @@
 // loop. Every figure of a row comes from that one run:
 //
 //   overshoot_pct, rise_time_s      of y as a step response (verify/step_metrics.h)
+//                                   over the first half, the step's transient
 //   max_abs_u, saturated_fraction   of the commanded u over the whole run
 //   deviation_rms                   root mean square of y - r over the second half
 //   sigma_u                         standard deviation of u over the second half
@@ -31,7 +32,7 @@ struct RandomLoadRun {
   double max_abs_u = 0.0, saturated_fraction = 0.0;
   double deviation_rms = 0.0, sigma_u = 0.0;
   // At the samples, for the plot.
-  std::vector<double> t, r, y, u, v;
+  std::vector<double> t, r, y, u;
 };
 
 struct RandomLoadScenario {

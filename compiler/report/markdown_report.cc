@@ -800,34 +800,46 @@ class Writer {
   // The margins of the sampled linear loop, every crossover, the plots.
   void StabilityMargins() {
     const json& m = At(r_, "/verification/sampled_loop");
+    // A frequency that is not there (no such crossover) shows as "-".
+    auto at = [this](const json& j, const char* key) {
+      const std::optional<double> w = ReadNumber(j, key);
+      return w && std::isfinite(*w) ? Num(w) : std::string("-");
+    };
     out_ << "### Stability margins\n\n"
             "Of the sampled linear loop (the plant's linear model sampled by zero-order hold, the design's "
             "controller, no saturation: N = 1), broken at the plant input: L = -K P, the closed loop 1 + L = 0, "
             "S = 1 / (1 + L), T = L / (1 + L). Frequencies up to the Nyquist frequency "
          << Num(m, "nyquist_rad_s")
-         << " rad/s. The disk margin alpha is the balanced one: every simultaneous gain and phase change "
-            "inside the stated ranges keeps the loop stable.\n\n";
+         << " rad/s. The delay margin treats a delay as the phase lag of e^(-j w tau) on L; it is exact for "
+            "whole samples of delay. The disk margin alpha is the balanced one: it guarantees the gain changes "
+            "alone within its range, or the phase changes alone up to its angle, and combined changes only "
+            "inside the disk |2 (f - 1) / (f + 1)| < alpha of the complex factor f on the loop.\n\n";
+    if (Get(m, "stable") != true) {
+      out_ << "**The closed loop is unstable** (max abs(pole) = " << Num(m, "max_pole_modulus")
+           << "): the crossovers below say where, and no margin applies.\n\n";
+    }
     Header({"margin", "value", "at w (rad/s)", "meaning"});
-    Row({"gain, upper", Num(m, "gain_margin_db") + " dB", Num(m, "phase_crossover_rad_s"),
-         "loop gain increase that destabilizes"});
-    Row({"gain, lower", Num(m, "lower_gain_margin_db") + " dB", Num(m, "lower_phase_crossover_rad_s"),
+    Row({"gain, upper", Num(m, "gain_margin_db") + " dB", at(m, "phase_crossover_rad_s"),
+         "loop gain increase that destabilizes (inf: none)"});
+    Row({"gain, lower", Num(m, "lower_gain_margin_db") + " dB", at(m, "lower_phase_crossover_rad_s"),
          "loop gain decrease that destabilizes (-inf: none)"});
-    Row({"phase", Num(m, "phase_margin_deg") + " deg", Num(m, "gain_crossover_rad_s"),
+    Row({"phase", Num(m, "phase_margin_deg") + " deg", at(m, "gain_crossover_rad_s"),
          "least over the gain crossovers"});
     const json& gc = Get(m, "gain_crossovers");
     const json& pc = Get(m, "phase_crossovers");
     std::string delay_at = "-";  // the crossover whose delay margin is the loop's
-    if (gc.is_array())
+    const std::optional<double> delay = ReadNumber(m, "delay_margin_s");
+    if (gc.is_array() && delay && std::isfinite(*delay))
       for (const json& c : gc)
-        if (Get(c, "delay_margin_s") == Get(m, "delay_margin_s")) delay_at = Num(c, "w_rad_s");
+        if (ReadNumber(c, "delay_margin_s") == delay) delay_at = at(c, "w_rad_s");
     Row({"delay", Num(m, "delay_margin_s") + " s (" + Num(m, "delay_margin_samples") + " samples)", delay_at,
          "added delay that destabilizes"});
-    Row({"modulus", Num(m, "modulus_margin"), Num(m, "modulus_margin_rad_s"), "min abs(1 + L) = 1 / max abs(S)"});
+    Row({"modulus", Num(m, "modulus_margin"), at(m, "modulus_margin_rad_s"), "min abs(1 + L) = 1 / max abs(S)"});
     const json& disk = Get(m, "disk_margin");
-    if (disk.is_object())
-      Row({"disk", "alpha = " + Num(disk, "alpha"), Num(disk, "w_rad_s"),
-           "gain from " + Num(disk, "gain_margin_lower_db") + " to " + Num(disk, "gain_margin_upper_db") +
-               " dB together with phase +-" + Num(disk, "phase_margin_deg") + " deg"});
+    if (disk.is_object() && Get(m, "stable") == true)
+      Row({"disk", "alpha = " + Num(disk, "alpha"), at(disk, "w_rad_s"),
+           "gain alone from " + Num(disk, "gain_margin_lower_db") + " to " + Num(disk, "gain_margin_upper_db") +
+               " dB, or phase alone +-" + Num(disk, "phase_margin_deg") + " deg"});
     if (gc.is_array() && !gc.empty()) {
       out_ << "\nGain crossovers (abs(L) = 1):";
       for (const json& c : gc)
@@ -999,8 +1011,10 @@ class Writer {
       out_ << " and the sensor noise (sigma " << Num(noise, "sigma") << ", seed " << Num(noise, "seed") << ")";
     out_ << " act from t = 0, for " << Num(s, "duration_s")
          << " s; the same realization for every row, each controller's float64 update on the saturated sampled "
-            "loop. Overshoot and rise time (10-90 %) are of y as a step response; no settling time, since under the "
-            "random load y leaves any fixed band now and then; max abs u and the saturated fraction over the "
+            "loop. Overshoot and rise time (10-90 %) are of y as a step response over the first half (the "
+            "positive step only, the load included, so they differ from the table above); no settling time, "
+            "since under the random load y leaves any fixed band now and then; max abs u and the saturated fraction "
+            "over the "
             "run; the rms of y - r and sigma_u from "
          << Num(s, "window_start_s") << " s on.\n\n";
     Header(

@@ -1070,22 +1070,22 @@ json ComparisonJson(const CompileResults& run) {
   const std::optional<design::RandomLoadScenario> s = design::RandomLoadComparisonScenario(*run.problem);
   if (!s || !run.baselines || !run.design_random_load) return nullptr;
   const Spec& spec = run.problem->spec;
-  json scenario = {
-      {"step", Num(s->step)},
-      {"duration_s", Num(s->duration_s)},
-      {"window_start_s", Num(s->window_start_s)},
-      {"random_load",
-       {{"sigma", Num(spec.disturbance->sigma)},
-        {"mean", Num(spec.disturbance->mean)},
-        {"bandwidth", Num(spec.disturbance->bandwidth)}}},
-      {"load_seed", verify::LoadDisturbance{}.seed},
-      {"noise", nullptr},
-      {"meaning",
-       "every row: r steps by `step` at t = 0 while the random load (and the sensor noise) act from "
-       "t = 0, one realization (the seeds) for every row, the controller's float64 update on the "
-       "saturated sampled loop; overshoot and rise time (10-90 %) of y as a step response (no settling "
-       "time: under the random load y leaves any fixed band now and then), max_abs_u and saturated_fraction of u "
-       "over the run, deviation_rms of y - r and sigma_u of u from window_start_s on"}};
+  json scenario = {{"step", Num(s->step)},
+                   {"duration_s", Num(s->duration_s)},
+                   {"window_start_s", Num(s->window_start_s)},
+                   {"random_load",
+                    {{"sigma", Num(spec.disturbance->sigma)},
+                     {"mean", Num(spec.disturbance->mean)},
+                     {"bandwidth", Num(spec.disturbance->bandwidth)}}},
+                   {"load_seed", verify::LoadDisturbance{}.seed},
+                   {"noise", nullptr},
+                   {"meaning",
+                    "every row: r steps by `step` at t = 0 while the random load (and the sensor noise) act from "
+                    "t = 0, one realization (the seeds) for every row, the controller's float64 update on the "
+                    "saturated sampled loop; overshoot and rise time (10-90 %) of y as a step response over the first "
+                    "half, the step's transient (the positive step only; no settling time: under the random load y "
+                    "leaves any fixed band now and then), max_abs_u and saturated_fraction of u "
+                    "over the run, deviation_rms of y - r and sigma_u of u from window_start_s on"}};
   if (spec.noise) {
     scenario["noise"] = {{"sigma", Num(spec.noise->sigma)},
                          {"bandwidth", spec.noise->bandwidth ? Num(*spec.noise->bandwidth) : json(nullptr)},
@@ -1344,7 +1344,16 @@ PlotData BuildPlotData(const CompileResults& run) {
     for (const design::BaselineRow& b : *run.baselines) add(b.name, b.random_load);
     if (!c.runs.empty()) plots.comparison = c;
   }
-  if (d.verification && !d.verification->sampled_loop.response_w_rad_s.empty()) {
+  // The loop plots need L, S and T finite at every point: a controller or
+  // plant pole on the unit circle (L infinite there) or a closed-loop pole
+  // on it (1 + L = 0) has no such plot; the table still has the margins.
+  auto drawable = [](const std::vector<std::complex<double>>& L) {
+    return std::all_of(L.begin(), L.end(), [](const std::complex<double>& l) {
+      return std::isfinite(l.real()) && std::isfinite(l.imag()) && std::abs(1.0 + l) > 0.0;
+    });
+  };
+  if (d.verification && !d.verification->sampled_loop.response_w_rad_s.empty() &&
+      drawable(d.verification->sampled_loop.response_loop)) {
     const verify::SampledLoopAnalysis& a = d.verification->sampled_loop;
     LoopResponsePlotData loop;
     loop.w = a.response_w_rad_s;

@@ -292,9 +292,13 @@ namespace {
 void CheckLoopResponse(const LoopResponsePlotData& d) {
   if (d.w.size() != d.L.size() || d.w.size() < 2)
     throw PlotError(fmt::format("loop response: {} frequencies and {} values", d.w.size(), d.L.size()));
+  for (const std::complex<double>& l : d.L)
+    if (!std::isfinite(l.real()) || !std::isfinite(l.imag()) || std::abs(1.0 + l) == 0.0)
+      throw PlotError("loop response: L is not finite, or 1 + L = 0, at a frequency of the plot");
 }
 
-double Db(std::complex<double> x) { return 20.0 * std::log10(std::abs(x)); }
+// In dB, floored at -400 dB (an exact zero of L or T would be -inf).
+double Db(std::complex<double> x) { return std::max(-400.0, 20.0 * std::log10(std::abs(x))); }
 
 // Phase in degrees along w, continued without 360-degree jumps.
 std::vector<double> UnwrappedDegrees(const std::vector<std::complex<double>>& values) {
@@ -458,6 +462,10 @@ Figure ComparisonResponseFigure(const ComparisonPlotData& d, const std::string& 
     f.series.push_back(std::move(y));
   }
   if (!d.runs.empty()) {
+    // The view: the step with its own size of room on either side; a
+    // baseline that wanders further leaves the window (its rms is in the table).
+    const double step = d.runs.front().r.empty() ? 0.0 : d.runs.front().r.back();
+    if (step != 0.0) f.y_range = std::pair{std::min(0.0, step) - std::abs(step), std::max(0.0, step) + std::abs(step)};
     PlotSeries r = Series("r", d.runs.front().t, d.runs.front().r, options.max_points_per_series);
     r.style = LineStyle::kDashed;
     r.width = 1.0;

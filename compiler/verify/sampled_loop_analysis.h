@@ -17,8 +17,10 @@
 //   phase margin  = min over gain crossovers (|L| = 1) of 180 deg + arg L, wrapped to (-180, 180]
 //   delay margin  = min over gain crossovers w_c of the added delay tau whose
 //                   phase lag w_c tau first brings arg L to -180 deg:
-//                   PM / w_c, or (PM + 360 deg) / w_c when PM < 0 (seconds;
-//                   also in samples tau / T); only for a stable loop
+//                   PM / w_c (PM in rad), or (PM + 2 pi) / w_c when PM < 0 (seconds;
+//                   also in samples tau / T); only for a stable loop. A delay
+//                   acts here as the phase lag of e^{-j w tau} on L: exact for
+//                   whole samples, an approximation between them
 //   gain margin   = min over phase crossovers (L real negative) with |L| < 1 of -20 log10 |L| (> 0 dB)
 //   lower gain margin = max over phase crossovers with |L| > 1 of -20 log10 |L| (< 0 dB; a
 //                   conditionally stable loop, e.g. an unstable plant, loses stability when the
@@ -27,11 +29,11 @@
 //   disk margin   = alpha = min 2 |1 + L| / |1 - L| = 1 / max |(S - T) / 2|: the
 //                   balanced disk margin, the largest alpha such that the loop
 //                   stays stable for every complex factor f = (1 + d/2) / (1 - d/2)
-//                   on the loop with |d| < alpha; it guarantees gain factors in
-//                   [(2 - alpha) / (2 + alpha), (2 + alpha) / (2 - alpha)] (the
-//                   upper one infinite when alpha >= 2) together with phase
-//                   changes up to 2 atan(alpha / 2), and is never more than
-//                   the classical margins
+//                   on the loop with |d| < alpha; it guarantees gain factors
+//                   alone in [(2 - alpha) / (2 + alpha), (2 + alpha) / (2 - alpha)]
+//                   (the upper one infinite when alpha >= 2), or phase changes
+//                   alone up to 2 atan(alpha / 2), combined changes only inside
+//                   that disk; never more than the classical margins
 // with S = 1 / (1 + L) and T = L / (1 + L) the sensitivity and complementary
 // sensitivity at the plant input. A margin with no crossing is +inf (or -inf
 // for the lower gain margin). The Nyquist frequency itself counts as a phase

@@ -218,9 +218,15 @@ def main():
             # everything and before qlcc's main runs: std::terminate, which
             # qlcc cannot catch. That needs less memory than any failure
             # inside main, so it is accepted only below the first limit at
-            # which qlcc itself reported one (exit 3), with the output intact.
-            if (r.returncode == -signal.SIGABRT and internal == 0
-                    and err.startswith("terminate called after throwing an instance of 'St9bad_alloc'")):
+            # which qlcc itself reported one (exit 3), with the output intact,
+            # and only when `qlcc --version` (whose main does next to
+            # nothing) dies the same way under the same limit.
+            bad_alloc = "terminate called after throwing an instance of 'St9bad_alloc'"
+            if r.returncode == -signal.SIGABRT and internal == 0 and err.startswith(bad_alloc):
+                v = subprocess.run([qlcc, "--version"], capture_output=True, preexec_fn=limit)
+                if v.returncode != -signal.SIGABRT or not v.stderr.decode("utf-8", "replace").startswith(bad_alloc):
+                    failures.append("%s: std::terminate on bad_alloc, but qlcc --version runs under the same "
+                                    "limit (exit %d): the abort is inside qlcc" % (label, v.returncode))
                 if snapshot(out) != good:
                     failures.append("%s changed the earlier output" % label)
                 print(label + ": a library's initializer ran out of memory before main (qlcc never ran)")

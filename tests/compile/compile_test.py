@@ -656,7 +656,9 @@ def load_steps(qlcc, src, spec, work):
     if names != ["qlcc design"] + [b["name"] for b in r["baselines"]]:
         fail("comparison rows %s, baselines %s" % (names, [b["name"] for b in r["baselines"]]))
     design = comp["rows"][0]
-    at_step = next(x for x in randoms if x["level"] == comp["scenario"]["step"])
+    at_step = next((x for x in randoms if x["level"] == comp["scenario"]["step"]), None)
+    if at_step is None:
+        fail("comparison: no random run at the step's level %s" % comp["scenario"]["step"])
     if not design["stable"] or design["deviation_rms"] > limits["sigma_y"]:
         fail("comparison: the design's row %s" % design)
     if abs(design["sigma_u"] - at_step["sigma_u"]["value"]) > 0.1 * at_step["sigma_u"]["value"]:

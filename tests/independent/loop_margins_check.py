@@ -225,10 +225,15 @@ def main():
                          loop.stable(k * inside))
                 chk.true("%s gain margin %.6g dB: the loop scaled by %.9g is stable" % (name, gm, k * outside),
                          not loop.stable(k * outside))
+        # Whole samples of delay act exactly as the phase lag: fewer than the
+        # margin keep the loop stable; the next whole number past it (the
+        # Nyquist curve swept across -1 at the crossover) does not.
         whole = int(math.floor(dm / loop.T * (1 - 1e-9))) if math.isfinite(dm) else 0
         if 0 < whole <= 50:
             chk.true("%d samples of extra delay (delay margin %.6g samples) destabilize" % (whole, dm / loop.T),
                      loop.stable(extra_delay=whole))
+            chk.true("%d samples of extra delay (delay margin %.6g samples) keep the loop stable"
+                     % (whole + 1, dm / loop.T), not loop.stable(extra_delay=whole + 1))
     print("%d passed, %d failed" % (chk.passed, chk.failed))
     return 1 if chk.failed else 0
 
