@@ -2,10 +2,13 @@
 
 #include <cctype>
 #include <cmath>
+#include <complex>
+#include <limits>
 #include <map>
 #include <sstream>
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include "compiler/qlc/root_locus.h"
 #include "compiler/report/format_number.h"
@@ -452,15 +455,16 @@ class Writer {
     }
     if (q.contains("srs") || q.contains("truncation_indicator")) {
       out_ << "\nIndicators (" << Theory(5) << "): ";
-      if (q.contains("srs")) out_ << "SRS = sigma_e / sigma_r = " << Num(q, "srs") << "; ";
+      std::vector<std::string> parts;  // joined by "; ", so no dangling separator
+      if (q.contains("srs")) parts.push_back("SRS = sigma_e / sigma_r = " + Num(q, "srs"));
       if (q.contains("truncation_indicator")) {
         auto i0 = ReadNumber(q, "truncation_indicator");
         const std::string level = FormatNumber(qlc::kTruncationLevel);
-        out_ << "I0 = " << Num(i0)
-             << (i0 && *i0 < qlc::kTruncationLevel ? " (< " + level + ": small truncation)"
-                                                   : " (>= " + level + ": truncation not small)");
+        parts.push_back("I0 = " + Num(i0) +
+                        (i0 && *i0 < qlc::kTruncationLevel ? " (< " + level + ": small truncation)"
+                                                           : " (>= " + level + ": truncation not small)"));
       }
-      out_ << ".\n";
+      out_ << fmt::format("{}", fmt::join(parts, "; ")) << ".\n";
     }
     const json& mc = Get(q, "monte_carlo");
     if (mc.is_object()) {
@@ -580,16 +584,37 @@ class Writer {
       const json& disc = Get(poles, "discrete");
       std::size_t n = std::max(cont.is_array() ? cont.size() : 0, disc.is_array() ? disc.size() : 0);
       if (n > 0) {
-        out_ << "\nClosed-loop poles (quasilinear loop):\n\n";
+        out_ << "\nClosed-loop poles (quasilinear loop), each s beside the discrete pole nearest to exp(s T):\n\n";
         Header({"continuous s", "discrete z", "abs(z)"});
-        for (std::size_t i = 0; i < n; ++i) {
-          std::string s = cont.is_array() && i < cont.size() ? Complex(cont[i]) : "";
-          std::string z = disc.is_array() && i < disc.size() ? Complex(disc[i]) : "";
-          std::string mag;
-          if (disc.is_array() && i < disc.size())
-            if (auto c = ReadComplex(disc[i])) mag = Num(std::optional<double>(std::abs(*c)));
+        const std::optional<double> T = ReadNumber(At(r_, "/spec/implementation"), "sample_time_s");
+        std::vector<bool> used(disc.is_array() ? disc.size() : 0, false);
+        auto row = [&](const std::string& s, std::optional<std::size_t> j) {
+          std::string z, mag;
+          if (j) {
+            used[*j] = true;
+            z = Complex(disc[*j]);
+            if (auto c = ReadComplex(disc[*j])) mag = Num(std::optional<double>(std::abs(*c)));
+          }
           Row({s, z, mag});
+        };
+        for (std::size_t i = 0; cont.is_array() && i < cont.size(); ++i) {
+          std::optional<std::size_t> best;
+          const std::optional<std::complex<double>> sp = ReadComplex(cont[i]);
+          if (sp && T) {
+            const std::complex<double> target = std::exp(*sp * *T);
+            double nearest = std::numeric_limits<double>::infinity();
+            for (std::size_t j = 0; j < used.size(); ++j) {
+              const std::optional<std::complex<double>> zj = ReadComplex(disc[j]);
+              if (!used[j] && zj && std::abs(*zj - target) < nearest) {
+                nearest = std::abs(*zj - target);
+                best = j;
+              }
+            }
+          }
+          row(Complex(cont[i]), best);
         }
+        for (std::size_t j = 0; j < used.size(); ++j)
+          if (!used[j]) row("", j);
       }
     }
     const json& m = At(r_, "/verification/sampled_loop");

@@ -20,10 +20,20 @@ struct StepTrajectory {
   std::vector<double> t, r, y, u, v;
 };
 
+// The step specs drawn on a step response (the envelope): the overshoot
+// limit r0 (1 + overshoot / 100) and, from the settling time on, the band
+// r0 (1 +- settling_band) about the target of each step.
+struct StepEnvelope {
+  std::optional<double> overshoot_pct;
+  std::optional<double> settling_time_s;
+  double settling_band = 0.02;
+};
+
 struct StepPlotData {
   std::vector<StepTrajectory> steps;  // usually both signs of the largest step
   double u_min = 0.0;                 // actuator limits lo < 0 < hi
   double u_max = 0.0;
+  StepEnvelope envelope;  // none on a load step's plot
 };
 
 // The loci of a tf design (design/tf_loci.h), drawn as computed there.

@@ -1295,9 +1295,12 @@ PlotData BuildPlotData(const CompileResults& run) {
     for (const verify::StepRun& r : v->runs)
       if (r.trajectory && r.kind == verify::StepRun::Kind::kStep && (r.step == hi || r.step == lo))
         step.steps.push_back(PlotTrajectory(*r.trajectory, r.step, kPlotPoints));
+    step.envelope.overshoot_pct = run.problem->spec.specs.overshoot_pct;
+    step.envelope.settling_time_s = run.problem->spec.specs.settling_time_s;
     if (!step.steps.empty()) plots.step = step;
     StepPlotData load = step;
     load.steps.clear();
+    load.envelope = {};
     for (const verify::LoadStepRun& r : v->load_steps)
       if (r.trajectory) load.steps.push_back(LoadStepPlotTrajectory(r, kPlotPoints));
     if (!load.steps.empty()) plots.load_step = load;

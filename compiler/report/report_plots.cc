@@ -69,6 +69,41 @@ Figure StepResponseFigure(const StepPlotData& d, const std::string& output_unit,
       f.series.push_back(std::move(r));
     }
   }
+  // The spec envelope of each step: dashed in the limit colour's place
+  // among the series (colour 3), labelled once.
+  const StepEnvelope& e = d.envelope;
+  for (std::size_t i = 0; i < d.steps.size(); ++i) {
+    const StepTrajectory& s = d.steps[i];
+    if (s.t.empty() || s.r0 == 0.0) continue;
+    const double t0 = s.t.front(), t1 = s.t.back();
+    if (e.overshoot_pct) {
+      PlotSeries o;
+      o.label = i == 0 ? "overshoot limit " + FormatNumber(*e.overshoot_pct) + " %" : "";
+      o.x = {t0, t1};
+      o.y = {s.r0 * (1.0 + *e.overshoot_pct / 100.0), s.r0 * (1.0 + *e.overshoot_pct / 100.0)};
+      o.style = LineStyle::kDashed;
+      o.width = 1.0;
+      o.color = 3;
+      f.series.push_back(std::move(o));
+    }
+    if (e.settling_time_s && *e.settling_time_s < t1) {
+      for (double side : {1.0, -1.0}) {
+        PlotSeries b;
+        b.label = i == 0 && side > 0
+                      ? fmt::format("settling band {} % after {} s", FormatNumber(100.0 * e.settling_band),
+                                    FormatNumber(*e.settling_time_s))
+                      : "";
+        b.x = {*e.settling_time_s, *e.settling_time_s, t1};
+        const double edge = s.r0 * (1.0 + side * e.settling_band);
+        // From the settling time on: a short tick up to the band's edge, then the edge.
+        b.y = {s.r0 * (1.0 + side * 3.0 * e.settling_band), edge, edge};
+        b.style = LineStyle::kDotted;
+        b.width = 1.0;
+        b.color = 5;
+        f.series.push_back(std::move(b));
+      }
+    }
+  }
   return f;
 }
 

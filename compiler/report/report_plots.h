@@ -16,7 +16,8 @@ struct ReportPlotOptions {
   std::size_t max_points_per_series = 1500;
 };
 
-// y(t) and r(t) for every step (both signs).
+// y(t) and r(t) for every step (both signs), with the spec envelope
+// (overshoot limit, settling band after the settling time) when given.
 Figure StepResponseFigure(const StepPlotData& d, const std::string& output_unit,
                           const ReportPlotOptions& options = {});
 // u(t) commanded and v(t) = sat(u) applied, with the limits u_min, u_max as

@@ -143,6 +143,32 @@ TEST(MarkdownReport, DivergedMonteCarloIsSaidWhereItsFiguresWouldBe) {
   EXPECT_EQ(md.find("| statistic | simulated |"), std::string::npos);
 }
 
+// The pole table pairs each s with the discrete pole nearest exp(s T),
+// whatever order the two lists come in; a discrete pole without a partner
+// gets a row of its own.
+TEST(MarkdownReport, PoleTablePairsEachSWithItsZ) {
+  json doc = testing::GoodSample().document;
+  doc["spec"]["implementation"]["sample_time_s"] = 0.01;
+  doc["design"]["closed_loop_poles"] = {
+      {"continuous", {{{"re", -10.0}, {"im", 0.0}}, {{"re", -50.0}, {"im", 0.0}}}},
+      {"discrete",
+       {{{"re", std::exp(-0.5)}, {"im", 0.0}}, {{"re", 0.2}, {"im", 0.0}}, {{"re", std::exp(-0.1)}, {"im", 0.0}}}}};
+  const std::string md = Markdown(doc);
+  EXPECT_NE(md.find("| -10 | 0.90484 | 0.90484 |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| -50 | 0.60653 | 0.60653 |"), std::string::npos);
+  EXPECT_NE(md.find("|  | 0.2 | 0.2 |"), std::string::npos);
+}
+
+// A list of indicators ends in a full stop, with no separator left before it.
+TEST(MarkdownReport, IndicatorsWithoutADanglingSeparator) {
+  json doc = testing::GoodSample().document;
+  doc["quasilinear"]["srs"] = 0.25;
+  doc["quasilinear"].erase("truncation_indicator");
+  const std::string md = Markdown(doc);
+  EXPECT_NE(md.find("SRS = sigma_e / sigma_r = 0.25.\n"), std::string::npos) << md;
+  EXPECT_EQ(md.find("; ."), std::string::npos);
+}
+
 TEST(MarkdownReport, TableCellsEscapePipesAndMarkup) {
   const std::string md = Markdown(testing::GoodSample().document);
   EXPECT_NE(md.find("a fixed PI \\| same plant"), std::string::npos);

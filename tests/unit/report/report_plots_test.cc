@@ -73,6 +73,42 @@ TEST(StepResponseFigure, BothSignsAndReferences) {
   EXPECT_FALSE(PolylinesOfColor(*root, SeriesColors()[8]).empty());  // r, dashed grey
 }
 
+// The spec envelope: for each step r0, the overshoot limit at
+// r0 (1 + overshoot / 100) over the whole run and the band r0 (1 +- 2 %)
+// from the settling time on; labelled once.
+TEST(StepResponseFigure, SpecEnvelopeOfEachStep) {
+  StepPlotData d;
+  for (double r0 : {2.0, -1.0}) {
+    StepTrajectory s;
+    s.r0 = r0;
+    s.t = {0.0, 0.5, 1.0};
+    s.y = {0.0, 1.1 * r0, r0};
+    d.steps.push_back(s);
+  }
+  d.envelope.overshoot_pct = 10.0;
+  d.envelope.settling_time_s = 0.4;
+  const Figure f = StepResponseFigure(d, "mm");
+  std::vector<double> overshoot_levels, band_edges;
+  int labelled = 0;
+  for (const PlotSeries& s : f.series) {
+    if (s.color == 3) overshoot_levels.push_back(s.y.front());
+    if (s.color == 5) {
+      EXPECT_EQ(s.x.front(), 0.4);
+      EXPECT_EQ(s.x.back(), 1.0);
+      band_edges.push_back(s.y.back());
+    }
+    labelled += !s.label.empty() && (s.color == 3 || s.color == 5);
+  }
+  EXPECT_EQ(overshoot_levels, (std::vector<double>{2.0 * 1.1, -1.0 * 1.1}));
+  EXPECT_EQ(band_edges, (std::vector<double>{2.0 * 1.02, 2.0 * 0.98, -1.0 * 1.02, -1.0 * 0.98}));
+  EXPECT_EQ(labelled, 2);
+  auto root = ParseXml(RenderSvg(f));
+  EXPECT_TRUE(HasText(*root, "overshoot limit 10 %"));
+  EXPECT_TRUE(HasText(*root, "settling band 2 % after 0.4 s"));
+  d.envelope = {};
+  EXPECT_EQ(StepResponseFigure(d, "mm").series.size(), 2u);  // the two y, no r given
+}
+
 TEST(SRootLocusFigure, MarksTerminationTruncationPolesAndZeros) {
   RootLocusPlotData locus = *testing::WithLoci({}).root_locus;
   locus.truncation_points = {locus.s_branches[0][100], locus.s_branches[1][100]};
