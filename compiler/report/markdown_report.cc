@@ -61,7 +61,8 @@ enum Sec {
   kNoise,
   kRobustness,
   kBaselines,
-  kCode
+  kCode,
+  kConventions
 };
 
 class Writer {
@@ -85,6 +86,7 @@ class Writer {
     Robustness();
     Baselines();
     Code();
+    Conventions();
     return out_.str();
   }
 
@@ -1051,6 +1053,19 @@ class Writer {
     Plot("comparison_effort.svg");
   }
 
+  // report.json's conventions: what each figure means.
+  void Conventions() {
+    Heading(kConventions);
+    const json& c = Get(r_, "conventions");
+    if (!c.is_object()) return NotApplicable("the report has no conventions block");
+    out_ << "What the figures above mean (report.json `conventions`; y0 the output at rest, T the sample time):\n\n";
+    Header({"figure", "definition"});
+    for (const auto& [key, text] : Get(c, "metrics").items()) Row({"`" + Text(key) + "`", Text(text)});
+    for (const auto& [key, label] : {std::pair{"run_lengths", "Run lengths"}, std::pair{"margins", "Margins"},
+                                     std::pair{"closed_loop_poles", "Closed-loop poles"}})
+      if (Get(c, key).is_string()) out_ << "\n" << label << ": " << Text(Get(c, key)) << ".\n";
+  }
+
   void Code() {
     Heading(kCode);
     const json& c = Get(r_, "codegen");
@@ -1171,7 +1186,8 @@ const std::vector<std::string>& MarkdownSectionTitles() {
                                                   "Noise",
                                                   "Robustness",
                                                   "Baseline designs",
-                                                  "Code"};
+                                                  "Code",
+                                                  "Conventions"};
   return titles;
 }
 

@@ -11,6 +11,7 @@
 #include "compiler/lti/state_space.h"
 #include "compiler/lti/transfer_function.h"
 #include "compiler/qlc/trackable_domain.h"
+#include "compiler/report/conventions.h"
 #include "compiler/report/format_number.h"
 #include "compiler/report/report_json.h"
 #include "compiler/spec/uncertain_plants.h"
@@ -1276,6 +1277,7 @@ json BuildReportDocument(const CompileResults& run) {
   }
   if (run.baselines) doc["baselines"] = BaselinesJson(*run.baselines);
   doc["comparison"] = ComparisonJson(run);
+  doc["conventions"] = ConventionsJson();
   doc["codegen"] = CodegenJson(run);
   doc["verdict"] = VerdictJson(run, doc);
   return doc;

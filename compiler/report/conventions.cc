@@ -1,0 +1,65 @@
+#include "compiler/report/conventions.h"
+
+namespace qlcc::report {
+
+nlohmann::json ConventionsJson() {
+  using nlohmann::json;
+  const json metrics = {
+      {"overshoot_pct",
+       "100 max(0, max yn - yn_f) / |yn_f|, yn = (y - y0) / step the response normalized by the step, yn_f its final "
+       "value; y on the fine grid (every plant sub-step), so a peak between samples counts"},
+      {"final_value", "yn_f: the mean of yn over the last 10 % of the run (1 = on target)"},
+      {"settling_time_s",
+       "the last time |yn - yn_f| leaves the band 0.02 |yn_f| (2 % of the final value, not of the step), "
+       "interpolated between fine-grid points; inf when the run ends outside the band"},
+      {"settled", "whether the run ends inside the settling band"},
+      {"rise_time_s",
+       "time from yn first reaching 0.1 yn_f to first reaching 0.9 yn_f, each interpolated; inf if never"},
+      {"steady_state_error", "|1 - yn_f|, a fraction of the step"},
+      {"peak_time_s", "the time of the largest yn (of the largest |y - level| for a load step)"},
+      {"max_abs_u",
+       "max |u| over the samples of the commanded, unsaturated controller output u (deviation from the operating "
+       "point); the actuator applies v = sat(u)"},
+      {"min_u", "least commanded u over the samples"},
+      {"max_u", "largest commanded u over the samples"},
+      {"saturated_fraction", "fraction of the samples with u outside [min, max] of the limits"},
+      {"limit_usage", "max(max_u / max, min_u / min) with the limits as deviations (1 = a limit is touched)"},
+      {"peak_deviation", "load step: max |y - (y0 + level)| on the fine grid from the load step on"},
+      {"recovery_time_s",
+       "load step: from the load step until |y - level| stays within the band (2 % of the largest reference "
+       "step); 0 when it never leaves, inf when outside at the end"},
+      {"band", "load step: the recovery band, 0.02 times the largest reference step"},
+      {"sigma_u",
+       "random run: standard deviation of u about its mean over the samples after settle_s; with 95 % "
+       "half-widths from 20 batch means; comparison row: the same over the second half of its run"},
+      {"mu_u", "random run: mean of u over the samples after settle_s"},
+      {"sigma_y", "random run: root mean square of y - level at the samples after settle_s"},
+      {"N",
+       "random run: the fraction of samples with u inside the limits, E[sat'(u)], the simulated counterpart of the "
+       "quasilinear gain"},
+      {"deviation_rms", "comparison row: root mean square of y - r at the samples over the second half of its run"},
+  };
+  return {
+      {"metrics", metrics},
+      {"run_lengths",
+       "a verification run lasts max(200 T, 20 time constants of the slowest closed-loop pole, 3 times the "
+       "settling-time spec, 3 times the recovery-time spec) unless the search sets it; a load step run lasts its "
+       "start plus that; a baseline run and the comparison run last max(5 s, 20 times the settling-time spec "
+       "(0.2 s without one)), so a baseline row of the design's own architecture can differ from the design's "
+       "row, which is its verification"},
+      {"margins",
+       "of the sampled linear loop (N = 1) broken at the plant input, L = -K P, closed loop 1 + L = 0, on a "
+       "logarithmic grid of 4000 frequencies up to pi / T, crossings refined by bisection and minima by golden "
+       "section: phase margin at every gain crossover, gain margins upper (> 0 dB) and lower (< 0 dB, a gain "
+       "decrease) at every crossing of the negative real axis, delay margin as the phase lag e^(-j w tau), "
+       "modulus margin min |1 + L| and the balanced disk margin (verification.sampled_loop)"},
+      {"closed_loop_poles",
+       "design.closed_loop_poles for the servo: .continuous the target poles, .discrete the poles the sampled "
+       "state feedback achieves (the observer's are in design.servo); for ADRC: .continuous the continuous loop "
+       "with its extended state observer, .discrete its sampled loop; verification.sampled_loop."
+       "closed_loop_poles_z: every pole of the sampled linear loop of the verified controller (plant, "
+       "controller and observer states)"},
+  };
+}
+
+}  // namespace qlcc::report
