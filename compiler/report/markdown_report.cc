@@ -382,13 +382,29 @@ class Writer {
                        "in deviations from it, the emitted C in absolute units",
                        Num(op, "u0"), Num(op, "y0"), Text(Get(op, "source")), Num(op, "u_min"), Num(op, "u_max"))});
     if (Get(p, "stable").is_boolean()) {
-      int unstable = 0;
+      // Poles on the imaginary axis (within 1e-9 of the largest pole's
+      // modulus, the plant's own test) make it marginally stable, as
+      // `qlcc check` says; one in the right half plane, unstable.
+      std::vector<std::complex<double>> poles;
       if (Get(p, "poles").is_array())
         for (const json& z : Get(p, "poles"))
-          if (auto c = ReadComplex(z); c && c->real() >= 0) ++unstable;
-      Row({"open-loop stability", Get(p, "stable") == true
-                                      ? std::string("stable")
-                                      : fmt::format("unstable ({} pole(s) with Re >= 0)", unstable)});
+          if (auto c = ReadComplex(z)) poles.push_back(*c);
+      double scale = 1.0;
+      for (const auto& z : poles) scale = std::max(scale, std::abs(z));
+      int right = 0, axis = 0;
+      for (const auto& z : poles) {
+        if (z.real() > 1e-9 * scale)
+          ++right;
+        else if (z.real() >= -1e-9 * scale)
+          ++axis;
+      }
+      std::string text = "stable";
+      if (right > 0)
+        text = fmt::format("unstable ({} pole(s) with Re > 0{})", right,
+                           axis > 0 ? fmt::format(", {} on the imaginary axis", axis) : "");
+      else if (axis > 0 || Get(p, "stable") != true)
+        text = fmt::format("marginally stable ({} pole(s) on the imaginary axis)", axis);
+      Row({"open-loop stability", text});
     }
   }
 

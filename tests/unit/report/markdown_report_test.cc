@@ -159,6 +159,19 @@ TEST(MarkdownReport, PoleTablePairsEachSWithItsZ) {
   EXPECT_NE(md.find("|  | 0.2 | 0.2 |"), std::string::npos);
 }
 
+// Open-loop stability as `qlcc check` words it: a pole on the imaginary
+// axis is marginal, one to its right unstable.
+TEST(MarkdownReport, OpenLoopStabilityTellsMarginalFromUnstable) {
+  json doc = testing::GoodSample().document;
+  doc["plant"]["stable"] = false;
+  doc["plant"]["poles"] = {{{"re", 0.0}, {"im", 0.0}}, {{"re", -2.0}, {"im", 0.0}}};
+  EXPECT_NE(Markdown(doc).find("| open-loop stability | marginally stable (1 pole(s) on the imaginary axis) |"),
+            std::string::npos);
+  doc["plant"]["poles"] = {{{"re", 0.0}, {"im", 0.0}}, {{"re", 3.0}, {"im", 0.0}}};
+  EXPECT_NE(Markdown(doc).find("| open-loop stability | unstable (1 pole(s) with Re > 0, 1 on the imaginary axis) |"),
+            std::string::npos);
+}
+
 // A list of indicators ends in a full stop, with no separator left before it.
 TEST(MarkdownReport, IndicatorsWithoutADanglingSeparator) {
   json doc = testing::GoodSample().document;
