@@ -6,32 +6,36 @@ nlohmann::json ConventionsJson() {
   using nlohmann::json;
   const json metrics = {
       {"overshoot_pct",
-       "100 max(0, max yn - yn_f) / |yn_f|, yn = (y - y0) / step the response normalized by the step, yn_f its final "
-       "value; y on the fine grid (every plant sub-step), so a peak between samples counts"},
+       "100 max(0, max yn - yn_f) / |yn_f|, yn = (y - (y0 + from)) / step the response normalized by the step "
+       "(from = 0 for a step from rest at the operating point; times from the step), yn_f its final value; y on the "
+       "fine grid (every plant sub-step), so a peak between samples counts; comparison row: over the first half "
+       "of its run, the random load included, the positive step only"},
       {"final_value", "yn_f: the mean of yn over the last 10 % of the run (1 = on target)"},
       {"settling_time_s",
        "the last time |yn - yn_f| leaves the band 0.02 |yn_f| (2 % of the final value, not of the step), "
        "interpolated between fine-grid points; inf when the run ends outside the band"},
       {"settled", "whether the run ends inside the settling band"},
       {"rise_time_s",
-       "time from yn first reaching 0.1 yn_f to first reaching 0.9 yn_f, each interpolated; inf if never"},
+       "time from yn first reaching 0.1 yn_f to first reaching 0.9 yn_f, each interpolated; inf if never; "
+       "comparison row: over the first half of its run"},
       {"steady_state_error", "|1 - yn_f|, a fraction of the step"},
       {"peak_time_s", "the time of the largest yn (of the largest |y - level| for a load step)"},
       {"max_abs_u",
        "max |u| over the samples of the commanded, unsaturated controller output u (deviation from the operating "
-       "point); the actuator applies v = sat(u)"},
+       "point), from the run's step on (a transition's, a load step's); the actuator applies v = sat(u)"},
       {"min_u", "least commanded u over the samples"},
       {"max_u", "largest commanded u over the samples"},
-      {"saturated_fraction", "fraction of the samples with u outside [min, max] of the limits"},
+      {"saturated_fraction", "fraction of the samples with u outside [min, max] of the limits, from the run's step on"},
       {"limit_usage", "max(max_u / max, min_u / min) with the limits as deviations (1 = a limit is touched)"},
       {"peak_deviation", "load step: max |y - (y0 + level)| on the fine grid from the load step on"},
       {"recovery_time_s",
-       "load step: from the load step until |y - level| stays within the band (2 % of the largest reference "
-       "step); 0 when it never leaves, inf when outside at the end"},
-      {"band", "load step: the recovery band, 0.02 times the largest reference step"},
+       "load step: from the load step to the first fine-grid point after |y - (y0 + level)| last leaves the band "
+       "(not interpolated); 0 when it never leaves, inf when outside at the end"},
+      {"band", "load step: the recovery band, 0.02 times reference.step.max (0 without a step reference)"},
       {"sigma_u",
-       "random run: standard deviation of u about its mean over the samples after settle_s; with 95 % "
-       "half-widths from 20 batch means; comparison row: the same over the second half of its run"},
+       "random run: standard deviation of u about its mean over the samples after settle_s, with 95 % "
+       "half-widths from 20 batch means; comparison row: the sample standard deviation (n - 1) of u over the "
+       "second half of its run, no half-width"},
       {"mu_u", "random run: mean of u over the samples after settle_s"},
       {"sigma_y", "random run: root mean square of y - level at the samples after settle_s"},
       {"N",
@@ -43,10 +47,16 @@ nlohmann::json ConventionsJson() {
       {"metrics", metrics},
       {"run_lengths",
        "a verification run lasts max(200 T, 20 time constants of the slowest closed-loop pole, 3 times the "
-       "settling-time spec, 3 times the recovery-time spec) unless the search sets it; a load step run lasts its "
-       "start plus that; a baseline run and the comparison run last max(5 s, 20 times the settling-time spec "
-       "(0.2 s without one)), so a baseline row of the design's own architecture can differ from the design's "
-       "row, which is its verification"},
+       "settling-time spec, 3 times the recovery-time spec), at most 200000 T; the transition settles at `from` "
+       "for one run length and then runs another; a load step run lasts its start plus one run length; a random "
+       "run lasts settle_s plus `samples` samples; a baseline run and the comparison run last max(5 s, 20 times "
+       "the settling-time spec (0.2 s without one))"},
+      {"worst_figures",
+       "verification's own overshoot_pct, settling_time_s, rise_time_s and steady_state_error are the worst over "
+       "every run of the verdict's verification (the step ladder, the transition, the operating levels, in the "
+       "emitted arithmetic), its max_abs_u and saturated_fraction the worst over the step and load step runs; "
+       "a baseline row is the worst over the two extreme steps from rest in float64, so a baseline row of the "
+       "design's own architecture can differ from the design's row"},
       {"margins",
        "of the sampled linear loop (N = 1) broken at the plant input, L = -K P, closed loop 1 + L = 0, on a "
        "logarithmic grid of 4000 frequencies up to pi / T, crossings refined by bisection and minima by golden "
@@ -57,7 +67,7 @@ nlohmann::json ConventionsJson() {
        "design.closed_loop_poles for the servo: .continuous the target poles, .discrete the poles the sampled "
        "state feedback achieves (the observer's are in design.servo); for ADRC: .continuous the continuous loop "
        "with its extended state observer, .discrete its sampled loop; verification.sampled_loop."
-       "closed_loop_poles_z: every pole of the sampled linear loop of the verified controller (plant, "
+       "closed_loop_poles_z: every pole of the sampled linear loop of the design's float64 controller (plant, "
        "controller and observer states)"},
   };
 }

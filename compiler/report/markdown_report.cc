@@ -6,6 +6,7 @@
 #include <limits>
 #include <map>
 #include <sstream>
+#include <tuple>
 
 #include <fmt/format.h>
 #include <fmt/ranges.h>
@@ -392,18 +393,29 @@ class Writer {
       double scale = 1.0;
       for (const auto& z : poles) scale = std::max(scale, std::abs(z));
       int right = 0, axis = 0;
+      std::vector<std::complex<double>> on_axis;
       for (const auto& z : poles) {
-        if (z.real() > 1e-9 * scale)
+        if (z.real() > 1e-9 * scale) {
           ++right;
-        else if (z.real() >= -1e-9 * scale)
+        } else if (z.real() >= -1e-9 * scale) {
           ++axis;
+          on_axis.push_back(z);
+        }
       }
+      // A repeated pole on the axis (a double integrator) grows without bound.
+      bool repeated = false;
+      for (std::size_t a = 0; a < on_axis.size(); ++a)
+        for (std::size_t b = a + 1; b < on_axis.size(); ++b)
+          if (std::abs(on_axis[a] - on_axis[b]) <= 1e-6 * scale) repeated = true;
       std::string text = "stable";
-      if (right > 0)
-        text = fmt::format("unstable ({} pole(s) with Re > 0{})", right,
-                           axis > 0 ? fmt::format(", {} on the imaginary axis", axis) : "");
-      else if (axis > 0 || Get(p, "stable") != true)
+      if (right > 0 || repeated)
+        text = fmt::format("unstable ({} pole(s) with Re > 0{}{})", right,
+                           axis > 0 ? fmt::format(", {} on the imaginary axis", axis) : "",
+                           repeated ? ", repeated there" : "");
+      else if (axis > 0)
         text = fmt::format("marginally stable ({} pole(s) on the imaginary axis)", axis);
+      else if (Get(p, "stable") != true)
+        text = "not asymptotically stable";
       Row({"open-loop stability", text});
     }
   }
@@ -605,33 +617,41 @@ class Writer {
         out_ << "\nClosed-loop poles (quasilinear loop), each s beside the discrete pole nearest to exp(s T):\n\n";
         Header({"continuous s", "discrete z", "abs(z)"});
         const std::optional<double> T = ReadNumber(At(r_, "/spec/implementation"), "sample_time_s");
-        std::vector<bool> used(disc.is_array() ? disc.size() : 0, false);
+        // The pairs nearest of all first (|z - exp(s T)|), so that a pole
+        // early in the list cannot take a later one's partner; without T, in
+        // the lists' order.
+        const std::size_t ns = cont.is_array() ? cont.size() : 0, nz = disc.is_array() ? disc.size() : 0;
+        std::vector<std::optional<std::size_t>> partner(ns);
+        std::vector<bool> used(nz, false);
+        if (T) {
+          std::vector<std::tuple<double, std::size_t, std::size_t>> pairs;
+          for (std::size_t i = 0; i < ns; ++i)
+            for (std::size_t j = 0; j < nz; ++j) {
+              const std::optional<std::complex<double>> sp = ReadComplex(cont[i]), zp = ReadComplex(disc[j]);
+              if (sp && zp) pairs.emplace_back(std::abs(*zp - std::exp(*sp * *T)), i, j);
+            }
+          std::sort(pairs.begin(), pairs.end());
+          for (const auto& [distance, i, j] : pairs)
+            if (!partner[i] && !used[j]) {
+              partner[i] = j;
+              used[j] = true;
+            }
+        } else {
+          for (std::size_t i = 0; i < std::min(ns, nz); ++i) {
+            partner[i] = i;
+            used[i] = true;
+          }
+        }
         auto row = [&](const std::string& s, std::optional<std::size_t> j) {
           std::string z, mag;
           if (j) {
-            used[*j] = true;
             z = Complex(disc[*j]);
             if (auto c = ReadComplex(disc[*j])) mag = Num(std::optional<double>(std::abs(*c)));
           }
           Row({s, z, mag});
         };
-        for (std::size_t i = 0; cont.is_array() && i < cont.size(); ++i) {
-          std::optional<std::size_t> best;
-          const std::optional<std::complex<double>> sp = ReadComplex(cont[i]);
-          if (sp && T) {
-            const std::complex<double> target = std::exp(*sp * *T);
-            double nearest = std::numeric_limits<double>::infinity();
-            for (std::size_t j = 0; j < used.size(); ++j) {
-              const std::optional<std::complex<double>> zj = ReadComplex(disc[j]);
-              if (!used[j] && zj && std::abs(*zj - target) < nearest) {
-                nearest = std::abs(*zj - target);
-                best = j;
-              }
-            }
-          }
-          row(Complex(cont[i]), best);
-        }
-        for (std::size_t j = 0; j < used.size(); ++j)
+        for (std::size_t i = 0; i < ns; ++i) row(Complex(cont[i]), partner[i]);
+        for (std::size_t j = 0; j < nz; ++j)
           if (!used[j]) row("", j);
       }
     }
@@ -859,7 +879,7 @@ class Writer {
             "inside the disk |2 (f - 1) / (f + 1)| < alpha of the complex factor f on the loop.\n\n";
     if (Get(m, "stable") != true) {
       out_ << "**The closed loop is unstable** (max abs(pole) = " << Num(m, "max_pole_modulus")
-           << "): the crossovers below say where, and no margin applies.\n\n";
+           << "): the figures below are of an unstable loop and guarantee nothing.\n\n";
     }
     Header({"margin", "value", "at w (rad/s)", "meaning"});
     Row({"gain, upper", Num(m, "gain_margin_db") + " dB", at(m, "phase_crossover_rad_s"),
@@ -1074,11 +1094,13 @@ class Writer {
     Heading(kConventions);
     const json& c = Get(r_, "conventions");
     if (!c.is_object()) return NotApplicable("the report has no conventions block");
-    out_ << "What the figures above mean (report.json `conventions`; y0 the output at rest, T the sample time):\n\n";
+    out_ << "What the figures of the verification's runs, its load step and random runs and the comparison rows "
+            "mean (report.json `conventions`; y0 the output at rest, T the sample time):\n\n";
     Header({"figure", "definition"});
     for (const auto& [key, text] : Get(c, "metrics").items()) Row({"`" + Text(key) + "`", Text(text)});
-    for (const auto& [key, label] : {std::pair{"run_lengths", "Run lengths"}, std::pair{"margins", "Margins"},
-                                     std::pair{"closed_loop_poles", "Closed-loop poles"}})
+    for (const auto& [key, label] :
+         {std::pair{"run_lengths", "Run lengths"}, std::pair{"worst_figures", "Worst figures"},
+          std::pair{"margins", "Margins"}, std::pair{"closed_loop_poles", "Closed-loop poles"}})
       if (Get(c, key).is_string()) out_ << "\n" << label << ": " << Text(Get(c, key)) << ".\n";
   }
 

@@ -22,7 +22,9 @@ struct StepTrajectory {
 
 // The step specs drawn on a step response (the envelope): the overshoot
 // limit r0 (1 + overshoot / 100) and, from the settling time on, the band
-// r0 (1 +- settling_band) about the target of each step.
+// r0 (1 +- settling_band) about the target of each step (the verification
+// measures both about the run's final value, which differs from the target
+// by the steady-state error). Only for steps from rest at the operating point.
 struct StepEnvelope {
   std::optional<double> overshoot_pct;
   std::optional<double> settling_time_s;

@@ -1294,11 +1294,16 @@ PlotData BuildPlotData(const CompileResults& run) {
     // The extreme steps: the ladder's smaller ones are scaled copies to the eye.
     const double hi = run.problem->spec.reference.step_max;
     const double lo = run.problem->spec.reference.step_min.value_or(-hi);
+    bool all_from_rest = true;  // at the operating point: the envelope is about r0 itself
     for (const verify::StepRun& r : v->runs)
-      if (r.trajectory && r.kind == verify::StepRun::Kind::kStep && (r.step == hi || r.step == lo))
+      if (r.trajectory && r.kind == verify::StepRun::Kind::kStep && (r.step == hi || r.step == lo)) {
         step.steps.push_back(PlotTrajectory(*r.trajectory, r.step, kPlotPoints));
-    step.envelope.overshoot_pct = run.problem->spec.specs.overshoot_pct;
-    step.envelope.settling_time_s = run.problem->spec.specs.settling_time_s;
+        all_from_rest = all_from_rest && r.from == 0.0;
+      }
+    if (all_from_rest) {
+      step.envelope.overshoot_pct = run.problem->spec.specs.overshoot_pct;
+      step.envelope.settling_time_s = run.problem->spec.specs.settling_time_s;
+    }
     if (!step.steps.empty()) plots.step = step;
     StepPlotData load = step;
     load.steps.clear();

@@ -90,7 +90,7 @@ Figure StepResponseFigure(const StepPlotData& d, const std::string& output_unit,
       for (double side : {1.0, -1.0}) {
         PlotSeries b;
         b.label = i == 0 && side > 0
-                      ? fmt::format("settling band {} % after {} s", FormatNumber(100.0 * e.settling_band),
+                      ? fmt::format("settling band {} % about r0 after {} s", FormatNumber(100.0 * e.settling_band),
                                     FormatNumber(*e.settling_time_s))
                       : "";
         b.x = {*e.settling_time_s, *e.settling_time_s, t1};

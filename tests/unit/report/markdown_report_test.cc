@@ -157,6 +157,14 @@ TEST(MarkdownReport, PoleTablePairsEachSWithItsZ) {
   EXPECT_NE(md.find("| -10 | 0.90484 | 0.90484 |"), std::string::npos) << md;
   EXPECT_NE(md.find("| -50 | 0.60653 | 0.60653 |"), std::string::npos);
   EXPECT_NE(md.find("|  | 0.2 | 0.2 |"), std::string::npos);
+  // Two close poles: in list order the first s would take the second's
+  // partner (its nearest), leaving it the far one; the nearest pairs go first.
+  doc["design"]["closed_loop_poles"] = {
+      {"continuous", {{{"re", -20.0}, {"im", 0.0}}, {{"re", -21.0}, {"im", 0.0}}}},
+      {"discrete", {{{"re", std::exp(-0.21)}, {"im", 0.0}}, {{"re", 0.5}, {"im", 0.0}}}}};
+  const std::string close = Markdown(doc);
+  EXPECT_NE(close.find("| -21 | 0.81058 | 0.81058 |"), std::string::npos) << close;
+  EXPECT_NE(close.find("| -20 | 0.5 | 0.5 |"), std::string::npos);
 }
 
 // Open-loop stability as `qlcc check` words it: a pole on the imaginary
@@ -169,6 +177,10 @@ TEST(MarkdownReport, OpenLoopStabilityTellsMarginalFromUnstable) {
             std::string::npos);
   doc["plant"]["poles"] = {{{"re", 0.0}, {"im", 0.0}}, {{"re", 3.0}, {"im", 0.0}}};
   EXPECT_NE(Markdown(doc).find("| open-loop stability | unstable (1 pole(s) with Re > 0, 1 on the imaginary axis) |"),
+            std::string::npos);
+  doc["plant"]["poles"] = {{{"re", 0.0}, {"im", 0.0}}, {{"re", 0.0}, {"im", 0.0}}};  // a double integrator
+  EXPECT_NE(Markdown(doc).find("| open-loop stability | unstable (0 pole(s) with Re > 0, 2 on the imaginary axis, "
+                               "repeated there) |"),
             std::string::npos);
 }
 

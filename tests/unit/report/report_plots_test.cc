@@ -104,7 +104,7 @@ TEST(StepResponseFigure, SpecEnvelopeOfEachStep) {
   EXPECT_EQ(labelled, 2);
   auto root = ParseXml(RenderSvg(f));
   EXPECT_TRUE(HasText(*root, "overshoot limit 10 %"));
-  EXPECT_TRUE(HasText(*root, "settling band 2 % after 0.4 s"));
+  EXPECT_TRUE(HasText(*root, "settling band 2 % about r0 after 0.4 s"));
   d.envelope = {};
   EXPECT_EQ(StepResponseFigure(d, "mm").series.size(), 2u);  // the two y, no r given
 }
