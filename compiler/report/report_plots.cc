@@ -40,6 +40,30 @@ PlotSeries Points(std::string label, const std::vector<std::complex<double>>& z,
   return s;
 }
 
+// The actuator limits as dashed, labelled lines (u_max first), when given.
+void AddLimitLines(Figure& f, ReferenceLine::Orientation orientation, double u_min, double u_max) {
+  if (!(u_min < u_max)) return;
+  f.reference_lines.push_back({orientation, u_max, "u#dmax#u = " + FormatNumber(u_max)});
+  f.reference_lines.push_back({orientation, u_min, "u#dmin#u = " + FormatNumber(u_min)});
+}
+
+// One curve of `signal` per comparison run, in the run's colour; the design
+// (the first run) wider and drawn last, on top of the others.
+void AddComparisonCurves(Figure& f, const ComparisonPlotData& d, const char* name,
+                         std::vector<double> ComparisonTrajectory::*signal, std::size_t max_points) {
+  for (std::size_t j = 1; j <= d.runs.size(); ++j) {
+    const std::size_t i = j % d.runs.size();
+    const ComparisonTrajectory& run = d.runs[i];
+    const std::vector<double>& values = run.*signal;
+    if (values.size() != run.t.size())
+      throw PlotError(fmt::format("comparison '{}': t and {} differ in length", run.label, name));
+    PlotSeries s = Series(std::string(name) + ", " + run.label, run.t, values, max_points);
+    s.color = static_cast<int>(i % 8);
+    s.width = i == 0 ? 2.5 : 1.5;
+    f.series.push_back(std::move(s));
+  }
+}
+
 void CheckSameSize(const StepTrajectory& s, const std::vector<double>& v, const char* what) {
   if (v.size() != s.t.size())
     throw PlotError(fmt::format("step '{}': {} has {} samples but t has {}", StepLabel(s), what,
@@ -129,12 +153,7 @@ Figure ControlEffortFigure(const StepPlotData& d, const std::string& input_unit,
     u.color = static_cast<int>(i % 2);
     f.series.push_back(std::move(u));
   }
-  if (d.u_min < d.u_max) {
-    f.reference_lines.push_back({ReferenceLine::Orientation::kHorizontal, d.u_max,
-                                 "u#dmax#u = " + FormatNumber(d.u_max)});
-    f.reference_lines.push_back({ReferenceLine::Orientation::kHorizontal, d.u_min,
-                                 "u#dmin#u = " + FormatNumber(d.u_min)});
-  }
+  AddLimitLines(f, ReferenceLine::Orientation::kHorizontal, d.u_min, d.u_max);
   return f;
 }
 
@@ -313,12 +332,7 @@ Figure UHistogramFigure(const HistogramPlotData& d, const std::string& input_uni
     }
     f.series.push_back(std::move(g));
   }
-  if (d.u_min < d.u_max) {
-    f.reference_lines.push_back({ReferenceLine::Orientation::kVertical, d.u_max,
-                                 "u#dmax#u = " + FormatNumber(d.u_max)});
-    f.reference_lines.push_back({ReferenceLine::Orientation::kVertical, d.u_min,
-                                 "u#dmin#u = " + FormatNumber(d.u_min)});
-  }
+  AddLimitLines(f, ReferenceLine::Orientation::kVertical, d.u_min, d.u_max);
   return f;
 }
 
@@ -485,18 +499,10 @@ Figure ComparisonResponseFigure(const ComparisonPlotData& d, const std::string& 
   f.title = "The step and the random load together, every controller (simulated)";
   f.x_label = "time t (s)";
   f.y_label = fmt::format("output y ({})", output_unit);
-  // The design (the first run) drawn last, on top of the others.
-  for (std::size_t j = 1; j <= d.runs.size(); ++j) {
-    const std::size_t i = j % d.runs.size();
-    const ComparisonTrajectory& run = d.runs[i];
-    if (run.y.size() != run.t.size() || run.r.size() != run.t.size())
-      throw PlotError(fmt::format("comparison '{}': t, r and y differ in length", run.label));
-    PlotSeries y = Series("y, " + run.label, run.t, run.y, options.max_points_per_series);
-    y.color = static_cast<int>(i % 8);
-    y.width = i == 0 ? 2.5 : 1.5;
-    f.series.push_back(std::move(y));
-  }
+  AddComparisonCurves(f, d, "y", &ComparisonTrajectory::y, options.max_points_per_series);
   if (!d.runs.empty()) {
+    if (d.runs.front().r.size() != d.runs.front().t.size())
+      throw PlotError(fmt::format("comparison '{}': t and r differ in length", d.runs.front().label));
     // The view: the step with its own size of room on either side; a
     // baseline that wanders further leaves the window (its rms is in the table).
     const double step = d.runs.front().r.empty() ? 0.0 : d.runs.front().r.back();
@@ -516,25 +522,12 @@ Figure ComparisonEffortFigure(const ComparisonPlotData& d, const std::string& in
   f.title = "Commanded u under the step and the random load, every controller";
   f.x_label = "time t (s)";
   f.y_label = fmt::format("controller output u ({})", input_unit);
-  // The design (the first run) drawn last, on top of the others.
-  for (std::size_t j = 1; j <= d.runs.size(); ++j) {
-    const std::size_t i = j % d.runs.size();
-    const ComparisonTrajectory& run = d.runs[i];
-    if (run.u.size() != run.t.size())
-      throw PlotError(fmt::format("comparison '{}': t and u differ in length", run.label));
-    PlotSeries u = Series("u, " + run.label, run.t, run.u, options.max_points_per_series);
-    u.color = static_cast<int>(i % 8);
-    u.width = i == 0 ? 2.5 : 1.5;
-    f.series.push_back(std::move(u));
-  }
+  AddComparisonCurves(f, d, "u", &ComparisonTrajectory::u, options.max_points_per_series);
   if (d.u_min < d.u_max) {
     const double span = d.u_max - d.u_min;
     f.y_range = std::pair{d.u_min - span, d.u_max + span};
-    f.reference_lines.push_back(
-        {ReferenceLine::Orientation::kHorizontal, d.u_max, "u#dmax#u = " + FormatNumber(d.u_max)});
-    f.reference_lines.push_back(
-        {ReferenceLine::Orientation::kHorizontal, d.u_min, "u#dmin#u = " + FormatNumber(d.u_min)});
   }
+  AddLimitLines(f, ReferenceLine::Orientation::kHorizontal, d.u_min, d.u_max);
   return f;
 }
 

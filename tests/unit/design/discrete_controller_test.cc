@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include "tests/unit/static_gain_controller.h"
+
 namespace qlcc::design {
 namespace {
 
@@ -85,17 +87,8 @@ TEST(DiscreteControllerTest, BumplessStartOfAHandBuiltPi) {
   // Discrete PI, u = Kp (r - y) + Ki x, x+ = x + T (r - y), on a plant whose
   // rest at y0 needs u0 = y0 / P0 (P0 = 2): init_per_y = 1 / (Ki P0) gives
   // u = u0 at r = y0, and the state stays put (no bump).
-  DiscreteController c;
   const double T = 0.1, kp = 0.8, ki = 1.5, p0 = 2.0;
-  c.sample_time = T;
-  c.Ac = Eigen::MatrixXd::Identity(1, 1);
-  c.Br = Eigen::VectorXd::Constant(1, T);
-  c.By = Eigen::VectorXd::Constant(1, -T);
-  c.Bv = Eigen::VectorXd::Zero(1);
-  c.Cc = Eigen::RowVectorXd::Constant(1, ki);
-  c.Dr = kp;
-  c.Dy = -kp;
-  c.limits = {-10.0, 10.0};
+  DiscreteController c = DiscretePi(kp, ki, T, {-10.0, 10.0});
   c.init_per_y = Eigen::VectorXd::Constant(1, 1.0 / (ki * p0));
   const double y0 = 3.0;
   ControllerState s = InitControllerState(c, y0);

@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include "compiler/verify/sampled_loop_analysis.h"
+#include "tests/unit/first_order_plant.h"
 #include "tests/unit/static_gain_controller.h"
 
 namespace qlcc::verify {
@@ -17,14 +18,7 @@ namespace {
 // phi = e^{-a T}, g = (b / a)(1 - phi).
 constexpr double kA = 1.0, kB = 2.0;
 
-lti::StateSpace FirstOrderPlant() {
-  lti::StateSpace p;
-  p.A = Eigen::MatrixXd::Constant(1, 1, -kA);
-  p.B = Eigen::MatrixXd::Constant(1, 1, kB);
-  p.C = Eigen::MatrixXd::Constant(1, 1, 1.0);
-  p.D = Eigen::MatrixXd::Zero(1, 1);
-  return p;
-}
+lti::StateSpace FirstOrderPlant() { return FirstOrderStateSpace(kA, kB); }
 
 double Degrees(double rad) { return rad * 180.0 / std::numbers::pi; }
 

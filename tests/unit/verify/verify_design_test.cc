@@ -13,6 +13,7 @@
 #include "compiler/verify/loop_simulation.h"
 #include "compiler/verify/recovery_limits.h"
 #include "compiler/verify/sampled_loop_analysis.h"
+#include "tests/unit/first_order_plant.h"
 #include "tests/unit/static_gain_controller.h"
 
 namespace qlcc::verify {
@@ -22,14 +23,7 @@ namespace {
 //   u_k = Ki x_k + Kp (r_k - y_k),  x_{k+1} = x_k + T (r_k - y_k).
 constexpr double kA = 1.0, kB = 2.0, kT = 0.1, kKp = 1.0, kKi = 2.0;
 
-lti::StateSpace FirstOrderPlant() {
-  lti::StateSpace p;
-  p.A = Eigen::MatrixXd::Constant(1, 1, -kA);
-  p.B = Eigen::MatrixXd::Constant(1, 1, kB);
-  p.C = Eigen::MatrixXd::Constant(1, 1, 1.0);
-  p.D = Eigen::MatrixXd::Zero(1, 1);
-  return p;
-}
+lti::StateSpace FirstOrderPlant() { return FirstOrderStateSpace(kA, kB); }
 
 DiscreteController HandPi(Saturation limits) { return DiscretePi(kKp, kKi, kT, limits); }
 
