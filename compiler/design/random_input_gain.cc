@@ -6,9 +6,9 @@
 
 #include "compiler/design/quasilinear_gain_roots.h"
 #include "compiler/lti/discretize.h"
-#include "compiler/lti/lyapunov.h"
 #include "compiler/lti/non_finite.h"
 #include "compiler/lti/numerical_error.h"
+#include "compiler/lti/stationary_variance.h"
 #include "compiler/qlc/coloring_filter.h"
 #include "compiler/qlc/stochastic_linearization.h"
 
@@ -134,19 +134,19 @@ RandomInputSolution RandomInputStatistics(const lti::StateSpace& plant, const Di
     g.segment(nz, nc) += c.By;
     Q += white * white * g * g.transpose();
   }
-  Eigen::MatrixXd P;
+  Eigen::MatrixXd C = Eigen::MatrixXd::Zero(2, n);
+  C.row(0) = cu;
+  C.row(1).head(nz) = Cz;  // y
+  Eigen::VectorXd var;
   try {
-    P = lti::SolveDiscreteLyapunov(A, Q);
+    var = lti::StationaryOutputVariances(A, Q, C);
   } catch (const NumericalError&) {
     // Poles nearly reciprocal (a loop at the edge of stability): no finite variance.
     out.sigma_u = out.sigma_y = kInf;
     return out;
   }
-  Eigen::RowVectorXd cy = Eigen::RowVectorXd::Zero(n);
-  cy.head(nz) = Cz;
-  const double var_u = (cu * P * cu.transpose())(0) + c.Dy * c.Dy * white * white;
-  out.sigma_u = std::sqrt(std::max(0.0, var_u));
-  out.sigma_y = std::sqrt(std::max(0.0, (cy * P * cy.transpose())(0)));
+  out.sigma_u = std::sqrt(var(0) + c.Dy * c.Dy * white * white);
+  out.sigma_y = std::sqrt(var(1));
   return out;
 }
 

@@ -7,8 +7,8 @@
 
 #include "compiler/design/quasilinear_gain_roots.h"
 #include "compiler/design/sampled_closed_loop.h"
-#include "compiler/lti/lyapunov.h"
 #include "compiler/lti/non_finite.h"
+#include "compiler/lti/stationary_variance.h"
 #include "compiler/qlc/coloring_filter.h"
 #include "compiler/qlc/stochastic_linearization.h"
 
@@ -34,12 +34,12 @@ SampledQuasilinearSolution SampledLoopStatistics(const lti::DiscreteStateSpace& 
   A.bottomRightCorner(nl, nl) = loop.A;
   Eigen::MatrixXd Q = Eigen::MatrixXd::Zero(n, n);
   Q.topLeftCorner(nf, nf) = fd.Qd;
-  const Eigen::MatrixXd P = lti::SolveDiscreteLyapunov(A, Q);
-  Eigen::RowVectorXd cu(n), ce(n);
-  cu << loop.D(1) * Cr, loop.C.row(1);
-  ce << Cr, -loop.C.row(0);  // e = r - y
-  out.sigma_u = std::sqrt(std::max(0.0, (cu * P * cu.transpose())(0)));
-  out.sigma_e = std::sqrt(std::max(0.0, (ce * P * ce.transpose())(0)));
+  Eigen::MatrixXd C(2, n);
+  C.row(0) << loop.D(1) * Cr, loop.C.row(1);  // u
+  C.row(1) << Cr, -loop.C.row(0);             // e = r - y
+  const Eigen::VectorXd var = lti::StationaryOutputVariances(A, Q, C);
+  out.sigma_u = std::sqrt(var(0));
+  out.sigma_e = std::sqrt(var(1));
   return out;
 }
 

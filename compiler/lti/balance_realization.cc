@@ -1,7 +1,7 @@
 #include "compiler/lti/balance_realization.h"
 
 #include <algorithm>
-#include <vector>
+#include <cmath>
 
 #include <fmt/format.h>
 
@@ -10,10 +10,18 @@
 
 namespace qlcc::lti {
 
-StateSpace BalanceRealization(const StateSpace& sys) {
-  StateSpace balanced = sys;
+namespace {
+
+struct Balanced {
+  StateSpace system;
+  Eigen::VectorXd scale;  // D = diag(scale), x = D x_b
+};
+
+Balanced Balance(const StateSpace& sys) {
+  Balanced out{sys, Eigen::VectorXd::Ones(sys.order())};
+  StateSpace& balanced = out.system;
   const int n = sys.order();
-  if (n == 0) return balanced;
+  if (n == 0) return out;
   const int m = static_cast<int>(sys.B.cols());
   const int p = static_cast<int>(sys.C.rows());
   const int lda = n;
@@ -23,17 +31,26 @@ StateSpace BalanceRealization(const StateSpace& sys) {
   Eigen::MatrixXd b = m > 0 ? sys.B : Eigen::MatrixXd::Zero(n, 1);
   Eigen::MatrixXd c = p > 0 ? sys.C : Eigen::MatrixXd::Zero(1, n);
   double maxred = 0.0;  // SLICOT default (10)
-  std::vector<double> scale(n);
   int info = 0;
-  tb01id_("A", &n, &m, &p, &maxred, balanced.A.data(), &lda, b.data(), &ldb, c.data(), &ldc,
-          scale.data(), &info, 1);
+  tb01id_("A", &n, &m, &p, &maxred, balanced.A.data(), &lda, b.data(), &ldb, c.data(), &ldc, out.scale.data(), &info,
+          1);
   if (info != 0) {
     throw NumericalError(fmt::format("balancing the realization (SLICOT TB01ID) failed, info = {}", info),
                          "check the model for NaN or infinite coefficients");
   }
   if (m > 0) balanced.B = b;
   if (p > 0) balanced.C = c;
-  return balanced;
+  return out;
+}
+
+}  // namespace
+
+StateSpace BalanceRealization(const StateSpace& sys) { return Balance(sys).system; }
+
+Eigen::VectorXd BalancingScale(const StateSpace& sys) {
+  Eigen::VectorXd d = Balance(sys).scale;
+  for (Eigen::Index i = 0; i < d.size(); ++i) d(i) = std::exp2(std::round(std::log2(d(i))));
+  return d;
 }
 
 }  // namespace qlcc::lti

@@ -18,7 +18,7 @@ struct StateSpace {
 
 // Realization of order deg(den) (observable canonical form scaled by
 // balancing). Throws NumericalError for an improper transfer function.
-// The balancing is SLICOT TB01ID (powers of two, so exact); for the maglev it
+// The balancing is SLICOT TB01ID (powers of ten); for the maglev it
 // brings the companion column entry 208362.7 down to about 20.
 StateSpace ToStateSpace(const TransferFunction& g);
 // SISO only: det(sI - A) and C adj(sI - A) B + D det(sI - A). The

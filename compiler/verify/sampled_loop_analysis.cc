@@ -12,6 +12,7 @@
 
 #include "compiler/lti/dense_decompositions.h"
 #include "compiler/lti/discretize.h"
+#include "compiler/lti/eigenvalues.h"
 #include "compiler/lti/non_finite.h"
 #include "compiler/lti/numerical_error.h"
 
@@ -150,7 +151,9 @@ SampledLoopAnalysis AnalyzeSampledLoop(const lti::StateSpace& plant,
   Acl.topRightCorner(np, nc) = loop.Bp * c.Cc;
   Acl.bottomLeftCorner(nc, np) = (c.By + c.Bv * c.Dy) * loop.Cp;
   Acl.bottomRightCorner(nc, nc) = c.Ac + c.Bv * c.Cc;
-  a.closed_loop_poles = lti::SchurEigenvalues(Acl);
+  // Balanced (DGEEV): the ESO and controller states of a fast loop span many
+  // decades, and an unbalanced Schur form loses digits on them.
+  a.closed_loop_poles = lti::Eigenvalues(Acl);
   a.max_pole_modulus = a.closed_loop_poles.size() ? a.closed_loop_poles.cwiseAbs().maxCoeff() : 0.0;
   a.stable = a.max_pole_modulus < 1.0 - options.stability_tolerance;
 

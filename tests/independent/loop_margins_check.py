@@ -24,6 +24,10 @@ What is independent of qlcc:
     margin's factor times (1 -+ 1e-4) is stable on one side and not on the
     other; the loop with the largest whole number of samples of extra delay
     below the delay margin is stable.
+
+And one consistency check of the report with itself: the design's discrete
+poles (design.closed_loop_poles.discrete) each within 1e-12 of their own
+pole of the sampled loop the verification analysed.
 """
 import argparse
 import json
@@ -234,6 +238,30 @@ def main():
                      loop.stable(extra_delay=whole))
             chk.true("%d samples of extra delay (delay margin %.6g samples) keep the loop stable"
                      % (whole + 1, dm / loop.T), not loop.stable(extra_delay=whole + 1))
+    # The design's discrete poles (design.closed_loop_poles.discrete: the
+    # whole sampled loop for ADRC, the state feedback's for the servo, whose
+    # observer adds its own) are poles of the loop the verification analyses:
+    # each must have its own pole there within 1e-12. A multiple pole (the
+    # servo's one-sample delay at z = 0 with its observer's) splits under
+    # rounding into m poles that each hold only eps^(1/m) of it, but their
+    # mean holds it to rounding: a pole with other loop poles within 1e-6 is
+    # compared through the mean of that cluster.
+    design_poles = (report["design"].get("closed_loop_poles") or {}).get("discrete")
+    if design_poles:
+        loop_poles = [complex(to_num(z["re"]), to_num(z["im"])) for z in m["closed_loop_poles_z"]]
+        free = list(range(len(loop_poles)))
+        for z in design_poles:
+            z = complex(to_num(z["re"]), to_num(z["im"]))
+            if not free:
+                chk.true("design pole %s has a pole of the sampled loop" % z, False)
+                continue
+            j = min(free, key=lambda k: abs(loop_poles[k] - z))
+            cluster = [k for k in free if abs(loop_poles[k] - loop_poles[j]) < 1e-6]
+            got = sum(loop_poles[k] for k in cluster) / len(cluster)
+            for k in cluster:
+                free.remove(k)
+            chk.near("design pole %s against the sampled loop's %s (a cluster of %d)" % (z, got, len(cluster)),
+                     abs(got - z), 0.0, abs_tol=1e-12)
     print("%d passed, %d failed" % (chk.passed, chk.failed))
     return 1 if chk.failed else 0
 

@@ -1,12 +1,14 @@
 #include "compiler/design/adrc_design.h"
 
 #include <cmath>
+#include <vector>
 
 #include <gtest/gtest.h>
 
 #include "compiler/lti/numerical_error.h"
 #include "compiler/lti/polynomial.h"
 #include "compiler/lti/transfer_function.h"
+#include "compiler/verify/sampled_loop_analysis.h"
 #include "design_test_plants.h"
 
 namespace qlcc::design {
@@ -37,6 +39,31 @@ TEST(AdrcDesign, MaglevGainsAreTheBandwidthParameterization) {
   const double want[5] = {1, -4 * zo, 6 * zo * zo, -4 * zo * zo * zo, std::pow(zo, 4)};
   for (int i = 0; i < 5; ++i) EXPECT_NEAR(have(i), want[i], 1e-9) << i;
   EXPECT_TRUE(d.stable);
+}
+
+// The poles the report gives twice, the design's (eigenvalues of
+// SampledClosedLoop) and the verification's (of the loop AnalyzeSampledLoop
+// assembles from the plant's ZOH and the controller), are those of one
+// matrix assembled two ways: they must agree to 1e-12, each pole with its
+// nearest. The ESO's states span 1e-3 to 1e7 here, so an eigensolver that
+// does not balance the matrix gives 1e-9.
+TEST(AdrcDesign, SampledLoopPolesAgreeWithTheDesignsTo1e12) {
+  const auto g = testing::MaglevMm();
+  AdrcOptions o;
+  o.observer_bandwidth_ratio = 7.5;
+  const AdrcDesign d = DesignAdrc(g, lti::ToStateSpace(g), 0.0002, {-1.2, 10.8}, 120.0, o);
+  const Eigen::VectorXcd loop = verify::AnalyzeSampledLoop(lti::ToStateSpace(g), d.controller).closed_loop_poles;
+  ASSERT_EQ(loop.size(), d.closed_loop_poles_z.size());
+  std::vector<bool> used(static_cast<std::size_t>(loop.size()), false);
+  for (Eigen::Index i = 0; i < d.closed_loop_poles_z.size(); ++i) {
+    Eigen::Index best = -1;
+    for (Eigen::Index j = 0; j < loop.size(); ++j)
+      if (!used[static_cast<std::size_t>(j)] &&
+          (best < 0 || std::abs(loop(j) - d.closed_loop_poles_z(i)) < std::abs(loop(best) - d.closed_loop_poles_z(i))))
+        best = j;
+    used[static_cast<std::size_t>(best)] = true;
+    EXPECT_LT(std::abs(loop(best) - d.closed_loop_poles_z(i)), 1e-12) << d.closed_loop_poles_z(i);
+  }
 }
 
 // With wc too small for the unstable pole at 31.3 and the ratio capped, the

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <limits>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -12,6 +13,32 @@
 
 namespace qlcc::lti {
 namespace {
+
+// BalancingScale's d: powers of two, each within a factor sqrt(2) of the
+// factor TB01ID applied (read back from its balanced system), and as good at
+// balancing the maglev's companion form.
+TEST(BalanceRealizationTest, ScaleIsPowersOfTwoNearTheBalancing) {
+  StateSpace companion;
+  companion.A = Eigen::MatrixXd{{-212.615, 1.0, 0.0}, {980.0, 0.0, 1.0}, {208362.7, 0.0, 0.0}};
+  companion.B = Eigen::MatrixXd{{0.0}, {0.0}, {-3473.12}};
+  companion.C = Eigen::MatrixXd{{1.0, 0.0, 0.0}};
+  companion.D = Eigen::MatrixXd::Zero(1, 1);
+  const StateSpace balanced = BalanceRealization(companion);
+  const Eigen::VectorXd d = BalancingScale(companion);
+  for (int i = 0; i < 3; ++i) {
+    int exponent = 0;
+    EXPECT_EQ(std::frexp(d(i), &exponent), 0.5) << "a power of two";
+  }
+  // TB01ID's factors: C D = C_b gives the first (C = [1 0 0]), and
+  // A_b(i, 0) = A(i, 0) d_0 / d_i the others (A(1, 0) = 980, A(2, 0) = 208362.7).
+  std::vector<double> tb(3);
+  tb[0] = balanced.C(0, 0);
+  tb[1] = tb[0] * companion.A(1, 0) / balanced.A(1, 0);
+  tb[2] = tb[0] * companion.A(2, 0) / balanced.A(2, 0);
+  for (int i = 0; i < 3; ++i) EXPECT_LE(std::abs(std::log2(d(i) / tb[static_cast<std::size_t>(i)])), 0.5 + 1e-12);
+  const Eigen::MatrixXd A2 = d.cwiseInverse().asDiagonal() * companion.A * d.asDiagonal();
+  EXPECT_LT(A2.cwiseAbs().maxCoeff(), 10.0 * 212.615);
+}
 
 TEST(BalanceRealizationTest, CompanionFormOfMaglevIsBalancedWithoutChangingG) {
   // Unbalanced observable companion form of the maglev: first column holds

@@ -133,8 +133,10 @@ TEST(ReportDocument, ControllerDcGainOfATfDesign) {
 // aggregates), the real parts of a conjugate pair, the requested poles and
 // the achieved ones of an exact placement, a gain and the realization's
 // coefficient it becomes; and the linear prediction, a different loop whose
-// figures equal the simulation's while the saturation stays inactive; and a
-// crossover's margin and frequency, the least of which is the loop's margin.
+// figures equal the simulation's while the saturation stays inactive; a
+// crossover's margin and frequency, the least of which is the loop's margin;
+// and the sampled loop's poles, which hold the design's (equal to the last
+// bit when both eigensolvers balance the same loop).
 TEST(ReportDocument, EachFigureOnce) {
   const json doc = CompleteReport(testing::GoodSample().document, {});
   std::map<double, std::set<std::string>> where;
@@ -153,7 +155,8 @@ TEST(ReportDocument, EachFigureOnce) {
       if (p.rfind("/verification/runs/", 0) == 0 || p.rfind("/verification/float64_reference/", 0) == 0 ||
           p.rfind("/verification/design_loop/", 0) == 0 || p.rfind("/design/predicted/", 0) == 0 ||
           p.rfind("/design/controller/", 0) == 0 || p.rfind("/verification/sampled_loop/gain_crossovers/", 0) == 0 ||
-          p.rfind("/verification/sampled_loop/phase_crossovers/", 0) == 0)
+          p.rfind("/verification/sampled_loop/phase_crossovers/", 0) == 0 ||
+          p.rfind("/verification/sampled_loop/closed_loop_poles_z/", 0) == 0)
         return;
       where[x].insert(p);
     }
