@@ -234,6 +234,8 @@ void EmitCode(const CodegenInput& input, CodegenResult& result, const CodegenOpt
   vm.loop = result.loop ? &*result.loop : nullptr;
   vm.layout = impl.layout;
   vm.computation_delay = impl.computation_delay;
+  vm.input_unit = input.spec.plant.units.input;
+  vm.output_unit = input.spec.plant.units.output;
   vm.operating_point_source = input.spec.plant.kind == PlantSpec::Kind::kNonlinear
                                   ? "the equilibrium qlcc solved for the nonlinear plant"
                                   : "plant.operating_point of the spec";

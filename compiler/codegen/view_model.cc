@@ -390,35 +390,31 @@ nlohmann::json BuildStateSpaceViewModel(const ViewModelInput& in) {
                                Readable(std::ldexp(1.0, in.fixed->word_bits - 1 - frac_bits)))
                  : std::string("real units (no scaling)");
   };
-  // Ranges as the C sees them: absolute, with the deviations beside.
-  auto range_text = [&](const Range& deviation, double offset) {
-    if (!offsets) return fmt::format("[{}, {}]", Readable(deviation.lo), Readable(deviation.hi));
-    return fmt::format("[{}, {}], absolute (deviation [{}, {}] from {})", Readable(deviation.lo + offset),
-                       Readable(deviation.hi + offset), Readable(deviation.lo), Readable(deviation.hi),
-                       Readable(offset));
+  // Ranges as the C sees them: absolute, with the deviations beside, in the
+  // signal's unit (plant.units, "" when not given; ASCII without "*/", so
+  // safe in the header's comment too).
+  auto range_text = [&](double lo, double hi, double dev_lo, double dev_hi, double offset, const std::string& unit) {
+    const std::string u = unit.empty() ? "" : " " + unit;
+    if (!offsets) return fmt::format("[{}, {}]{}", Readable(dev_lo), Readable(dev_hi), u);
+    return fmt::format("[{}, {}]{}, absolute (deviation [{}, {}] from {}{})", Readable(lo), Readable(hi), u,
+                       Readable(dev_lo), Readable(dev_hi), Readable(offset), u);
   };
   json signals = json::array();
-  signals.push_back({{"name", "r"},
-                     {"role", "reference (input)"},
-                     {"c_type", c_type},
-                     {"range", range_text(in.ranges.r, o.y0)},
-                     {"range_source", in.ranges.r_source},
-                     {"scaling", scaling(fixed ? in.fixed->r.frac_bits : 0)}});
-  signals.push_back({{"name", "y"},
-                     {"role", "measurement (input)"},
-                     {"c_type", c_type},
-                     {"range", range_text(in.ranges.y, o.y0)},
-                     {"range_source", in.ranges.y_source},
-                     {"scaling", scaling(fixed ? in.fixed->y.frac_bits : 0)}});
-  signals.push_back({{"name", "u"},
-                     {"role", "saturated command (output)"},
-                     {"c_type", c_type},
-                     {"range", offsets ? fmt::format("[{}, {}], absolute (deviation [{}, {}] from {})",
-                                                     Readable(o.u_min), Readable(o.u_max), Readable(c.limits.min),
-                                                     Readable(c.limits.max), Readable(o.u0))
-                                       : fmt::format("[{}, {}]", Readable(c.limits.min), Readable(c.limits.max))},
-                     {"range_source", "actuator limits"},
-                     {"scaling", scaling(fixed ? in.fixed->u.frac_bits : 0)}});
+  auto add_signal = [&](const char* name, const char* role, double lo, double hi, double dev_lo, double dev_hi,
+                        double offset, const std::string& unit, const std::string& source, int frac_bits) {
+    signals.push_back({{"name", name},
+                       {"role", role},
+                       {"c_type", c_type},
+                       {"range", range_text(lo, hi, dev_lo, dev_hi, offset, unit)},
+                       {"range_source", source},
+                       {"scaling", scaling(frac_bits)}});
+  };
+  add_signal("r", "reference (input)", in.ranges.r.lo + o.y0, in.ranges.r.hi + o.y0, in.ranges.r.lo, in.ranges.r.hi,
+             o.y0, in.output_unit, in.ranges.r_source, fixed ? in.fixed->r.frac_bits : 0);
+  add_signal("y", "measurement (input)", in.ranges.y.lo + o.y0, in.ranges.y.hi + o.y0, in.ranges.y.lo, in.ranges.y.hi,
+             o.y0, in.output_unit, in.ranges.y_source, fixed ? in.fixed->y.frac_bits : 0);
+  add_signal("u", "saturated command (output)", o.u_min, o.u_max, c.limits.min, c.limits.max, o.u0, in.input_unit,
+             "actuator limits", fixed ? in.fixed->u.frac_bits : 0);
   m["signals"] = signals;
   json states = json::array();
   for (int i = 0; i < n; ++i) {

@@ -31,6 +31,8 @@ struct ViewModelInput {
   std::string operating_point_source;
   ImplementationSpec::Layout layout = ImplementationSpec::Layout::kTables;
   int computation_delay = 0;  // implementation.computation_delay: when to apply the command
+  // plant.units: r and y in output_unit, u in input_unit ("" when not given).
+  std::string input_unit, output_unit;
 };
 
 nlohmann::json BuildStateSpaceViewModel(const ViewModelInput& in);

@@ -141,6 +141,19 @@ class Writer {
     auto it = obj.find(key);
     return it == obj.end() ? null_value : *it;
   }
+  // A heading of a quantity in the input's (U) or the output's (Y) unit:
+  // "max abs u (V)" when plant.units names the unit, the bare label
+  // otherwise. UnitSuffix is the same unit after a value: " V" or "".
+  std::string U(const std::string& label) const { return WithUnit(label, "input"); }
+  std::string Y(const std::string& label) const { return WithUnit(label, "output"); }
+  std::string WithUnit(const std::string& label, const char* which) const {
+    const std::string unit = UnitSuffix(which);
+    return unit.empty() ? label : label + " (" + unit.substr(1) + ")";
+  }
+  std::string UnitSuffix(const char* which) const {
+    const json& unit = Get(Get(Get(r_, "plant"), "units"), which);
+    return unit.is_string() ? " " + Text(unit) : "";
+  }
   void Heading(Sec s) { out_ << "\n## " << MarkdownSectionTitles()[s] << "\n\n"; }
   void NotApplicable(const std::string& why) { out_ << "Not applicable: " << why << ".\n"; }
   void Row(std::initializer_list<std::string> cells) {
@@ -314,17 +327,19 @@ class Writer {
     const json& sat = Get(spec, "saturation");
     const json& range = Get(spec, "actuator_range");
     if (range.is_object())
-      Row({"actuator range (absolute)", fmt::format("[{}, {}]", Num(range, "min"), Num(range, "max"))});
+      Row({"actuator range (absolute)",
+           fmt::format("[{}, {}]{}", Num(range, "min"), Num(range, "max"), UnitSuffix("input"))});
     if (sat.is_object())
-      Row({"actuator saturation (deviation from u0)", fmt::format("[{}, {}]", Num(sat, "min"), Num(sat, "max"))});
+      Row({"actuator saturation (deviation from u0)",
+           fmt::format("[{}, {}]{}", Num(sat, "min"), Num(sat, "max"), UnitSuffix("input"))});
     const json& ref = Get(spec, "reference");
     if (ref.is_object()) {
       if (Get(ref, "kind") == "random") {
         Row({"reference", fmt::format("random: sigma_r = {}, mu_r = {}, Omega = {} rad/s", Num(ref, "sigma"),
                                       Num(ref, "mean"), Num(ref, "bandwidth"))});
       } else {
-        std::string s = "step up to r0* = " + Num(ref, "step_max");
-        if (Get(ref, "step_min").is_number()) s += ", down to " + Num(ref, "step_min");
+        std::string s = "step up to r0* = " + Num(ref, "step_max") + UnitSuffix("output");
+        if (Get(ref, "step_min").is_number()) s += ", down to " + Num(ref, "step_min") + UnitSuffix("output");
         Row({"reference", s});
       }
     }
@@ -336,7 +351,7 @@ class Writer {
     if (loads.is_array())
       for (const json& l : loads)
         Row({"load step at the plant input",
-             "d = " + Num(l, "size") +
+             "d = " + Num(l, "size") + UnitSuffix("input") +
                  (Get(l, "time_s").is_number() ? " at " + Num(l, "time_s") + " s" : std::string(" once settled"))});
     const json& specs = Get(spec, "specs");
     if (specs.is_object()) {
@@ -347,10 +362,16 @@ class Writer {
         Row({"steady-state error (relative)", "<= " + Num(specs, "steady_state_error")});
       const json& ds = Get(specs, "disturbance");
       if (ds.is_object() && ds.contains("peak_deviation"))
-        Row({"load step: peak deviation", "<= " + Num(ds, "peak_deviation")});
+        Row({"load step: peak deviation", "<= " + Num(ds, "peak_deviation") + UnitSuffix("output")});
       if (ds.is_object() && ds.contains("recovery_time_s"))
         Row({"load step: recovery time", "<= " + Num(ds, "recovery_time_s") + " s"});
     }
+    const json& units = Get(Get(r_, "plant"), "units");
+    if (Get(units, "input").is_string() || Get(units, "output").is_string())
+      Row({"units (plant.units)",
+           fmt::format("input u: {}, output y: {}, time: s",
+                       Get(units, "input").is_string() ? Text(Get(units, "input")) : "not given",
+                       Get(units, "output").is_string() ? Text(Get(units, "output")) : "not given")});
     const json& c = Get(spec, "controller");
     if (c.is_object()) {
       std::string s = Text(Get(c, "architecture"));
@@ -476,7 +497,7 @@ class Writer {
     } else {
       std::size_t selected = 0;
       if (auto s = ReadNumber(q, "selected")) selected = static_cast<std::size_t>(*s);
-      Header({"#", "N", "mu_u", "sigma_u", "m", "asymmetry A", "sigma_e", "residual"});
+      Header({"#", "N", U("mu_u"), U("sigma_u"), U("m"), "asymmetry A", Y("sigma_e"), "residual"});
       for (std::size_t i = 0; i < sols.size(); ++i) {
         const json& s = sols[i];
         Row({std::to_string(i + 1) + (i == selected && sols.size() > 1 ? " (used)" : ""), Num(s, "N"), Num(s, "mu_u"),
@@ -698,7 +719,7 @@ class Writer {
     Row({"settling time 2 % (s)", Num(v, "settling_time_s")});
     Row({"rise time 10-90 % (s)", Num(v, "rise_time_s")});
     Row({"steady-state error (relative)", Num(v, "steady_state_error")});
-    Row({"max abs u", Num(v, "max_abs_u")});
+    Row({U("max abs u"), Num(v, "max_abs_u")});
     Row({"saturated fraction", Num(v, "saturated_fraction")});
     Row({"meets specs", YesNo(Get(v, "meets_specs"))});
     const std::vector<Check> checks = Checks(v);
@@ -716,8 +737,8 @@ class Writer {
               "and error must still meet the specs). The hold is the second half of each run: a limit cycle "
               "there fails the run when y moves by more than a quarter of the steady-state error tolerance of "
               "the step, or u by more than 1 % of the actuator range:\n\n";
-      Header({"run", "overshoot (%)", "settling (s)", "rise (s)", "e_ss", "max abs u", "saturated fraction",
-              "hold: y p-p", "hold: u p-p", "limit cycle", "met"});
+      Header({"run", "overshoot (%)", "settling (s)", "rise (s)", "e_ss", U("max abs u"), "saturated fraction",
+              Y("hold: y p-p"), U("hold: u p-p"), "limit cycle", "met"});
       for (const json& s : steps) {
         const json& h = Get(s, "hold");
         const std::string cycle =
@@ -773,7 +794,7 @@ class Writer {
             "level: the peak deviation max |y - level|, and the recovery time, after which |y - level| stays "
             "within the band (the settling band of the reference's largest positive step). Effort is over the samples "
             "from the load step on.\n\n";
-    Header({"d", "level", "at (s)", "peak deviation", "peak at (s)", "recovery (s)", "band", "max abs u",
+    Header({U("d"), Y("level"), "at (s)", Y("peak deviation"), "peak at (s)", "recovery (s)", Y("band"), U("max abs u"),
             "saturated fraction", "met"});
     for (const json& r : loads)
       Row({Num(r, "size"), Num(r, "level"), Num(r, "start_s"), Num(r, "peak_deviation"), Num(r, "peak_time_s"),
@@ -806,12 +827,13 @@ class Writer {
     const json& d = Get(ri, "load");
     out_ << "The random inputs:";
     if (n.is_object())
-      out_ << " sensor noise of sigma " << Num(n, "sigma")
+      out_ << " sensor noise of sigma " << Num(n, "sigma") << UnitSuffix("output")
            << (Get(n, "bandwidth").is_number() ? ", bandwidth " + Num(n, "bandwidth") + " rad/s" : ", white samples")
            << " (seed " << Num(n, "seed") << ")" << (d.is_object() ? ";" : ".");
     if (d.is_object())
-      out_ << " a random load at the plant input of sigma " << Num(d, "sigma") << ", mean " << Num(d, "mean")
-           << ", bandwidth " << Num(d, "bandwidth") << " rad/s (seed " << Num(d, "seed") << ").";
+      out_ << " a random load at the plant input of sigma " << Num(d, "sigma") << UnitSuffix("input") << ", mean "
+           << Num(d, "mean") << UnitSuffix("input") << ", bandwidth " << Num(d, "bandwidth") << " rad/s (seed "
+           << Num(d, "seed") << ").";
     out_ << " One long run per level of the verified loop (r steps to the level, the loop settles for one run "
             "length, then the statistics of the samples), with both inputs on; the step and load step runs above "
             "are noise-free. Simulated sigma_u is std(u) of the unsaturated command, N the fraction of samples "
@@ -821,8 +843,8 @@ class Writer {
          << "loop with N = 1.\n\n";
     const json& runs = Get(v, "random_runs");
     const json& predicted = Get(ri, "predicted");
-    Header({"level", "N predicted", "N simulated", "sigma_u predicted", "sigma_u simulated", "sigma_u linear",
-            "sigma_y predicted", "sigma_y simulated", "mu_u simulated", "met"});
+    Header({Y("level"), "N predicted", "N simulated", U("sigma_u predicted"), U("sigma_u simulated"),
+            U("sigma_u linear"), Y("sigma_y predicted"), Y("sigma_y simulated"), U("mu_u simulated"), "met"});
     for (std::size_t i = 0; runs.is_array() && i < runs.size(); ++i) {
       const json& r = runs[i];
       const json& p = predicted.is_array() && i < predicted.size() ? Get(predicted[i], "principal") : json();
@@ -941,7 +963,7 @@ class Writer {
          << Num(u, "gain_samples_seed") << "), in " << Text(Get(u, "loop"))
          << ". The design is accepted only when every row meets every spec. The tightest check is the one closest "
             "to its limit (value / limit).\n\n";
-    Header({"k", "plant", "overshoot (%)", "settling (s)", "rise (s)", "e_ss", "limit usage", "load peak",
+    Header({"k", "plant", "overshoot (%)", "settling (s)", "rise (s)", "e_ss", "limit usage", Y("load peak"),
             "load recovery (s)", "tightest check", "met"});
     for (const json& p : Get(u, "plants")) {
       const json& t = Get(p, "tightest_check");
@@ -972,8 +994,8 @@ class Writer {
             "steps by the reference's extreme steps; each run is judged as a step from rest (the runs "
             "table above lists them as \"from rest at\" the level). The design is accepted only when every row "
             "meets every spec.\n\n";
-    Header({Text(Get(range, "name")), "point", "level (y)", "rest input", "overshoot (%)", "settling (s)", "rise (s)",
-            "limit usage", "tightest check", "met"});
+    Header({Text(Get(range, "name")), "point", UnitSuffix("output").empty() ? "level (y)" : Y("level y"),
+            U("rest input"), "overshoot (%)", "settling (s)", "rise (s)", "limit usage", "tightest check", "met"});
     for (const json& p : Get(range, "points")) {
       const json& t = Get(p, "tightest_check");
       Row({Num(p, "value"), Text(Get(p, "kind")), Num(p, "level"), Num(p, "rest_input"), Num(p, "overshoot_pct"),
@@ -1045,7 +1067,7 @@ class Writer {
     const json& b = Get(r_, "baselines");
     if (!b.is_array() || b.empty()) return NotApplicable("no baseline design was simulated");
     out_ << "Each design simulated on the same saturated loop.\n\n";
-    Header({"design", "overshoot (%)", "settling (s)", "rise (s)", "e_ss", "max abs u", "saturated fraction",
+    Header({"design", "overshoot (%)", "settling (s)", "rise (s)", "e_ss", U("max abs u"), "saturated fraction",
             "meets specs", "note"});
     const json& v = Get(r_, "verification");
     if (v.is_object())
@@ -1080,8 +1102,8 @@ class Writer {
             "over the "
             "run; the rms of y - r and sigma_u from "
          << Num(s, "window_start_s") << " s on.\n\n";
-    Header(
-        {"design", "overshoot (%)", "rise (s)", "max abs u", "saturated fraction", "rms of y - r", "sigma_u", "note"});
+    Header({"design", "overshoot (%)", "rise (s)", U("max abs u"), "saturated fraction", Y("rms of y - r"),
+            U("sigma_u"), "note"});
     for (const json& row : Get(c, "rows"))
       Row({Text(Get(row, "name")), Num(row, "overshoot_pct"), Num(row, "rise_time_s"), Num(row, "max_abs_u"),
            Num(row, "saturated_fraction"), Num(row, "deviation_rms"), Num(row, "sigma_u"), Text(Get(row, "note"))});

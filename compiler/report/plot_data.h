@@ -91,8 +91,8 @@ struct PlotData {
   std::optional<HistogramPlotData> random_u_histogram;
   std::optional<LoopResponsePlotData> loop_response;
   std::optional<ComparisonPlotData> comparison;
-  // Units for the axis labels (the spec's signals have no declared unit, so
-  // the default says so).
+  // Units for the axis labels: plant.units, or a default that says none was
+  // declared.
   std::string output_unit = "output units";
   std::string input_unit = "input units";
 };

@@ -173,6 +173,12 @@ json OperatingPointJson(const Problem& problem) {
   return {{"u0", Num(o.u0)}, {"y0", Num(o.y0)}, {"u_min", Num(o.u_min)}, {"u_max", Num(o.u_max)}, {"source", source}};
 }
 
+// plant.units as given (null when not), time always in seconds.
+json UnitsJson(const PlantSpec::Units& units) {
+  const auto name = [](const std::string& unit) { return unit.empty() ? json(nullptr) : json(unit); };
+  return {{"input", name(units.input)}, {"output", name(units.output)}, {"time", "s"}};
+}
+
 json PlantJson(const Problem& problem) {
   const Eigen::VectorXcd poles = problem.spec.plant.kind == PlantSpec::Kind::kSs ? lti::Poles(problem.plant_ss)
                                                                                   : lti::Poles(problem.plant_tf);
@@ -190,7 +196,8 @@ json PlantJson(const Problem& problem) {
           {"dc_gain", Num(qlc::DcGainValue(problem.plant_dc))},
           {"stable", stable},
           {"order", problem.plant_ss.order()},
-          {"operating_point", OperatingPointJson(problem)}};
+          {"operating_point", OperatingPointJson(problem)},
+          {"units", UnitsJson(problem.spec.plant.units)}};
 }
 
 // ---------------------------------------------------------------------------
@@ -1285,6 +1292,11 @@ json BuildReportDocument(const CompileResults& run) {
 
 PlotData BuildPlotData(const CompileResults& run) {
   PlotData plots;
+  if (run.problem) {
+    const PlantSpec::Units& units = run.problem->spec.plant.units;
+    if (!units.output.empty()) plots.output_unit = units.output;
+    if (!units.input.empty()) plots.input_unit = units.input;
+  }
   if (!run.design) return plots;
   const design::DesignResult& d = *run.design;
   if (const verify::Verification* v = run.verdict_verification()) {

@@ -7,6 +7,8 @@
 #include <fmt/format.h>
 
 #include <cctype>
+#include <cstring>
+#include <string_view>
 
 namespace qlcc {
 
@@ -517,10 +519,66 @@ std::optional<lti::TransferFunction> ParseTransferFunctionSpec(SpecFieldReader& 
   return tf;
 }
 
+namespace {
+
+// A unit's name as written in a table heading, an axis label, the emitted
+// README and the emitted header's comments (which are ASCII): ASCII letters,
+// digits, spaces and the signs of unit names; nothing that Markdown, SVG,
+// PLplot's text escapes ('#') or a C comment would read.
+bool IsUnitName(const std::string& text) {
+  if (text.empty() || text.size() > kMaxUnitNameBytes || text.front() == ' ' || text.back() == ' ') return false;
+  for (unsigned char c : text) {
+    if (c < 0x80 && (std::isalnum(c) || std::strchr(" /^.%_()-+", c) != nullptr)) continue;
+    return false;
+  }
+  return true;  // no '*': no comment delimiter
+}
+
+std::optional<PlantSpec::Units> ParseUnits(SpecFieldReader& reader, const SpecJson& j, const std::string& pointer) {
+  if (!reader.Object(j, pointer, {"input", "output", "time"}, "plant.units")) return std::nullopt;
+  PlantSpec::Units units;
+  bool ok = true;
+  for (const char* key : {"input", "output", "time"}) {
+    const SpecJson* v = reader.Optional(j, key);
+    if (!v) continue;
+    const std::string p = JsonPointerAppend(pointer, key);
+    auto text = reader.String(*v, p);
+    if (!text) {
+      ok = false;
+      continue;
+    }
+    if (std::string_view(key) == "time") {
+      if (*text != "s") {
+        reader.Error(p, "unit",
+                     fmt::format("the time unit is \"{}\", but qlcc's times are in seconds (sample_time_s, "
+                                 "settling_time_s, the model's s)",
+                                 *text),
+                     "give the model with time in seconds and \"time\": \"s\", or leave \"time\" out");
+        ok = false;
+      }
+      continue;
+    }
+    if (!IsUnitName(*text)) {
+      reader.Error(p, "unit",
+                   fmt::format("\"{}\" is not a unit name: up to {} ASCII letters, digits, spaces and "
+                               "/ ^ . % _ ( ) - +, not starting or ending with a space",
+                               *text, kMaxUnitNameBytes),
+                   "e.g. \"mm\", \"V\", \"rad/s\", \"m/s^2\", \"um\" for micrometres");
+      ok = false;
+      continue;
+    }
+    (std::string_view(key) == "input" ? units.input : units.output) = *text;
+  }
+  if (!ok) return std::nullopt;
+  return units;
+}
+
+}  // namespace
+
 std::optional<PlantSpec> ParsePlantSpec(SpecFieldReader& reader, const SpecJson& j,
                                         const std::string& pointer) {
   const std::vector<std::string> forms = {"tf", "zpk", "ss", "nonlinear"};
-  if (!reader.Object(j, pointer, {"tf", "zpk", "ss", "nonlinear", "operating_point", "uncertainty"}, "plant"))
+  if (!reader.Object(j, pointer, {"tf", "zpk", "ss", "nonlinear", "operating_point", "uncertainty", "units"}, "plant"))
     return std::nullopt;
   std::vector<std::string> given;
   for (const std::string& f : forms) {
@@ -562,6 +620,11 @@ std::optional<PlantSpec> ParsePlantSpec(SpecFieldReader& reader, const SpecJson&
     if (!nl) return std::nullopt;
     plant.kind = PlantSpec::Kind::kNonlinear;
     plant.nonlinear = *nl;
+  }
+  if (const SpecJson* u = reader.Optional(j, "units")) {
+    auto units = ParseUnits(reader, *u, JsonPointerAppend(pointer, "units"));
+    if (!units) return std::nullopt;
+    plant.units = *units;
   }
   if (const SpecJson* op = reader.Optional(j, "operating_point")) {
     const std::string po = JsonPointerAppend(pointer, "operating_point");

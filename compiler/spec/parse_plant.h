@@ -18,6 +18,8 @@ namespace qlcc {
 // the stack).
 inline constexpr std::size_t kMaxOrder = 100;
 inline constexpr std::size_t kMaxExpressionBytes = 4096;
+// plant.units: the longest unit name.
+inline constexpr std::size_t kMaxUnitNameBytes = 32;
 inline constexpr int kMaxExpressionNesting = 64;
 
 // {num, den}, descending powers of s: non-empty arrays of finite numbers, no

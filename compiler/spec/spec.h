@@ -60,6 +60,13 @@ struct PlantSpec {
   // plant.uncertainty.gain (kTf, kZpk, kSs): the plant is k G with k anywhere
   // in [lo, hi], lo <= 1 <= hi (G as given is the nominal plant, k = 1).
   std::optional<std::pair<double, double>> gain_range;
+  // plant.units: the names of the input's and the output's units, for the
+  // report's headings and axes and the emitted README ("" when not given).
+  // Time is always in seconds (every time in the spec is a *_s field).
+  struct Units {
+    std::string input, output;
+  };
+  Units units;
   // plant.uncertainty.operating_point (kNonlinear): one value the operating
   // point gives, `name`, anywhere in [lo, hi] (the maglev's gap): the loop
   // must meet the specs from rest at each such point. Lower fills

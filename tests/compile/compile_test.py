@@ -156,25 +156,30 @@ def check_schema(folder):
 
 
 def svg_labels(report):
-    """Axis labels each plot must carry (compiler/report/report_plots.cc): the
-    spec declares no units, so the defaults of report/plot_data.h."""
+    """Axis labels each plot must carry (compiler/report/report_plots.cc), in
+    the spec's plant.units, or the defaults of report/plot_data.h when it
+    declares none."""
     lo, hi = report["spec"]["saturation"]["min"], report["spec"]["saturation"]["max"]
     fmt = lambda v: ("%.5g" % v)
+    units = report["plant"]["units"]
+    y_unit, u_unit = units["output"] or "output units", units["input"] or "input units"
     return {
-        "step_response.svg": ["time t (s)", "output y (output units)"],
-        "control_effort.svg": ["time t (s)", "actuator input (input units)",
+        "step_response.svg": ["time t (s)", "output y (%s)" % y_unit],
+        "control_effort.svg": ["time t (s)", "actuator input (%s)" % u_unit,
                                "umax = " + fmt(hi), "umin = " + fmt(lo)],
-        "u_histogram.svg": ["controller output u (input units)", "probability density (1/input units)"],
-        "random_u_histogram.svg": ["controller output u (input units)", "probability density (1/input units)",
+        "load_step_response.svg": ["time after the load step (s)", "y - level (%s)" % y_unit],
+        "load_step_effort.svg": ["time after the load step (s)", "actuator input (%s)" % u_unit],
+        "u_histogram.svg": ["controller output u (%s)" % u_unit, "probability density (1/%s)" % u_unit],
+        "random_u_histogram.svg": ["controller output u (%s)" % u_unit, "probability density (1/%s)" % u_unit,
                                    "simulated (histogram)"],
         "loop_bode_magnitude.svg": ["frequency \u03c9 (rad/s)", "magnitude (dB)", "0 dB"],
         "loop_bode_phase.svg": ["frequency \u03c9 (rad/s)", "phase (deg)"],
         "nyquist.svg": ["Re L", "Im L", "critical point -1"],
-        "comparison_response.svg": ["time t (s)", "output y (output units)", "y, qlcc design"],
-        "comparison_effort.svg": ["time t (s)", "controller output u (input units)", "u, qlcc design",
+        "comparison_response.svg": ["time t (s)", "output y (%s)" % y_unit, "y, qlcc design"],
+        "comparison_effort.svg": ["time t (s)", "controller output u (%s)" % u_unit, "u, qlcc design",
                                   "umax = " + fmt(hi), "umin = " + fmt(lo)],
         "s_root_locus.svg": locus_labels(report, fmt),
-        "tracking_error_locus.svg": tracking_error_labels(report, fmt),
+        "tracking_error_locus.svg": tracking_error_labels(report, fmt, y_unit),
     }
 
 
@@ -198,9 +203,9 @@ def locus_labels(report, fmt):
     return labels
 
 
-def tracking_error_labels(report, fmt):
+def tracking_error_labels(report, fmt, y_unit):
     te = root_locus_of(report).get("tracking_error_locus")
-    labels = ["controller gain K on GC (dimensionless)", "mean tracking error \u03bce (output units)"]
+    labels = ["controller gain K on GC (dimensionless)", "mean tracking error \u03bce (%s)" % y_unit]
     if te:
         labels.append("\u03bce(K) at \u03bcr = %s, \u03c3r = %s" % (fmt(te["reference_mean"]), fmt(te["reference_sigma"])))
         if "permissible_error" in te:
@@ -640,7 +645,7 @@ def load_steps(qlcc, src, spec, work):
             # run's own 95 % half-width.
             if abs(p["principal"][key] - x[key]["value"]) > x[key]["half_width_95"] + 0.03 * x[key]["value"]:
                 fail("random run at %s: %s predicted %s, simulated %s" % (x["level"], key, p["principal"][key], x[key]))
-    if "## Noise" not in md or "| level | N predicted |" not in md:
+    if "## Noise" not in md or "| level (mm) | N predicted |" not in md:
         fail("report.md has no noise section")
     ok("%d random runs (sensor noise and random load) meet specs.noise and sigma_y, as predicted"
        % len(randoms))
@@ -766,7 +771,8 @@ def operating_range(qlcc, src, spec, work):
     if worst["value"] != points[ratios.index(max(ratios))]["value"]:
         fail("worst point %s, the largest tightest-check ratio is at %s" % (worst, points[ratios.index(max(ratios))]))
     md = read(os.path.join(out, "report.md"))
-    if "| h | point | level (y) |" not in md or "from rest at" not in md or "Worst point: h = " not in md:
+    if "| h | point | level y (mm) | rest input (V) |" not in md or "from rest at" not in md \
+            or "Worst point: h = " not in md:
         fail("report.md has no operating range table or runs from rest at its points")
     ok("%d points of %s in [%s, %s]: equilibria as the closed form, extreme steps from rest at each met"
        % (len(points), name, lo, hi))

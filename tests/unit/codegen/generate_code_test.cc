@@ -56,6 +56,22 @@ TEST(GenerateCode, FilesOfTheManifest) {
   EXPECT_NE(q.files.at("CMakeLists.txt").find("add_library(pi STATIC pi.c)"), std::string::npos);
 }
 
+// plant.units label the signals' ranges in the README's table and the
+// header's comment; without them the ranges are bare numbers.
+TEST(GenerateCode, SignalRangesCarryThePlantUnits) {
+  CodegenInput in = TestInput(PiBackCalculation(), "pi", Numeric::kQ15);
+  const auto bare = GenerateCode(in);
+  in.spec.plant.units = {"V", "mm"};
+  const auto with = GenerateCode(in);
+  const std::regex y_range(R"(`y` \| measurement \(input\) \| `int16_t` \| \[[-0-9.e+]+, [-0-9.e+]+\] mm \()");
+  const std::regex u_range(R"(\[[-0-9.e+]+, [-0-9.e+]+\] V \(actuator limits\))");
+  EXPECT_TRUE(std::regex_search(with.files.at("README.md"), y_range)) << with.files.at("README.md");
+  for (const char* file : {"README.md", "pi.h"}) {
+    EXPECT_TRUE(std::regex_search(with.files.at(file), u_range)) << file << ":\n" << with.files.at(file);
+    EXPECT_FALSE(std::regex_search(bare.files.at(file), std::regex(R"(\] (mm|V) \()"))) << file;
+  }
+}
+
 // Every symbol defined at file scope and every macro carries the prefix.
 TEST(GenerateCode, EverySymbolCarriesThePrefix) {
   for (Numeric numeric : kAllNumerics) {

@@ -194,6 +194,34 @@ TEST(MarkdownReport, IndicatorsWithoutADanglingSeparator) {
   EXPECT_EQ(md.find("; ."), std::string::npos);
 }
 
+// plant.units, from the spec to report.json, the headings and the plots'
+// axes; without them the headings are bare and the axes say none was given.
+TEST(MarkdownReport, UnitsOfThePlantInHeadingsAndAxes) {
+  const testing::Sample& sample = testing::GoodSample();
+  EXPECT_EQ(sample.document["plant"]["units"], json({{"input", nullptr}, {"output", nullptr}, {"time", "s"}}));
+  const std::string bare = Markdown(sample.document);
+  EXPECT_NE(bare.find("| e_ss | max abs u | saturated fraction | hold: y p-p | hold: u p-p |"), std::string::npos);
+  EXPECT_EQ(sample.plots.output_unit, "output units");
+  EXPECT_EQ(sample.plots.input_unit, "input units");
+
+  Problem problem = sample.problem;
+  problem.spec.plant.units = {"V", "mm"};
+  driver::CompileRun run = sample.run;
+  run.results.problem = &problem;
+  const json doc = BuildReportDocument(run.results);
+  EXPECT_EQ(doc["plant"]["units"], json({{"input", "V"}, {"output", "mm"}, {"time", "s"}}));
+  const std::string md = Markdown(doc);
+  EXPECT_NE(md.find("| e_ss | max abs u (V) | saturated fraction | hold: y p-p (mm) | hold: u p-p (V) |"),
+            std::string::npos)
+      << md;
+  EXPECT_NE(md.find("| actuator saturation (deviation from u0) | [-5, 5] V |"), std::string::npos);
+  EXPECT_NE(md.find("| reference | step up to r0* = 2 mm"), std::string::npos);
+  EXPECT_NE(md.find("| units (plant.units) | input u: V, output y: mm, time: s |"), std::string::npos);
+  const PlotData plots = BuildPlotData(run.results);
+  EXPECT_EQ(plots.output_unit, "mm");
+  EXPECT_EQ(plots.input_unit, "V");
+}
+
 TEST(MarkdownReport, TableCellsEscapePipesAndMarkup) {
   const std::string md = Markdown(testing::GoodSample().document);
   EXPECT_NE(md.find("a fixed PI \\| same plant"), std::string::npos);

@@ -77,6 +77,45 @@ TEST(ParseSpec, ReadsTheOperatingPointAndTheAbsoluteRange) {
   EXPECT_EQ(r.spec->actuator_range->max, 12);
 }
 
+TEST(ParseSpec, ReadsThePlantUnits) {
+  ordered_json j = MaglevDocument();
+  j["plant"]["units"] = {{"input", "V"}, {"output", "m/s^2 (x 1e-3)"}, {"time", "s"}};
+  ParseResult r = Parse(j);
+  ASSERT_TRUE(r.spec.has_value()) << Render("s", r.diagnostics);
+  EXPECT_EQ(r.spec->plant.units.input, "V");
+  EXPECT_EQ(r.spec->plant.units.output, "m/s^2 (x 1e-3)");
+  // Without units, both names are empty (the report then says none was given).
+  ParseResult plain = Parse(MaglevDocument());
+  ASSERT_TRUE(plain.spec.has_value());
+  EXPECT_EQ(plain.spec->plant.units.input, "");
+  EXPECT_EQ(plain.spec->plant.units.output, "");
+}
+
+// Every bad unit is its own error at its own pointer: a name markup or a C
+// comment would read, one too long, a leading space, non-ASCII, a time that
+// is not seconds, a number, and an unknown key.
+TEST(ParseSpec, RejectsUnitNamesThatAreNotNames) {
+  const std::pair<ordered_json, Errs> cases[] = {
+      {{{"input", "V|A"}}, {{"/plant/units/input", "unit"}}},
+      {{{"output", "<b>mm</b>"}}, {{"/plant/units/output", "unit"}}},
+      {{{"output", "mm*/"}}, {{"/plant/units/output", "unit"}}},
+      {{{"output", "#gm"}}, {{"/plant/units/output", "unit"}}},
+      {{{"output", std::string(33, 'm')}}, {{"/plant/units/output", "unit"}}},
+      {{{"input", " V"}}, {{"/plant/units/input", "unit"}}},
+      {{{"output", ""}}, {{"/plant/units/output", "unit"}}},
+      {{{"output", "\u00b5m"}}, {{"/plant/units/output", "unit"}}},
+      {{{"time", "ms"}}, {{"/plant/units/time", "unit"}}},
+      {{{"input", 5}}, {{"/plant/units/input", "type"}}},
+      {{{"inputs", "V"}}, {{"/plant/units/inputs", "unknown-key"}}},
+      {{{"input", "V V"}, {"output", "a\nb"}}, {{"/plant/units/output", "unit"}}},
+  };
+  for (const auto& [units, want] : cases) {
+    ordered_json j = MaglevDocument();
+    j["plant"]["units"] = units;
+    EXPECT_EQ(Errors(Parse(j)), want) << units.dump();
+  }
+}
+
 TEST(ParseSpec, RangeAndSaturationAreExclusiveAndTheOperatingPointNeedsBothValues) {
   ordered_json both = MaglevDocument();
   both["actuator"]["range"] = {{"min", 0}, {"max", 12}};
