@@ -54,7 +54,7 @@ std::string Human(double v) {
 }
 
 // The loop of a verified controller with the saturation removed: its step
-// figures are the linear model's prediction.
+// figures over the declared steps from rest are the linear model's prediction.
 std::optional<verify::Verification> PredictUnsaturated(const Problem& problem, const design::DesignResult& d) {
   DiscreteController linear = *d.controller;
   linear.limits.min = -std::numeric_limits<double>::infinity();
@@ -67,6 +67,45 @@ std::optional<verify::Verification> PredictUnsaturated(const Problem& problem, c
   if (d.verification) o.duration_s = d.verification->duration_s;
   try {
     return verify::VerifyDesign(problem.plant_ss, linear, d.existence.steps, problem.spec.specs, o);
+  } catch (const NumericalError&) {
+    return std::nullopt;
+  }
+}
+
+// The equivalent gain of the design's quasilinear solution for its reference
+// class (the servo's, ADRC's and PID's sampled loop; the tf design's
+// continuous one), when there is one in (0, 1].
+std::optional<double> QuasilinearGain(const design::DesignResult& d) {
+  double N = std::numeric_limits<double>::quiet_NaN();
+  if (d.quasilinear) N = d.quasilinear->principal.N;
+  if (d.tf()) N = d.tf()->N;
+  if (!(N > 0.0 && N <= 1.0)) return std::nullopt;
+  return N;
+}
+
+// The quasilinear prediction of the step runs: the verified loop with the
+// saturation replaced by its equivalent gain, v = N u (qlc-theory.md sections
+// 2 and 6): the plant's input and the controller's own input v both get
+// N u, the loop of design::SampledClosedLoop at N, simulated as the
+// verification simulates the saturated one, over the declared steps from
+// rest (as the linear prediction: no transition, which stands for the
+// larger step a saturating loop must also take).
+std::optional<verify::Verification> PredictQuasilinear(const Problem& problem, const design::DesignResult& d,
+                                                       double N) {
+  DiscreteController quasilinear = *d.controller;
+  quasilinear.limits.min = -std::numeric_limits<double>::infinity();
+  quasilinear.limits.max = std::numeric_limits<double>::infinity();
+  quasilinear.Bv *= N;
+  lti::StateSpace plant = problem.plant_ss;
+  plant.B *= N;
+  verify::VerifyOptions o = verify::VerifyOptionsForSpec(problem.spec);
+  o.load_steps.clear();
+  o.random_inputs = {};
+  o.require_unsaturated = false;
+  o.keep_trajectories = false;
+  if (d.verification) o.duration_s = d.verification->duration_s;
+  try {
+    return verify::VerifyDesign(plant, quasilinear, d.existence.steps, problem.spec.specs, o);
   } catch (const NumericalError&) {
     return std::nullopt;
   }
@@ -629,6 +668,10 @@ CompileRun RunCompilePipeline(const Problem& problem, const CompileOptions& opti
     bool verified = d.feasible;
     Report(progress, "analysis");
     results.predicted = PredictUnsaturated(problem, d);
+    if (const std::optional<double> N = QuasilinearGain(d)) {
+      results.quasilinear_gain = *N;
+      results.quasilinear_predicted = PredictQuasilinear(problem, d, *N);
+    }
     results.random_predictions = PredictRandomRuns(problem, d);
     // The Monte Carlo checks the quasilinear prediction of the design that
     // ships; a design that misses (the closest found, often a slow loop whose

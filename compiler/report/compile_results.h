@@ -46,6 +46,11 @@ struct CompileResults {
   // The verified loop with the saturation removed: the linear prediction the
   // simulated saturated loop is set against.
   std::optional<verify::Verification> predicted;
+  // The same loop with the saturation replaced by its equivalent gain
+  // v = N u, N = quasilinear_gain of the design's quasilinear solution for
+  // its reference class: the quasilinear prediction of the step runs.
+  std::optional<verify::Verification> quasilinear_predicted;
+  double quasilinear_gain = 1.0;
   std::optional<verify::NonlinearCheck> nonlinear;
   std::optional<qlc::MonteCarloResult> monte_carlo;
   std::string monte_carlo_note;  // why there is none

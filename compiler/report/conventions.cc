@@ -63,6 +63,12 @@ nlohmann::json ConventionsJson() {
        "section: phase margin at every gain crossover, gain margins upper (> 0 dB) and lower (< 0 dB, a gain "
        "decrease) at every crossing of the negative real axis, delay margin as the phase lag e^(-j w tau), "
        "modulus margin min |1 + L| and the balanced disk margin (verification.sampled_loop)"},
+      {"predictions",
+       "design.predicted: the step runs of the verified loop with the saturation removed (N = 1, the linear "
+       "prediction); design.predicted_quasilinear: the same runs with the saturation replaced by v = N u, for "
+       "the plant and for the controller's own input, N of the design's quasilinear solution for its reference "
+       "class (quasilinear.selected, or the tf design's N); both over the declared steps from rest (not the "
+       "transition), each run duration_s long, with the worst figures over those runs, in float64"},
       {"closed_loop_poles",
        "design.closed_loop_poles for the servo: .continuous the target poles, .discrete the poles the sampled "
        "state feedback achieves (the observer's are in design.servo); for ADRC: .continuous the continuous loop "

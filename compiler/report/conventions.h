@@ -9,7 +9,7 @@
 namespace qlcc::report {
 
 // {"metrics": {key: definition}, "run_lengths": ..., "worst_figures": ...,
-//  "margins": ..., "closed_loop_poles": ...}: every figure key of a step run, a load step
+//  "margins": ..., "predictions": ..., "closed_loop_poles": ...}: every figure key of a step run, a load step
 // run, a random run and the comparison rows is in "metrics".
 nlohmann::json ConventionsJson();
 

@@ -702,10 +702,16 @@ class Writer {
       comparison = true;
       Row({quantity, source, Num(p), Num(s), FormatRelativeDifference(*p, *s)});
     };
-    const json& predicted = At(r_, "/design/predicted");
-    for (const char* key : {"overshoot_pct", "settling_time_s", "rise_time_s", "steady_state_error", "max_abs_u",
-                            "saturated_fraction"})
-      compare(key, "step", ReadNumber(predicted, key), ReadNumber(v, key));
+    // The step runs against two predictions: the quasilinear loop (v = N u)
+    // and the linear one (N = 1).
+    const json& quasilinear = At(r_, "/design/predicted_quasilinear");
+    const json& linear = At(r_, "/design/predicted");
+    const std::string quasilinear_source = "step, quasilinear (N = " + Num(quasilinear, "N") + ")";
+    for (const char* key :
+         {"overshoot_pct", "settling_time_s", "rise_time_s", "steady_state_error", "max_abs_u", "saturated_fraction"}) {
+      compare(key, quasilinear_source.c_str(), ReadNumber(quasilinear, key), ReadNumber(v, key));
+      compare(key, "step, linear (N = 1)", ReadNumber(linear, key), ReadNumber(v, key));
+    }
     const json& used = SelectedSolution();
     const json& mc = At(r_, "/quasilinear/monte_carlo");
     if (used.is_object() && mc.is_object()) {
@@ -714,6 +720,19 @@ class Writer {
       compare("N", "random reference", ReadNumber(used, "N"), ReadNumber(mc, "N_effective"));
     }
     if (comparison) out_ << "\n";
+    if (quasilinear.is_object())
+      out_ << "The quasilinear prediction is the verified loop with the saturation replaced by its equivalent gain "
+              "v = N u (for the plant and for the controller's own input), N = "
+           << Num(quasilinear, "N")
+           << " of the design's quasilinear solution; the linear one is the same loop with N = 1; both over the "
+              "declared steps from rest, while the simulated figures include the transition. N is the gain "
+              "of a Gaussian command for the random reference class ("
+           << Theory(4)
+           << "), not of a step: a step's command is large at its start and small once the loop settles, so "
+              "one constant gain cannot follow it. The quasilinear loop has the reduced gain N over the whole "
+              "step, the saturated loop only while its command is beyond the limits; with N = 1 the two "
+              "predictions coincide, and a step that saturates shows it in the simulation only. The "
+              "differences above are that approximation.\n\n";
     Header({"figure", "simulated"});
     Row({"overshoot (%)", Num(v, "overshoot_pct")});
     Row({"settling time 2 % (s)", Num(v, "settling_time_s")});
@@ -1122,7 +1141,8 @@ class Writer {
     for (const auto& [key, text] : Get(c, "metrics").items()) Row({"`" + Text(key) + "`", Text(text)});
     for (const auto& [key, label] :
          {std::pair{"run_lengths", "Run lengths"}, std::pair{"worst_figures", "Worst figures"},
-          std::pair{"margins", "Margins"}, std::pair{"closed_loop_poles", "Closed-loop poles"}})
+          std::pair{"margins", "Margins"}, std::pair{"predictions", "Predictions"},
+          std::pair{"closed_loop_poles", "Closed-loop poles"}})
       if (Get(c, key).is_string()) out_ << "\n" << label << ": " << Text(Get(c, key)) << ".\n";
   }
 

@@ -592,9 +592,22 @@ json DesignJson(const CompileResults& run) {
   if (run.predicted) {
     json p;
     PutFigures(WorstFigures(*run.predicted), p);
-    p["source"] = "the same sampled loop without the saturation (N = 1): the linear model the "
-                  "quasilinear-inactive design relies on";
+    p["duration_s"] = Num(run.predicted->duration_s);
+    p["source"] =
+        "linear: the same sampled loop without the saturation (N = 1), the linear model the "
+        "quasilinear-inactive design relies on";
     j["predicted"] = p;
+  }
+  if (run.quasilinear_predicted) {
+    json p;
+    PutFigures(WorstFigures(*run.quasilinear_predicted), p);
+    p["duration_s"] = Num(run.quasilinear_predicted->duration_s);
+    p["N"] = Num(run.quasilinear_gain);
+    p["source"] =
+        "quasilinear: the same sampled loop with the saturation replaced by its equivalent gain, "
+        "v = N u for the plant and for the controller's own input, N of the design's quasilinear "
+        "solution for its reference class (qlc-theory.md sections 2, 4 and 6)";
+    j["predicted_quasilinear"] = p;
   }
   json warnings = json::array();
   for (const Diagnostic& w : d.diagnostics.items())

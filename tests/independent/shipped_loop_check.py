@@ -4,7 +4,8 @@ closed loop, reproduce the figures the report states for its verification runs?
 
     shipped_loop_check.py SPEC DIR [--gcc gcc]
 
-SPEC is the spec `qlcc compile SPEC -o DIR` was given; DIR holds report.json,
+SPEC is the spec `qlcc compile SPEC -o DIR` was given; DIR (or DIR.failed,
+whose design failed verification: its predictions only) holds report.json,
 report.md, <prefix>.c/.h (qlcc_fixed.h in fixed point). Prints one line per
 failed comparison ("FAIL: ..."), then "N passed, M failed"; exit 1 on failure.
 "SKIP: reason" and exit 0 when out of scope: a nonlinear plant
@@ -22,7 +23,10 @@ What is independent of qlcc:
     at every sub-step (the fine grid t = j h, j = 0 .. N sub_steps);
   - the metrics: re-implemented here from the conventions stated in
     compiler/verify/step_metrics.h (MATLAB stepinfo's); no qlcc code is run.
-Only report.json's design.controller (Ac, Br, By, Bv, Cc, Dr, Dy, init_per_y)
+The predictions (design.predicted, N = 1, and design.predicted_quasilinear,
+v = N u) are checked on report.json's design.controller replayed in float64
+with the saturation replaced by that gain, on the same runs and metrics.
+Otherwise report.json's design.controller (Ac, Br, By, Bv, Cc, Dr, Dy, init_per_y)
 is replayed in float64 on the same scipy plant, for diagnostics only: when a
 figure differs, the figure of that replay and max |y_C - y_replay| / |step| are
 printed beside it, so that a settling time that jumps because the response
@@ -241,6 +245,26 @@ class DesignReplay:
         return v
 
 
+class GainReplay:
+    """report.json design.controller in float64 with the saturation replaced
+    by the gain v = N u (N = 1: removed), the loop of design.predicted and
+    design.predicted_quasilinear: step() returns v, the plant's input, which
+    the controller's own input gets too; the commands u are kept in self.u."""
+
+    def __init__(self, c, N):
+        self.c, self.N = {k: np.array(v, float) for k, v in c.items() if k != "state_names"}, N
+
+    def start(self, y0):
+        self.x, self.u = self.c["init_per_y"] * y0, []
+
+    def step(self, r, y):
+        c = self.c
+        u = float(c["Cc"] @ self.x + c["Dr"] * r + c["Dy"] * y)
+        self.u.append(u)
+        self.x = c["Ac"] @ self.x + c["Br"] * r + c["By"] * y + c["Bv"] * (self.N * u)
+        return self.N * u
+
+
 # ------------------------------------------------------------ the run kinds
 # Each kind maps a report run to: r_k as a function of the sample time, the
 # run's length, and the segment the figures are of (start, y0, step).
@@ -362,27 +386,34 @@ def main():
     ap.add_argument("--gcc", default="gcc")
     args = ap.parse_args()
     spec = json.load(open(args.spec))
-    if not os.path.isfile(os.path.join(args.dir, "report.json")):
-        failed = args.dir.rstrip("/") + ".failed"
-        if os.path.isfile(os.path.join(failed, "report.json")):
-            print("SKIP: the compile failed verification (%s): no C was emitted" % failed)
-            return 0
-        print("FAIL: no report.json in %s" % args.dir)
-        return 1
-    report = json.load(open(os.path.join(args.dir, "report.json")))
+    folder = args.dir
+    if not os.path.isfile(os.path.join(folder, "report.json")):
+        folder = args.dir.rstrip("/") + ".failed"
+        if not os.path.isfile(os.path.join(folder, "report.json")):
+            print("FAIL: no report.json in %s" % args.dir)
+            return 1
+    report = json.load(open(os.path.join(folder, "report.json")))
     ver = report["verification"]
-    if ver.get("plant_model") != "linear":
-        print("SKIP: verification.plant_model is %r, not linear" % ver.get("plant_model"))
+    if not ver or ver.get("plant_model") != "linear":
+        print("SKIP: verification.plant_model is %r, not linear" % (ver or {}).get("plant_model"))
         return 0
     impl = spec["implementation"]
     prefix, T = impl["prefix"], impl["sample_time_s"]
     global COMPUTATION_DELAY
     COMPUTATION_DELAY = int(impl.get("computation_delay", 0))
     numeric = impl.get("numeric", "float64")
-    if not (report.get("codegen", {}).get("emitted")
-            and os.path.exists(os.path.join(args.dir, prefix + ".c"))):
-        print("SKIP: no C emitted in %s" % args.dir)
-        return 0
+    sim = ver["simulation"]
+    sub = int(sim["sub_steps"])
+    if not (report.get("codegen", {}).get("emitted") and os.path.exists(os.path.join(folder, prefix + ".c"))):
+        # A design that failed verification ships no C; its predictions are
+        # still the report's and are checked.
+        if not report["design"].get("controller"):
+            print("SKIP: no C emitted in %s, and no controller" % folder)
+            return 0
+        chk = Checker()
+        check_predictions(chk, report, ver, DiscretePlant(spec["plant"], T / sub), T, sub, sim)
+        print("no C emitted in %s: the predictions only\n%d passed, %d failed" % (folder, chk.passed, chk.failed))
+        return 1 if chk.failed else 0
     # The operating point and the limits as deviations from it (the spec
     # language's plant.operating_point and actuator.saturation or .range).
     op = spec["plant"].get("operating_point", {"u0": 0.0, "y0": 0.0})
@@ -392,8 +423,6 @@ def main():
     else:
         lo, hi = spec["actuator"]["saturation"]["min"], spec["actuator"]["saturation"]["max"]
     ctl_spec = dict(CONTROLLER_DEFAULTS, **spec["controller"])
-    sim = ver["simulation"]
-    sub = int(sim["sub_steps"])
     plant = DiscretePlant(spec["plant"], T / sub)
     if plant.dd != 0.0:
         print("SKIP: the plant is biproper (D = %g): y(kT) depends on u_k, a loop this check does not model"
@@ -402,7 +431,7 @@ def main():
     chk = Checker()
     with tempfile.TemporaryDirectory(prefix="shipped_loop_") as tmp:
         try:
-            ctrl = EmittedController(args.dir, prefix, args.gcc, tmp, u0, y0)
+            ctrl = EmittedController(folder, prefix, args.gcc, tmp, u0, y0)
         except (RuntimeError, OSError, KeyError, AttributeError) as e:
             print("FAIL: the emitted C: %s\n0 passed, 1 failed" % e)
             return 1
@@ -421,6 +450,7 @@ def main():
                                             lo, hi))
         verdicts += check_random_runs(chk, ver, ctrl, plant, T, sub, spec, lo, hi)
         check_uncertain_plants(chk, ver, ctrl, T, sub, sim, spec, ctl_spec, numeric, lo, hi)
+        check_predictions(chk, report, ver, plant, T, sub, sim)
         bumpless = check_bumpless(chk, ver, ctrl, plant, T, sub, spec, numeric, lo, hi)
         if bumpless is not None:
             verdicts.append(bumpless)
@@ -530,6 +560,43 @@ def check_run(chk, index, run, ctrl, replay, plant, T, sub, sim, spec, ctl_spec,
         chk.fail("%s: meets_specs %s in the report, %s for the shipped loop (%s)"
                  % (name, run["meets_specs"], verdict, ", ".join(k for k, v in met.items() if not v)))
     return verdict
+
+
+def check_predictions(chk, report, ver, plant, T, sub, sim):
+    """design.predicted (N = 1) and design.predicted_quasilinear (v = N u):
+    the verification's declared steps from rest (kind "step"), each of the
+    prediction's duration_s, on GainReplay, figures by step_metrics, the
+    worst over those runs, as report.json's conventions state."""
+    for key in ("predicted", "predicted_quasilinear"):
+        p = report["design"].get(key)
+        if not p:
+            continue
+        N = float(p.get("N", 1.0))
+        replay = GainReplay(report["design"]["controller"], N)
+        worst = dict(overshoot_pct=0.0, settling_time_s=0.0, rise_time_s=0.0, steady_state_error=0.0,
+                     max_abs_u=0.0)
+        for run in ver["runs"]:
+            kind = run.get("kind", "step")
+            if kind != "step":
+                continue
+            setup = RUN_KINDS[kind](run, float(p["duration_s"]))
+            t, y, ts, _ = simulate(replay, plant, T, sub, int(round(setup["length"] / T)), setup["reference"])
+            seg = t >= setup["t0"] - 1e-9 * T
+            fig = step_metrics(t[seg] - setup["t0"], y[seg], setup["y0"], setup["step"], setup["duration"])
+            fig["max_abs_u"] = float(np.max(np.abs(replay.u)))
+            for k in worst:
+                worst[k] = max(worst[k], fig[k])
+        for k, want in worst.items():
+            got = float(p[k])
+            # Times cross the 2 % band or the 10/90 % levels by interpolation
+            # on the fine grid, where 1e-12 of trajectory moves them by 1e-12
+            # of the sample; the others are values of the trajectory.
+            tol = 1e-9 * max(1.0, abs(want)) + (1e-9 * T if k.endswith("_time_s") else 0.0)
+            if math.isfinite(want) and abs(got - want) <= tol or got == want:
+                chk.ok()
+            else:
+                chk.fail("design.%s.%s (N = %.17g) = %.17g, the replay of design.controller with v = N u gives "
+                         "%.17g" % (key, k, N, got, want))
 
 
 def load_step_metrics(t, y, level, start, band):

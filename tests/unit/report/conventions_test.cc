@@ -54,7 +54,7 @@ TEST(Conventions, EveryFigureOfARunIsDefined) {
       EXPECT_GT(metrics[key].get<std::string>().size(), 20u) << key;
     }
   }
-  for (const char* key : {"run_lengths", "worst_figures", "margins", "closed_loop_poles"})
+  for (const char* key : {"run_lengths", "worst_figures", "margins", "predictions", "closed_loop_poles"})
     EXPECT_TRUE(ConventionsJson()[key].is_string()) << key;
 }
 

@@ -108,13 +108,18 @@ TEST(MarkdownReport, NumbersRoundedForReadingJsonExact) {
 TEST(MarkdownReport, ComparisonRowsAreTheDocumentsFigures) {
   const json& doc = testing::GoodSample().document;
   const std::string md = Markdown(doc);
-  const json& predicted = doc["design"]["predicted"];
+  const json& linear = doc["design"]["predicted"];
+  const json& quasilinear = doc["design"]["predicted_quasilinear"];
   const json& simulated = doc["verification"];
+  const std::string quasilinear_source = "step, quasilinear (N = " + FormatNumber(quasilinear["N"].get<double>()) + ")";
   for (const char* key : {"overshoot_pct", "settling_time_s", "rise_time_s", "max_abs_u"}) {
-    const double p = predicted[key], s = simulated[key];
-    const std::string row = "| " + std::string(key) + " | step | " + FormatNumber(p) + " | " + FormatNumber(s) +
-                            " | " + FormatRelativeDifference(p, s) + " |";
-    EXPECT_NE(md.find(row), std::string::npos) << row;
+    for (const auto& [predicted, source] :
+         {std::pair{&linear, std::string("step, linear (N = 1)")}, std::pair{&quasilinear, quasilinear_source}}) {
+      const double p = (*predicted)[key], s = simulated[key];
+      const std::string row = "| " + std::string(key) + " | " + source + " | " + FormatNumber(p) + " | " +
+                              FormatNumber(s) + " | " + FormatRelativeDifference(p, s) + " |";
+      EXPECT_NE(md.find(row), std::string::npos) << row;
+    }
   }
   const json& used = doc["quasilinear"]["solutions"][doc["quasilinear"]["selected"].get<std::size_t>()];
   const json& mc = doc["quasilinear"]["monte_carlo"];
@@ -220,6 +225,27 @@ TEST(MarkdownReport, UnitsOfThePlantInHeadingsAndAxes) {
   const PlotData plots = BuildPlotData(run.results);
   EXPECT_EQ(plots.output_unit, "mm");
   EXPECT_EQ(plots.input_unit, "V");
+}
+
+// Each step figure against both predictions, the quasilinear one labelled
+// with its N, and the paragraph that says why they differ.
+TEST(MarkdownReport, StepRowsAgainstTheQuasilinearAndTheLinearPrediction) {
+  json doc = testing::GoodSample().document;
+  ASSERT_TRUE(doc["design"]["predicted"].is_object());
+  json q = doc["design"]["predicted"];
+  q["N"] = 0.8;
+  q["overshoot_pct"] = 2.0;
+  doc["design"]["predicted_quasilinear"] = q;
+  const std::string md = Markdown(doc);
+  const std::string simulated = FormatNumber(doc["verification"]["overshoot_pct"].get<double>());
+  EXPECT_NE(md.find("| overshoot_pct | step, quasilinear (N = 0.8) | 2 | " + simulated + " |"), std::string::npos)
+      << md;
+  EXPECT_NE(md.find("| overshoot_pct | step, linear (N = 1) | "), std::string::npos);
+  EXPECT_NE(md.find("The quasilinear prediction is the verified loop with the saturation replaced by its "
+                    "equivalent gain v = N u"),
+            std::string::npos);
+  doc["design"].erase("predicted_quasilinear");
+  EXPECT_EQ(Markdown(doc).find("The quasilinear prediction"), std::string::npos);
 }
 
 TEST(MarkdownReport, TableCellsEscapePipesAndMarkup) {

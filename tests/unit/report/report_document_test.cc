@@ -132,8 +132,9 @@ TEST(ReportDocument, ControllerDcGainOfATfDesign) {
 // the worst case over the runs (the verification's and the effort's
 // aggregates), the real parts of a conjugate pair, the requested poles and
 // the achieved ones of an exact placement, a gain and the realization's
-// coefficient it becomes; and the linear prediction, a different loop whose
-// figures equal the simulation's while the saturation stays inactive; a
+// coefficient it becomes; the linear and the quasilinear predictions,
+// different loops whose figures equal the simulation's while the saturation
+// stays inactive (and whose N is the used solution's); a
 // crossover's margin and frequency, the least of which is the loop's margin;
 // and the sampled loop's poles, which hold the design's (equal to the last
 // bit when both eigensolvers balance the same loop).
@@ -154,7 +155,8 @@ TEST(ReportDocument, EachFigureOnce) {
       // Runs of either sign share figures; so do the float64 reference's.
       if (p.rfind("/verification/runs/", 0) == 0 || p.rfind("/verification/float64_reference/", 0) == 0 ||
           p.rfind("/verification/design_loop/", 0) == 0 || p.rfind("/design/predicted/", 0) == 0 ||
-          p.rfind("/design/controller/", 0) == 0 || p.rfind("/verification/sampled_loop/gain_crossovers/", 0) == 0 ||
+          p.rfind("/design/predicted_quasilinear/", 0) == 0 || p.rfind("/design/controller/", 0) == 0 ||
+          p.rfind("/verification/sampled_loop/gain_crossovers/", 0) == 0 ||
           p.rfind("/verification/sampled_loop/phase_crossovers/", 0) == 0 ||
           p.rfind("/verification/sampled_loop/closed_loop_poles_z/", 0) == 0)
         return;
