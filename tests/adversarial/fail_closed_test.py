@@ -213,23 +213,29 @@ def main():
             if r.returncode == 127 and "error while loading shared libraries" in err:
                 print(label + ": the loader cannot map the libraries (qlcc never ran)")
                 continue
-            # A library's static initializer (GiNaC's CLN allocates its
-            # tables) can run out of memory after the loader mapped
-            # everything and before qlcc's main runs: std::terminate, which
-            # qlcc cannot catch. That needs less memory than any failure
-            # inside main, so it is accepted only below the first limit at
-            # which qlcc itself reported one (exit 3), with the output intact,
-            # and only when `qlcc --version` (whose main does next to
-            # nothing) dies the same way under the same limit.
+            # Just above the limit at which the loader maps the libraries,
+            # the process can die before qlcc's main runs, where qlcc cannot
+            # catch anything: a library's static initializer (GiNaC's CLN
+            # allocates its tables) throws bad_alloc into std::terminate, or
+            # the dynamic loader's own set-up faults (SIGSEGV, no message).
+            # That needs less memory than any failure inside main, so it is
+            # accepted only below the first limit at which qlcc itself
+            # reported one (exit 3), with the output intact, and only when
+            # `qlcc --version` (whose main does next to nothing) dies the
+            # same way under the same limit.
             bad_alloc = "terminate called after throwing an instance of 'St9bad_alloc'"
-            if r.returncode == -signal.SIGABRT and internal == 0 and err.startswith(bad_alloc):
+            before_main = (r.returncode == -signal.SIGABRT and err.startswith(bad_alloc)) or \
+                (r.returncode == -signal.SIGSEGV and err == "")
+            if before_main and internal == 0:
                 v = subprocess.run([qlcc, "--version"], capture_output=True, preexec_fn=limit)
-                if v.returncode != -signal.SIGABRT or not v.stderr.decode("utf-8", "replace").startswith(bad_alloc):
-                    failures.append("%s: std::terminate on bad_alloc, but qlcc --version runs under the same "
-                                    "limit (exit %d): the abort is inside qlcc" % (label, v.returncode))
+                if v.returncode != r.returncode or v.stderr.decode("utf-8", "replace")[:len(bad_alloc)] != \
+                        err[:len(bad_alloc)]:
+                    failures.append("%s, but qlcc --version under the same limit exits %d: the death is inside "
+                                    "qlcc" % (label, v.returncode))
                 if snapshot(out) != good:
                     failures.append("%s changed the earlier output" % label)
-                print(label + ": a library's initializer ran out of memory before main (qlcc never ran)")
+                print(label + ": the process died before main (the loader or a library's initializer; qlcc "
+                      "never ran)")
                 continue
             if r.returncode == 3:
                 internal += 1
