@@ -68,6 +68,9 @@ struct PlantFacts {
   lti::DcGain dc;
   int unstable_poles = 0;  // Re > tol
   int marginal_poles = 0;  // |Re| <= tol
+  // Two of the poles on the axis coincide (a double integrator): the plant's
+  // response grows without bound, so it is unstable, not marginally stable.
+  bool repeated_axis_pole = false;
 };
 
 PlantFacts ComputePlantFacts(const Problem& problem) {
@@ -88,10 +91,19 @@ PlantFacts ComputePlantFacts(const Problem& problem) {
   // Roots of a polynomial are accurate to about eps * scale; a pole this close
   // to the axis is on it (an integrator computed as 1e-17).
   const double tol = 1e-9 * scale;
+  std::vector<std::complex<double>> on_axis;
   for (const auto& p : f.poles) {
-    if (p.real() > tol) ++f.unstable_poles;
-    else if (std::abs(p.real()) <= tol) ++f.marginal_poles;
+    if (p.real() > tol) {
+      ++f.unstable_poles;
+    } else if (std::abs(p.real()) <= tol) {
+      ++f.marginal_poles;
+      on_axis.push_back(p);
+    }
   }
+  // A repeated root is only accurate to about sqrt(eps) * scale.
+  for (std::size_t a = 0; a < on_axis.size(); ++a)
+    for (std::size_t b = a + 1; b < on_axis.size(); ++b)
+      if (std::abs(on_axis[a] - on_axis[b]) <= 1e-6 * scale) f.repeated_axis_pole = true;
   f.dc = problem.plant_dc;
   return f;
 }
@@ -160,9 +172,10 @@ OutputJson CheckJson(const Problem& problem, const PlantFacts& f, const Verdict&
                       {"dc_gain", JsonNumber(qlc::DcGainValue(f.dc))},
                       {"dc_gain_infinite", f.dc.infinite},
                       {"integrators", f.dc.integrators},
-                      {"unstable", f.unstable_poles > 0},
+                      {"unstable", f.unstable_poles > 0 || f.repeated_axis_pole},
                       {"unstable_poles", f.unstable_poles},
-                      {"marginal_poles", f.marginal_poles}};
+                      {"marginal_poles", f.marginal_poles},
+                      {"repeated_axis_pole", f.repeated_axis_pole}};
   OutputJson domain = {{"min", JsonNumber(v.domain.min)},
                        {"max", JsonNumber(v.domain.max)},
                        {"unbounded", std::isinf(v.domain.min) || std::isinf(v.domain.max)},
@@ -223,6 +236,9 @@ void PrintText(const std::string& path, const Problem& problem, const PlantFacts
   if (f.unstable_poles > 0) {
     out << fmt::format("stability:        open-loop unstable ({} pole{} in the right half-plane)\n",
                        f.unstable_poles, f.unstable_poles == 1 ? "" : "s");
+  } else if (f.repeated_axis_pole) {
+    out << fmt::format("stability:        open-loop unstable ({} poles on the imaginary axis, repeated there)\n",
+                       f.marginal_poles);
   } else if (f.marginal_poles > 0) {
     out << fmt::format("stability:        marginally stable ({} pole{} on the imaginary axis)\n",
                        f.marginal_poles, f.marginal_poles == 1 ? "" : "s");

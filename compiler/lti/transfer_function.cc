@@ -23,7 +23,7 @@ int RootsAtOrigin(const Polynomial& p) {
   return count;
 }
 
-std::string FormatPolynomial(const Polynomial& p) {
+std::string FormatPolynomial(const Polynomial& p, int significant_digits) {
   const int degree = static_cast<int>(p.size()) - 1;
   std::string text;
   for (int i = 0; i <= degree; ++i) {
@@ -37,7 +37,9 @@ std::string FormatPolynomial(const Polynomial& p) {
       text += c < 0 ? " - " : " + ";
     }
     const bool unit = magnitude == 1.0 && power > 0;
-    if (!unit) text += fmt::format("{}", magnitude);
+    if (!unit)
+      text += significant_digits > 0 ? fmt::format("{:.{}g}", magnitude, significant_digits)
+                                     : fmt::format("{}", magnitude);
     if (power > 0) {
       if (!unit) text += " ";
       text += power == 1 ? std::string("s") : fmt::format("s^{}", power);
@@ -137,11 +139,11 @@ TransferFunction Constant(double k) {
   return MakeTransferFunction(Polynomial::Constant(1, k), Polynomial::Ones(1));
 }
 
-std::string ToString(const TransferFunction& g) {
-  std::string num = FormatPolynomial(g.num);
+std::string ToString(const TransferFunction& g, int significant_digits) {
+  std::string num = FormatPolynomial(g.num, significant_digits);
   if (g.den.size() == 1 && g.den(0) == 1.0) return num;
   if (NonzeroTerms(g.num) > 1) num = "(" + num + ")";
-  std::string den = FormatPolynomial(g.den);
+  std::string den = FormatPolynomial(g.den, significant_digits);
   if (NonzeroTerms(g.den) > 1) den = "(" + den + ")";
   return num + " / " + den;
 }

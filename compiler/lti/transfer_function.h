@@ -49,7 +49,9 @@ TransferFunction Feedback(const TransferFunction& g, const TransferFunction& h);
 TransferFunction Scale(const TransferFunction& g, double k);
 TransferFunction Constant(double k);
 
-// "-3473.12 / (s^3 + 212.615 s^2 - 980 s - 208362.7)", for reports.
-std::string ToString(const TransferFunction& g);
+// "-3473.12 / (s^3 + 212.615 s^2 - 980 s - 208362.7)", for reports: each
+// coefficient in its shortest round-trip form, or rounded to
+// significant_digits when that is > 0 (prose: 0.8000000000000002 reads 0.8).
+std::string ToString(const TransferFunction& g, int significant_digits = 0);
 
 }  // namespace qlcc::lti

@@ -11,6 +11,7 @@
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 
+#include "compiler/lti/transfer_function.h"
 #include "compiler/qlc/root_locus.h"
 #include "compiler/report/format_number.h"
 #include "compiler/report/report_json.h"
@@ -153,6 +154,32 @@ class Writer {
   std::string UnitSuffix(const char* which) const {
     const json& unit = Get(Get(Get(r_, "plant"), "units"), which);
     return unit.is_string() ? " " + Text(unit) : "";
+  }
+  // The plant's transfer function as prose: the coefficients of
+  // plant.numerator and plant.denominator to 10 significant digits, which
+  // keeps every coefficient as written and drops the rounding noise of a
+  // computed one (0.8000000000000002 reads 0.8); JSON keeps them exact.
+  // Text other than the plant's is shown as it is.
+  std::string TfText(const json& tf) const {
+    const json& p = Get(r_, "plant");
+    const json &num = Get(p, "numerator"), &den = Get(p, "denominator");
+    if (tf != Get(p, "transfer_function") || !num.is_array() || !den.is_array() || num.empty() || den.empty())
+      return Text(tf);
+    Eigen::VectorXd n(num.size()), d(den.size());
+    for (std::size_t i = 0; i < num.size(); ++i) {
+      const std::optional<double> c = ReadNumber(num[i]);
+      if (!c) return Text(tf);
+      n(static_cast<Eigen::Index>(i)) = *c;
+    }
+    for (std::size_t i = 0; i < den.size(); ++i) {
+      const std::optional<double> c = ReadNumber(den[i]);
+      if (!c) return Text(tf);
+      d(static_cast<Eigen::Index>(i)) = *c;
+    }
+    lti::TransferFunction g;
+    g.num = n;
+    g.den = d;
+    return Text(lti::ToString(g, 10));
   }
   void Heading(Sec s) { out_ << "\n## " << MarkdownSectionTitles()[s] << "\n\n"; }
   void NotApplicable(const std::string& why) { out_ << "Not applicable: " << why << ".\n"; }
@@ -318,7 +345,7 @@ class Writer {
     if (plant.is_object()) {
       std::string form = Text(Get(plant, "kind"));
       const json& tf = Get(plant, "transfer_function");
-      Row({"plant", (form.empty() ? "" : form + ": ") + (tf.is_string() ? "`" + Text(tf) + "`" : "")});
+      Row({"plant", (form.empty() ? "" : form + ": ") + (tf.is_string() ? "`" + TfText(tf) + "`" : "")});
       const json& gain = Get(plant, "gain_range");
       if (gain.is_array() && gain.size() == 2)
         Row({"plant uncertainty",
@@ -392,7 +419,7 @@ class Writer {
     const json& p = Get(r_, "plant");
     if (!p.is_object()) return NotApplicable("the plant was not lowered");
     if (Get(p, "transfer_function").is_string())
-      out_ << "G_P(s) = `" << Text(Get(p, "transfer_function")) << "`\n\n";
+      out_ << "G_P(s) = `" << TfText(Get(p, "transfer_function")) << "`\n\n";
     Header({"item", "value"});
     Row({"poles", ComplexList(Get(p, "poles"))});
     Row({"zeros", ComplexList(Get(p, "zeros"))});
@@ -676,6 +703,16 @@ class Writer {
           if (!used[j]) row("", j);
       }
     }
+    // The observer's poles, which the state feedback's list above leaves out
+    // (servo) or holds among the loop's (ADRC).
+    if (const json& servo = Get(d, "servo"); servo.is_object())
+      out_ << "\nObserver poles (current form): placed at s = " << ComplexList(Get(servo, "observer_poles_s"))
+           << "; achieved z = " << ComplexList(Get(servo, "achieved_observer_poles_z")) << ".\n";
+    if (const json& adrc = Get(d, "adrc"); adrc.is_object() && Get(adrc, "achieved_observer_poles_z").is_array())
+      out_ << "\nExtended state observer poles (current form), placed at exp(-wo T) with wo = "
+           << Num(adrc, "observer_bandwidth_rad_s") << " rad/s: achieved z = "
+           << ComplexList(Get(adrc, "achieved_observer_poles_z"))
+           << " (a repeated root: each copy is determined only to about eps^(1/(n + 1))).\n";
     const json& m = At(r_, "/verification/sampled_loop");
     if (m.is_object()) {
       out_ << "\nStability margins of the loop at N = 1: gain " << Num(m, "gain_margin_db") << " dB, phase "

@@ -584,7 +584,9 @@ json DesignJson(const CompileResults& run) {
     j["closed_loop_poles"] = {{"continuous", ComplexList(a.closed_loop_poles_s)},
                               {"discrete", ComplexList(a.closed_loop_poles_z)}};
     j["adrc"] = {{"observer_bandwidth_ratio", a.observer_bandwidth_ratio},
+                 {"observer_bandwidth_rad_s", Num(a.wo)},
                  {"l_continuous", Vector(a.l_continuous)},
+                 {"achieved_observer_poles_z", ComplexList(a.achieved_observer_poles_z)},
                  {"observer_form", "current"}};
   }
   if (d.tf()) j["tf"] = TfDesignJson(*d.tf());

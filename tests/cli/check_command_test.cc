@@ -114,6 +114,27 @@ TEST(QlccCheck, SeedExistenceValuesOfSection3) {
   EXPECT_TRUE(e513["existence"]["exists"].get<bool>());
 }
 
+// A double integrator 1/s^2 grows without bound under a constant input: it is
+// unstable, as report.md says, not marginally stable like 1/s.
+TEST(QlccCheck, DoubleIntegratorIsUnstableNotMarginal) {
+  const auto spec = std::filesystem::temp_directory_path() / ("qlcc_double_integrator_" + std::to_string(::getpid()) + ".json");
+  std::ofstream(spec) << R"({"qlcc": 1, "name": "double-integrator",
+    "plant": {"tf": {"num": [1], "den": [1, 0, 0]}},
+    "actuator": {"saturation": {"min": -1, "max": 1}},
+    "reference": {"step": {"max": 1}},
+    "controller": {"architecture": "servo"}})";
+  const nlohmann::json j = CheckJson(spec.string(), 0);
+  EXPECT_EQ(j["plant"]["marginal_poles"], 2);
+  EXPECT_EQ(j["plant"]["unstable_poles"], 0);
+  EXPECT_TRUE(j["plant"]["repeated_axis_pole"].get<bool>());
+  EXPECT_TRUE(j["plant"]["unstable"].get<bool>());
+  const QlccRun text = Qlcc("check " + spec.string());
+  EXPECT_NE(text.out.find("stability:        open-loop unstable (2 poles on the imaginary axis, repeated there)"),
+            std::string::npos)
+      << text.out;
+  std::filesystem::remove(spec);
+}
+
 TEST(QlccCheck, IntegratingPlantHasInfiniteDcGainAndUnboundedDomain) {
   const nlohmann::json j = CheckJson("examples/seed/analysis-reference-asym-0p2.json", 0);
   EXPECT_EQ(j["plant"]["dc_gain"], "inf");
@@ -121,6 +142,7 @@ TEST(QlccCheck, IntegratingPlantHasInfiniteDcGainAndUnboundedDomain) {
   EXPECT_EQ(j["plant"]["integrators"], 1);
   EXPECT_FALSE(j["plant"]["unstable"].get<bool>());
   EXPECT_EQ(j["plant"]["marginal_poles"], 1);
+  EXPECT_FALSE(j["plant"]["repeated_axis_pole"].get<bool>());
   EXPECT_EQ(j["trackable_domain"]["min"], "-inf");
   EXPECT_EQ(j["trackable_domain"]["max"], "inf");
   EXPECT_FALSE(j["existence"]["applicable"].get<bool>());  // random reference

@@ -132,6 +132,9 @@ TEST(TransferFunctionTest, ToStringForReports) {
   EXPECT_EQ(ToString(testing::MaglevTf()), "-3473.12 / (s^3 + 212.615 s^2 - 980 s - 208362.7)");
   EXPECT_EQ(ToString(Tf({1.0, 2.0}, {1.0, 0.0})), "(s + 2) / s");
   EXPECT_EQ(ToString(Constant(-2.5)), "-2.5");
+  // Shortest round-trip by default, rounded when asked.
+  EXPECT_EQ(ToString(Tf({0.1 + 0.7, 1.0}, {1.0, 1.0 / 3.0})), "(0.7999999999999999 s + 1) / (s + 0.3333333333333333)");
+  EXPECT_EQ(ToString(Tf({0.1 + 0.7, 1.0}, {1.0, 1.0 / 3.0}), 6), "(0.8 s + 1) / (s + 0.333333)");
   EXPECT_EQ(ToString(Tf({0.0}, {1.0, 1.0})), "0 / (s + 1)");
 }
 

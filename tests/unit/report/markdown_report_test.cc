@@ -248,6 +248,35 @@ TEST(MarkdownReport, StepRowsAgainstTheQuasilinearAndTheLinearPrediction) {
   EXPECT_EQ(Markdown(doc).find("The quasilinear prediction"), std::string::npos);
 }
 
+// Coefficients in prose to the digits they have: a computed 0.8000000000000002
+// reads 0.8, a coefficient as written (208362.7) stays whole.
+TEST(MarkdownReport, TransferFunctionWithoutRoundingNoise) {
+  json doc = testing::GoodSample().document;
+  doc["plant"]["numerator"] = {0.8000000000000002, 1};
+  doc["plant"]["denominator"] = {1, 212.615, -208362.7};
+  doc["plant"]["transfer_function"] = "(0.8000000000000002 s + 1) / (s^2 + 212.615 s - 208362.7)";
+  doc["spec"]["plant"]["transfer_function"] = doc["plant"]["transfer_function"];
+  const std::string md = Markdown(doc);
+  EXPECT_NE(md.find("G_P(s) = `(0.8 s + 1) / (s^2 + 212.615 s - 208362.7)`"), std::string::npos) << md;
+  EXPECT_NE(md.find("| plant | tf: `(0.8 s + 1) / (s^2 + 212.615 s - 208362.7)` |"), std::string::npos);
+  EXPECT_EQ(md.find("0.8000000000000002"), std::string::npos);
+}
+
+// The observer's poles are in report.md, not only in report.json.
+TEST(MarkdownReport, ObserverPolesShown) {
+  json doc = testing::GoodSample().document;
+  const std::string servo = Markdown(doc);
+  EXPECT_NE(servo.find("Observer poles (current form): placed at s = "), std::string::npos);
+  EXPECT_NE(servo.find("; achieved z = " + FormatComplex({doc["design"]["servo"]["achieved_observer_poles_z"][0]["re"].get<double>(),
+                                                          doc["design"]["servo"]["achieved_observer_poles_z"][0]["im"].get<double>()})),
+            std::string::npos)
+      << servo;
+  doc["design"].erase("servo");
+  doc["design"]["adrc"] = {{"observer_bandwidth_rad_s", 900.0},
+                           {"achieved_observer_poles_z", {{{"re", 0.5}, {"im", 0.0}}, {{"re", 0.25}, {"im", 0.0}}}}};
+  EXPECT_NE(Markdown(doc).find("placed at exp(-wo T) with wo = 900 rad/s: achieved z = 0.5, 0.25"), std::string::npos);
+}
+
 TEST(MarkdownReport, TableCellsEscapePipesAndMarkup) {
   const std::string md = Markdown(testing::GoodSample().document);
   EXPECT_NE(md.find("a fixed PI \\| same plant"), std::string::npos);
