@@ -14,7 +14,8 @@
 // one sample is M^s Z + (sum_i M^i) E v + noise of covariance
 // sum_i M^i Q_W M^i', then the computation delay (lti::WithOneSampleInputDelay)
 // and the controller close the loop; the stationary covariance P of
-// X = [Z; x_c; x_n] is one discrete Lyapunov equation, and
+// X = [Z; x_c; x_n] solves one discrete Lyapunov equation (its variances
+// computed by lti::StationaryOutputVariances, on the balanced loop), and
 //
 //   sigma_u(N)^2 = c_u P c_u' + Dy^2 sigma_n^2 (white noise),  sigma_y(N)^2 = c_y P c_y'.
 //

@@ -8,7 +8,8 @@
 // where the coloring filter F_Omega (qlc/coloring_filter.h) is sampled EXACTLY
 // with its noise (lti::DiscretizeWhiteNoise, Van Loan), so r_k is the true
 // sample of the continuous reference, and the loop is SampledClosedLoop(N);
-// the stationary covariance comes from one discrete Lyapunov equation. Then
+// the stationary variances come from the output's observability Gramian on
+// the balanced loop (lti::StationaryOutputVariances). Then
 //
 //   N = F_N(sigma_u(N), mu_u),   F_M(sigma_u(N), mu_u) = mu_r / P0
 //

@@ -13,10 +13,12 @@
 // total disturbance against a position), and its command is a difference of
 // large terms, c_u with entries far above sigma_u. The Schur-based solve of
 // the raw cascade cancels digits, and so does the quadratic form c P c'
-// (rounding in P times |c|^2), while trace(Q W) contracts two positive
-// semidefinite matrices, which cancels nothing. On the maglev's ADRC loop
-// this is 1e-6 relative raw, 1e-10 for c P c' balanced and 3e-11 for
-// trace(Q W) balanced, against the impulse-response sum in binary128.
+// (rounding in P times |c|^2). trace(Q W) puts the large c into the
+// right-hand side c' c instead, and contracts W with the noise's covariance
+// (its terms bounded by sqrt(Q_ii W_ii Q_jj W_jj), of either sign off the
+// diagonal: a measured gain, not a guarantee). On the maglev's ADRC loop this
+// is 1e-6 relative raw, 1e-10 for c P c' balanced and 3e-11 for trace(Q W)
+// balanced, against the impulse-response sum in binary128.
 #include <Eigen/Dense>
 
 namespace qlcc::lti {

@@ -523,12 +523,15 @@ namespace {
 
 // A unit's name as written in a table heading, an axis label, the emitted
 // README and the emitted header's comments (which are ASCII): ASCII letters,
-// digits, spaces and the signs of unit names; nothing that Markdown, SVG,
-// PLplot's text escapes ('#') or a C comment would read.
+// digits, spaces and the signs of unit names; nothing that Markdown ('_',
+// '*', '|'), SVG, PLplot's text escapes ('#') or a C comment would read, and
+// no control character (a NUL would cut a label short).
 bool IsUnitName(const std::string& text) {
   if (text.empty() || text.size() > kMaxUnitNameBytes || text.front() == ' ' || text.back() == ' ') return false;
   for (unsigned char c : text) {
-    if (c < 0x80 && (std::isalnum(c) || std::strchr(" /^.%_()-+", c) != nullptr)) continue;
+    if (c < 0x80 &&
+        (std::isalnum(c) || std::string_view(" /^.%()-+").find(static_cast<char>(c)) != std::string_view::npos))
+      continue;
     return false;
   }
   return true;  // no '*': no comment delimiter
@@ -561,7 +564,7 @@ std::optional<PlantSpec::Units> ParseUnits(SpecFieldReader& reader, const SpecJs
     if (!IsUnitName(*text)) {
       reader.Error(p, "unit",
                    fmt::format("\"{}\" is not a unit name: up to {} ASCII letters, digits, spaces and "
-                               "/ ^ . % _ ( ) - +, not starting or ending with a space",
+                               "/ ^ . % ( ) - +, not starting or ending with a space",
                                *text, kMaxUnitNameBytes),
                    "e.g. \"mm\", \"V\", \"rad/s\", \"m/s^2\", \"um\" for micrometres");
       ok = false;

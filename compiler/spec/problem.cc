@@ -212,7 +212,8 @@ LowerResult Lower(const Spec& spec) {
       problem.plant_ss = lti::ToStateSpace(problem.plant_tf);
       break;
     case PlantSpec::Kind::kSs:
-      // Balanced (diagonal powers of two: exact, the same transfer function):
+      // Balanced (diagonal powers of ten: the same transfer function up to one
+      // rounding of each entry):
       // a badly scaled but exact realization, A = [[-1, 1e8], [0, -2]] with
       // B = [0; 1e-8], would otherwise fail the controllability test.
       problem.plant_ss = lti::BalanceRealization(*plant.ss);

@@ -163,14 +163,15 @@ def svg_labels(report):
     fmt = lambda v: ("%.5g" % v)
     units = report["plant"]["units"]
     y_unit, u_unit = units["output"] or "output units", units["input"] or "input units"
+    per_u = "1/(%s)" % u_unit if any(c in u_unit for c in "/.^") else "1/" + u_unit
     return {
         "step_response.svg": ["time t (s)", "output y (%s)" % y_unit],
         "control_effort.svg": ["time t (s)", "actuator input (%s)" % u_unit,
                                "umax = " + fmt(hi), "umin = " + fmt(lo)],
         "load_step_response.svg": ["time after the load step (s)", "y - level (%s)" % y_unit],
         "load_step_effort.svg": ["time after the load step (s)", "actuator input (%s)" % u_unit],
-        "u_histogram.svg": ["controller output u (%s)" % u_unit, "probability density (1/%s)" % u_unit],
-        "random_u_histogram.svg": ["controller output u (%s)" % u_unit, "probability density (1/%s)" % u_unit,
+        "u_histogram.svg": ["controller output u (%s)" % u_unit, "probability density (%s)" % per_u],
+        "random_u_histogram.svg": ["controller output u (%s)" % u_unit, "probability density (%s)" % per_u,
                                    "simulated (histogram)"],
         "loop_bode_magnitude.svg": ["frequency \u03c9 (rad/s)", "magnitude (dB)", "0 dB"],
         "loop_bode_phase.svg": ["frequency \u03c9 (rad/s)", "phase (deg)"],

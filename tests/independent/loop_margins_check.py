@@ -244,24 +244,33 @@ def main():
     # each must have its own pole there within 1e-12. A multiple pole (the
     # servo's one-sample delay at z = 0 with its observer's) splits under
     # rounding into m poles that each hold only eps^(1/m) of it, but their
-    # mean holds it to rounding: a pole with other loop poles within 1e-6 is
-    # compared through the mean of that cluster.
+    # mean holds it to rounding: poles within 1e-6 of each other are one
+    # cluster, on either side, compared through their means; a design
+    # cluster may be part of a larger loop cluster (the observer's poles
+    # coinciding with the state feedback's) only at one location.
     design_poles = (report["design"].get("closed_loop_poles") or {}).get("discrete")
-    if design_poles:
+    if not design_poles:
+        print("note: the design lists no discrete poles (a %s design)" % report["design"].get("architecture"))
+    else:
+        def clusters(poles):
+            """(mean, size) of each group of poles within 1e-6 of its first."""
+            out, free = [], list(poles)
+            while free:
+                members = [z for z in free if abs(z - free[0]) < 1e-6]
+                free = [z for z in free if abs(z - members[0]) >= 1e-6]
+                out.append((sum(members) / len(members), len(members)))
+            return out
         loop_poles = [complex(to_num(z["re"]), to_num(z["im"])) for z in m["closed_loop_poles_z"]]
-        free = list(range(len(loop_poles)))
-        for z in design_poles:
-            z = complex(to_num(z["re"]), to_num(z["im"]))
-            if not free:
-                chk.true("design pole %s has a pole of the sampled loop" % z, False)
+        loop_clusters = clusters(loop_poles)
+        for mean, size in clusters([complex(to_num(z["re"]), to_num(z["im"])) for z in design_poles]):
+            if not loop_clusters:
+                chk.true("design pole %s (x%d) has a pole of the sampled loop" % (mean, size), False)
                 continue
-            j = min(free, key=lambda k: abs(loop_poles[k] - z))
-            cluster = [k for k in free if abs(loop_poles[k] - loop_poles[j]) < 1e-6]
-            got = sum(loop_poles[k] for k in cluster) / len(cluster)
-            for k in cluster:
-                free.remove(k)
-            chk.near("design pole %s against the sampled loop's %s (a cluster of %d)" % (z, got, len(cluster)),
-                     abs(got - z), 0.0, abs_tol=1e-12)
+            j = min(range(len(loop_clusters)), key=lambda k: abs(loop_clusters[k][0] - mean))
+            got, got_size = loop_clusters.pop(j)
+            chk.true("design pole %s (x%d) against a loop cluster of %d" % (mean, size, got_size), got_size >= size)
+            chk.near("design pole %s (x%d) against the sampled loop's %s (x%d)" % (mean, size, got, got_size),
+                     abs(got - mean), 0.0, abs_tol=1e-12)
     print("%d passed, %d failed" % (chk.passed, chk.failed))
     return 1 if chk.failed else 0
 

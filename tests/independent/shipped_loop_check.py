@@ -407,11 +407,12 @@ def main():
     if not (report.get("codegen", {}).get("emitted") and os.path.exists(os.path.join(folder, prefix + ".c"))):
         # A design that failed verification ships no C; its predictions are
         # still the report's and are checked.
-        if not report["design"].get("controller"):
-            print("SKIP: no C emitted in %s, and no controller" % folder)
+        plant = DiscretePlant(spec["plant"], T / sub)
+        if not report["design"].get("controller") or plant.dd != 0.0:
+            print("SKIP: no C emitted in %s, and no controller or a biproper plant" % folder)
             return 0
         chk = Checker()
-        check_predictions(chk, report, ver, DiscretePlant(spec["plant"], T / sub), T, sub, sim)
+        check_predictions(chk, report, ver, plant, T, sub, sim)
         print("no C emitted in %s: the predictions only\n%d passed, %d failed" % (folder, chk.passed, chk.failed))
         return 1 if chk.failed else 0
     # The operating point and the limits as deviations from it (the spec
@@ -564,9 +565,13 @@ def check_run(chk, index, run, ctrl, replay, plant, T, sub, sim, spec, ctl_spec,
 
 def check_predictions(chk, report, ver, plant, T, sub, sim):
     """design.predicted (N = 1) and design.predicted_quasilinear (v = N u):
-    the verification's declared steps from rest (kind "step"), each of the
+    the verification's steps from rest (kind "step"), each of the
     prediction's duration_s, on GainReplay, figures by step_metrics, the
-    worst over those runs, as report.json's conventions state."""
+    worst over those runs, as report.json's conventions state. The
+    verification's ladder adds smaller steps to the declared ones; the
+    predicted loops are linear, so their normalized figures are the same at
+    every size and max |u| is the largest step's: the worst is the declared
+    steps' either way."""
     for key in ("predicted", "predicted_quasilinear"):
         p = report["design"].get(key)
         if not p:
@@ -574,7 +579,7 @@ def check_predictions(chk, report, ver, plant, T, sub, sim):
         N = float(p.get("N", 1.0))
         replay = GainReplay(report["design"]["controller"], N)
         worst = dict(overshoot_pct=0.0, settling_time_s=0.0, rise_time_s=0.0, steady_state_error=0.0,
-                     max_abs_u=0.0)
+                     max_abs_u=0.0, saturated_fraction=0.0)
         for run in ver["runs"]:
             kind = run.get("kind", "step")
             if kind != "step":
@@ -584,13 +589,16 @@ def check_predictions(chk, report, ver, plant, T, sub, sim):
             seg = t >= setup["t0"] - 1e-9 * T
             fig = step_metrics(t[seg] - setup["t0"], y[seg], setup["y0"], setup["step"], setup["duration"])
             fig["max_abs_u"] = float(np.max(np.abs(replay.u)))
+            fig["saturated_fraction"] = 0.0  # no limits: never saturated
             for k in worst:
                 worst[k] = max(worst[k], fig[k])
         for k, want in worst.items():
             got = float(p[k])
             # Times cross the 2 % band or the 10/90 % levels by interpolation
             # on the fine grid, where 1e-12 of trajectory moves them by 1e-12
-            # of the sample; the others are values of the trajectory.
+            # of the sample; the others are values of the trajectory, to 1e-9
+            # of themselves or absolutely (the steady-state error, a fraction
+            # of the step, is 1e-15 for a loop with integral action: rounding).
             tol = 1e-9 * max(1.0, abs(want)) + (1e-9 * T if k.endswith("_time_s") else 0.0)
             if math.isfinite(want) and abs(got - want) <= tol or got == want:
                 chk.ok()

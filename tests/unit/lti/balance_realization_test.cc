@@ -49,9 +49,9 @@ TEST(BalanceRealizationTest, CompanionFormOfMaglevIsBalancedWithoutChangingG) {
   companion.C = Eigen::MatrixXd{{1.0, 0.0, 0.0}};
   companion.D = Eigen::MatrixXd::Zero(1, 1);
   const StateSpace balanced = BalanceRealization(companion);
-  // Property: a similarity leaves G(s) unchanged. The scaling is exact (powers
-  // of two), but evaluating the unbalanced resolvent at high frequency loses
-  // about 1e-12 relative, hence the tolerance.
+  // Property: a similarity leaves G(s) unchanged. TB01ID scales by powers of
+  // ten (one rounding per entry), and evaluating the unbalanced resolvent at
+  // high frequency loses about 1e-12 relative, hence the tolerance.
   for (double w : {0.1, 10.0, 1000.0}) {
     const std::complex<double> s(0.0, w);
     const std::complex<double> g = Evaluate(companion, s);

@@ -108,6 +108,7 @@ TEST(MarkdownReport, NumbersRoundedForReadingJsonExact) {
 TEST(MarkdownReport, ComparisonRowsAreTheDocumentsFigures) {
   const json& doc = testing::GoodSample().document;
   const std::string md = Markdown(doc);
+  ASSERT_TRUE(doc["design"].contains("predicted") && doc["design"].contains("predicted_quasilinear"));
   const json& linear = doc["design"]["predicted"];
   const json& quasilinear = doc["design"]["predicted_quasilinear"];
   const json& simulated = doc["verification"];

@@ -134,10 +134,10 @@ TEST(ReportDocument, ControllerDcGainOfATfDesign) {
 // the achieved ones of an exact placement, a gain and the realization's
 // coefficient it becomes; the linear and the quasilinear predictions,
 // different loops whose figures equal the simulation's while the saturation
-// stays inactive (and whose N is the used solution's); a
+// stays inactive and N = 1 (and whose N is the used solution's); a
 // crossover's margin and frequency, the least of which is the loop's margin;
-// and the sampled loop's poles, which hold the design's (equal to the last
-// bit when both eigensolvers balance the same loop).
+// and the sampled loop's poles, which hold the design's (equal to 1e-12, and
+// often to the last bit, when both eigensolvers balance the same loop).
 TEST(ReportDocument, EachFigureOnce) {
   const json doc = CompleteReport(testing::GoodSample().document, {});
   std::map<double, std::set<std::string>> where;

@@ -100,6 +100,8 @@ TEST(ParseSpec, RejectsUnitNamesThatAreNotNames) {
       {{{"output", "<b>mm</b>"}}, {{"/plant/units/output", "unit"}}},
       {{{"output", "mm*/"}}, {{"/plant/units/output", "unit"}}},
       {{{"output", "#gm"}}, {{"/plant/units/output", "unit"}}},
+      {{{"output", std::string("mm\0", 3)}}, {{"/plant/units/output", "unit"}}},
+      {{{"output", "_V_"}}, {{"/plant/units/output", "unit"}}},
       {{{"output", std::string(33, 'm')}}, {{"/plant/units/output", "unit"}}},
       {{{"input", " V"}}, {{"/plant/units/input", "unit"}}},
       {{{"output", ""}}, {{"/plant/units/output", "unit"}}},
