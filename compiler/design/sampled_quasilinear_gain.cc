@@ -13,31 +13,40 @@
 #include "compiler/qlc/stochastic_linearization.h"
 
 namespace qlcc::design {
+SampledReferenceLoop BuildSampledReferenceLoop(const lti::DiscreteStateSpace& plant_zoh,
+                                               const DiscreteController& controller, const RandomSignal& reference,
+                                               double N) {
+  const lti::DiscreteStateSpace loop = SampledClosedLoop(plant_zoh, controller, N);
+  const lti::StateSpace filter = qlc::ColoringFilterStateSpace(reference.bandwidth);
+  const lti::StochasticDiscretization fd = lti::DiscretizeWhiteNoise(filter.A, filter.B, controller.sample_time);
+  const Eigen::Index nf = filter.order(), nl = loop.order(), n = nf + nl;
+  const Eigen::RowVectorXd Cr = reference.sigma * filter.C.row(0);
+  SampledReferenceLoop out;
+  out.A = Eigen::MatrixXd::Zero(n, n);
+  out.A.topLeftCorner(nf, nf) = fd.Ad;
+  out.A.bottomLeftCorner(nl, nf) = loop.B * Cr;
+  out.A.bottomRightCorner(nl, nl) = loop.A;
+  out.Q = Eigen::MatrixXd::Zero(n, n);
+  out.Q.topLeftCorner(nf, nf) = fd.Qd;
+  out.C.resize(2, n);
+  out.C.row(0) << loop.D(1) * Cr, loop.C.row(1);  // u
+  out.C.row(1) << Cr, -loop.C.row(0);             // e = r - y
+  return out;
+}
+
 SampledQuasilinearSolution SampledLoopStatistics(const lti::DiscreteStateSpace& plant_zoh,
                                                  const DiscreteController& controller,
                                                  const RandomSignal& reference, double N) {
   SampledQuasilinearSolution out;
   out.N = N;
-  const lti::DiscreteStateSpace loop = SampledClosedLoop(plant_zoh, controller, N);
+  const SampledReferenceLoop loop = BuildSampledReferenceLoop(plant_zoh, controller, reference, N);
+  // Block triangular: the eigenvalues are the filter's, exp(-Omega T) well
+  // inside the circle, and the closed loop's.
   if (!lti::IsSchur(loop.A, 1e-12)) {
     out.sigma_u = out.sigma_e = kInf;
     return out;
   }
-  const lti::StateSpace filter = qlc::ColoringFilterStateSpace(reference.bandwidth);
-  const lti::StochasticDiscretization fd =
-      lti::DiscretizeWhiteNoise(filter.A, filter.B, controller.sample_time);
-  const Eigen::Index nf = filter.order(), nl = loop.order(), n = nf + nl;
-  const Eigen::RowVectorXd Cr = reference.sigma * filter.C.row(0);
-  Eigen::MatrixXd A = Eigen::MatrixXd::Zero(n, n);
-  A.topLeftCorner(nf, nf) = fd.Ad;
-  A.bottomLeftCorner(nl, nf) = loop.B * Cr;
-  A.bottomRightCorner(nl, nl) = loop.A;
-  Eigen::MatrixXd Q = Eigen::MatrixXd::Zero(n, n);
-  Q.topLeftCorner(nf, nf) = fd.Qd;
-  Eigen::MatrixXd C(2, n);
-  C.row(0) << loop.D(1) * Cr, loop.C.row(1);  // u
-  C.row(1) << Cr, -loop.C.row(0);             // e = r - y
-  const Eigen::VectorXd var = lti::StationaryOutputVariances(A, Q, C);
+  const Eigen::VectorXd var = lti::StationaryOutputVariances(loop.A, loop.Q, loop.C);
   out.sigma_u = std::sqrt(var(0));
   out.sigma_e = std::sqrt(var(1));
   return out;

@@ -51,6 +51,16 @@ struct SampledQuasilinearResult {
   SampledQuasilinearSolution principal;
 };
 
+// The loop SampledLoopStatistics solves at one N: the sampled reference
+// filter in front of SampledClosedLoop(N), x+ = A x + w with E[w w'] = Q,
+// C's rows u and e = r - y. The caller checks stability.
+struct SampledReferenceLoop {
+  Eigen::MatrixXd A, Q, C;
+};
+SampledReferenceLoop BuildSampledReferenceLoop(const lti::DiscreteStateSpace& plant_zoh,
+                                               const DiscreteController& controller, const RandomSignal& reference,
+                                               double N);
+
 // sigma_u and sigma_e of the sampled loop at one N (infinite when unstable).
 SampledQuasilinearSolution SampledLoopStatistics(const lti::DiscreteStateSpace& plant_zoh,
                                                  const DiscreteController& controller,

@@ -53,25 +53,6 @@ std::string Human(double v) {
   return fmt::format("{:.6g}", v);
 }
 
-// The loop of a verified controller with the saturation removed: its step
-// figures over the declared steps from rest are the linear model's prediction.
-std::optional<verify::Verification> PredictUnsaturated(const Problem& problem, const design::DesignResult& d) {
-  DiscreteController linear = *d.controller;
-  linear.limits.min = -std::numeric_limits<double>::infinity();
-  linear.limits.max = std::numeric_limits<double>::infinity();
-  verify::VerifyOptions o = verify::VerifyOptionsForSpec(problem.spec);
-  o.load_steps.clear();
-  o.random_inputs = {};
-  o.require_unsaturated = false;
-  o.keep_trajectories = false;
-  if (d.verification) o.duration_s = d.verification->duration_s;
-  try {
-    return verify::VerifyDesign(problem.plant_ss, linear, d.existence.steps, problem.spec.specs, o);
-  } catch (const NumericalError&) {
-    return std::nullopt;
-  }
-}
-
 // The equivalent gain of the design's quasilinear solution for its reference
 // class (the servo's, ADRC's and PID's sampled loop; the tf design's
 // continuous one), when there is one in (0, 1].
@@ -83,15 +64,15 @@ std::optional<double> QuasilinearGain(const design::DesignResult& d) {
   return N;
 }
 
-// The quasilinear prediction of the step runs: the verified loop with the
-// saturation replaced by its equivalent gain, v = N u (qlc-theory.md sections
-// 2 and 6): the plant's input and the controller's own input v both get
-// N u, the loop of design::SampledClosedLoop at N, simulated as the
-// verification simulates the saturated one, over the declared steps from
-// rest (as the linear prediction: no transition, which stands for the
-// larger step a saturating loop must also take).
-std::optional<verify::Verification> PredictQuasilinear(const Problem& problem, const design::DesignResult& d,
-                                                       double N) {
+// A prediction of the step runs: the verified loop with the saturation
+// replaced by the gain v = N u (qlc-theory.md sections 2 and 6): the plant's
+// input and the controller's own input v both get N u, the loop of
+// design::SampledClosedLoop at N, simulated as the verification simulates
+// the saturated one, over the declared steps from rest (no transition, which
+// stands for the larger step a saturating loop must also take). N = 1 is the
+// linear prediction (the saturation removed; x * 1.0 is exact), N of the
+// quasilinear solution the quasilinear one.
+std::optional<verify::Verification> PredictWithGain(const Problem& problem, const design::DesignResult& d, double N) {
   DiscreteController quasilinear = *d.controller;
   quasilinear.limits.min = -std::numeric_limits<double>::infinity();
   quasilinear.limits.max = std::numeric_limits<double>::infinity();
@@ -667,10 +648,10 @@ CompileRun RunCompilePipeline(const Problem& problem, const CompileOptions& opti
   } else {
     bool verified = d.feasible;
     Report(progress, "analysis");
-    results.predicted = PredictUnsaturated(problem, d);
+    results.predicted = PredictWithGain(problem, d, 1.0);
     if (const std::optional<double> N = QuasilinearGain(d)) {
       results.quasilinear_gain = *N;
-      results.quasilinear_predicted = PredictQuasilinear(problem, d, *N);
+      results.quasilinear_predicted = PredictWithGain(problem, d, *N);
     }
     results.random_predictions = PredictRandomRuns(problem, d);
     // The Monte Carlo checks the quasilinear prediction of the design that

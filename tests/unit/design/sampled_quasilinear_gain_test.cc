@@ -6,9 +6,7 @@
 #include <gtest/gtest.h>
 
 #include "compiler/design/adrc_design.h"
-#include "compiler/design/sampled_closed_loop.h"
 #include "compiler/lti/discretize.h"
-#include "compiler/qlc/coloring_filter.h"
 #include "design_test_plants.h"
 
 namespace qlcc::design {
@@ -49,8 +47,8 @@ double ImpulseResponseVariance(const Eigen::MatrixXd& A, const Eigen::MatrixXd& 
 // ms): the loop whose quasilinear figures a Lyapunov solve of the raw
 // cascade gets wrong by 1e-6 relative. sigma_u and sigma_e of
 // SampledLoopStatistics must match the impulse-response sum of the same
-// loop (the sampled reference filter and SampledClosedLoop(N), the model
-// of sampled_quasilinear_gain.h) to 1e-10 at the linear loop and at
+// loop (BuildSampledReferenceLoop: the sampled reference filter and
+// SampledClosedLoop(N)) to 1e-10 at the linear loop and at
 // saturated gains down to the edge of stability (N = 0.1 is unstable).
 TEST(SampledQuasilinearGain, AdrcLoopVarianceMatchesTheImpulseResponseSum) {
   const auto g = testing::MaglevMm();
@@ -64,25 +62,11 @@ TEST(SampledQuasilinearGain, AdrcLoopVarianceMatchesTheImpulseResponseSum) {
   reference.sigma = 0.7;
   reference.bandwidth = 30.0;
 
-  const lti::StateSpace filter = qlc::ColoringFilterStateSpace(reference.bandwidth);
-  const lti::StochasticDiscretization fd = lti::DiscretizeWhiteNoise(filter.A, filter.B, T);
   for (const double N : {1.0, 0.8, 0.6, 0.4, 0.2}) {
-    const lti::DiscreteStateSpace loop = SampledClosedLoop(plant_zoh, d.controller, N);
-    const Eigen::Index nf = 3, nl = loop.order(), n = nf + nl;
-    const Eigen::RowVectorXd Cr = reference.sigma * filter.C.row(0);
-    Eigen::MatrixXd A = Eigen::MatrixXd::Zero(n, n);
-    A.topLeftCorner(nf, nf) = fd.Ad;
-    A.bottomLeftCorner(nl, nf) = loop.B * Cr;
-    A.bottomRightCorner(nl, nl) = loop.A;
-    Eigen::MatrixXd Q = Eigen::MatrixXd::Zero(n, n);
-    Q.topLeftCorner(nf, nf) = fd.Qd;
-    Eigen::RowVectorXd cu(n), ce(n);
-    cu << loop.D(1) * Cr, loop.C.row(1);
-    ce << Cr, -loop.C.row(0);
-
+    const SampledReferenceLoop loop = BuildSampledReferenceLoop(plant_zoh, d.controller, reference, N);
     const SampledQuasilinearSolution s = SampledLoopStatistics(plant_zoh, d.controller, reference, N);
-    const double want_u = std::sqrt(ImpulseResponseVariance(A, Q, cu));
-    const double want_e = std::sqrt(ImpulseResponseVariance(A, Q, ce));
+    const double want_u = std::sqrt(ImpulseResponseVariance(loop.A, loop.Q, loop.C.row(0)));
+    const double want_e = std::sqrt(ImpulseResponseVariance(loop.A, loop.Q, loop.C.row(1)));
     EXPECT_NEAR(s.sigma_u, want_u, 1e-10 * want_u) << "N = " << N;
     EXPECT_NEAR(s.sigma_e, want_e, 1e-10 * want_e) << "N = " << N;
   }

@@ -14,15 +14,22 @@
 namespace qlcc::lti {
 namespace {
 
-// BalancingScale's d: powers of two, each within a factor sqrt(2) of the
-// factor TB01ID applied (read back from its balanced system), and as good at
-// balancing the maglev's companion form.
-TEST(BalanceRealizationTest, ScaleIsPowersOfTwoNearTheBalancing) {
+// Unbalanced observable companion form of the maglev: first column holds
+// -a_i = -212.615, 980, 208362.7 (qlc-theory.md section 8).
+StateSpace MaglevCompanionForm() {
   StateSpace companion;
   companion.A = Eigen::MatrixXd{{-212.615, 1.0, 0.0}, {980.0, 0.0, 1.0}, {208362.7, 0.0, 0.0}};
   companion.B = Eigen::MatrixXd{{0.0}, {0.0}, {-3473.12}};
   companion.C = Eigen::MatrixXd{{1.0, 0.0, 0.0}};
   companion.D = Eigen::MatrixXd::Zero(1, 1);
+  return companion;
+}
+
+// BalancingScale's d: powers of two, each within a factor sqrt(2) of the
+// factor TB01ID applied (read back from its balanced system), and as good at
+// balancing the maglev's companion form.
+TEST(BalanceRealizationTest, ScaleIsPowersOfTwoNearTheBalancing) {
+  const StateSpace companion = MaglevCompanionForm();
   const StateSpace balanced = BalanceRealization(companion);
   const Eigen::VectorXd d = BalancingScale(companion);
   for (int i = 0; i < 3; ++i) {
@@ -41,13 +48,7 @@ TEST(BalanceRealizationTest, ScaleIsPowersOfTwoNearTheBalancing) {
 }
 
 TEST(BalanceRealizationTest, CompanionFormOfMaglevIsBalancedWithoutChangingG) {
-  // Unbalanced observable companion form of the maglev: first column holds
-  // -a_i = -212.615, 980, 208362.7 (qlc-theory.md section 8).
-  StateSpace companion;
-  companion.A = Eigen::MatrixXd{{-212.615, 1.0, 0.0}, {980.0, 0.0, 1.0}, {208362.7, 0.0, 0.0}};
-  companion.B = Eigen::MatrixXd{{0.0}, {0.0}, {-3473.12}};
-  companion.C = Eigen::MatrixXd{{1.0, 0.0, 0.0}};
-  companion.D = Eigen::MatrixXd::Zero(1, 1);
+  const StateSpace companion = MaglevCompanionForm();
   const StateSpace balanced = BalanceRealization(companion);
   // Property: a similarity leaves G(s) unchanged. TB01ID scales by powers of
   // ten (one rounding per entry), and evaluating the unbalanced resolvent at
