@@ -482,14 +482,14 @@ class Writer {
     Header({"quantity", "value"});
     Row({"P0 (plant DC gain)", Num(At(r_, "/plant/dc_gain"))});
     Row({"C0 (controller DC gain)", Num(e, "C0")});
-    Row({"limits [lo, hi]", fmt::format("[{}, {}]", Num(sat, "min"), Num(sat, "max"))});
+    Row({U("limits [lo, hi]"), fmt::format("[{}, {}]", Num(sat, "min"), Num(sat, "max"))});
     const json& dom = Get(e, "trackable_domain");
-    if (dom.is_object()) Row({"trackable domain", fmt::format("({}, {})", Num(dom, "lo"), Num(dom, "hi"))});
-    Row({"r0* (largest step)", Num(ref, "step_max")});
-    Row({"most negative step", Num(ref, "step_min")});
+    if (dom.is_object()) Row({Y("trackable domain"), fmt::format("({}, {})", Num(dom, "lo"), Num(dom, "hi"))});
+    Row({Y("r0* (largest step)"), Num(ref, "step_max")});
+    Row({Y("most negative step"), Num(ref, "step_min")});
     Row({"e_ss* (relative)", Num(e, "steady_state_error")});
-    Row({"hi P0 / (1 - e_ss*)", Num(largest, "positive")});
-    Row({"lo P0 / (1 - e_ss*)", Num(largest, "negative")});
+    Row({Y("hi P0 / (1 - e_ss*)"), Num(largest, "positive")});
+    Row({Y("lo P0 / (1 - e_ss*)"), Num(largest, "negative")});
     Row({"controller exists", YesNo(Get(e, "exists"))});
     if (Get(e, "reason").is_string()) out_ << "\n" << Text(Get(e, "reason")) << "\n";
   }
@@ -551,7 +551,9 @@ class Writer {
       Header({"statistic", "simulated", "95 % half-width"});
       for (const char* key : {"sigma_u", "mu_u", "sigma_e", "mu_e"}) {
         const json& est = Get(mc, key);
-        if (est.is_object()) Row({key, Num(est, "mean"), Num(est, "half_width_95")});
+        if (est.is_object())
+          Row({std::string(key).find("_u") != std::string::npos ? U(key) : Y(key), Num(est, "mean"),
+               Num(est, "half_width_95")});
       }
       if (mc.contains("N_effective")) Row({"N (fraction of samples inside the limits)", Num(mc, "N_effective"), ""});
       if (mc.contains("saturated_fraction")) Row({"saturated fraction", Num(mc, "saturated_fraction"), ""});

@@ -223,6 +223,10 @@ TEST(MarkdownReport, UnitsOfThePlantInHeadingsAndAxes) {
   EXPECT_NE(md.find("| actuator saturation (deviation from u0) | [-5, 5] V |"), std::string::npos);
   EXPECT_NE(md.find("| reference | step up to r0* = 2 mm"), std::string::npos);
   EXPECT_NE(md.find("| units (plant.units) | input u: V, output y: mm, time: s |"), std::string::npos);
+  EXPECT_NE(md.find("| limits [lo, hi] (V) | [-5, 5] |"), std::string::npos);
+  EXPECT_NE(md.find("| r0* (largest step) (mm) | 2 |"), std::string::npos);
+  EXPECT_NE(md.find("| sigma_u (V) | "), std::string::npos);
+  EXPECT_NE(md.find("| sigma_e (mm) | "), std::string::npos);
   const PlotData plots = BuildPlotData(run.results);
   EXPECT_EQ(plots.output_unit, "mm");
   EXPECT_EQ(plots.input_unit, "V");
