@@ -169,9 +169,15 @@ RandomInputPrediction PredictRandomInputs(const lti::StateSpace& plant, const lt
   result.linear = RandomInputStatistics(plant, c, inputs, 1.0, options);
   // Without saturation the mean input is the target itself.
   result.linear.mu_u = target;
-  if (std::isfinite(result.linear.sigma_u) && result.linear.sigma_u > 0.0)
+  if (!std::isfinite(result.linear.sigma_u)) {
+    // The unsaturated loop diverges: u leaves the limits for good.
+    result.linear.saturated_fraction = 1.0;
+  } else if (result.linear.sigma_u > 0.0) {
     result.linear.saturated_fraction = qlc::NormalCdf((s.min - target) / result.linear.sigma_u) +
                                        qlc::NormalSf((s.max - target) / result.linear.sigma_u);
+  } else {
+    result.linear.saturated_fraction = (target < s.min || target > s.max) ? 1.0 : 0.0;
+  }
 
   RandomInputSolution sol;
   auto evaluate = [&](double N) {

@@ -45,7 +45,9 @@ struct RandomInputSolution {
   double mu_u = 0.0;
   double sigma_u = 0.0;
   double sigma_y = 0.0;
-  double saturated_fraction = 0.0;  // 1 - N: P(u outside the limits) for a Gaussian u
+  // P(u outside the limits) for a Gaussian u: 1 - N for a quasilinear solution;
+  // the Gaussian tail for the linear row, 1 when that loop diverges.
+  double saturated_fraction = 0.0;
 };
 
 struct RandomInputPrediction {

@@ -1,9 +1,126 @@
 #include "compiler/report/conventions.h"
 
-namespace qlcc::report {
+#include <algorithm>
+#include <array>
+#include <set>
+#include <string_view>
 
-nlohmann::json ConventionsJson() {
-  using nlohmann::json;
+#include "compiler/report/field_definitions.h"
+
+namespace qlcc::report {
+namespace {
+
+using nlohmann::json;
+
+// Where the verification's set of runs recurs with the same structure: the
+// design-arithmetic loop, the float64 reference and the nonlinear model's
+// extreme steps.
+constexpr std::array<std::string_view, 3> kRunSets = {"/verification/design_loop", "/verification/float64_reference",
+                                                      "/verification/nonlinear/float64_extreme_steps"};
+
+// The objects whose figures `metrics` defines by key.
+constexpr std::array<std::string_view, 8> kMetricsScope = {
+    "/verification",      "/verification/runs/*", "/verification/load_steps/*", "/verification/random_runs/*",
+    "/comparison/rows/*", "/baselines/*",         "/design/predicted",          "/design/predicted_quasilinear"};
+
+// The members of an array element, a complex number or a statistic that the
+// entry of their container defines.
+bool DefinedByContainer(const std::string& token) {
+  return token == "*" || token == "re" || token == "im" || token == "value" || token == "half_width_95" ||
+         token == "mean";
+}
+
+std::string Pointer(const std::vector<std::string>& path, size_t length) {
+  std::string out;
+  for (size_t i = 0; i < length; ++i) {
+    out += '/';
+    for (char c : path[i]) {
+      if (c == '~')
+        out += "~0";
+      else if (c == '/')
+        out += "~1";
+      else
+        out += c;
+    }
+  }
+  return out;
+}
+
+// `path` with a run set's prefix read as /verification.
+std::vector<std::string> InVerification(const std::vector<std::string>& path) {
+  const std::string whole = Pointer(path, path.size()) + "/";
+  for (std::string_view set : kRunSets) {
+    if (whole.starts_with(std::string(set) + "/")) {
+      const size_t depth = static_cast<size_t>(std::count(set.begin(), set.end(), '/'));
+      std::vector<std::string> out = {"verification"};
+      out.insert(out.end(), path.begin() + static_cast<std::ptrdiff_t>(depth), path.end());
+      return out;
+    }
+  }
+  return path;
+}
+
+bool IsNumber(const json& v) { return v.is_number() || (v.is_string() && (v == "inf" || v == "-inf" || v == "nan")); }
+
+void VisitNumbers(const json& v, std::vector<std::string>& path,
+                  const std::function<void(const std::vector<std::string>&)>& visit) {
+  if (IsNumber(v)) {
+    visit(path);
+  } else if (v.is_array()) {
+    path.push_back("*");
+    for (const json& e : v) VisitNumbers(e, path, visit);
+    path.pop_back();
+  } else if (v.is_object()) {
+    for (const auto& [key, e] : v.items()) {
+      if (path.empty() && (key == "spec" || key == "conventions")) continue;
+      path.push_back(key);
+      VisitNumbers(e, path, visit);
+      path.pop_back();
+    }
+  }
+}
+
+}  // namespace
+
+void ForEachNumber(const json& report, const std::function<void(const std::vector<std::string>&)>& visit) {
+  std::vector<std::string> path;
+  VisitNumbers(report, path, visit);
+}
+
+std::string DefinitionOf(const json& conventions, const std::vector<std::string>& path) {
+  const json& fields = conventions["fields"];
+  const json& metrics = conventions["metrics"];
+  const json& scope = conventions["metrics_scope"];
+  const std::vector<std::string> p = InVerification(path);
+  for (size_t n = p.size(); n > 0; --n) {
+    const std::string exact = Pointer(p, n);
+    if (fields.contains(exact)) return "fields" + exact;
+    // A key of a map (design.gains): its pattern ends in "*".
+    const std::string any_key = Pointer(p, n - 1) + "/*";
+    if (fields.contains(any_key)) return "fields" + any_key;
+    const std::string parent = Pointer(p, n - 1);
+    if (metrics.contains(p[n - 1]) && std::find(scope.begin(), scope.end(), parent) != scope.end())
+      return "metrics/" + p[n - 1];
+    if (!DefinedByContainer(p[n - 1])) break;
+  }
+  return "";
+}
+
+json ConventionsJson(const json& report) {
+  json block = ConventionsJson();
+  json used = json::object();
+  ForEachNumber(report, [&](const std::vector<std::string>& path) {
+    const std::string entry = DefinitionOf(block, path);
+    if (entry.starts_with("fields/")) {
+      const std::string pattern = entry.substr(std::string_view("fields").size());
+      used[pattern] = block["fields"][pattern];
+    }
+  });
+  block["fields"] = std::move(used);
+  return block;
+}
+
+json ConventionsJson() {
   const json metrics = {
       {"overshoot_pct",
        "100 max(0, max yn - yn_f) / |yn_f|, yn = (y - (y0 + from)) / step the response normalized by the step "
@@ -43,7 +160,20 @@ nlohmann::json ConventionsJson() {
        "quasilinear gain"},
       {"deviation_rms", "comparison row: root mean square of y - r at the samples over the second half of its run"},
   };
+  json run_sets = json::array();
+  for (std::string_view set : kRunSets) run_sets.push_back(set);
+  json metrics_scope = json::array();
+  for (std::string_view object : kMetricsScope) metrics_scope.push_back(object);
   return {
+      {"lookup",
+       "the definition of the number at a JSON pointer of this report: first read a pointer under one of "
+       "run_sets as the same pointer under /verification and write every array index as *; then "
+       "fields[pointer] (a map's key may match *); else metrics[key] when the number's object is one of "
+       "metrics_scope; else drop a last token that is *, re, im, value, half_width_95 or mean (an element, a "
+       "part of a complex number or of a statistic, defined with its container) and look again"},
+      {"run_sets", run_sets},
+      {"metrics_scope", metrics_scope},
+      {"fields", FieldDefinitions()},
       {"metrics", metrics},
       {"run_lengths",
        "a verification run lasts max(200 T, 20 time constants of the slowest closed-loop pole, 3 times the "
@@ -71,7 +201,9 @@ nlohmann::json ConventionsJson() {
        "transition), each run duration_s long, with the worst figures over those runs, in float64"},
       {"closed_loop_poles",
        "design.closed_loop_poles for the servo: .continuous the target poles, .discrete the poles the sampled "
-       "state feedback achieves (the observer's are in design.servo); for ADRC: .continuous the continuous loop "
+       "state feedback achieves, placed before design.servo.gain_boost multiplies the gains (with a boost, the "
+       "poles of v = N u at N = 1 / gain_boost; the observer's are in design.servo); for ADRC: .continuous the "
+       "continuous loop "
        "with its extended state observer, .discrete its sampled loop; verification.sampled_loop."
        "closed_loop_poles_z: every pole of the sampled linear loop of the design's float64 controller (plant, "
        "controller and observer states)"},

@@ -1183,6 +1183,11 @@ class Writer {
           std::pair{"margins", "Margins"}, std::pair{"predictions", "Predictions"},
           std::pair{"closed_loop_poles", "Closed-loop poles"}})
       if (Get(c, key).is_string()) out_ << "\n" << label << ": " << Text(Get(c, key)) << ".\n";
+    if (const json& fields = Get(c, "fields"); fields.is_object())
+      out_ << "\nEvery other number of report.json is defined in `conventions.fields`, by the pattern of its JSON "
+              "pointer ("
+           << fields.size() << " definitions for this report; `conventions.lookup` says how a pointer finds its "
+           << "entry).\n";
   }
 
   void Code() {

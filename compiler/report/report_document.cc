@@ -577,7 +577,14 @@ json DesignJson(const CompileResults& run) {
                   {"observer_poles_s", ComplexList(s.observer_poles_s)},
                   {"observer_poles_z", ComplexList(s.observer_poles_z)},
                   {"achieved_observer_poles_z", ComplexList(s.achieved_observer_poles_z)},
-                  {"gain_boost", d.gain_boost}};
+                  {"gain_boost", d.gain_boost},
+                  // The realization K and L act on: without it the gains
+                  // cannot be recomputed from the report.
+                  {"plant_zoh",
+                   {{"A", Matrix(s.plant_zoh.A)},
+                    {"B", Matrix(s.plant_zoh.B)},
+                    {"C", Matrix(s.plant_zoh.C)},
+                    {"D", Matrix(s.plant_zoh.D)}}}};
   }
   if (d.adrc()) {
     const design::AdrcDesign& a = *d.adrc();
@@ -1299,9 +1306,9 @@ json BuildReportDocument(const CompileResults& run) {
   }
   if (run.baselines) doc["baselines"] = BaselinesJson(*run.baselines);
   doc["comparison"] = ComparisonJson(run);
-  doc["conventions"] = ConventionsJson();
   doc["codegen"] = CodegenJson(run);
   doc["verdict"] = VerdictJson(run, doc);
+  doc["conventions"] = ConventionsJson(doc);
   return doc;
 }
 

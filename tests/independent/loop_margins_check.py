@@ -27,7 +27,9 @@ What is independent of qlcc:
 
 And one consistency check of the report with itself: the design's discrete
 poles (design.closed_loop_poles.discrete) each within 1e-12 of their own
-pole of the sampled loop the verification analysed.
+pole of the sampled loop the verification analysed; and a few numbers
+recomputed from the others by the definitions of report.json's conventions
+(recompute_from_conventions).
 """
 import argparse
 import json
@@ -271,8 +273,80 @@ def main():
             chk.true("design pole %s (x%d) against a loop cluster of %d" % (mean, size, got_size), got_size >= size)
             chk.near("design pole %s (x%d) against the sampled loop's %s (x%d)" % (mean, size, got, got_size),
                      abs(got - mean), 0.0, abs_tol=1e-12)
+    recompute_from_conventions(chk, spec, report)
     print("%d passed, %d failed" % (chk.passed, chk.failed))
     return 1 if chk.failed else 0
+
+
+def damping_for_overshoot(os_pct):
+    """zeta of a second-order step with os_pct % overshoot (1 at 0 %)."""
+    if os_pct <= 0:
+        return 1.0
+    ln = math.log(os_pct / 100.0)
+    return -ln / math.sqrt(math.pi ** 2 + ln ** 2)
+
+
+def match_poles(chk, what, got, want, tol):
+    """Each of `want` within tol of its own nearest of `got` (greedy)."""
+    free = list(got)
+    chk.true("%s: %d poles, report %d" % (what, len(got), len(want)), len(got) == len(want))
+    for z in want:
+        if not free:
+            break
+        j = min(range(len(free)), key=lambda k: abs(free[k] - z))
+        chk.near("%s %s" % (what, z), abs(free.pop(j) - z), 0.0, abs_tol=tol)
+
+
+def recompute_from_conventions(chk, spec, report):
+    """Numbers recomputed from report.json's other numbers and the spec by the
+    definitions its conventions block states (conventions.fields), with
+    numpy and scipy: the prototype damping and adjoint bandwidth, the pole
+    selection's 0.8-tightened damping, and for a servo the state-feedback
+    and observer poles from design.gains on design.servo.plant_zoh, whose
+    transfer function must be scipy's ZOH of the spec's plant."""
+    fields = report["conventions"]["fields"]
+    os_pct = spec.get("specs", {}).get("overshoot_pct")
+    ab = report.get("adjoint_bandwidth")
+    if ab and "/adjoint_bandwidth/omega_a" in fields:
+        zeta = damping_for_overshoot(os_pct) if os_pct is not None else math.sqrt(0.5)
+        chk.near("adjoint_bandwidth.zeta from the overshoot spec", ab["zeta"], zeta, rel=1e-12)
+        wn, z = ab["wn"], ab["zeta"]
+        if z < 1:
+            sigma, wd = z * wn, wn * math.sqrt(1 - z * z)
+            omega_a = math.sqrt(2) * wn * math.exp(-(sigma / wd) * math.atan(wd / sigma))
+        else:
+            omega_a = math.sqrt(2) * wn / math.e
+        chk.near("adjoint_bandwidth.omega_a from zeta and wn", ab["omega_a"], omega_a, rel=1e-12)
+    design = report["design"]
+    ps = design.get("pole_selection")
+    if ps and os_pct is not None and ps["zeta"] < 0.95:  # 0.95 and above: a damped fallback shape
+        chk.near("pole_selection.zeta from 0.8 of the overshoot spec", ps["zeta"],
+                 damping_for_overshoot(0.8 * os_pct), rel=1e-12)
+    servo = design.get("servo")
+    if not servo or "plant_zoh" not in servo or int(spec["implementation"].get("computation_delay", 0)):
+        return
+    z = servo["plant_zoh"]
+    A, B, C, D = (np.array(z[k], float) for k in "ABCD")
+    T = design["controller"]["sample_time"]
+    a, b, c, _ = plant_state_space(spec["plant"])
+    ad, bd, cd, _, _ = signal.cont2discrete((a, b, c, np.zeros((1, 1))), T, method="zoh")
+    for w in (0.1, 1.0, 10.0, 100.0, 0.5 * math.pi / T):
+        zz = np.exp(1j * w * T)
+        got = (C @ np.linalg.solve(zz * np.eye(A.shape[0]) - A, B) + D)[0, 0]
+        want = (cd @ np.linalg.solve(zz * np.eye(ad.shape[0]) - ad, bd))[0, 0]
+        chk.near("plant_zoh at %g rad/s: |P - scipy's ZOH| / |P|" % w, abs(got - want) / abs(want), 0.0, abs_tol=1e-9)
+    g = design["gains"]
+    n = A.shape[0]
+    K = np.array([g["K%d" % (i + 1)] for i in range(n)]) / servo["gain_boost"]
+    L = np.array([g["L%d" % (i + 1)] for i in range(n)])
+    a_aug = np.block([[A, np.zeros((n, 1))], [-T * C, np.ones((1, 1))]])
+    b_aug = np.vstack([B, np.zeros((1, 1))])
+    f = np.append(K, -g["k_i"] / servo["gain_boost"])
+    as_complex = lambda poles: [complex(to_num(p["re"]), to_num(p["im"])) for p in poles]
+    match_poles(chk, "state-feedback pole eig(A_aug - B_aug F)", np.linalg.eigvals(a_aug - b_aug @ f[None, :]),
+                as_complex(design["closed_loop_poles"]["discrete"]), 1e-9)
+    match_poles(chk, "observer pole eig(A - L C A)", np.linalg.eigvals(A - np.outer(L, C @ A)),
+                as_complex(servo["achieved_observer_poles_z"]), 1e-9)
 
 
 if __name__ == "__main__":

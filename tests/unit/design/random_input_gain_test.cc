@@ -48,6 +48,30 @@ TEST(RandomInputGain, WhiteSensorNoiseThroughAStaticGainIsTheClosedForm) {
   EXPECT_NEAR(h.sigma_y, std::sqrt(var_xh), 1e-12 * std::sqrt(var_xh));
 }
 
+// The linear row's saturated fraction is the Gaussian tail of u outside the
+// limits: for the integrator loop above with limits +-1, at rest (target 0),
+// 2 Q(1 / sigma_u) = erfc(1 / (sigma_u sqrt 2)), sigma_u from the closed form.
+// When the unsaturated loop diverges (1 / (s - 1) under u = -0.5 y, the
+// closed-loop pole at s = +0.5), u leaves the limits for good: 1, not 0.
+TEST(RandomInputGain, LinearSaturatedFractionIsTheGaussianTailAndOneWhenTheLoopDiverges) {
+  const double K = 20.0, T = 0.01, sigma = 0.05;
+  RandomInputs in;
+  in.noise = SensorNoise{sigma, std::nullopt};
+  const RandomInputPrediction p =
+      PredictRandomInputs(Integrator(), lti::DcGain{true, 0.0, 1}, StaticGain(K, T, {-1.0, 1.0}), in, 0.0);
+  const double a = 1.0 - K * T;
+  const double sigma_u = K * std::sqrt(std::pow(K * T * sigma, 2) / (1.0 - a * a) + sigma * sigma);
+  ASSERT_NEAR(p.linear.sigma_u, sigma_u, 1e-12 * sigma_u);
+  const double tail = std::erfc(1.0 / (sigma_u * std::sqrt(2.0)));
+  EXPECT_NEAR(p.linear.saturated_fraction, tail, 1e-12);
+  EXPECT_GT(tail, 0.3);  // the limits bind: the case is not trivially 0
+
+  const RandomInputPrediction diverging =
+      PredictRandomInputs(FirstOrder(-1.0), lti::DcGain{false, -1.0, 0}, StaticGain(0.5, T, {-1.0, 1.0}), in, 0.0);
+  EXPECT_FALSE(std::isfinite(diverging.linear.sigma_u));
+  EXPECT_EQ(diverging.linear.saturated_fraction, 1.0);
+}
+
 // The same loop with the command applied one sample late: w holds the last
 // command, x+ = x + T w, w+ = -K (x + n), a second-order recursion whose
 // covariance of (x, w) solves P = F P F' + G G' sigma^2, F = [1, T; -K, 0],

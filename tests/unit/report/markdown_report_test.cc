@@ -47,6 +47,17 @@ TEST(MarkdownReport, SectionsInPipelineOrderVerdictFirst) {
   EXPECT_NE(md.find("| Was C code emitted? | **yes** |"), std::string::npos);
 }
 
+// The conventions section lists every metric of report.json's block and says
+// how many numbers `conventions.fields` defines for this report.
+TEST(MarkdownReport, ConventionsSectionNamesEveryMetricAndTheFieldCount) {
+  const json& doc = testing::GoodSample().document;
+  const std::string md = Markdown(doc);
+  for (const auto& [key, text] : doc["conventions"]["metrics"].items())
+    EXPECT_NE(md.find("| `" + key + "` |"), std::string::npos) << key;
+  const std::string count = std::to_string(doc["conventions"]["fields"].size()) + " definitions for this report";
+  EXPECT_NE(md.find(count), std::string::npos);
+}
+
 TEST(MarkdownReport, InfeasibleSpecGivesTheReasonAtTheTop) {
   const std::string md = Markdown(testing::InfeasibleSample().document);
   auto lines = Lines(md);
