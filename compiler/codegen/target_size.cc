@@ -76,16 +76,20 @@ struct ToolRun {
 };
 
 // Runs argv[0] (an absolute path) with argv, stdin from /dev/null, stdout and
-// stderr into `log`, in the C locale, and kills it after `timeout` seconds.
+// stderr into `log`, in the C locale with TMPDIR the folder of `log`, and
+// kills it after `timeout` seconds.
 ToolRun Spawn(const std::vector<std::string>& argv, const fs::path& log, const TargetSizeOptions& options) {
   const double timeout = options.timeout_seconds;
   ToolRun run;
   std::vector<char*> args;
   for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
   args.push_back(nullptr);
-  std::vector<std::string> env_strings{"LC_ALL=C"};
+  // TMPDIR is the measurement's own folder: the compiler's intermediate
+  // files (cc1's .s) go where qlcc removes them, also when the tool is
+  // killed (a timeout, or qlcc's clean-up on a signal) before its own.
+  std::vector<std::string> env_strings{"LC_ALL=C", "TMPDIR=" + log.parent_path().string()};
   for (char** e = environ; e && *e; ++e)
-    if (std::strncmp(*e, "LC_ALL=", 7) != 0) env_strings.emplace_back(*e);
+    if (std::strncmp(*e, "LC_ALL=", 7) != 0 && std::strncmp(*e, "TMPDIR=", 7) != 0) env_strings.emplace_back(*e);
   std::vector<char*> env;
   for (std::string& e : env_strings) env.push_back(e.data());
   env.push_back(nullptr);

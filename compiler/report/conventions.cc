@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <array>
-#include <set>
 #include <string_view>
 
 #include "compiler/report/field_definitions.h"
@@ -23,11 +22,12 @@ constexpr std::array<std::string_view, 8> kMetricsScope = {
     "/verification",      "/verification/runs/*", "/verification/load_steps/*", "/verification/random_runs/*",
     "/comparison/rows/*", "/baselines/*",         "/design/predicted",          "/design/predicted_quasilinear"};
 
-// The members of an array element, a complex number or a statistic that the
-// entry of their container defines.
+// The last tokens the lookup drops to reach a container's entry: an array
+// element, a part of a complex number or of a statistic.
+constexpr std::array<std::string_view, 6> kContainerTokens = {"*", "re", "im", "value", "half_width_95", "mean"};
+
 bool DefinedByContainer(const std::string& token) {
-  return token == "*" || token == "re" || token == "im" || token == "value" || token == "half_width_95" ||
-         token == "mean";
+  return std::find(kContainerTokens.begin(), kContainerTokens.end(), token) != kContainerTokens.end();
 }
 
 std::string Pointer(const std::vector<std::string>& path, size_t length) {
@@ -88,14 +88,21 @@ void ForEachNumber(const json& report, const std::function<void(const std::vecto
 }
 
 std::string DefinitionOf(const json& conventions, const std::vector<std::string>& path) {
-  const json& fields = conventions["fields"];
-  const json& metrics = conventions["metrics"];
-  const json& scope = conventions["metrics_scope"];
+  // A block without one of its parts (an older report's) defines nothing by it.
+  static const json kNone = json::object();
+  auto part = [&](const char* key) -> const json& {
+    if (!conventions.is_object()) return kNone;
+    const auto it = conventions.find(key);
+    return it == conventions.end() ? kNone : *it;
+  };
+  const json& fields = part("fields");
+  const json& metrics = part("metrics");
+  const json& scope = part("metrics_scope");
   const std::vector<std::string> p = InVerification(path);
   for (size_t n = p.size(); n > 0; --n) {
     const std::string exact = Pointer(p, n);
     if (fields.contains(exact)) return "fields" + exact;
-    // A key of a map (design.gains): its pattern ends in "*".
+    // The last token may match a pattern's "*" (a map's key: design.gains).
     const std::string any_key = Pointer(p, n - 1) + "/*";
     if (fields.contains(any_key)) return "fields" + any_key;
     const std::string parent = Pointer(p, n - 1);
@@ -160,17 +167,22 @@ json ConventionsJson() {
        "quasilinear gain"},
       {"deviation_rms", "comparison row: root mean square of y - r at the samples over the second half of its run"},
   };
+  std::string dropped;
+  for (std::string_view token : kContainerTokens)
+    dropped += (dropped.empty() ? "" : token == kContainerTokens.back() ? " or " : ", ") + std::string(token);
+  const std::string lookup =
+      "the definition of the number at a JSON pointer of this report: first read a pointer under one of run_sets as "
+      "the same pointer under /verification and write every array index as *; then fields[pointer], where the last "
+      "token may also match a pattern's * (a map's key); else metrics[key] when the number's object is one of "
+      "metrics_scope; else drop a last token that is " +
+      dropped +
+      " (an element, a part of a complex number or of a statistic, defined with its container) and look again";
   json run_sets = json::array();
   for (std::string_view set : kRunSets) run_sets.push_back(set);
   json metrics_scope = json::array();
   for (std::string_view object : kMetricsScope) metrics_scope.push_back(object);
   return {
-      {"lookup",
-       "the definition of the number at a JSON pointer of this report: first read a pointer under one of "
-       "run_sets as the same pointer under /verification and write every array index as *; then "
-       "fields[pointer] (a map's key may match *); else metrics[key] when the number's object is one of "
-       "metrics_scope; else drop a last token that is *, re, im, value, half_width_95 or mean (an element, a "
-       "part of a complex number or of a statistic, defined with its container) and look again"},
+      {"lookup", lookup},
       {"run_sets", run_sets},
       {"metrics_scope", metrics_scope},
       {"fields", FieldDefinitions()},
@@ -186,7 +198,10 @@ json ConventionsJson() {
        "every run of the verdict's verification (the step ladder, the transition, the operating levels, in the "
        "emitted arithmetic), its max_abs_u and saturated_fraction the worst over the step and load step runs; "
        "a baseline row is the worst over the two extreme steps from rest in float64, so a baseline row of the "
-       "design's own architecture can differ from the design's row"},
+       "design's own architecture can differ from the design's row; its controller is the spec's baselines entry "
+       "(spec.baselines, in the same order): a tf entry u = G_C (r - y) discretized by Tustin, no anti-windup; an "
+       "adrc entry linear ADRC with its b0, wc (default design.pole_selection.wn) and wo = ratio wc; an architecture "
+       "entry qlcc's own design of that architecture; and a last row qlcc's PID unless the spec lists one"},
       {"margins",
        "of the sampled linear loop (N = 1) broken at the plant input, L = -K P, closed loop 1 + L = 0, on a "
        "logarithmic grid of 4000 frequencies up to pi / T, crossings refined by bisection and minima by golden "

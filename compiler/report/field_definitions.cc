@@ -64,8 +64,8 @@ constexpr std::pair<std::string_view, std::string_view> kFields[] = {
      "error_bound 2^out_frac_bits: the same bound in steps (least significant bits) of the row's output format."},
     {"/codegen/fixed_point/rows/*/out_frac_bits",
      "frac_bits of the row's result: that of u for row u, that of state i for x[i]+ and x[i] at init; the store shifts "
-     "the accumulator right by min(f_acc - out_frac_bits, 2W - 1) (left when negative) with rounding and saturates it "
-     "to the word."},
+     "the accumulator right by min(f_acc - out_frac_bits, 2W - 1) (left when negative) with rounding to nearest, ties "
+     "towards +infinity ((acc + 2^(sh-1)) >> sh, an arithmetic shift), and saturates it to the word."},
     {"/codegen/fixed_point/rows/*/terms",
      "count of the products the row multiplies: its non-zero coefficients (u: Cc, Dr, Dy on x, r, y; x[i]+: row i of "
      "Ac, Br, By, Bv on x, r, y, v; x[i] at init: init_per_y on y) not dropped; coefficients that are exactly 0 are in "
@@ -76,9 +76,9 @@ constexpr std::pair<std::string_view, std::string_view> kFields[] = {
      "(defaults: r [min(step_min, 0), max(step_max, 0)] or mean +- 4 sigma, y the r range widened by half its width "
      "each side, u the limits); output units for r, y, input units for u."},
     {"/codegen/fixed_point/signals/*/frac_bits",
-     "f of the format, raw = round(value 2^f) saturated to the signed W-bit word (W = 16 for q15, 32 for q31): the "
-     "largest integer f with headroom bound 2^f <= 2^(W-1) - 1 (W - 1 for a zero bound); may be negative or exceed W - "
-     "1; q_format is Q(W-1-f).f."},
+     "f of the format, raw = round(value 2^f) (to nearest, halves away from zero) saturated to the signed W-bit word "
+     "(W = 16 for q15, 32 for q31): the largest integer f with headroom bound 2^f <= 2^(W-1) - 1 (W - 1 for a zero "
+     "bound); may be negative or exceed W - 1; q_format is Q(W-1-f).f."},
     {"/codegen/fixed_point/signals/*/headroom",
      "the factor on bound in the choice of frac_bits: 1 for r, y and u (the C saturates values outside the declared "
      "ranges)."},
@@ -107,9 +107,10 @@ constexpr std::pair<std::string_view, std::string_view> kFields[] = {
      "criterion (passed needs only spectral_radius_quantized < 1 and no state saturation)."},
     {"/codegen/quantized_loop/worst_u_deviation",
      "max |v - v64| over the samples of three runs, input units: v the saturated command of the emitted arithmetic "
-     "(bit-exact fixed-point model, or float32), v64 that of the float64 update, each in closed loop on the "
-     "verification's plant simulator from rest, r stepped at k = 0 to the largest, the most negative and 1 % of the "
-     "largest reference (mean +- 2 sigma if random), 2000 samples each, no load or noise."},
+     "(bit-exact fixed-point model, or float32), v64 that of the float64 update, each in closed loop from rest on the "
+     "verification's plant advanced by one exact zero-order-hold step of T per sample (no sub-steps; a nonlinear plant "
+     "integrated over T), r stepped at k = 0 to the largest, the most negative and 1 % of the largest reference (mean "
+     "+- 2 sigma if random), 2000 samples each, no load or noise."},
     {"/codegen/state_bytes",
      "sizeof(<prefix>_state_t), each type aligned to its width w: fixed point w n (w = 2 for q15, 4 for q31), floating "
      "point w n + 1 (x[n] and a uint8_t fault flag) rounded up to a multiple of w (w = 4 float32, 8 float64); 1 for n "
@@ -197,7 +198,7 @@ constexpr std::pair<std::string_view, std::string_view> kFields[] = {
     {"/design/alternatives/*/limit_usage",
      "The largest limit_usage (as conventions.metrics, 1 = a limit touched) over the runs of that alternative's own "
      "design verification: its declared steps (reference.step_max and step_min) from rest, float64 controller, linear "
-     "plant model, automatic run length; 0 when it produced no controller."},
+     "plant model, automatic run length; 0 when it has no design verification (no controller was produced)."},
     {"/design/alternatives/*/settling_time_s",
      "The worst settling_time_s (as conventions.metrics) over the same runs as its limit_usage, s; inf when a run ends "
      "outside the band; 0 when the alternative produced no controller."},
@@ -209,9 +210,10 @@ constexpr std::pair<std::string_view, std::string_view> kFields[] = {
     {"/design/closed_loop_poles/discrete",
      "Servo: eig(A_aug - B_aug F), A_aug = [Ad, 0; -T C, 1], B_aug = [Bd; 0], F = [K, -k_i] / gain_boost (the "
      "placement before the boost): the state-feedback poles without the observer's, those of v = N u at N = 1 / "
-     "gain_boost (a computation delay adds the applied command as a state and a pole at 0). ADRC: every eigenvalue of "
-     "the sampled loop, ZOH plant (delayed one sample when implementation.computation_delay = 1) with the discrete "
-     "controller, N = 1."},
+     "gain_boost (a computation delay adds the held command w as a state, A_aug = [Ad, Bd, 0; 0, 0, 0; -T C, 0, 1], "
+     "B_aug = [0; 1; 0], F = [K, k_w, -k_i] / gain_boost, and a pole at 0). ADRC: every eigenvalue of the sampled "
+     "loop, ZOH plant (delayed one sample when implementation.computation_delay = 1) with the discrete controller, N = "
+     "1."},
     {"/design/controller/Ac",
      "Each sample k, in deviations from the operating point (r, y minus y0; u, v minus u0; r and y enter separately, "
      "no e = r - y input): u_k = Cc x_k + Dr r_k + Dy y_k, v_k = min(max(u_k, min), max), x_(k+1) = Ac x_k + Br r_k + "
@@ -253,11 +255,12 @@ constexpr std::pair<std::string_view, std::string_view> kFields[] = {
      "T, s: the sample period the controller is designed, verified and emitted at (implementation.sample_time_s)."},
     {"/design/gains/*",
      "Servo: K1..Kn = gain_boost F_x, the state feedback on the sampled plant realization /design/servo/plant_zoh, k_i "
-     "= -gain_boost F_eta (u = -K xhat + k_i eta), k_w only with a computation delay, k_aw = (1 - exp(-T / Tt)) / k_i "
-     "with Tt = 1 / min |target pole|, L1..Ln the current observer's (xbar = xhat + L (y - C xhat)). ADRC: b0 "
-     "(controller.b0, else the plant's high-frequency gain), wc = speed * pole_selection.wn, wo (rad/s), k_j = C(n, j "
-     "- 1) wc^(n - j + 1), L1..L(n + 1) the discrete ESO's. PID: kp signed, ti, td (s), b, n = 10 (not tuned), tt = "
-     "max(sqrt(ti td), T) (ti / 2 when td = 0), s. tf: K, or K_closest when no K is admissible; none for fixed."},
+     "= -gain_boost F_eta (u = -K xbar + k_i eta, xbar = xhat + L (y - C xhat) the current estimate), k_w only with a "
+     "computation delay, k_aw = (1 - exp(-T / Tt)) / k_i with Tt = 1 / min |target pole| (the anti-windup ratio fixed "
+     "at 1), L1..Ln the current observer's gain. ADRC: b0 (controller.b0, else the plant's high-frequency gain), wc = "
+     "speed * pole_selection.wn, wo (rad/s), k_j = C(n, j - 1) wc^(n - j + 1), L1..L(n + 1) the discrete ESO's. PID: "
+     "kp signed, ti, td (s), b, n = 10 (not tuned), tt = max(sqrt(ti td), T) (ti / 2 when td = 0), s. tf: K, or "
+     "K_closest when no K is admissible; none for fixed."},
     {"/design/pole_selection/far_pole_ratio",
      "Servo: the extra real target poles lie at -far_pole_ratio (1 + 0.1 i) wn s, i = 0, 1, .. (s the pole scale): 3, "
      "or 1.5 when the reported design comes from the fallback shape with nearer extra poles. ADRC and PID: the unused "
@@ -270,7 +273,8 @@ constexpr std::pair<std::string_view, std::string_view> kFields[] = {
      "Natural frequency of the dominant pair at scale 1, rad/s: wn = max(4 / (zeta ts*), tau(zeta) / tr*) over the "
      "given settling and rise time specs, tau(zeta) the exact 10-90 % rise time at wn = 1, zeta the 0.8-tightened "
      "damping (before any fallback shape); no 0.8 on wn itself, so with settling binding wn = /adjoint_bandwidth/wn * "
-     "/adjoint_bandwidth/zeta / zeta. wn_from names the binding spec."},
+     "/adjoint_bandwidth/zeta / zeta, zeta the tightened damping (a damped fallback shape reports zeta = 0.95 but "
+     "keeps this wn). wn_from names the binding spec."},
     {"/design/pole_selection/zeta",
      "Damping of the dominant pair: zeta = -ln(OS) / sqrt(pi^2 + ln(OS)^2) with OS = 0.8 specs.overshoot_pct / 100 (1 "
      "for a 0 % spec, 0.70710678 without one), while /adjoint_bandwidth/zeta uses the full overshoot spec; a servo "
@@ -293,7 +297,10 @@ constexpr std::pair<std::string_view, std::string_view> kFields[] = {
      "The searched speed parameter (speed_meaning): servo the scale s of every target and observer pole; ADRC wc / "
      "pole_selection.wn; PID |kp|; tf the chosen K (1 for fixed). Servo and ADRC: the fastest admissible value, found "
      "by halving/doubling from 1 (servo) or 2 (ADRC) and geometric bisection to a relative 2e-3 (1e-2 for a boosted "
-     "servo)."},
+     "servo). Admissible: the sampled loop at N = 1 is stable and the search's float64 verification passes: the step "
+     "ladder on the linear plant (2 sub-steps per sample) against the specs tightened by 2 %, the effort inside 1 - "
+     "effort_margin for the inactive intent, the random inputs' predicted figures, each uncertain plant corner, and a "
+     "nonlinear plant's extreme steps."},
     {"/design/servo/achieved_observer_poles_z",
      "eig(Ad - L C Ad) of the current observer with the gains L1..Ln (the estimation error obeys e_(k+1) = Ad (I - L "
      "C) e_k), to compare with observer_poles_z."},
@@ -309,7 +316,8 @@ constexpr std::pair<std::string_view, std::string_view> kFields[] = {
      "A (rows) of the sampled plant the servo's K and L are computed on: x[k+1] = A x[k] + B v[k], y[k] = C x[k] + D "
      "v[k], the zero-order hold at the sample time (A = e^(Ac T), B = int_0^T e^(Ac s) ds Bc) of the compiler's "
      "continuous realization of the plant (observable canonical form of its transfer function, balanced by a diagonal "
-     "similarity); y and v in deviations from the operating point."},
+     "similarity, SLICOT TB01ID's scaling; the matrices are given here, so nothing needs that scaling); y and v in "
+     "deviations from the operating point."},
     {"/design/servo/plant_zoh/B", "B (rows) of the sampled plant of /design/servo/plant_zoh/A: the input column."},
     {"/design/servo/plant_zoh/C", "C (rows) of the sampled plant of /design/servo/plant_zoh/A: the output row."},
     {"/design/servo/plant_zoh/D",
@@ -519,8 +527,9 @@ constexpr std::pair<std::string_view, std::string_view> kFields[] = {
      "Fraction of the samples after the burn-in with the commanded u outside the limits (sampled loop: u <= lo or u >= "
      "hi; tf loop: u < lo or u > hi)."},
     {"/quasilinear/monte_carlo/seed",
-     "Seed of the run's own Gaussian generator (Marsaglia polar method), fixed at 20261212, so the run is "
-     "reproducible."},
+     "Seed of the run's own Gaussian generator, fixed at 20261212 so the run is reproducible: std::mt19937_64, a "
+     "uniform on [0, 1) from the top 53 bits of each draw, pairs (a, b) = 2 U - 1 by Marsaglia's polar method, a "
+     "returned first and b next."},
     {"/quasilinear/monte_carlo/sigma_e",
      "Standard deviation of e = r - y in the simulated saturated loop (output units), over the samples after the "
      "burn-in, against the selected solution's sigma_e; half_width_95 = 2.093 sd(b) / sqrt(20), b the 20 per-batch "
@@ -601,7 +610,8 @@ constexpr std::pair<std::string_view, std::string_view> kFields[] = {
      "A root N in (0, 1] of N = F_N(sigma_u(N), mu_u) = Phi((hi - mu_u)/sigma_u) - Phi((lo - mu_u)/sigma_u); all found "
      "are listed. tf, fixed: continuous loop u = K G_C (r - y), v = N u + m, no pre-filter, ascending N. Servo, ADRC, "
      "PID: sampled float64 loop with the ZOH plant, descending N, bracketed on N = j/400, 60 bisections (none below "
-     "1/400)."},
+     "1/400); at an N where the sampled loop is not stable (a pole with |z| >= 1 - 1e-12) F_N counts as 0, so the "
+     "residual F_N - N is -N there."},
     {"/quasilinear/solutions/*/asymmetry",
      "A = P(u >= hi) - P(u <= lo) for u ~ Normal(mu_u, sigma_u^2), a fraction in (-1, 1), 0 for symmetric limits (tf "
      "and fixed only)."},
@@ -767,10 +777,6 @@ constexpr std::pair<std::string_view, std::string_view> kFields[] = {
     {"/verification/nonlinear/largest_passing_steps/positive/smallest_failing",
      "Smallest positive step seen to fail: the upper end of the bracket of largest_passing (output units); \"inf\" "
      "when B itself passes, 1e-3 B when that fails."},
-    {"/verification/operating_range/points",
-     "One entry per operating point of plant.uncertainty.operating_point: the corners lo, then hi, then 3 seeded "
-     "samples of the range in draw order, each with the worst figures of the verdict's verification's step runs from "
-     "rest there (kind step, from equal to its level)."},
     {"/verification/operating_range/points/*/level",
      "The equilibrium output of the nonlinear equations at the point (output_scale times the solved y), minus the "
      "nominal operating point's output: output units, the from of the step runs from rest there."},
@@ -793,18 +799,25 @@ constexpr std::pair<std::string_view, std::string_view> kFields[] = {
      "max over the checks of the point's step runs of value / limit for a positive limit; a check with limit 0 counts "
      "0 when met and inf when missed, a NaN ratio inf. Above 1 a check is missed; the object is null when the runs "
      "have no check."},
+    {"/verification/operating_range/points/*/value",
+     "The value of the operating-point variable (plant.uncertainty.operating_point, named by "
+     "/verification/operating_range/name, in that variable's units) at this point. One entry per operating point of "
+     "plant.uncertainty.operating_point: the corners lo, then hi, then 3 seeded samples of the range in draw order, "
+     "each with the worst figures of the verdict's verification's step runs from rest there (kind step, from equal to "
+     "its level)."},
     {"/verification/operating_range/range",
      "[lo, hi] of the operating-point variable named by operating_range.name, in its units, as the spec gives them; "
      "the corners of points."},
     {"/verification/operating_range/samples_seed",
      "20261212: the samples are value_i = lo + (hi - lo) (s_i >> 11) 2^-53, s_i the i-th of 3 splitmix64 outputs from "
      "this state (the same draws as the gain range's samples)."},
-    {"/verification/operating_range/worst_point",
-     "The point with the largest tightest_check.ratio, a point whose runs fail (or that has none) counting as inf, the "
-     "first on ties: its value and its tightest_check, copied from points."},
     {"/verification/operating_range/worst_point/tightest_check/ratio",
      "The worst point's own points/*/tightest_check/ratio (not replaced by inf when that point was chosen for missing "
      "a spec)."},
+    {"/verification/operating_range/worst_point/value",
+     "The operating-point variable's value at the worst point. The point with the largest tightest_check.ratio, a "
+     "point whose runs fail (or that has none) counting as inf, the first on ties: its value and its tightest_check, "
+     "copied from points."},
     {"/verification/random_inputs/load/bandwidth",
      "Omega in rad/s of the unit-H2 third-order Butterworth filter F_Omega colouring the random load (the spec's "
      "value)."},
@@ -1026,7 +1039,10 @@ constexpr std::pair<std::string_view, std::string_view> kFields[] = {
      "of a report has the same."},
     {"/verification/simulation/sub_steps",
      "10: plant sub-steps per sample, T / sub_steps apart, over which the plant input is held; the fine grid of the "
-     "step, load and hold figures is the plant output after each sub-step, t = 0 included."},
+     "step, load and hold figures is the plant output after each sub-step, t = 0 included. A linear plant advances "
+     "each sub-step by its exact zero-order-hold transition (matrix exponential of its realization over T / "
+     "sub_steps); a nonlinear one by Dormand-Prince 5(4) with relative tolerance 1e-9 and absolute 1e-12, the input "
+     "held."},
     {"/verification/uncertain_plants/gain_samples_seed",
      "20261212: initial state of the splitmix64 stream drawing the 3 sample gains, k = lo + (hi - lo) (x >> 11) 2^-53 "
      "for successive outputs x, in draw order."},
@@ -1080,7 +1096,7 @@ constexpr std::pair<std::string_view, std::string_view> kFields[] = {
      "sum over k >= 0 of |c A^k b|: the l1 gain from a unit error injected at the signal to y at the samples, in the "
      "unsaturated sampled loop (r = 0, v = u) of the ZOH plant and the emitted coefficients; b per signal: y [Bd Dy; "
      "By + Bv Dy], r [Bd Dr; Br + Bv Dr], u [Bd; Bv], a state a unit vector; inf when the loop's spectral radius >= 1 "
-     "- 1e-9."},
+     "- 1e-9, or when the sum overflows or has not converged after 10^6 terms."},
     {"/verification/word_length/signals/*/lsb",
      "2^-f, f the signal's fraction bits in the emitted fixed-point format, in the signal's units (y, r output units; "
      "u input units; a state its own)."},

@@ -440,7 +440,8 @@ TEST(MaglevExample, ReportSaysWhenTheSizesAreNotMeasured) {
 
 // The time limit and the clean-up of MeasureCortexM4Size, with stand-in
 // tools: a compiler that hangs is killed after the limit, one that fails is
-// reported, and neither leaves a folder behind in the temporary directory.
+// reported, and none leaves a folder or a file behind in the temporary
+// directory.
 TEST(CortexM4Size, ToolsThatHangOrFailAreReportedAndCleanedUp) {
   const fs::path work = fs::path(CODEGEN_WORK_DIR) / "size-tools";
   fs::remove_all(work);
@@ -472,6 +473,13 @@ TEST(CortexM4Size, ToolsThatHangOrFailAreReportedAndCleanedUp) {
   const TargetSize failed = MeasureCortexM4Size(files, "ctl", fail);
   EXPECT_FALSE(failed.measured);
   EXPECT_EQ(failed.reason, fmt::format("not measured: {} failed (exit status 3)", fail.compiler));
+
+  // A compiler killed at the limit after writing an intermediate file to
+  // $TMPDIR, as cc1 does: the file is in the measurement's own folder,
+  // removed with it, not in the system's temporary directory.
+  TargetSizeOptions leaves = hang;
+  leaves.compiler = tool("leaving-gcc", "echo x > \"$TMPDIR/ccLEFT.s\"; sleep 30");
+  EXPECT_FALSE(MeasureCortexM4Size(files, "ctl", leaves).measured);
 
   TargetSizeOptions missing;
   missing.compiler = "qlcc-no-such-compiler";

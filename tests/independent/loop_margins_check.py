@@ -176,16 +176,24 @@ def main():
     if not os.path.isfile(path):
         path = os.path.join(args.dir.rstrip("/") + ".failed", "report.json")
     report = json.load(open(path))
-    if "equations" in spec["plant"] or "nonlinear" in spec["plant"]:
-        print("SKIP: the plant is given by equations")
-        return 0
+    chk = Checker()
+    if report.get("design"):
+        recompute_from_conventions(chk, spec, report)
+    skip = None
     ver = report.get("verification")
-    if not ver or "sampled_loop" not in ver or not report["design"].get("controller"):
-        print("SKIP: the design was not verified")
+    if "equations" in spec["plant"] or "nonlinear" in spec["plant"]:
+        skip = "the plant is given by equations"
+    elif not ver or "sampled_loop" not in ver or not report["design"].get("controller"):
+        skip = "the design was not verified"
+    if skip and chk.passed + chk.failed == 0:
+        print("SKIP: " + skip)
         return 0
+    if skip:
+        print("note: margins not checked: " + skip)
+        print("%d passed, %d failed" % (chk.passed, chk.failed))
+        return 1 if chk.failed else 0
     m = ver["sampled_loop"]
     loop = Loop(spec, report["design"]["controller"], spec["implementation"]["sample_time_s"])
-    chk = Checker()
     stable = loop.stable()
     chk.true("stable: report %s, here %s" % (m["stable"], stable), m["stable"] == stable)
     gain_x, phase_x, modulus, disk = margins(loop)
@@ -273,7 +281,6 @@ def main():
             chk.true("design pole %s (x%d) against a loop cluster of %d" % (mean, size, got_size), got_size >= size)
             chk.near("design pole %s (x%d) against the sampled loop's %s (x%d)" % (mean, size, got, got_size),
                      abs(got - mean), 0.0, abs_tol=1e-12)
-    recompute_from_conventions(chk, spec, report)
     print("%d passed, %d failed" % (chk.passed, chk.failed))
     return 1 if chk.failed else 0
 
@@ -297,57 +304,117 @@ def match_poles(chk, what, got, want, tol):
         chk.near("%s %s" % (what, z), abs(free.pop(j) - z), 0.0, abs_tol=tol)
 
 
+def unit_rise_time(zeta):
+    """10-90 % rise time of wn^2 / (s^2 + 2 zeta wn s + wn^2) at wn = 1, from
+    its closed-form step response (monotone up to its first peak)."""
+    if zeta < 1:
+        wd = math.sqrt(1 - zeta * zeta)
+        y = lambda t: 1 - math.exp(-zeta * t) * (math.cos(wd * t) + zeta / wd * math.sin(wd * t))
+        hi = math.pi / wd
+    elif zeta == 1:
+        y = lambda t: 1 - math.exp(-t) * (1 + t)
+        hi = 100.0
+    else:
+        r1, r2 = -zeta + math.sqrt(zeta * zeta - 1), -zeta - math.sqrt(zeta * zeta - 1)
+        y = lambda t: 1 + (r2 * math.exp(r1 * t) - r1 * math.exp(r2 * t)) / (r1 - r2)
+        hi = 100.0 / abs(r1)
+    at = lambda level: optimize.brentq(lambda t: y(t) - level, 0.0, hi, xtol=1e-15, rtol=1e-15)
+    return at(0.9) - at(0.1)
+
+
+def prototype_wn(zeta, specs):
+    """max(4 / (zeta ts), tau(zeta) / tr) over the given settling and rise times."""
+    bounds = []
+    if specs.get("settling_time_s"):
+        bounds.append(4.0 / (zeta * specs["settling_time_s"]))
+    if specs.get("rise_time_s"):
+        bounds.append(unit_rise_time(zeta) / specs["rise_time_s"])
+    return max(bounds) if bounds else None
+
+
 def recompute_from_conventions(chk, spec, report):
     """Numbers recomputed from report.json's other numbers and the spec by the
     definitions its conventions block states (conventions.fields), with
-    numpy and scipy: the prototype damping and adjoint bandwidth, the pole
-    selection's 0.8-tightened damping, and for a servo the state-feedback
-    and observer poles from design.gains on design.servo.plant_zoh, whose
-    transfer function must be scipy's ZOH of the spec's plant."""
+    numpy and scipy: the prototype's damping, natural frequency and adjoint
+    bandwidth; the pole selection's damping (from 0.8 of the overshoot) and
+    natural frequency; and for a servo the state-feedback and observer poles
+    from design.gains on design.servo.plant_zoh, whose transfer function
+    must be scipy's ZOH of the spec's plant (when the spec gives it as a
+    transfer function or state space)."""
     fields = report["conventions"]["fields"]
-    os_pct = spec.get("specs", {}).get("overshoot_pct")
+    specs = spec.get("specs", {})
+    os_pct = specs.get("overshoot_pct")
+    damping = lambda pct: damping_for_overshoot(pct) if pct is not None else math.sqrt(0.5)
     ab = report.get("adjoint_bandwidth")
-    if ab and "/adjoint_bandwidth/omega_a" in fields:
-        zeta = damping_for_overshoot(os_pct) if os_pct is not None else math.sqrt(0.5)
+    if ab:
+        for key in ("zeta", "wn", "omega_a"):
+            chk.true("/adjoint_bandwidth/%s is defined in conventions.fields" % key,
+                     "/adjoint_bandwidth/" + key in fields)
+        zeta = damping(os_pct)
         chk.near("adjoint_bandwidth.zeta from the overshoot spec", ab["zeta"], zeta, rel=1e-12)
-        wn, z = ab["wn"], ab["zeta"]
-        if z < 1:
-            sigma, wd = z * wn, wn * math.sqrt(1 - z * z)
+        wn = prototype_wn(zeta, specs)
+        if wn is not None:
+            chk.near("adjoint_bandwidth.wn from zeta and the time specs", ab["wn"], wn, rel=1e-9)
+        wn, zeta = ab["wn"], ab["zeta"]
+        if zeta < 1:
+            sigma, wd = zeta * wn, wn * math.sqrt(1 - zeta * zeta)
             omega_a = math.sqrt(2) * wn * math.exp(-(sigma / wd) * math.atan(wd / sigma))
         else:
             omega_a = math.sqrt(2) * wn / math.e
         chk.near("adjoint_bandwidth.omega_a from zeta and wn", ab["omega_a"], omega_a, rel=1e-12)
     design = report["design"]
     ps = design.get("pole_selection")
-    if ps and os_pct is not None and ps["zeta"] < 0.95:  # 0.95 and above: a damped fallback shape
-        chk.near("pole_selection.zeta from 0.8 of the overshoot spec", ps["zeta"],
-                 damping_for_overshoot(0.8 * os_pct), rel=1e-12)
+    if ps:
+        # 0.8 of the overshoot spec; a servo from a damped fallback shape
+        # reports max(zeta, 0.95) and keeps the natural frequency of the
+        # tightened zeta.
+        zeta = damping(0.8 * os_pct if os_pct is not None else None)
+        chk.true("pole_selection.zeta %r: zeta(0.8 OS) = %r or max(that, 0.95)" % (ps["zeta"], zeta),
+                 abs(ps["zeta"] - zeta) <= 1e-12 * zeta or abs(ps["zeta"] - max(zeta, 0.95)) <= 1e-12)
+        wn = prototype_wn(zeta, specs)
+        if wn is not None:
+            chk.near("pole_selection.wn from the tightened zeta and the time specs", ps["wn"], wn, rel=1e-9)
     servo = design.get("servo")
-    if not servo or "plant_zoh" not in servo or int(spec["implementation"].get("computation_delay", 0)):
+    if servo is None:
         return
-    z = servo["plant_zoh"]
-    A, B, C, D = (np.array(z[k], float) for k in "ABCD")
+    chk.true("design.servo.plant_zoh is in the report", "plant_zoh" in servo)
+    if "plant_zoh" not in servo:
+        return
+    A, B, C, D = (np.array(servo["plant_zoh"][k], float) for k in "ABCD")
     T = design["controller"]["sample_time"]
-    a, b, c, _ = plant_state_space(spec["plant"])
-    ad, bd, cd, _, _ = signal.cont2discrete((a, b, c, np.zeros((1, 1))), T, method="zoh")
-    for w in (0.1, 1.0, 10.0, 100.0, 0.5 * math.pi / T):
-        zz = np.exp(1j * w * T)
-        got = (C @ np.linalg.solve(zz * np.eye(A.shape[0]) - A, B) + D)[0, 0]
-        want = (cd @ np.linalg.solve(zz * np.eye(ad.shape[0]) - ad, bd))[0, 0]
-        chk.near("plant_zoh at %g rad/s: |P - scipy's ZOH| / |P|" % w, abs(got - want) / abs(want), 0.0, abs_tol=1e-9)
+    if "equations" in spec["plant"] or "nonlinear" in spec["plant"]:
+        print("note: plant_zoh not compared with the plant: the plant is given by equations")
+    else:
+        a, b, c, _ = plant_state_space(spec["plant"])
+        ad, bd, cd, _, _ = signal.cont2discrete((a, b, c, np.zeros((1, 1))), T, method="zoh")
+        for w in (0.1, 1.0, 10.0, 100.0, 0.5 * math.pi / T):
+            zz = np.exp(1j * w * T)
+            got = (C @ np.linalg.solve(zz * np.eye(A.shape[0]) - A, B) + D)[0, 0]
+            want = (cd @ np.linalg.solve(zz * np.eye(ad.shape[0]) - ad, bd))[0, 0]
+            chk.near("plant_zoh at %g rad/s: |P - scipy's ZOH| / |P|" % w, abs(got - want) / abs(want), 0.0,
+                     abs_tol=1e-9)
     g = design["gains"]
     n = A.shape[0]
-    K = np.array([g["K%d" % (i + 1)] for i in range(n)]) / servo["gain_boost"]
+    boost = servo["gain_boost"]
+    K = np.array([g["K%d" % (i + 1)] for i in range(n)]) / boost
     L = np.array([g["L%d" % (i + 1)] for i in range(n)])
-    a_aug = np.block([[A, np.zeros((n, 1))], [-T * C, np.ones((1, 1))]])
-    b_aug = np.vstack([B, np.zeros((1, 1))])
-    f = np.append(K, -g["k_i"] / servo["gain_boost"])
+    if int(spec["implementation"].get("computation_delay", 0)):
+        # The held command w as a state: x+ = A x + B w, w+ = u, eta+ = eta - T C x.
+        a_aug = np.zeros((n + 2, n + 2))
+        a_aug[:n, :n], a_aug[:n, n] = A, B[:, 0]
+        a_aug[n + 1, :n], a_aug[n + 1, n + 1] = -T * C[0], 1.0
+        b_aug = np.zeros((n + 2, 1))
+        b_aug[n, 0] = 1.0
+        f = np.concatenate([K, [g["k_w"] / boost, -g["k_i"] / boost]])
+    else:
+        a_aug = np.block([[A, np.zeros((n, 1))], [-T * C, np.ones((1, 1))]])
+        b_aug = np.vstack([B, np.zeros((1, 1))])
+        f = np.append(K, -g["k_i"] / boost)
     as_complex = lambda poles: [complex(to_num(p["re"]), to_num(p["im"])) for p in poles]
     match_poles(chk, "state-feedback pole eig(A_aug - B_aug F)", np.linalg.eigvals(a_aug - b_aug @ f[None, :]),
                 as_complex(design["closed_loop_poles"]["discrete"]), 1e-9)
     match_poles(chk, "observer pole eig(A - L C A)", np.linalg.eigvals(A - np.outer(L, C @ A)),
                 as_complex(servo["achieved_observer_poles_z"]), 1e-9)
-
 
 if __name__ == "__main__":
     sys.exit(main())

@@ -52,7 +52,8 @@ TEST(RandomInputGain, WhiteSensorNoiseThroughAStaticGainIsTheClosedForm) {
 // limits: for the integrator loop above with limits +-1, at rest (target 0),
 // 2 Q(1 / sigma_u) = erfc(1 / (sigma_u sqrt 2)), sigma_u from the closed form.
 // When the unsaturated loop diverges (1 / (s - 1) under u = -0.5 y, the
-// closed-loop pole at s = +0.5), u leaves the limits for good: 1, not 0.
+// closed-loop pole at s = +0.5), u leaves the limits for good: the fraction
+// is 1 (u is outside the limits at almost every sample).
 TEST(RandomInputGain, LinearSaturatedFractionIsTheGaussianTailAndOneWhenTheLoopDiverges) {
   const double K = 20.0, T = 0.01, sigma = 0.05;
   RandomInputs in;

@@ -41,7 +41,7 @@ std::string Join(const std::vector<std::string>& path) {
 // values "*".
 class SchemaNumbers {
  public:
-  explicit SchemaNumbers(const json& schema) : defs_(schema["$defs"]) {
+  explicit SchemaNumbers(const json& schema) : defs_(schema.at("$defs")) {
     std::vector<std::string> path;
     Walk(schema, path, {});
   }
@@ -56,11 +56,55 @@ class SchemaNumbers {
     return false;
   }
 
+  // The keywords this walk understands; a schema that uses another one
+  // (patternProperties, if, a tuple of items, ...) fails the test instead of
+  // hiding numbers from it.
+  static bool Known(const std::string& keyword) {
+    static const std::set<std::string> known = {"$ref",
+                                                "$schema",
+                                                "$id",
+                                                "$defs",
+                                                "title",
+                                                "description",
+                                                "type",
+                                                "properties",
+                                                "items",
+                                                "oneOf",
+                                                "anyOf",
+                                                "allOf",
+                                                "additionalProperties",
+                                                "required",
+                                                "enum",
+                                                "const",
+                                                "minItems",
+                                                "maxItems",
+                                                "minimum",
+                                                "maximum",
+                                                "exclusiveMinimum",
+                                                "pattern",
+                                                "format",
+                                                "default",
+                                                "examples",
+                                                "minLength",
+                                                "maxLength"};
+    return known.contains(keyword);
+  }
+
   void Walk(const json& node, std::vector<std::string>& path, std::set<std::string> seen) {
     if (!node.is_object()) return;
     if (path.size() == 1 && path[0] == "spec") return;
+    for (const auto& [keyword, value] : node.items())
+      EXPECT_TRUE(Known(keyword)) << Join(path) << ": schema keyword " << keyword << " is not walked";
+    if (node.contains("enum")) {
+      for (const json& v : node["enum"]) EXPECT_FALSE(v.is_number()) << Join(path) << ": a numeric enum";
+    }
+    if (node.contains("items")) {
+      EXPECT_TRUE(node["items"].is_object()) << Join(path) << ": items as a tuple";
+    }
     if (node.contains("$ref")) {
-      const std::string name = node["$ref"].get<std::string>().substr(std::string("#/$defs/").size());
+      const std::string ref = node["$ref"].get<std::string>();
+      EXPECT_TRUE(ref.starts_with("#/$defs/")) << Join(path) << ": $ref " << ref;
+      const std::string name = ref.substr(std::string("#/$defs/").size());
       if (name == "number") {
         paths_.insert(path);
       } else if (seen.insert(name).second) {
@@ -89,7 +133,7 @@ class SchemaNumbers {
     }
   }
 
-  const json& defs_;
+  const json defs_;
   std::set<std::vector<std::string>> paths_;
 };
 
@@ -133,6 +177,15 @@ TEST(Conventions, LookupFollowsTheStatedRule) {
   EXPECT_EQ(DefinitionOf(block, {"verification", "random_runs", "*", "sigma_u", "half_width_95"}), "metrics/sigma_u");
   EXPECT_EQ(DefinitionOf(block, {"plant", "poles", "*", "re"}), "fields/plant/poles");
   EXPECT_EQ(DefinitionOf(block, {"design", "predicted_quasilinear", "N"}), "fields/design/predicted_quasilinear/N");
+  EXPECT_EQ(DefinitionOf(block, {"verification", "nonlinear", "float64_extreme_steps", "runs", "*", "max_abs_u"}),
+            "metrics/max_abs_u");
+  EXPECT_EQ(DefinitionOf(block, {"design", "gains", "K1"}), "fields/design/gains/*");
+  EXPECT_EQ(DefinitionOf(block, {"quasilinear", "monte_carlo", "sigma_u", "mean"}),
+            "fields/quasilinear/monte_carlo/sigma_u/mean");
+  // A token with "/" or "~" is escaped as a JSON pointer writes it.
+  EXPECT_EQ(DefinitionOf(json{{"fields", {{"/a~1b/c~0d", "x"}}}}, {"a/b", "c~d"}), "fields/a~1b/c~0d");
+  // A block without its parts defines nothing (and does not fail).
+  EXPECT_EQ(DefinitionOf(json::object(), {"plant", "order"}), "");
   EXPECT_EQ(DefinitionOf(block, {"plant", "no_such_key"}), "");
   EXPECT_EQ(DefinitionOf(block, {"verification", "runs", "*", "no_such_key"}), "");
 }
