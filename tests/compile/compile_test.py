@@ -244,6 +244,19 @@ def check_loci(folder, rsvg):
         ok("%d loci rendered to PNG by rsvg-convert" % n)
 
 
+def check_rendered_labels(folder, rsvg):
+    """The plots the sample report does not draw (its six kinds are rendered
+    by tests/report, the loci by check_loci): each renders to PNG with every
+    label inside the picture (check_report.check_png)."""
+    if not rsvg:
+        return
+    drawn = set(check_report.LABELS_OF_THE_SAMPLE) | {"s_root_locus.svg", "tracking_error_locus.svg"}
+    others = [p["file"] for p in report_of(folder)["plots"] if p["file"] not in drawn]
+    if others:
+        n = check_report.check_png(rsvg, folder, others)
+        ok("%d more plots rendered to PNG, their labels inside the picture" % n)
+
+
 def check_svgs(folder):
     report = report_of(folder)
     plots = [p["file"] for p in report["plots"]]
@@ -300,6 +313,7 @@ def golden(qlcc, src, case, spec, work):
     check_schema(written)
     check_svgs(written)
     check_loci(written, shutil.which("rsvg-convert"))
+    check_rendered_labels(written, shutil.which("rsvg-convert"))
     check_copies(written)
     # The report must not carry a machine path or the output folder's name.
     text = actual["report.json"] + actual["report.md"]

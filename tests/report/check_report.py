@@ -5,7 +5,8 @@
                                          report without a required key does not
   check_report.py svg DIR                every listed plot is well-formed SVG with
                                          polylines and its axis labels
-  check_report.py png RSVG_CONVERT DIR   each plot converts to a non-trivial PNG
+  check_report.py png RSVG_CONVERT DIR   each plot converts to a non-trivial PNG, and
+                                         every label it draws lies inside the picture
   check_report.py same DIR1 DIR2         the two folders are byte-identical
   check_report.py links DIR...           every relative link of DIR/report.md names a
                                          file in DIR, every #anchor a heading of it
@@ -13,6 +14,7 @@
 import copy
 import re
 import json
+import zlib
 import os
 import struct
 import subprocess
@@ -34,6 +36,8 @@ LABELS = {
     "loop_bode_phase.svg": ["frequency \u03c9 (rad/s)", "phase (deg)", "complementary sensitivity T"],
     "nyquist.svg": ["Re L", "Im L", "critical point -1", "unit circle"],
 }
+# The plots of the sample compile (compile_test.py reassigns LABELS).
+LABELS_OF_THE_SAMPLE = tuple(LABELS)
 
 
 def fail(message):
@@ -117,6 +121,95 @@ def png_size(path):
     return struct.unpack(">II", head[16:24])
 
 
+def png_pixels(path):
+    """(width, height, rows) of an 8-bit RGBA or RGB PNG (what rsvg-convert
+    writes), rows a list of bytes, the scanline filters undone."""
+    with open(path, "rb") as f:
+        data = f.read()
+    pos, idat, width = 8, b"", 0
+    while pos < len(data):
+        length, kind = struct.unpack(">I4s", data[pos:pos + 8])
+        body = data[pos + 8:pos + 8 + length]
+        if kind == b"IHDR":
+            width, height, depth, color, _, _, interlace = struct.unpack(">IIBBBBB", body)
+            if depth != 8 or color not in (2, 6) or interlace:
+                fail("%s: PNG of depth %d, colour type %d, interlace %d" % (path, depth, color, interlace))
+            channels = 4 if color == 6 else 3
+        elif kind == b"IDAT":
+            idat += body
+        pos += 12 + length
+    raw = zlib.decompress(idat)
+    stride = width * channels
+    rows, prev = [], bytearray(stride)
+    for y in range(height):
+        kind, line = raw[y * (stride + 1)], bytearray(raw[y * (stride + 1) + 1:(y + 1) * (stride + 1)])
+        for i in range(stride):
+            left = line[i - channels] if i >= channels else 0
+            up, corner = prev[i], prev[i - channels] if i >= channels else 0
+            if kind == 1:
+                line[i] = (line[i] + left) & 0xFF
+            elif kind == 2:
+                line[i] = (line[i] + up) & 0xFF
+            elif kind == 3:
+                line[i] = (line[i] + ((left + up) >> 1)) & 0xFF
+            elif kind == 4:
+                pa, pb, pc = abs(up - corner), abs(left - corner), abs(left + up - 2 * corner)
+                line[i] = (line[i] + (left if pa <= pb and pa <= pc else up if pb <= pc else corner)) & 0xFF
+        rows.append(bytes(line))
+        prev = line
+    return width, height, rows
+
+
+# The margin, in SVG units, drawn around the canvas to see what falls off it.
+MARGIN = 150
+
+
+def check_labels_inside(rsvg, svg_path, tmp):
+    """Every label inside the picture, by rendering: the plot drawn on a
+    canvas MARGIN larger on each side with the text clipping removed, once with
+    its labels and once without; the two pictures may differ only inside the
+    original canvas (a label cut at the edge, or outside it, shows beyond)."""
+    text = open(svg_path, encoding="utf-8").read()
+    m = re.search(r'viewBox="0 0 ([0-9.]+) ([0-9.]+)"', text)
+    if not m:
+        fail("%s: no viewBox from the origin" % svg_path)
+    w, h = float(m.group(1)), float(m.group(2))
+    wide = text.replace(m.group(0), 'viewBox="%g %g %g %g"' % (-MARGIN, -MARGIN, w + 2 * MARGIN, h + 2 * MARGIN))
+    # A third of the size in pixels: a label is still several pixels of ink.
+    wide = re.sub(r'width="[0-9.]+pt"', 'width="%gpx"' % ((w + 2 * MARGIN) / 3), wide, count=1)
+    wide = re.sub(r'height="[0-9.]+pt"', 'height="%gpx"' % ((h + 2 * MARGIN) / 3), wide, count=1)
+    wide = re.sub(r'clip-path="url\(#text-clipping[0-9]*\)"', "", wide)
+    bare = re.sub(r"<text\b.*?</text>", "", wide, flags=re.S)
+    if bare == wide:
+        fail("%s: no label found to check" % svg_path)
+    pictures = []
+    for name, body in (("labelled", wide), ("bare", bare)):
+        src, png = os.path.join(tmp, name + ".svg"), os.path.join(tmp, name + ".png")
+        with open(src, "w", encoding="utf-8") as f:
+            f.write(body)
+        subprocess.run([rsvg, src, "-o", png], check=True)
+        pictures.append(png_pixels(png))
+    (width, height, a), (_, _, b) = pictures
+    scale = width / (w + 2 * MARGIN)
+    x0, x1 = int(MARGIN * scale), int((MARGIN + w) * scale)
+    y0, y1 = int(MARGIN * scale), int((MARGIN + h) * scale)
+    channels = len(a[0]) // width
+    outside = []
+    for y in range(height):
+        if a[y] == b[y]:
+            continue
+        for x in range(width):
+            # Anti-aliasing may spread an edge's ink by a pixel.
+            inside = x0 - 1 <= x <= x1 and y0 - 1 <= y <= y1
+            if not inside and a[y][x * channels:(x + 1) * channels] != b[y][x * channels:(x + 1) * channels]:
+                outside.append((x, y))
+    if outside:
+        xs, ys = [x for x, _ in outside], [y for _, y in outside]
+        fail("%s: %d pixels of its labels outside the picture, in x %d..%d, y %d..%d (the picture is %d..%d, "
+             "%d..%d)" % (os.path.basename(svg_path), len(outside), min(xs), max(xs), min(ys), max(ys), x0, x1,
+                          y0, y1))
+
+
 def check_png(rsvg, folder, names=None):
     report = load(folder)
     files = [p["file"] for p in report["plots"]] if names is None else names
@@ -131,6 +224,7 @@ def check_png(rsvg, folder, names=None):
             # to a few kB, a plot with curves and text to tens of kB.
             if width < 1000 or height < 500 or size < 15000:
                 fail("%s: %dx%d px, %d bytes" % (p["file"], width, height, size))
+            check_labels_inside(rsvg, os.path.join(folder, p["file"]), tmp)
     print("%d passed, 0 failed" % len(files))
     return len(files)
 
