@@ -182,24 +182,7 @@ Figure SRootLocusFigure(const RootLocusPlotData& d) {
     f.series.push_back(std::move(s));
     first = false;
   }
-  if (!d.open_loop_poles.empty())
-    f.series.push_back(Points("open-loop poles", d.open_loop_poles, Marker::kCross, 4));
-  if (!d.open_loop_zeros.empty())
-    f.series.push_back(Points("open-loop zeros", d.open_loop_zeros, Marker::kCircle, 4));
-  if (!d.termination_points.empty())
-    f.series.push_back(Points("termination (K#de#u#u*)", d.termination_points, Marker::kSquare, 1));
-  if (!d.truncation_points.empty())
-    f.series.push_back(Points("truncation (I#d0#u = " + FormatNumber(qlc::kTruncationLevel) + ")", d.truncation_points, Marker::kTriangle, 2));
-  if (!d.design_points.empty())
-    f.series.push_back(Points("design poles", d.design_points, Marker::kDiamond, 3));
-  // The view: what the locus is about (S-branches, poles, zeros, marked
-  // points, the region's corner and the imaginary axis); the classical
-  // branches run on to infinity and are clipped.
-  std::vector<std::complex<double>> key;
-  for (const auto& b : d.s_branches) key.insert(key.end(), b.begin(), b.end());
-  for (const auto* v : {&d.open_loop_poles, &d.open_loop_zeros, &d.termination_points, &d.truncation_points,
-                        &d.design_points})
-    key.insert(key.end(), v->begin(), v->end());
+  // The admissible region's corner -zeta wn +- j wn sqrt(1 - zeta^2).
   std::optional<std::complex<double>> corner;
   if (d.admissible_region) {
     const AdmissibleRegionData& a = *d.admissible_region;
@@ -208,6 +191,57 @@ Figure SRootLocusFigure(const RootLocusPlotData& d) {
                                   a.max_real_part, a.min_damping));
     const double slope = std::sqrt(1 - a.min_damping * a.min_damping) / a.min_damping;  // |Im| / |Re| on the cone
     corner = std::complex<double>(a.max_real_part, -a.max_real_part * slope);
+  }
+  // The region that matters: the design poles, the marked points and the
+  // region's corner. An open-loop pole or zero more than kFarFactor times
+  // farther from the origin (a fast controller pole) leaves the view, its
+  // branch clipped at the edge, and the legend names it instead.
+  constexpr double kFarFactor = 10.0;
+  double reach = corner ? std::abs(*corner) : 0.0;
+  for (const auto* v : {&d.termination_points, &d.truncation_points, &d.design_points})
+    for (const auto& z : *v)
+      if (std::isfinite(std::abs(z))) reach = std::max(reach, std::abs(z));
+  auto far = [&](std::complex<double> z) { return reach > 0.0 && !(std::abs(z) <= kFarFactor * reach); };
+  auto near_and_far = [&](const char* what, const std::vector<std::complex<double>>& points, Marker marker) {
+    std::vector<std::complex<double>> near;
+    std::string beyond;
+    int count = 0;
+    for (const auto& z : points) {
+      if (!far(z)) {
+        near.push_back(z);
+        continue;
+      }
+      ++count;
+      if (z.imag() < 0.0) continue;  // a pair is named once
+      beyond += (beyond.empty() ? "" : ", ") +
+                (z.imag() == 0.0 ? FormatNumber(z.real())
+                                 : FormatNumber(z.real()) + " #[0x00B1] " + FormatNumber(z.imag()) + "j");
+    }
+    std::string label = what;
+    if (count > 0) label += fmt::format(" ({} beyond the view: {})", count, beyond);
+    if (!points.empty()) f.series.push_back(Points(label, near, marker, 4));
+  };
+  near_and_far("open-loop poles", d.open_loop_poles, Marker::kCross);
+  near_and_far("open-loop zeros", d.open_loop_zeros, Marker::kCircle);
+  if (!d.termination_points.empty())
+    f.series.push_back(Points("termination (K#de#u#u*)", d.termination_points, Marker::kSquare, 1));
+  if (!d.truncation_points.empty())
+    f.series.push_back(Points("truncation (I#d0#u = " + FormatNumber(qlc::kTruncationLevel) + ")", d.truncation_points, Marker::kTriangle, 2));
+  if (!d.design_points.empty())
+    f.series.push_back(Points("design poles", d.design_points, Marker::kDiamond, 3));
+  // The view: what the locus is about (S-branches, poles, zeros, marked
+  // points, the region's corner and the imaginary axis, without what lies
+  // beyond kFarFactor); the classical branches run on to infinity and are
+  // clipped.
+  std::vector<std::complex<double>> key;
+  for (const auto& b : d.s_branches)
+    for (const auto& z : b)
+      if (!far(z)) key.push_back(z);
+  for (const auto* v : {&d.open_loop_poles, &d.open_loop_zeros, &d.termination_points, &d.truncation_points,
+                        &d.design_points})
+    for (const auto& z : *v)
+      if (!far(z)) key.push_back(z);
+  if (corner) {
     key.push_back(*corner);
     key.push_back(std::conj(*corner));
   }

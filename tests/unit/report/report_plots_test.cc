@@ -128,6 +128,34 @@ TEST(SRootLocusFigure, MarksTerminationTruncationPolesAndZeros) {
   EXPECT_EQ(branches, 3);
 }
 
+// A fast controller pole far from what the locus is about (100 times the
+// marked points' distance) leaves the view and is named in the legend; its
+// branch is clipped, the near poles keep their markers.
+TEST(SRootLocusFigure, FarPolesLeaveTheViewAndAreNamed) {
+  RootLocusPlotData locus = *testing::WithLoci({}).root_locus;
+  double reach = 0.0;
+  for (const auto* v : {&locus.termination_points, &locus.truncation_points, &locus.design_points})
+    for (const auto& z : *v) reach = std::max(reach, std::abs(z));
+  ASSERT_GT(reach, 0.0);
+  const double far = -100.0 * reach;
+  locus.open_loop_poles.push_back({far, 0.0});
+  locus.s_branches.push_back({{far, 0.0}, {far / 2, 0.0}});
+  const Figure f = SRootLocusFigure(locus);
+  ASSERT_TRUE(f.x_range.has_value());
+  EXPECT_GT(f.x_range->first, 0.2 * far) << "the view still reaches the far pole";
+  bool named = false;
+  for (const PlotSeries& s : f.series) {
+    if (s.label.starts_with("open-loop poles")) {
+      named = s.label.find("1 beyond the view: " + FormatNumber(far)) != std::string::npos;
+      EXPECT_EQ(s.x.size(), locus.open_loop_poles.size() - 1);  // the near ones keep their markers
+    }
+  }
+  EXPECT_TRUE(named);
+  // Without a far pole nothing is left out.
+  const Figure plain = SRootLocusFigure(*testing::WithLoci({}).root_locus);
+  for (const PlotSeries& s : plain.series) EXPECT_EQ(s.label.find("beyond the view"), std::string::npos);
+}
+
 TEST(SRootLocusFigure, DrawsTheAdmissibleRegionBoundary) {
   RootLocusPlotData locus = *testing::WithLoci({}).root_locus;
   // The seed's prototype 34/(s^2 + 8 s + 34): Re s <= -zeta wn = -4, zeta = 4 / sqrt(34).
