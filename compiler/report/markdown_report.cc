@@ -155,6 +155,12 @@ class Writer {
     const json& unit = Get(Get(Get(r_, "plant"), "units"), which);
     return unit.is_string() ? " " + Text(unit) : "";
   }
+  // The unit of a gain from one signal to the other after a value, " mm/V"
+  // for P0 (output per input) and " V/mm" for C0, when both are named.
+  std::string GainUnitSuffix(const char* to, const char* from) const {
+    const std::string a = UnitSuffix(to), b = UnitSuffix(from);
+    return a.empty() || b.empty() ? "" : a + "/" + b.substr(1);
+  }
   // The plant's transfer function as prose: the coefficients of
   // plant.numerator and plant.denominator to 10 significant digits, which
   // keeps every coefficient as written and drops the rounding noise of a
@@ -315,20 +321,21 @@ class Writer {
     if (!rc.is_object()) return;
     out_ << "\nThe plant is not asymptotically stable, so the saturated loop is only locally stable. It recovers "
             "(y back inside +-"
-         << Num(rc, "band") << " of the operating point within " << Num(rc, "run_s")
+         << Num(rc, "band") << UnitSuffix("output") << " of the operating point within " << Num(rc, "run_s")
          << " s, simulated in the emitted arithmetic) from these upsets (pulse sizes in the plant input's units, "
             "deviations in the output's):\n\n";
     Header({"upset", "largest recovered", "smallest not recovered"});
     const json& pulses = Get(rc, "pulses");
     if (pulses.is_array())
       for (const json& p : pulses)
-        Row({"load pulse at the plant input for " + Num(p, "duration_s") + " s", Num(p, "largest_recovered"),
-             Num(p, "smallest_failed")});
+        Row({"load pulse at the plant input for " + Num(p, "duration_s") + " s",
+             Num(p, "largest_recovered") + UnitSuffix("input"), Num(p, "smallest_failed") + UnitSuffix("input")});
     const json& dev = Get(rc, "initial_deviation");
     for (const char* side : {"positive", "negative"}) {
       const json& b = Get(dev, side);
       if (b.is_object())
-        Row({std::string("initial deviation of y, ") + side, Num(b, "largest_recovered"), Num(b, "smallest_failed")});
+        Row({std::string("initial deviation of y, ") + side, Num(b, "largest_recovered") + UnitSuffix("output"),
+             Num(b, "smallest_failed") + UnitSuffix("output")});
     }
     if (dev.contains("not_measured"))
       out_ << "\nInitial deviation: not measured (" << Text(Get(dev, "not_measured")) << ").\n";
@@ -423,13 +430,14 @@ class Writer {
     Header({"item", "value"});
     Row({"poles", ComplexList(Get(p, "poles"))});
     Row({"zeros", ComplexList(Get(p, "zeros"))});
-    Row({"DC gain P0 = G_P(0)", Num(p, "dc_gain")});
+    Row({"DC gain P0 = G_P(0)", Num(p, "dc_gain") + GainUnitSuffix("output", "input")});
     const json& op = Get(p, "operating_point");
     if (op.is_object() && Text(Get(op, "source")).rfind("none", 0) != 0)
       Row({"operating point (absolute)",
-           fmt::format("u0 = {}, y0 = {} ({}); absolute limits [{}, {}]; the design works "
+           fmt::format("u0 = {}{}, y0 = {}{} ({}); absolute limits [{}, {}]{}; the design works "
                        "in deviations from it, the emitted C in absolute units",
-                       Num(op, "u0"), Num(op, "y0"), Text(Get(op, "source")), Num(op, "u_min"), Num(op, "u_max"))});
+                       Num(op, "u0"), UnitSuffix("input"), Num(op, "y0"), UnitSuffix("output"), Text(Get(op, "source")),
+                       Num(op, "u_min"), Num(op, "u_max"), UnitSuffix("input"))});
     if (Get(p, "stable").is_boolean()) {
       // Poles on the imaginary axis (within 1e-9 of the largest pole's
       // modulus, the plant's own test) make it marginally stable, as
@@ -480,8 +488,8 @@ class Writer {
     const json& ref = At(r_, "/spec/reference");
     const json& largest = Get(e, "largest_trackable_step");
     Header({"quantity", "value"});
-    Row({"P0 (plant DC gain)", Num(At(r_, "/plant/dc_gain"))});
-    Row({"C0 (controller DC gain)", Num(e, "C0")});
+    Row({"P0 (plant DC gain)", Num(At(r_, "/plant/dc_gain")) + GainUnitSuffix("output", "input")});
+    Row({"C0 (controller DC gain)", Num(e, "C0") + GainUnitSuffix("input", "output")});
     Row({U("limits [lo, hi]"), fmt::format("[{}, {}]", Num(sat, "min"), Num(sat, "max"))});
     const json& dom = Get(e, "trackable_domain");
     if (dom.is_object()) Row({Y("trackable domain"), fmt::format("({}, {})", Num(dom, "lo"), Num(dom, "hi"))});

@@ -15,8 +15,9 @@ namespace qlcc::report {
 // One simulated step of the saturated loop (verify stage): reference r,
 // output y, commanded input u, actuator output v = sat(u), on time grid t.
 struct StepTrajectory {
-  std::string label;  // e.g. "r0 = +0.3"; empty = from r0
+  std::string label;  // e.g. "r0 = +0.3 mm"; empty = from r0 and unit
   double r0 = 0.0;    // step size (sign gives the direction)
+  std::string unit;   // of r0 after its value, e.g. " mm"; "" when undeclared
   std::vector<double> t, r, y, u, v;
 };
 
@@ -35,6 +36,7 @@ struct StepPlotData {
   std::vector<StepTrajectory> steps;  // usually both signs of the largest step
   double u_min = 0.0;                 // actuator limits lo < 0 < hi
   double u_max = 0.0;
+  std::string u_unit;     // after the limits' values, e.g. " V"; "" when undeclared
   StepEnvelope envelope;  // none on a load step's plot
 };
 
@@ -52,6 +54,7 @@ struct HistogramPlotData {
   double predicted_sigma_u = 0.0;      // <= 0: no prediction curve
   double u_min = 0.0;                  // limits drawn when u_min < u_max
   double u_max = 0.0;
+  std::string u_unit;  // after the limits' values, e.g. " V"; "" when undeclared
 };
 
 // The frequency response of the sampled linear loop, broken at the plant
@@ -76,6 +79,7 @@ struct ComparisonTrajectory {
 struct ComparisonPlotData {
   std::vector<ComparisonTrajectory> runs;  // the design first
   double u_min = 0.0, u_max = 0.0;         // actuator limits
+  std::string u_unit;                      // after the limits' values, e.g. " V"; "" when undeclared
 };
 
 struct PlotData {

@@ -1256,13 +1256,15 @@ StepTrajectory PlotTrajectory(const verify::LoopTrajectory& t, double step, std:
 }
 
 // A load step run from its start sample: t from the load step, y as the
-// deviation from the level held.
-StepTrajectory LoadStepPlotTrajectory(const verify::LoadStepRun& run, std::size_t max_points) {
+// deviation from the level held; its label with the units after d and the
+// level (" V", " mm", or "").
+StepTrajectory LoadStepPlotTrajectory(const verify::LoadStepRun& run, std::size_t max_points, const std::string& d_unit,
+                                      const std::string& level_unit) {
   const verify::LoopTrajectory& t = *run.trajectory;
   StepTrajectory s;
   s.r0 = run.load.size;
-  s.label = fmt::format("d = {}{}, level {}", run.load.size > 0 ? "+" : "", FormatNumber(run.load.size),
-                        FormatNumber(run.load.level));
+  s.label = fmt::format("d = {}{}{}, level {}{}", run.load.size > 0 ? "+" : "", FormatNumber(run.load.size), d_unit,
+                        FormatNumber(run.load.level), level_unit);
   const double start = run.load.start_s.value_or(0.0);
   const std::size_t first = static_cast<std::size_t>(std::lround(start / t.sample_time));
   const std::size_t n = t.t.size() - std::min(first, t.t.size());
@@ -1321,10 +1323,15 @@ PlotData BuildPlotData(const CompileResults& run) {
   }
   if (!run.design) return plots;
   const design::DesignResult& d = *run.design;
+  // The units after a value in a legend: " mm", or nothing when undeclared.
+  const PlantSpec::Units& units = run.problem->spec.plant.units;
+  const std::string y_unit = units.output.empty() ? "" : " " + units.output;
+  const std::string u_unit = units.input.empty() ? "" : " " + units.input;
   if (const verify::Verification* v = run.verdict_verification()) {
     StepPlotData step;
     step.u_min = run.problem->spec.saturation.min;
     step.u_max = run.problem->spec.saturation.max;
+    step.u_unit = u_unit;
     // The extreme steps: the ladder's smaller ones are scaled copies to the eye.
     const double hi = run.problem->spec.reference.step_max;
     const double lo = run.problem->spec.reference.step_min.value_or(-hi);
@@ -1332,6 +1339,7 @@ PlotData BuildPlotData(const CompileResults& run) {
     for (const verify::StepRun& r : v->runs)
       if (r.trajectory && r.kind == verify::StepRun::Kind::kStep && (r.step == hi || r.step == lo)) {
         step.steps.push_back(PlotTrajectory(*r.trajectory, r.step, kPlotPoints));
+        step.steps.back().unit = y_unit;
         all_from_rest = all_from_rest && r.from == 0.0;
       }
     if (all_from_rest) {
@@ -1343,7 +1351,7 @@ PlotData BuildPlotData(const CompileResults& run) {
     load.steps.clear();
     load.envelope = {};
     for (const verify::LoadStepRun& r : v->load_steps)
-      if (r.trajectory) load.steps.push_back(LoadStepPlotTrajectory(r, kPlotPoints));
+      if (r.trajectory) load.steps.push_back(LoadStepPlotTrajectory(r, kPlotPoints, u_unit, y_unit));
     if (!load.steps.empty()) plots.load_step = load;
   }
   if (run.tf_loci) {
@@ -1368,12 +1376,14 @@ PlotData BuildPlotData(const CompileResults& run) {
     h.predicted_sigma_u = std::isfinite(sigma) ? sigma : 0.0;
     h.u_min = run.problem->spec.saturation.min;
     h.u_max = run.problem->spec.saturation.max;
+    h.u_unit = u_unit;
     plots.u_histogram = h;
   }
   if (run.design_random_load && run.baselines) {
     ComparisonPlotData c;
     c.u_min = run.problem->spec.saturation.min;
     c.u_max = run.problem->spec.saturation.max;
+    c.u_unit = u_unit;
     auto add = [&](const std::string& name, const std::optional<design::RandomLoadRun>& r) {
       if (!r || !r->stable || r->t.empty()) return;
       ComparisonTrajectory tr;
@@ -1421,6 +1431,7 @@ PlotData BuildPlotData(const CompileResults& run) {
     }
     h.u_min = run.problem->spec.saturation.min;
     h.u_max = run.problem->spec.saturation.max;
+    h.u_unit = u_unit;
     plots.random_u_histogram = h;
   }
   return plots;

@@ -13,7 +13,7 @@ namespace {
 
 std::string StepLabel(const StepTrajectory& s) {
   if (!s.label.empty()) return s.label;
-  return fmt::format("r#d0#u = {}{}", s.r0 > 0 ? "+" : "", FormatNumber(s.r0));
+  return fmt::format("r#d0#u = {}{}{}", s.r0 > 0 ? "+" : "", FormatNumber(s.r0), s.unit);
 }
 
 PlotSeries Series(std::string label, std::vector<double> x, std::vector<double> y,
@@ -40,11 +40,13 @@ PlotSeries Points(std::string label, const std::vector<std::complex<double>>& z,
   return s;
 }
 
-// The actuator limits as dashed, labelled lines (u_max first), when given.
-void AddLimitLines(Figure& f, ReferenceLine::Orientation orientation, double u_min, double u_max) {
+// The actuator limits as dashed, labelled lines (u_max first), when given,
+// `unit` after each value.
+void AddLimitLines(Figure& f, ReferenceLine::Orientation orientation, double u_min, double u_max,
+                   const std::string& unit) {
   if (!(u_min < u_max)) return;
-  f.reference_lines.push_back({orientation, u_max, "u#dmax#u = " + FormatNumber(u_max)});
-  f.reference_lines.push_back({orientation, u_min, "u#dmin#u = " + FormatNumber(u_min)});
+  f.reference_lines.push_back({orientation, u_max, "u#dmax#u = " + FormatNumber(u_max) + unit});
+  f.reference_lines.push_back({orientation, u_min, "u#dmin#u = " + FormatNumber(u_min) + unit});
 }
 
 // One curve of `signal` per comparison run, in the run's colour; the design
@@ -153,7 +155,7 @@ Figure ControlEffortFigure(const StepPlotData& d, const std::string& input_unit,
     u.color = static_cast<int>(i % 2);
     f.series.push_back(std::move(u));
   }
-  AddLimitLines(f, ReferenceLine::Orientation::kHorizontal, d.u_min, d.u_max);
+  AddLimitLines(f, ReferenceLine::Orientation::kHorizontal, d.u_min, d.u_max, d.u_unit);
   return f;
 }
 
@@ -369,7 +371,7 @@ Figure UHistogramFigure(const HistogramPlotData& d, const std::string& input_uni
     }
     f.series.push_back(std::move(g));
   }
-  AddLimitLines(f, ReferenceLine::Orientation::kVertical, d.u_min, d.u_max);
+  AddLimitLines(f, ReferenceLine::Orientation::kVertical, d.u_min, d.u_max, d.u_unit);
   return f;
 }
 
@@ -564,7 +566,7 @@ Figure ComparisonEffortFigure(const ComparisonPlotData& d, const std::string& in
     const double span = d.u_max - d.u_min;
     f.y_range = std::pair{d.u_min - span, d.u_max + span};
   }
-  AddLimitLines(f, ReferenceLine::Orientation::kHorizontal, d.u_min, d.u_max);
+  AddLimitLines(f, ReferenceLine::Orientation::kHorizontal, d.u_min, d.u_max, d.u_unit);
   return f;
 }
 

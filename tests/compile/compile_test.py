@@ -163,11 +163,12 @@ def svg_labels(report):
     fmt = lambda v: ("%.5g" % v)
     units = report["plant"]["units"]
     y_unit, u_unit = units["output"] or "output units", units["input"] or "input units"
+    after_u = " " + units["input"] if units["input"] else ""  # a limit's value in a legend
     per_u = "1/(%s)" % u_unit if any(c in u_unit for c in "/.^") else "1/" + u_unit
     return {
         "step_response.svg": ["time t (s)", "output y (%s)" % y_unit],
         "control_effort.svg": ["time t (s)", "actuator input (%s)" % u_unit,
-                               "umax = " + fmt(hi), "umin = " + fmt(lo)],
+                               "umax = " + fmt(hi) + after_u, "umin = " + fmt(lo) + after_u],
         "load_step_response.svg": ["time after the load step (s)", "y - level (%s)" % y_unit],
         "load_step_effort.svg": ["time after the load step (s)", "actuator input (%s)" % u_unit],
         "u_histogram.svg": ["controller output u (%s)" % u_unit, "probability density (%s)" % per_u],
@@ -178,7 +179,7 @@ def svg_labels(report):
         "nyquist.svg": ["Re L", "Im L", "critical point -1"],
         "comparison_response.svg": ["time t (s)", "output y (%s)" % y_unit, "y, qlcc design"],
         "comparison_effort.svg": ["time t (s)", "controller output u (%s)" % u_unit, "u, qlcc design",
-                                  "umax = " + fmt(hi), "umin = " + fmt(lo)],
+                                  "umax = " + fmt(hi) + after_u, "umin = " + fmt(lo) + after_u],
         "s_root_locus.svg": locus_labels(report, fmt),
         "tracking_error_locus.svg": tracking_error_labels(report, fmt, y_unit),
     }

@@ -5,9 +5,13 @@
 #include <set>
 #include <sstream>
 
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+
 #include <gtest/gtest.h>
 
 #include "compiler/report/format_number.h"
+#include "compiler/report/report_plots.h"
 #include "compiler/report/write_report.h"
 #include "tests/unit/report/sample_report.h"
 
@@ -238,9 +242,38 @@ TEST(MarkdownReport, UnitsOfThePlantInHeadingsAndAxes) {
   EXPECT_NE(md.find("| r0* (largest step) (mm) | 2 |"), std::string::npos);
   EXPECT_NE(md.find("| sigma_u (V) | "), std::string::npos);
   EXPECT_NE(md.find("| sigma_e (mm) | "), std::string::npos);
+  // Gains carry output per input (P0) and input per output (C0).
+  const std::string p0 = FormatNumber(doc["plant"]["dc_gain"].get<double>());
+  EXPECT_NE(md.find("| DC gain P0 = G_P(0) | " + p0 + " mm/V |"), std::string::npos);
+  EXPECT_NE(md.find("| P0 (plant DC gain) | " + p0 + " mm/V |"), std::string::npos);
+  EXPECT_NE(md.find("| C0 (controller DC gain) | inf V/mm |"), std::string::npos);
+  // The operating point and the recovery of a loop around an unstable plant.
+  json upset = doc;
+  upset["plant"]["operating_point"] = {
+      {"u0", 1.2}, {"y0", 20}, {"u_min", 0}, {"u_max", 12}, {"source", "plant.operating_point"}};
+  upset["verification"]["recovery"] = {
+      {"band", 0.04},
+      {"run_s", 0.45},
+      {"pulses", json::array({{{"duration_s", 0.002}, {"largest_recovered", 18.9}, {"smallest_failed", 19}}})},
+      {"initial_deviation", {{"positive", {{"largest_recovered", 14.9}, {"smallest_failed", 15}}}}}};
+  const std::string um = Markdown(upset);
+  EXPECT_NE(um.find("u0 = 1.2 V, y0 = 20 mm (plant.operating_point); absolute limits [0, 12] V;"), std::string::npos)
+      << um;
+  EXPECT_NE(um.find("(y back inside +-0.04 mm of the operating point"), std::string::npos);
+  EXPECT_NE(um.find("| load pulse at the plant input for 0.002 s | 18.9 V | 19 V |"), std::string::npos);
+  EXPECT_NE(um.find("| initial deviation of y, positive | 14.9 mm | 15 mm |"), std::string::npos);
   const PlotData plots = BuildPlotData(run.results);
   EXPECT_EQ(plots.output_unit, "mm");
   EXPECT_EQ(plots.input_unit, "V");
+  // The legends: the step's size and the limits with their units.
+  ASSERT_TRUE(plots.step.has_value());
+  std::set<std::string> legend;
+  for (const PlotSeries& s : StepResponseFigure(*plots.step, plots.output_unit).series) legend.insert(s.label);
+  const Figure effort = ControlEffortFigure(*plots.step, plots.input_unit);
+  for (const ReferenceLine& l : effort.reference_lines) legend.insert(l.label);
+  EXPECT_TRUE(legend.contains("y, r#d0#u = +2 mm")) << fmt::format("{}", fmt::join(legend, " | "));
+  EXPECT_TRUE(legend.contains("u#dmax#u = 5 V"));
+  EXPECT_TRUE(legend.contains("u#dmin#u = -5 V"));
 }
 
 // Each step figure against both predictions, the quasilinear one labelled
