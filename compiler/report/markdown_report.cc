@@ -156,10 +156,16 @@ class Writer {
     return unit.is_string() ? " " + Text(unit) : "";
   }
   // The unit of a gain from one signal to the other after a value, " mm/V"
-  // for P0 (output per input) and " V/mm" for C0, when both are named.
+  // for P0 (output per input) and " V/mm" for C0, when both are named; a
+  // compound divisor in parentheses (" rad/(m/s)", " N/(V A)"), and a
+  // quotient before the slash (" (m/s)/V").
   std::string GainUnitSuffix(const char* to, const char* from) const {
     const std::string a = UnitSuffix(to), b = UnitSuffix(from);
-    return a.empty() || b.empty() ? "" : a + "/" + b.substr(1);
+    if (a.empty() || b.empty()) return "";
+    const std::string dividend = a.substr(1), divisor = b.substr(1);
+    const bool compound = divisor.find_first_of("/.^ ") != std::string::npos;
+    return " " + (dividend.find('/') != std::string::npos ? "(" + dividend + ")" : dividend) + "/" +
+           (compound ? "(" + divisor + ")" : divisor);
   }
   // The plant's transfer function as prose: the coefficients of
   // plant.numerator and plant.denominator to 10 significant digits, which
@@ -322,8 +328,11 @@ class Writer {
     out_ << "\nThe plant is not asymptotically stable, so the saturated loop is only locally stable. It recovers "
             "(y back inside +-"
          << Num(rc, "band") << UnitSuffix("output") << " of the operating point within " << Num(rc, "run_s")
-         << " s, simulated in the emitted arithmetic) from these upsets (pulse sizes in the plant input's units, "
-            "deviations in the output's):\n\n";
+         << " s, simulated in the emitted arithmetic) from these upsets"
+         << (UnitSuffix("input").empty() || UnitSuffix("output").empty()
+                 ? " (pulse sizes in the plant input's units, deviations in the output's)"
+                 : "")
+         << ":\n\n";
     Header({"upset", "largest recovered", "smallest not recovered"});
     const json& pulses = Get(rc, "pulses");
     if (pulses.is_array())

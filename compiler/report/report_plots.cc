@@ -1,6 +1,7 @@
 #include "compiler/report/report_plots.h"
 
 #include <algorithm>
+#include <limits>
 #include <cmath>
 #include <numbers>
 
@@ -194,43 +195,61 @@ Figure SRootLocusFigure(const RootLocusPlotData& d) {
     const double slope = std::sqrt(1 - a.min_damping * a.min_damping) / a.min_damping;  // |Im| / |Re| on the cone
     corner = std::complex<double>(a.max_real_part, -a.max_real_part * slope);
   }
-  // The region that matters: the design poles, the marked points and the
-  // region's corner. An open-loop pole or zero more than kFarFactor times
-  // farther from the origin (a fast controller pole) leaves the view, its
-  // branch clipped at the edge, and the legend names it instead.
+  // The region that matters and what lies beyond it: the dominant design
+  // poles (those within kFarFactor of the slowest; the termination points,
+  // else the truncation points, when there are none) and the region's
+  // corner, out to the farthest of them; a point more than kFarFactor times
+  // farther from the origin (a fast controller pole, the closed-loop root
+  // beside it, a termination far up the imaginary axis) leaves the view, its
+  // branch clipped at the edge, and its series' legend entry names it.
   constexpr double kFarFactor = 10.0;
-  double reach = corner ? std::abs(*corner) : 0.0;
-  for (const auto* v : {&d.termination_points, &d.truncation_points, &d.design_points})
-    for (const auto& z : *v)
-      if (std::isfinite(std::abs(z))) reach = std::max(reach, std::abs(z));
-  auto far = [&](std::complex<double> z) { return reach > 0.0 && !(std::abs(z) <= kFarFactor * reach); };
-  auto near_and_far = [&](const char* what, const std::vector<std::complex<double>>& points, Marker marker) {
-    std::vector<std::complex<double>> near;
-    std::string beyond;
+  const std::vector<std::complex<double>>& anchors = !d.design_points.empty()        ? d.design_points
+                                                     : !d.termination_points.empty() ? d.termination_points
+                                                                                     : d.truncation_points;
+  double slowest = std::numeric_limits<double>::infinity();
+  for (const auto& z : anchors)
+    if (std::isfinite(std::abs(z)) && std::abs(z) > 0.0) slowest = std::min(slowest, std::abs(z));
+  double dominant = corner ? std::abs(*corner) : 0.0;
+  for (const auto& z : anchors)
+    if (std::abs(z) <= kFarFactor * slowest) dominant = std::max(dominant, std::abs(z));
+  const double cut = dominant > 0.0 ? kFarFactor * dominant : std::numeric_limits<double>::infinity();
+  auto far = [&](std::complex<double> z) { return std::isfinite(std::abs(z)) && std::abs(z) > cut; };
+  auto labelled = [&](std::string what, const std::vector<std::complex<double>>& points) {
+    std::vector<std::string> names;
     int count = 0;
     for (const auto& z : points) {
-      if (!far(z)) {
-        near.push_back(z);
-        continue;
-      }
+      if (!far(z)) continue;
       ++count;
-      if (z.imag() < 0.0) continue;  // a pair is named once
-      beyond += (beyond.empty() ? "" : ", ") +
-                (z.imag() == 0.0 ? FormatNumber(z.real())
-                                 : FormatNumber(z.real()) + " #[0x00B1] " + FormatNumber(z.imag()) + "j");
+      const bool real = std::abs(z.imag()) <= 1e-9 * std::abs(z);
+      if (!real && z.imag() < 0.0) continue;  // a pair is named once
+      names.push_back(real ? FormatNumber(z.real())
+                           : FormatNumber(z.real()) + " #[0x00B1] " + FormatNumber(std::abs(z.imag())) + "j");
     }
-    std::string label = what;
-    if (count > 0) label += fmt::format(" ({} beyond the view: {})", count, beyond);
-    if (!points.empty()) f.series.push_back(Points(label, near, marker, 4));
+    if (count == 0) return what;
+    std::string listed;
+    for (std::size_t i = 0; i < std::min<std::size_t>(names.size(), 2); ++i) listed += (i ? ", " : "") + names[i];
+    if (names.size() > 2) listed += fmt::format(" and {} more", names.size() - 2);
+    return what + fmt::format(" ({} beyond the view: {})", count, listed);
   };
-  near_and_far("open-loop poles", d.open_loop_poles, Marker::kCross);
-  near_and_far("open-loop zeros", d.open_loop_zeros, Marker::kCircle);
-  if (!d.termination_points.empty())
-    f.series.push_back(Points("termination (K#de#u#u*)", d.termination_points, Marker::kSquare, 1));
-  if (!d.truncation_points.empty())
-    f.series.push_back(Points("truncation (I#d0#u = " + FormatNumber(qlc::kTruncationLevel) + ")", d.truncation_points, Marker::kTriangle, 2));
-  if (!d.design_points.empty())
-    f.series.push_back(Points("design poles", d.design_points, Marker::kDiamond, 3));
+  // Each point set drawn with the points in view; one wholly beyond it is
+  // named under the x axis instead (a series needs a point).
+  std::string beyond_all;
+  auto add = [&](const std::string& what, const std::vector<std::complex<double>>& points, Marker marker, int color) {
+    std::vector<std::complex<double>> near;
+    for (const auto& z : points)
+      if (!far(z)) near.push_back(z);
+    if (!near.empty()) {
+      f.series.push_back(Points(labelled(what, points), near, marker, color));
+    } else if (!points.empty()) {
+      beyond_all += "; " + labelled(what, points);
+    }
+  };
+  add("open-loop poles", d.open_loop_poles, Marker::kCross, 4);
+  add("open-loop zeros", d.open_loop_zeros, Marker::kCircle, 4);
+  add("termination (K#de#u#u*#d)", d.termination_points, Marker::kSquare, 1);
+  add("truncation (I#d0#u = " + FormatNumber(qlc::kTruncationLevel) + ")", d.truncation_points, Marker::kTriangle, 2);
+  add("design poles", d.design_points, Marker::kDiamond, 3);
+  f.x_label += beyond_all;
   // The view: what the locus is about (S-branches, poles, zeros, marked
   // points, the region's corner and the imaginary axis, without what lies
   // beyond kFarFactor); the classical branches run on to infinity and are

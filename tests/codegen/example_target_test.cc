@@ -478,8 +478,13 @@ TEST(CortexM4Size, ToolsThatHangOrFailAreReportedAndCleanedUp) {
   // $TMPDIR, as cc1 does: the file is in the measurement's own folder,
   // removed with it, not in the system's temporary directory.
   TargetSizeOptions leaves = hang;
-  leaves.compiler = tool("leaving-gcc", "echo x > \"$TMPDIR/ccLEFT.s\"; sleep 30");
+  leaves.compiler =
+      tool("leaving-gcc",
+           ("echo x > \"$TMPDIR/ccLEFT.s\" && echo \"$TMPDIR\" > " + (work / "ran").string() + "; sleep 30").c_str());
+  leaves.timeout_seconds = 2.0;  // time for the shell to write before it is killed
   EXPECT_FALSE(MeasureCortexM4Size(files, "ctl", leaves).measured);
+  ASSERT_TRUE(fs::exists(work / "ran")) << "the stand-in compiler did not run";
+  EXPECT_NE(Read(work / "ran").find("qlcc-size-"), std::string::npos) << Read(work / "ran");
 
   TargetSizeOptions missing;
   missing.compiler = "qlcc-no-such-compiler";

@@ -246,16 +246,15 @@ def check_loci(folder, rsvg):
 
 
 def check_rendered_labels(folder, rsvg):
-    """The plots the sample report does not draw (its six kinds are rendered
-    by tests/report, the loci by check_loci): each renders to PNG with every
-    label inside the picture (check_report.check_png)."""
+    """Every plot but the loci (check_loci renders those) renders to PNG with
+    every label inside the picture (check_report.check_png): the legends and
+    ticks depend on the compile's data and units."""
     if not rsvg:
         return
-    drawn = set(check_report.LABELS_OF_THE_SAMPLE) | {"s_root_locus.svg", "tracking_error_locus.svg"}
-    others = [p["file"] for p in report_of(folder)["plots"] if p["file"] not in drawn]
+    others = [p["file"] for p in report_of(folder)["plots"] if not p["file"].endswith("locus.svg")]
     if others:
         n = check_report.check_png(rsvg, folder, others)
-        ok("%d more plots rendered to PNG, their labels inside the picture" % n)
+        ok("%d plots rendered to PNG, their labels inside the picture" % n)
 
 
 def check_svgs(folder):

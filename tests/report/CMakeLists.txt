@@ -29,6 +29,9 @@ add_test(NAME report_json_schema
           ${out}/first ${out}/infeasible ${out}/unmeasured)
 add_test(NAME report_svg_well_formed COMMAND ${QLCC_SYSTEM_PYTHON} ${check} svg ${out}/first)
 add_test(NAME report_svg_to_png COMMAND ${QLCC_SYSTEM_PYTHON} ${check} png ${QLCC_RSVG_CONVERT} ${out}/first)
+# The check of the labels' positions fails on bad copies of a plot.
+add_test(NAME report_svg_label_check_catches
+  COMMAND ${QLCC_SYSTEM_PYTHON} ${check} png-catches ${QLCC_RSVG_CONVERT} ${out}/first)
 add_test(NAME report_deterministic COMMAND ${QLCC_SYSTEM_PYTHON} ${check} same ${out}/first ${out}/second)
 add_test(NAME report_links_resolve COMMAND ${QLCC_SYSTEM_PYTHON} ${check} links ${out}/first ${out}/infeasible)
 # The Code section without the cross compiler: the sizes say why they are
@@ -38,6 +41,7 @@ add_test(NAME report_links_resolve COMMAND ${QLCC_SYSTEM_PYTHON} ${check} links 
 add_test(NAME report_code_unmeasured COMMAND ${CMAKE_COMMAND} -E cat ${out}/unmeasured/report.md)
 set_tests_properties(report_code_unmeasured PROPERTIES PASS_REGULAR_EXPRESSION
   "\\| multiply-accumulates per step \\(M\\) \\| [0-9]+ \\|[^\n]*\n\\| rows stored per step \\(R: u and the states\\) \\| 4 \\|[^\n]*\n\\| instruction bound per step \\| 2 \\(w M \\+ s R \\+ F\\) = 2 \\(13 x [0-9]+ \\+ 24 x 4 \\+ 12\\) = [0-9]+;[^\n]*\n\\| Cortex-M4 `.text` / `.data` / `.bss` \\| not measured: qlcc-no-such-compiler not found \\|")
-set_tests_properties(report_json_schema report_svg_well_formed report_svg_to_png report_deterministic
+set_tests_properties(report_json_schema report_svg_well_formed report_svg_to_png report_svg_label_check_catches
+  report_deterministic
   report_links_resolve report_code_unmeasured
   PROPERTIES FIXTURES_REQUIRED report_sample LABELS e2e)

@@ -7,6 +7,7 @@
                                          polylines and its axis labels
   check_report.py png RSVG_CONVERT DIR   each plot converts to a non-trivial PNG, and
                                          every label it draws lies inside the picture
+  check_report.py png-catches RSVG DIR   that label check fails on bad copies of a plot
   check_report.py same DIR1 DIR2         the two folders are byte-identical
   check_report.py links DIR...           every relative link of DIR/report.md names a
                                          file in DIR, every #anchor a heading of it
@@ -36,8 +37,6 @@ LABELS = {
     "loop_bode_phase.svg": ["frequency \u03c9 (rad/s)", "phase (deg)", "complementary sensitivity T"],
     "nyquist.svg": ["Re L", "Im L", "critical point -1", "unit circle"],
 }
-# The plots of the sample compile (compile_test.py reassigns LABELS).
-LABELS_OF_THE_SAMPLE = tuple(LABELS)
 
 
 def fail(message):
@@ -97,7 +96,10 @@ def check_svg(folder):
             fail("%s: only %d polylines" % (name, len(polylines)))
         texts = [text_of(t) for t in root.iter(SVG + "text")]
         for label in LABELS[name]:
-            if label not in texts:
+            # A locus's legend entry may name the points it leaves beyond the
+            # view: "open-loop poles (1 beyond the view: -100)".
+            if not any(t == label or re.fullmatch(re.escape(label) + r" \([0-9]+ beyond the view: .+\)", t)
+                       for t in texts):
                 fail("%s: no text %r among %s" % (name, label, texts))
     md = open(os.path.join(folder, "report.md"), encoding="utf-8").read()
     for name in plots:
@@ -155,6 +157,8 @@ def png_pixels(path):
             elif kind == 4:
                 pa, pb, pc = abs(up - corner), abs(left - corner), abs(left + up - 2 * corner)
                 line[i] = (line[i] + (left if pa <= pb and pa <= pc else up if pb <= pc else corner)) & 0xFF
+            elif kind != 0:
+                fail("%s: PNG scanline filter %d" % (path, kind))
         rows.append(bytes(line))
         prev = line
     return width, height, rows
@@ -178,10 +182,22 @@ def check_labels_inside(rsvg, svg_path, tmp):
     # A third of the size in pixels: a label is still several pixels of ink.
     wide = re.sub(r'width="[0-9.]+pt"', 'width="%gpx"' % ((w + 2 * MARGIN) / 3), wide, count=1)
     wide = re.sub(r'height="[0-9.]+pt"', 'height="%gpx"' % ((h + 2 * MARGIN) / 3), wide, count=1)
-    wide = re.sub(r'clip-path="url\(#text-clipping[0-9]*\)"', "", wide)
-    bare = re.sub(r"<text\b.*?</text>", "", wide, flags=re.S)
-    if bare == wide:
+    wide, unclipped = re.subn(r'clip-path="url\(#text-clipping[0-9]*\)"', "", wide)
+    bare, labels = re.subn(r"<text\b.*?</text>", "", wide, flags=re.S)
+    if labels == 0:
         fail("%s: no label found to check" % svg_path)
+    if unclipped == 0 or "url(#text-clipping" in wide:
+        fail("%s: the labels' clipping was not removed (PLplot's SVG changed?): nothing would show "
+             "beyond the canvas" % svg_path)
+    # And each label's anchor, from its transform under the page's
+    # matrix(1 0 0 -1 0 h), inside the canvas: a label drawn farther out
+    # than the margin shows in neither picture.
+    for m_text in re.finditer(r'<text\b[^>]*?transform="matrix\(([^)]*)\)"', text):
+        tx, ty = (float(v) for v in m_text.group(1).split()[4:6])
+        x, y = tx, h - ty
+        if not (0.0 <= x <= w and 0.0 <= y <= h):
+            fail("%s: a label anchored at (%g, %g), outside the %g x %g canvas" % (
+                os.path.basename(svg_path), x, y, w, h))
     pictures = []
     for name, body in (("labelled", wide), ("bare", bare)):
         src, png = os.path.join(tmp, name + ".svg"), os.path.join(tmp, name + ".png")
@@ -199,7 +215,7 @@ def check_labels_inside(rsvg, svg_path, tmp):
         if a[y] == b[y]:
             continue
         for x in range(width):
-            # Anti-aliasing may spread an edge's ink by a pixel.
+            # Anti-aliasing may spread an edge's ink by a pixel (3 SVG units).
             inside = x0 - 1 <= x <= x1 and y0 - 1 <= y <= y1
             if not inside and a[y][x * channels:(x + 1) * channels] != b[y][x * channels:(x + 1) * channels]:
                 outside.append((x, y))
@@ -227,6 +243,39 @@ def check_png(rsvg, folder, names=None):
             check_labels_inside(rsvg, os.path.join(folder, p["file"]), tmp)
     print("%d passed, 0 failed" % len(files))
     return len(files)
+
+
+def check_png_catches(rsvg, folder):
+    """The label check fails on copies of the folder's step response with a
+    tick label moved to the right edge, beyond the margin, and with the
+    labels' clipping renamed (each in a subprocess: fail() exits)."""
+    svg = os.path.join(folder, "step_response.svg")
+    text = open(svg, encoding="utf-8").read()
+    first = re.search(r'(transform="matrix\(1\.000000 0\.000000 0\.000000 -1\.000000 )([0-9.]+)( [0-9.]+\)"\s*'
+                      r'text-anchor=")middle"', text)
+    if not first:
+        fail("%s: no centred label to move" % svg)
+
+    def moved(body, x, anchor):
+        return body[:first.start()] + first.group(1) + x + first.group(3) + anchor + '"' + body[first.end():]
+
+    cases = {
+        "at the right edge": moved(text, "895", "start"),
+        "beyond the margin": moved(text, "1400", "middle"),
+        "with its clipping renamed": moved(text, "895", "start").replace("text-clipping", "label-clipping"),
+    }
+    here = os.path.dirname(os.path.abspath(__file__))
+    with tempfile.TemporaryDirectory() as tmp:
+        for name, body in cases.items():
+            bad = os.path.join(tmp, "step_response.svg")
+            with open(bad, "w", encoding="utf-8") as f:
+                f.write(body)
+            r = subprocess.run([sys.executable, "-c", "import sys, tempfile; sys.path.insert(0, %r); import check_report "
+                                "as c; c.check_labels_inside(%r, %r, tempfile.mkdtemp())" % (here, rsvg, bad)],
+                               capture_output=True, text=True)
+            if r.returncode == 0:
+                fail("the label check passed a label %s" % name)
+    print("%d passed, 0 failed" % len(cases))
 
 
 def check_same(first, second):
@@ -326,6 +375,8 @@ def main(argv):
         check_svg(argv[1])
     elif len(argv) == 3 and argv[0] == "png":
         check_png(argv[1], argv[2])
+    elif len(argv) == 3 and argv[0] == "png-catches":
+        check_png_catches(argv[1], argv[2])
     elif len(argv) >= 2 and argv[0] == "links":
         check_links(argv[1:])
     elif len(argv) == 3 and argv[0] == "same":

@@ -247,6 +247,11 @@ TEST(MarkdownReport, UnitsOfThePlantInHeadingsAndAxes) {
   EXPECT_NE(md.find("| DC gain P0 = G_P(0) | " + p0 + " mm/V |"), std::string::npos);
   EXPECT_NE(md.find("| P0 (plant DC gain) | " + p0 + " mm/V |"), std::string::npos);
   EXPECT_NE(md.find("| C0 (controller DC gain) | inf V/mm |"), std::string::npos);
+  json compound = doc;
+  compound["plant"]["units"] = {{"input", "m/s"}, {"output", "N m"}, {"time", "s"}};
+  const std::string cm = Markdown(compound);
+  EXPECT_NE(cm.find("| DC gain P0 = G_P(0) | " + p0 + " N m/(m/s) |"), std::string::npos);
+  EXPECT_NE(cm.find("| C0 (controller DC gain) | inf (m/s)/(N m) |"), std::string::npos);
   // The operating point and the recovery of a loop around an unstable plant.
   json upset = doc;
   upset["plant"]["operating_point"] = {

@@ -129,8 +129,11 @@ TEST(SRootLocusFigure, MarksTerminationTruncationPolesAndZeros) {
 }
 
 // A fast controller pole far from what the locus is about (100 times the
-// marked points' distance) leaves the view and is named in the legend; its
-// branch is clipped, the near poles keep their markers.
+// marked points' distance) and the closed-loop root beside it, as a real
+// locus has them among its termination and design points: both leave the
+// view, each series' legend names what it leaves out, and the markers off
+// the view are not drawn. A locus whose only zero is far still renders, the
+// zero named under the x axis.
 TEST(SRootLocusFigure, FarPolesLeaveTheViewAndAreNamed) {
   RootLocusPlotData locus = *testing::WithLoci({}).root_locus;
   double reach = 0.0;
@@ -138,22 +141,31 @@ TEST(SRootLocusFigure, FarPolesLeaveTheViewAndAreNamed) {
     for (const auto& z : *v) reach = std::max(reach, std::abs(z));
   ASSERT_GT(reach, 0.0);
   const double far = -100.0 * reach;
+  const std::size_t near_poles = locus.open_loop_poles.size();
   locus.open_loop_poles.push_back({far, 0.0});
-  locus.s_branches.push_back({{far, 0.0}, {far / 2, 0.0}});
+  locus.termination_points.push_back({1.01 * far, 0.0});
+  locus.design_points.push_back({1.02 * far, 0.0});
+  locus.s_branches.push_back({{far, 0.0}, {1.01 * far, 0.0}});
   const Figure f = SRootLocusFigure(locus);
   ASSERT_TRUE(f.x_range.has_value());
   EXPECT_GT(f.x_range->first, 0.2 * far) << "the view still reaches the far pole";
-  bool named = false;
-  for (const PlotSeries& s : f.series) {
-    if (s.label.starts_with("open-loop poles")) {
-      named = s.label.find("1 beyond the view: " + FormatNumber(far)) != std::string::npos;
-      EXPECT_EQ(s.x.size(), locus.open_loop_poles.size() - 1);  // the near ones keep their markers
-    }
-  }
-  EXPECT_TRUE(named);
-  // Without a far pole nothing is left out.
+  std::set<std::string> labels;
+  for (const PlotSeries& s : f.series) labels.insert(s.label);
+  EXPECT_TRUE(labels.contains("open-loop poles (1 beyond the view: " + FormatNumber(far) + ")"));
+  EXPECT_TRUE(labels.contains("termination (K#de#u#u*#d) (1 beyond the view: " + FormatNumber(1.01 * far) + ")"));
+  EXPECT_TRUE(labels.contains("design poles (1 beyond the view: " + FormatNumber(1.02 * far) + ")"));
+  auto root = ParseXml(RenderSvg(f));
+  EXPECT_EQ(CountText(*root, "\xC3\x97"), static_cast<int>(near_poles) + 1);  // the near poles and the legend's
+
+  // Without a far point nothing is left out.
   const Figure plain = SRootLocusFigure(*testing::WithLoci({}).root_locus);
   for (const PlotSeries& s : plain.series) EXPECT_EQ(s.label.find("beyond the view"), std::string::npos);
+
+  RootLocusPlotData zeros = *testing::WithLoci({}).root_locus;
+  zeros.open_loop_zeros = {{far, 0.0}};
+  const Figure only_far = SRootLocusFigure(zeros);
+  EXPECT_EQ(only_far.x_label, "Re(s) (rad/s); open-loop zeros (1 beyond the view: " + FormatNumber(far) + ")");
+  EXPECT_NO_THROW(RenderSvg(only_far));
 }
 
 TEST(SRootLocusFigure, DrawsTheAdmissibleRegionBoundary) {
