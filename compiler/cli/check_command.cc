@@ -14,6 +14,7 @@
 #include "compiler/cli/spec_loading.h"
 #include "compiler/lti/non_finite.h"
 #include "compiler/lti/numerical_error.h"
+#include "compiler/lti/pole_stability.h"
 #include "compiler/lti/state_space.h"
 #include "compiler/design/step_existence.h"
 #include "compiler/qlc/trackable_domain.h"
@@ -88,22 +89,10 @@ PlantFacts ComputePlantFacts(const Problem& problem) {
   std::sort(f.poles.begin(), f.poles.end(), [](auto a, auto b) {
     return a.real() != b.real() ? a.real() > b.real() : a.imag() > b.imag();
   });
-  // Roots of a polynomial are accurate to about eps * scale; a pole this close
-  // to the axis is on it (an integrator computed as 1e-17).
-  const double tol = 1e-9 * scale;
-  std::vector<std::complex<double>> on_axis;
-  for (const auto& p : f.poles) {
-    if (p.real() > tol) {
-      ++f.unstable_poles;
-    } else if (std::abs(p.real()) <= tol) {
-      ++f.marginal_poles;
-      on_axis.push_back(p);
-    }
-  }
-  // A repeated root is only accurate to about sqrt(eps) * scale.
-  for (std::size_t a = 0; a < on_axis.size(); ++a)
-    for (std::size_t b = a + 1; b < on_axis.size(); ++b)
-      if (std::abs(on_axis[a] - on_axis[b]) <= 1e-6 * scale) f.repeated_axis_pole = true;
+  const lti::PoleStability stability = lti::ClassifyPoles(f.poles);
+  f.unstable_poles = stability.right_half_plane;
+  f.marginal_poles = stability.on_axis;
+  f.repeated_axis_pole = stability.repeated_on_axis;
   f.dc = problem.plant_dc;
   return f;
 }

@@ -88,7 +88,7 @@ void ForEachNumber(const json& report, const std::function<void(const std::vecto
 }
 
 std::string DefinitionOf(const json& conventions, const std::vector<std::string>& path) {
-  // A block without one of its parts (an older report's) defines nothing by it.
+  // A block without one of its parts defines nothing by that part.
   static const json kNone = json::object();
   auto part = [&](const char* key) -> const json& {
     if (!conventions.is_object()) return kNone;

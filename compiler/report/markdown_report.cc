@@ -11,9 +11,11 @@
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 
+#include "compiler/lti/pole_stability.h"
 #include "compiler/lti/transfer_function.h"
 #include "compiler/qlc/root_locus.h"
 #include "compiler/report/format_number.h"
+#include "compiler/report/unit_text.h"
 #include "compiler/report/report_json.h"
 
 namespace qlcc::report {
@@ -156,16 +158,10 @@ class Writer {
     return unit.is_string() ? " " + Text(unit) : "";
   }
   // The unit of a gain from one signal to the other after a value, " mm/V"
-  // for P0 (output per input) and " V/mm" for C0, when both are named; a
-  // compound divisor in parentheses (" rad/(m/s)", " N/(V A)"), and a
-  // quotient before the slash (" (m/s)/V").
+  // for P0 (output per input) and " V/mm" for C0, when both are named.
   std::string GainUnitSuffix(const char* to, const char* from) const {
     const std::string a = UnitSuffix(to), b = UnitSuffix(from);
-    if (a.empty() || b.empty()) return "";
-    const std::string dividend = a.substr(1), divisor = b.substr(1);
-    const bool compound = divisor.find_first_of("/.^ ") != std::string::npos;
-    return " " + (dividend.find('/') != std::string::npos ? "(" + dividend + ")" : dividend) + "/" +
-           (compound ? "(" + divisor + ")" : divisor);
+    return a.empty() || b.empty() ? "" : " " + UnitQuotient(a.substr(1), b.substr(1));
   }
   // The plant's transfer function as prose: the coefficients of
   // plant.numerator and plant.denominator to 10 significant digits, which
@@ -448,30 +444,16 @@ class Writer {
                        Num(op, "u0"), UnitSuffix("input"), Num(op, "y0"), UnitSuffix("output"), Text(Get(op, "source")),
                        Num(op, "u_min"), Num(op, "u_max"), UnitSuffix("input"))});
     if (Get(p, "stable").is_boolean()) {
-      // Poles on the imaginary axis (within 1e-9 of the largest pole's
-      // modulus, the plant's own test) make it marginally stable, as
-      // `qlcc check` says; one in the right half plane, unstable.
+      // Poles on the imaginary axis make it marginally stable, as `qlcc
+      // check` says; one in the right half plane or a repeated one on the
+      // axis, unstable (lti/pole_stability.h, the same test).
       std::vector<std::complex<double>> poles;
       if (Get(p, "poles").is_array())
         for (const json& z : Get(p, "poles"))
           if (auto c = ReadComplex(z)) poles.push_back(*c);
-      double scale = 1.0;
-      for (const auto& z : poles) scale = std::max(scale, std::abs(z));
-      int right = 0, axis = 0;
-      std::vector<std::complex<double>> on_axis;
-      for (const auto& z : poles) {
-        if (z.real() > 1e-9 * scale) {
-          ++right;
-        } else if (z.real() >= -1e-9 * scale) {
-          ++axis;
-          on_axis.push_back(z);
-        }
-      }
-      // A repeated pole on the axis (a double integrator) grows without bound.
-      bool repeated = false;
-      for (std::size_t a = 0; a < on_axis.size(); ++a)
-        for (std::size_t b = a + 1; b < on_axis.size(); ++b)
-          if (std::abs(on_axis[a] - on_axis[b]) <= 1e-6 * scale) repeated = true;
+      const lti::PoleStability stability = lti::ClassifyPoles(poles);
+      const int right = stability.right_half_plane, axis = stability.on_axis;
+      const bool repeated = stability.repeated_on_axis;
       std::string text = "stable";
       if (right > 0 || repeated)
         text = fmt::format("unstable ({} pole(s) with Re > 0{}{})", right,

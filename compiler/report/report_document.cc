@@ -8,6 +8,7 @@
 #include <fmt/format.h>
 
 #include "compiler/codegen/manifest.h"
+#include "compiler/lti/pole_stability.h"
 #include "compiler/lti/state_space.h"
 #include "compiler/lti/transfer_function.h"
 #include "compiler/qlc/trackable_domain.h"
@@ -182,12 +183,8 @@ json UnitsJson(const PlantSpec::Units& units) {
 json PlantJson(const Problem& problem) {
   const Eigen::VectorXcd poles = problem.spec.plant.kind == PlantSpec::Kind::kSs ? lti::Poles(problem.plant_ss)
                                                                                   : lti::Poles(problem.plant_tf);
-  double scale = 1.0;
-  bool stable = true;
-  for (Eigen::Index i = 0; i < poles.size(); ++i) scale = std::max(scale, std::abs(poles(i)));
-  // A pole within rounding of the axis (an integrator computed as 1e-17) is on it.
-  for (Eigen::Index i = 0; i < poles.size(); ++i)
-    if (poles(i).real() >= -1e-9 * scale) stable = false;
+  const bool stable = lti::ClassifyPoles(std::vector<std::complex<double>>(poles.data(), poles.data() + poles.size()))
+                          .asymptotically_stable();
   return {{"transfer_function", lti::ToString(problem.plant_tf)},
           {"numerator", Polynomial(problem.plant_tf.num)},
           {"denominator", Polynomial(problem.plant_tf.den)},

@@ -8,6 +8,7 @@
 #include <fmt/format.h>
 
 #include "compiler/report/format_number.h"
+#include "compiler/report/unit_text.h"
 
 namespace qlcc::report {
 namespace {
@@ -350,10 +351,7 @@ Figure UHistogramFigure(const HistogramPlotData& d, const std::string& input_uni
   Figure f;
   f.title = title;
   f.x_label = fmt::format("controller output u ({})", input_unit);
-  // 1/(rad/s), not 1/rad/s: a compound unit in parentheses.
-  const bool compound = input_unit.find_first_of("/.^") != std::string::npos;
-  f.y_label = compound ? fmt::format("probability density (1/({}))", input_unit)
-                       : fmt::format("probability density (1/{})", input_unit);
+  f.y_label = "probability density (" + UnitQuotient("1", input_unit) + ")";
   double total = 0.0;
   for (std::int64_t c : d.counts) total += static_cast<double>(c);
   if (total <= 0.0) throw PlotError("histogram has no samples");

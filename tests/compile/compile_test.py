@@ -164,7 +164,7 @@ def svg_labels(report):
     units = report["plant"]["units"]
     y_unit, u_unit = units["output"] or "output units", units["input"] or "input units"
     after_u = " " + units["input"] if units["input"] else ""  # a limit's value in a legend
-    per_u = "1/(%s)" % u_unit if any(c in u_unit for c in "/.^") else "1/" + u_unit
+    per_u = "1/(%s)" % u_unit if any(c in u_unit for c in "/.^ ") else "1/" + u_unit
     return {
         "step_response.svg": ["time t (s)", "output y (%s)" % y_unit],
         "control_effort.svg": ["time t (s)", "actuator input (%s)" % u_unit,
@@ -219,9 +219,9 @@ def tracking_error_labels(report, fmt, y_unit):
 S_LOCUS, CLASSICAL, REGION = "#1F77B4", "#7F7F7F", "#17BECF"
 
 
-def check_loci(folder, rsvg):
+def check_loci(folder):
     """A tf design's loci: the S-locus, the classical locus and the
-    admissible region drawn (by their colours), both rendered to PNG."""
+    admissible region drawn (by their colours)."""
     report = report_of(folder)
     plots = [p["file"] for p in report["plots"]]
     # Every tf design that got as far as the S-root locus (also a failed one:
@@ -240,21 +240,16 @@ def check_loci(folder, rsvg):
     if "tracking_error_locus.svg" in plots and S_LOCUS not in check_report.stroke_colors(
             os.path.join(folder, "tracking_error_locus.svg")):
         fail("tracking_error_locus.svg: no mu_e(K) polyline")
-    if rsvg:
-        n = check_report.check_png(rsvg, folder, [p for p in plots if p.endswith("locus.svg")])
-        ok("%d loci rendered to PNG by rsvg-convert" % n)
 
 
 def check_rendered_labels(folder, rsvg):
-    """Every plot but the loci (check_loci renders those) renders to PNG with
-    every label inside the picture (check_report.check_png): the legends and
-    ticks depend on the compile's data and units."""
+    """Every plot renders to PNG with every label inside the picture
+    (check_report.check_png): the legends and ticks depend on the compile's
+    data and units."""
     if not rsvg:
         return
-    others = [p["file"] for p in report_of(folder)["plots"] if not p["file"].endswith("locus.svg")]
-    if others:
-        n = check_report.check_png(rsvg, folder, others)
-        ok("%d plots rendered to PNG, their labels inside the picture" % n)
+    n = check_report.check_png(rsvg, folder, [p["file"] for p in report_of(folder)["plots"]])
+    ok("%d plots rendered to PNG, their labels inside the picture" % n)
 
 
 def check_svgs(folder):
@@ -312,7 +307,7 @@ def golden(qlcc, src, case, spec, work):
     ok("%s: exit %d and %d files equal the golden ones" % (case, code, len(expected_names)))
     check_schema(written)
     check_svgs(written)
-    check_loci(written, shutil.which("rsvg-convert"))
+    check_loci(written)
     check_rendered_labels(written, shutil.which("rsvg-convert"))
     check_copies(written)
     # The report must not carry a machine path or the output folder's name.

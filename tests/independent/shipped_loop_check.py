@@ -230,29 +230,15 @@ class EmittedController:
 
 
 class DesignReplay:
-    """report.json design.controller in float64 (diagnostics only)."""
+    """report.json design.controller in float64: v = N sat(u) with the limits
+    [lo, hi], the plant's input, which the controller's own input gets too
+    (step() returns it; the commands u are kept in self.u). The design's loop:
+    N = 1 and its limits (diagnostics only); design.predicted: N = 1, no
+    limits; design.predicted_quasilinear: the solution's N, no limits."""
 
-    def __init__(self, c, lo, hi):
-        self.c, self.lo, self.hi = {k: np.array(v, float) for k, v in c.items() if k != "state_names"}, lo, hi
-
-    def start(self, y0):
-        self.x = self.c["init_per_y"] * y0
-
-    def step(self, r, y):
-        c = self.c
-        v = min(max(float(c["Cc"] @ self.x + c["Dr"] * r + c["Dy"] * y), self.lo), self.hi)
-        self.x = c["Ac"] @ self.x + c["Br"] * r + c["By"] * y + c["Bv"] * v
-        return v
-
-
-class GainReplay:
-    """report.json design.controller in float64 with the saturation replaced
-    by the gain v = N u (N = 1: removed), the loop of design.predicted and
-    design.predicted_quasilinear: step() returns v, the plant's input, which
-    the controller's own input gets too; the commands u are kept in self.u."""
-
-    def __init__(self, c, N):
-        self.c, self.N = {k: np.array(v, float) for k, v in c.items() if k != "state_names"}, N
+    def __init__(self, c, lo=-math.inf, hi=math.inf, N=1.0):
+        self.c = {k: np.array(v, float) for k, v in c.items() if k != "state_names"}
+        self.lo, self.hi, self.N = lo, hi, N
 
     def start(self, y0):
         self.x, self.u = self.c["init_per_y"] * y0, []
@@ -261,8 +247,9 @@ class GainReplay:
         c = self.c
         u = float(c["Cc"] @ self.x + c["Dr"] * r + c["Dy"] * y)
         self.u.append(u)
-        self.x = c["Ac"] @ self.x + c["Br"] * r + c["By"] * y + c["Bv"] * (self.N * u)
-        return self.N * u
+        v = self.N * min(max(u, self.lo), self.hi)
+        self.x = c["Ac"] @ self.x + c["Br"] * r + c["By"] * y + c["Bv"] * v
+        return v
 
 
 # ------------------------------------------------------------ the run kinds
@@ -566,7 +553,7 @@ def check_run(chk, index, run, ctrl, replay, plant, T, sub, sim, spec, ctl_spec,
 def check_predictions(chk, report, ver, plant, T, sub, sim):
     """design.predicted (N = 1) and design.predicted_quasilinear (v = N u):
     the verification's steps from rest (kind "step"), each of the
-    prediction's duration_s, on GainReplay, figures by step_metrics, the
+    prediction's duration_s, on DesignReplay, figures by step_metrics, the
     worst over those runs, as report.json's conventions state. The
     verification's ladder adds smaller steps to the declared ones; the
     predicted loops are linear, so their normalized figures are the same at
@@ -577,7 +564,7 @@ def check_predictions(chk, report, ver, plant, T, sub, sim):
         if not p:
             continue
         N = float(p.get("N", 1.0))
-        replay = GainReplay(report["design"]["controller"], N)
+        replay = DesignReplay(report["design"]["controller"], N=N)
         worst = dict(overshoot_pct=0.0, settling_time_s=0.0, rise_time_s=0.0, steady_state_error=0.0,
                      max_abs_u=0.0, saturated_fraction=0.0)
         for run in ver["runs"]:

@@ -32,7 +32,7 @@ SVG = "{http://www.w3.org/2000/svg}"
 LABELS = {
     "step_response.svg": ["time t (s)", "output y (output units)", "y, r0 = +2", "y, r0 = -2"],
     "control_effort.svg": ["time t (s)", "actuator input (input units)", "umax = 5", "umin = -5"],
-    "u_histogram.svg": ["controller output u (input units)", "probability density (1/input units)"],
+    "u_histogram.svg": ["controller output u (input units)", "probability density (1/(input units))"],
     "loop_bode_magnitude.svg": ["frequency \u03c9 (rad/s)", "magnitude (dB)", "loop L", "0 dB"],
     "loop_bode_phase.svg": ["frequency \u03c9 (rad/s)", "phase (deg)", "complementary sensitivity T"],
     "nyquist.svg": ["Re L", "Im L", "critical point -1", "unit circle"],
